@@ -1,0 +1,5 @@
+// Placeholder until the compare command lands.
+#include "commands.h"
+namespace ct::app {
+void registerCompare(CLI::App&, CommandAction&) {}
+}  // namespace ct::app

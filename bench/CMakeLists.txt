@@ -1,0 +1,6 @@
+file(GLOB CONETRACE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+if(CONETRACE_BENCH_SOURCES)
+  add_executable(conetrace_microbench ${CONETRACE_BENCH_SOURCES})
+  target_link_libraries(conetrace_microbench PRIVATE conetrace_lib benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(conetrace_microbench PRIVATE CONETRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,108 @@
+// The scene as plain data: what the JSON file says, validated, with meshes loaded and transformed.
+// Behaviour lives in the accelerators and estimators; nothing here renders.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+
+namespace ct {
+
+enum class ShadowMode { Hard, Rays, Cone };
+enum class ReflectionMode { Mirror, Rays, Cone };
+enum class Aov { Color, Visibility };
+
+const char* toString(ShadowMode m);
+const char* toString(ReflectionMode m);
+/// Parses "hard"/"rays"/"cone" (resp. "mirror"/"rays"/"cone"); nullopt for anything else.
+std::optional<ShadowMode> parseShadowMode(const std::string& s);
+std::optional<ReflectionMode> parseReflectionMode(const std::string& s);
+
+/// The best shadow / reflection mode implemented; what the scene format's defaults resolve to.
+ShadowMode defaultShadowMode();
+ReflectionMode defaultReflectionMode();
+
+struct RenderSettings {
+  int width = 640;
+  int height = 360;
+  int spp = 4;
+  ShadowMode shadows = defaultShadowMode();
+  ReflectionMode reflections = defaultReflectionMode();
+  int shadowSamples = 16;
+  int glossySamples = 16;
+  int coneBuffer = 64;
+  int maxDepth = 3;
+  uint64_t seed = 0;
+};
+
+struct Camera {
+  Vec3 eye;
+  Vec3 lookAt{0, 0, -1};
+  Vec3 up{0, 1, 0};
+  float fovDeg = 40;  ///< vertical field of view, degrees, in (0, 180)
+};
+
+struct Material {
+  std::string name;
+  Color diffuse;                  ///< kd
+  Color specular;                 ///< ks
+  std::optional<float> exponent;  ///< Phong exponent e; none = perfect mirror
+  bool isSpecular() const { return !specular.isBlack(); }
+  bool isGlossy() const { return isSpecular() && exponent.has_value(); }
+};
+
+struct Light {
+  enum class Type { Point, Sphere };
+  Type type = Type::Point;
+  Vec3 position;   ///< point light position, or sphere light centre
+  float radius = 0;  ///< sphere lights only, > 0
+  Color power;     ///< point: intensity I; sphere: emitted radiance L_e
+  int objectIndex = 0;  ///< index in the JSON `lights` array
+};
+
+struct Sphere {
+  Vec3 center;
+  float radius = 1;
+  uint32_t material = 0;
+  int objectIndex = 0;  ///< index in the JSON `objects` array
+};
+
+/// Infinite plane through `point` with unit `normal`.
+struct Plane {
+  Vec3 point;
+  Vec3 normal{0, 1, 0};
+  uint32_t material = 0;
+  int objectIndex = 0;
+};
+
+/// Triangle mesh in world space. Quads and inline `triangles` objects are meshes too.
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;  ///< per-vertex shading normals (unit), or empty for face normals
+  std::vector<std::array<uint32_t, 3>> triangles;
+  uint32_t material = 0;
+  int objectIndex = 0;
+  std::string source;  ///< "quad", "triangles" or the mesh file path, for messages
+};
+
+struct Scene {
+  Camera camera;
+  RenderSettings render;
+  Color background;
+  Color ambient;
+  std::vector<Material> materials;
+  std::vector<Light> lights;  ///< in file order: lights[0] is "light 0" of the visibility AOV
+  std::vector<Sphere> spheres;
+  std::vector<Plane> planes;
+  std::vector<Mesh> meshes;
+  std::string sourcePath;  ///< the scene file, for messages
+
+  size_t triangleCount() const;
+};
+
+}  // namespace ct

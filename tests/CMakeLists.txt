@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+file(GLOB_RECURSE CONETRACE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(conetrace_tests ${CONETRACE_TEST_SOURCES})
+target_link_libraries(conetrace_tests PRIVATE conetrace_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(conetrace_tests PRIVATE
+  CONETRACE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  CONETRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CONETRACE_BINARY="$<TARGET_FILE:conetrace>")
+add_dependencies(conetrace_tests conetrace)
+include(GoogleTest)
+gtest_discover_tests(conetrace_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
