@@ -12,6 +12,10 @@ inline constexpr float kInvPi = 1.0f / kPi;
 inline constexpr float kTwoPi = 2.0f * kPi;
 inline constexpr double kPiD = 3.14159265358979323846;
 
+struct Vec2 {
+  float x = 0, y = 0;
+};
+
 struct Vec3 {
   float x = 0, y = 0, z = 0;
 
