@@ -1,0 +1,21 @@
+// reflections: "mirror" — one ray along the mirror direction, whatever the exponent.
+#include "estimators/mirror_reflection.h"
+
+#include "render/integrator.h"
+
+namespace ct {
+
+Color mirrorIncoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                     ThreadScratch& scratch) {
+  const Vec3 r = mirrorDirection(sp);
+  if (dot(r, sp.ng) <= 0) return {};
+  ++scratch.counters.reflectionRays;
+  return integrator.radiance(Ray{sp.spawn, r, 0.0f, INFINITY}, path.child(0), scratch);
+}
+
+Color MirrorReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator& integrator,
+                                          const PathContext& path, ThreadScratch& scratch) const {
+  return mirrorIncoming(sp, integrator, path, scratch);
+}
+
+}  // namespace ct

@@ -1,0 +1,20 @@
+#include "estimators/reflection_estimator.h"
+
+#include <stdexcept>
+
+#include "estimators/mirror_reflection.h"
+#include "estimators/ray_reflection.h"
+
+namespace ct {
+
+std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode, const SceneAccess& access,
+                                                             const RenderSettings& settings) {
+  switch (mode) {
+    case ReflectionMode::Mirror: return std::make_unique<MirrorReflectionEstimator>();
+    case ReflectionMode::Rays: return std::make_unique<RayReflectionEstimator>(settings.glossySamples);
+    case ReflectionMode::Cone: break;
+  }
+  throw std::invalid_argument(std::string("reflection mode '") + toString(mode) + "' is not implemented yet");
+}
+
+}  // namespace ct

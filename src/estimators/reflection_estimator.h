@@ -1,0 +1,34 @@
+// Reflection estimators: the radiance the specular lobe gathers towards the viewer (before the specular colour).
+#pragma once
+
+#include <memory>
+
+#include "estimators/shadow_estimator.h"
+
+namespace ct {
+
+class Integrator;
+
+class ReflectionEstimator {
+ public:
+  virtual ~ReflectionEstimator() = default;
+  /// Expected incoming radiance over the material's lobe at sp (the scene format's E[L_in(w)]): directions w from
+  /// the normalized Phong lobe about the mirror direction, or the mirror direction itself without an exponent;
+  /// directions below the geometric surface bring 0. The caller multiplies by ks and checks max_depth.
+  virtual Color incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                         ThreadScratch& scratch) const = 0;
+};
+
+/// Name -> constructor table of the reflection modes.
+std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode, const SceneAccess& access,
+                                                             const RenderSettings& settings);
+
+/// Mirror direction of wo about the shading normal.
+inline Vec3 mirrorDirection(const ShadingPoint& sp) { return reflect(-sp.wo, sp.ns); }
+
+/// Radiance along the exact mirror direction (0 when it points below the geometric surface). Used by the mirror
+/// mode, and by every mode for materials without an exponent.
+Color mirrorIncoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                     ThreadScratch& scratch);
+
+}  // namespace ct

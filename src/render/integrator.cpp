@@ -1,0 +1,66 @@
+#include "render/integrator.h"
+
+namespace ct {
+
+Integrator::Integrator(const SceneAccess& access, const RenderSettings& settings)
+    : m_access(access),
+      m_settings(settings),
+      m_shadows(makeShadowEstimator(settings.shadows, access)),
+      m_reflections(makeReflectionEstimator(settings.reflections, access, settings)) {}
+
+Integrator::~Integrator() = default;
+
+Color Integrator::radiance(const Ray& ray, const PathContext& path, ThreadScratch& scratch,
+                           double* visibility) const {
+  SurfaceHit hit;
+  if (!m_access.rays.intersect(ray, hit)) {
+    if (visibility) *visibility = 0;
+    return m_access.scene.background;
+  }
+  if (hit.kind == SurfaceHit::Kind::Light) {
+    if (visibility) *visibility = 1;
+    return m_access.scene.lights[hit.geom].power;
+  }
+  return shade(makeShadingPoint(hit, ray.dir, m_access.scene), path, scratch, visibility);
+}
+
+Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
+                        double* visibility) const {
+  const Scene& scene = m_access.scene;
+  const Material& mat = *sp.material;
+  Color L = mat.diffuse * scene.ambient;
+
+  // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0.
+  const bool diffuse = !mat.diffuse.isBlack();
+  for (uint32_t i = 0; i < scene.lights.size(); ++i) {
+    const bool wantVisibility = visibility && i == 0;
+    if (!diffuse && !wantVisibility) continue;
+    const Light& light = scene.lights[i];
+    if (light.type == Light::Type::Point) {
+      const Vec3 v = light.position - sp.spawn;
+      const float d2 = lengthSquared(v);
+      const float d = std::sqrt(d2);
+      const Vec3 l = v / d;
+      const float cosTheta = dot(sp.ns, l);
+      if (cosTheta <= 0 && !wantVisibility) continue;
+      ++scratch.counters.shadowRays;
+      const bool blocked = m_access.rays.occluded(Ray{sp.spawn, l, 0.0f, d});
+      if (wantVisibility) *visibility = blocked ? 0.0 : 1.0;
+      if (!blocked && cosTheta > 0) L += mat.diffuse * light.power * (kInvPi * cosTheta / d2);
+      continue;
+    }
+    // Sphere light: skip the estimator where the whole cap is below the horizon (the term is exactly 0).
+    if (!wantVisibility && unoccludedCosineIntegral(sp.p, sp.ns, light) <= 0) continue;
+    const int samples = path.primary() ? m_settings.shadowSamples : 1;
+    const LightEstimate e = m_shadows->estimate(sp, i, samples, path, scratch);
+    if (wantVisibility) *visibility = e.visibleFraction;
+    L += mat.diffuse * light.power * static_cast<float>(kInvPi * e.cosIntegral);
+  }
+
+  // L_spec, at most max_depth specular bounces.
+  if (mat.isSpecular() && path.depth < m_settings.maxDepth)
+    L += mat.specular * m_reflections->incoming(sp, *this, path, scratch);
+  return L;
+}
+
+}  // namespace ct

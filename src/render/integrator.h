@@ -1,0 +1,36 @@
+// The shading model of the scene format, with pluggable shadow and reflection estimators (DESIGN.md's Figure 2).
+#pragma once
+
+#include <memory>
+
+#include "estimators/reflection_estimator.h"
+#include "estimators/shadow_estimator.h"
+
+namespace ct {
+
+class Integrator {
+ public:
+  Integrator(const SceneAccess& access, const RenderSettings& settings);
+  ~Integrator();
+
+  /// Radiance arriving at ray.origin from direction ray.dir: L_e on a light, the background on a miss, else the
+  /// shaded hit (L = kd*ambient + L_direct + L_spec). `visibility`, when given, receives the visible fraction of
+  /// light 0 at the hit (0 on a miss, 1 on an emitter).
+  Color radiance(const Ray& ray, const PathContext& path, ThreadScratch& scratch, double* visibility = nullptr) const;
+
+  /// L at a surface point (not on a light).
+  Color shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
+              double* visibility = nullptr) const;
+
+  const SceneAccess& access() const { return m_access; }
+  const RenderSettings& settings() const { return m_settings; }
+  const ShadowEstimator& shadows() const { return *m_shadows; }
+
+ private:
+  SceneAccess m_access;
+  RenderSettings m_settings;
+  std::unique_ptr<ShadowEstimator> m_shadows;
+  std::unique_ptr<ReflectionEstimator> m_reflections;
+};
+
+}  // namespace ct

@@ -1,0 +1,57 @@
+// What estimators know about a surface point being shaded.
+#pragma once
+
+#include "accel/ray_accel.h"
+#include "core/sampler.h"
+#include "render/stats.h"
+#include "scene/scene.h"
+
+namespace ct {
+
+struct ShadingPoint {
+  Vec3 p;      ///< position on the surface
+  Vec3 ng;     ///< unit geometric normal, flipped to the side of wo
+  Vec3 ns;     ///< unit shading normal, flipped to face wo
+  Vec3 wo;     ///< unit direction towards the viewer (the reverse of the incoming ray)
+  Vec3 spawn;  ///< origin for secondary rays and cones: p pushed off the surface on the side of wo
+  const Material* material = nullptr;
+  SurfaceHit hit;  ///< which shape was hit (kind, geom, prim)
+};
+
+/// Builds the shading point for a hit seen along direction `dir` (from the viewer towards the hit).
+inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, const Scene& scene) {
+  ShadingPoint sp;
+  sp.p = hit.p;
+  sp.wo = -dir;
+  sp.ng = dot(hit.ng, sp.wo) < 0 ? -hit.ng : hit.ng;
+  sp.ns = dot(hit.ns, sp.wo) < 0 ? -hit.ns : hit.ns;
+  sp.spawn = offsetRayOrigin(hit.p, sp.ng);
+  sp.material = &scene.materials[hit.material];
+  sp.hit = hit;
+  return sp;
+}
+
+class ConeBuffer;
+
+/// Per-thread mutable state: counters and scratch memory, so the hot path allocates nothing.
+struct ThreadScratch {
+  RenderCounters counters;
+  std::vector<Vec2> points;      ///< shadow sample points, grown once to the largest count needed
+  std::vector<Vec2> lobePoints;  ///< glossy sample points of the first bounce
+  std::vector<Vec2> pixelPoints; ///< pixel sample positions
+  std::unique_ptr<ConeBuffer> shadowBuffer;  ///< set up by the cone shadow estimator
+  ThreadScratch();
+  ~ThreadScratch();
+  ThreadScratch(ThreadScratch&&) noexcept;
+};
+
+/// Where in the path tree a shading point lies: decorrelates the random streams of every bounce and glossy sample.
+struct PathContext {
+  const Sampler* sampler = nullptr;
+  uint64_t key = 0;  ///< 0 for the primary hit; a hash of the parent's key and the branch otherwise
+  int depth = 0;     ///< specular bounces taken so far
+  bool primary() const { return depth == 0; }
+  PathContext child(uint64_t branch) const { return {sampler, hashWords(key, branch + 1), depth + 1}; }
+};
+
+}  // namespace ct

@@ -1,0 +1,10 @@
+#include "cone/cone_buffer.h"
+#include "render/shading_point.h"
+
+namespace ct {
+
+ThreadScratch::ThreadScratch() = default;
+ThreadScratch::~ThreadScratch() = default;
+ThreadScratch::ThreadScratch(ThreadScratch&&) noexcept = default;
+
+}  // namespace ct
