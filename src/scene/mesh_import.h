@@ -1,0 +1,41 @@
+// Triangle-mesh import through assimp (OBJ, PLY, glTF, GLB, ...), with the scene format's object transform.
+#pragma once
+
+#include <string>
+
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace ct {
+
+/// An object's placement: p' = translate + Rz(rz) Ry(ry) Rx(rx) (scale * p), angles in degrees.
+/// Every scale component must be non-zero (the normal transform needs the inverse).
+struct MeshTransform {
+  Vec3 scale{1, 1, 1};
+  Vec3 rotateDeg{0, 0, 0};
+  Vec3 translate{0, 0, 0};
+};
+
+/// Applies `t` to a point: scale, then rotate about x, then y, then z (degrees, right-handed), then translate.
+/// Computed in double and rounded once, so equal inputs give bit-identical outputs.
+Vec3 applyTransform(const MeshTransform& t, const Vec3& p);
+
+/// Applies `t` to a normal: the inverse transpose of the linear part (R S^-1), renormalised to unit length.
+/// Returns a non-finite vector if `n` is zero.
+Vec3 applyNormalTransform(const MeshTransform& t, const Vec3& n);
+
+/// True when the transform mirrors (odd number of negative scale components): triangle winding is flipped
+/// on import so that face normals keep their orientation relative to the surface.
+bool transformMirrors(const MeshTransform& t);
+
+/// Loads every mesh of a file with assimp (node transforms baked in, all meshes merged into one), applies
+/// `t`, keeps per-vertex normals when every mesh in the file has them (all unit after transform; if any
+/// normal is zero or non-finite, all are dropped and renderers fall back to face normals), and joins
+/// identical vertices exactly (same position and normal), so adjacent triangles share vertex indices and
+/// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
+/// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
+/// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing or unreadable file,
+/// "'<path>' contains no triangles", "'<path>': vertex <i> is not finite (x, y, z)".
+Mesh importMesh(const std::string& path, const MeshTransform& t);
+
+}  // namespace ct
