@@ -42,6 +42,7 @@ file(GLOB CONETRACE_APP_SOURCES CONFIGURE_DEPENDS apps/conetrace/*.cpp)
 add_executable(conetrace ${CONETRACE_APP_SOURCES})
 target_include_directories(conetrace PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(conetrace PRIVATE conetrace_lib)
+add_subdirectory(tools)
 
 if(CONETRACE_BUILD_TESTS)
   enable_testing()
