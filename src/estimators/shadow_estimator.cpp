@@ -5,10 +5,7 @@
 #include "core/spherical.h"
 #include "estimators/hard_shadow.h"
 #include "estimators/ray_shadow.h"
-#if __has_include("estimators/cone_shadow.h")
 #include "estimators/cone_shadow.h"
-#define CONETRACE_HAVE_CONE_SHADOW 1
-#endif
 
 namespace ct {
 
@@ -19,18 +16,15 @@ double unoccludedCosineIntegral(const Vec3& p, const Vec3& n, const Light& light
   return sphereLightCosineIntegral(light.radius / d, dot(n, v) / d);
 }
 
-std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access) {
+std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution) {
   switch (mode) {
     case ShadowMode::Hard: return std::make_unique<HardShadowEstimator>(access);
     case ShadowMode::Rays: return std::make_unique<RayShadowEstimator>(access);
     case ShadowMode::Cone:
-#ifdef CONETRACE_HAVE_CONE_SHADOW
-      return std::make_unique<ConeShadowEstimator>(access);
-#else
-      break;
-#endif
+      if (!access.cones) break;
+      return std::make_unique<ConeShadowEstimator>(access, resolution);
   }
-  throw std::invalid_argument(std::string("shadow mode '") + toString(mode) + "' is not implemented yet");
+  throw std::invalid_argument(std::string("shadow mode '") + toString(mode) + "' needs the cone BVH");
 }
 
 }  // namespace ct

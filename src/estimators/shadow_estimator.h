@@ -34,8 +34,8 @@ class ShadowEstimator {
                                  ThreadScratch& scratch) const = 0;
 };
 
-/// Name -> constructor table of the shadow modes.
-std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access);
+/// Name -> constructor table of the shadow modes; `resolution` is the cone buffer's N (cone mode only).
+std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution);
 
 /// Unoccluded integral of max(0, n.w) over the cap of a sphere light, exact also where the horizon cuts the cap.
 double unoccludedCosineIntegral(const Vec3& p, const Vec3& n, const Light& light);

@@ -1,0 +1,61 @@
+#include "estimators/cone_shadow.h"
+
+#include <fmt/core.h>
+
+#include "accel/cone_bvh.h"
+#include "cone/cone_buffer.h"
+
+namespace ct {
+
+ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resolution)
+    : m_access(access), m_resolution(resolution) {}
+
+double ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer,
+                                      std::vector<DrawnPrimitive>* drawn, uint64_t* primitivesDrawn) const {
+  const Scene& scene = m_access.scene;
+  const Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
+  buffer.reset(cone);
+  // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
+  for (const Plane& pl : m_access.cones->planes()) {
+    const bool covered = buffer.drawPlane(pl.point, pl.normal);
+    if (primitivesDrawn) ++*primitivesDrawn;
+    if (drawn) drawn->push_back({fmt::format("objects[{}] plane", pl.objectIndex), covered});
+    if (buffer.isFull()) return 0.0;
+  }
+  m_access.cones->query(cone, [&](const ConePrimitive& p) {
+    bool covered;
+    if (p.kind == ConePrimitive::Kind::Triangle) {
+      covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
+      if (drawn)
+        drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
+                                      scene.meshes[p.geomIndex].source, p.primIndex),
+                          covered});
+    } else {
+      covered = buffer.drawSphere(p.v0, p.v1.x);
+      if (drawn)
+        drawn->push_back({fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
+    }
+    if (primitivesDrawn) ++*primitivesDrawn;
+    return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
+  });
+  return buffer.visibleFraction();
+}
+
+LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const PathContext&,
+                                            ThreadScratch& scratch) const {
+  const Light& light = m_access.scene.lights[lightIndex];
+  LightEstimate e;
+  const double unoccluded = unoccludedCosineIntegral(sp.p, sp.ns, light);
+  if (length(light.position - sp.spawn) <= light.radius) {
+    e.cosIntegral = unoccluded;
+    return e;
+  }
+  if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution)
+    scratch.shadowBuffer = std::make_unique<ConeBuffer>(m_resolution);
+  ++scratch.counters.cones;
+  e.visibleFraction = traceInto(sp, light, *scratch.shadowBuffer, nullptr, &scratch.counters.conePrimitives);
+  e.cosIntegral = unoccluded * e.visibleFraction;
+  return e;
+}
+
+}  // namespace ct
