@@ -1,0 +1,223 @@
+// The cone BVH: an acceleration structure for cone queries (the paper, §5, paid for every polygon; this does not).
+// Built with Embree 3's rtcBuildBVH (binned SAH), flattened into a compact BVH2 array owned by this object, and
+// traversed by our own code with a conservative cone-vs-box test.
+#pragma once
+
+#include <cassert>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include "cone/cone.h"
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace ct {
+
+/// One bounded primitive as the cone tracer needs it, stored in leaf order for cache locality.
+struct ConePrimitive {
+  enum class Kind : uint8_t { Triangle, Sphere };
+  Kind kind = Kind::Triangle;
+  uint32_t geomIndex = 0;  ///< index into Scene::meshes (triangles) or Scene::spheres
+  uint32_t primIndex = 0;  ///< triangle index within the mesh (0 for spheres)
+  Vec3 v0, v1, v2;         ///< triangle vertices (world); for a sphere v0 = centre, v1.x = radius
+
+  /// World-space bounding box of the primitive.
+  Bounds3 bounds() const;
+};
+
+/// A cone prepared for many box tests (per-query constants). Two conservative tests are combined; a box is
+/// rejected only when one of them proves that no point of the box lies in the cone segment [tMin, tMax]:
+///  1. "Fat slabs": a cone point x = o + t a + q (q perpendicular to a, |q| <= h t) has |q_i| <= h t sqrt(1 - a_i^2)
+///     =: e_i t, so x inside the box implies lo_i - e_i t <= o_i + t a_i <= hi_i + e_i t. Each of the six
+///     inequalities is linear in t; intersected with [tMin, tMax] and with the box's projection on the axis
+///     [dot(c - o, a) -+ dot(|a|, half extent)] they give an interval [t0, t1] that must be non-empty.
+///     This is a ray-vs-slab test against the box inflated by the axis-aligned extent of the cone's disc.
+///  2. Bounding sphere of the box (centre c, radius R) against the lateral surface: the distance from c to the
+///     cone is at least perp cos(alpha) - along sin(alpha) (Cauchy-Schwarz; equal when the nearest point is on
+///     the lateral surface), so perp cos(alpha) - along sin(alpha) > R proves separation. Evaluated without sqrt.
+class ConeBoxTester {
+ public:
+  explicit ConeBoxTester(const Cone& cone);
+
+  /// True unless the box [lo, hi] provably holds no point of the cone with t in [tMin, tMax]. On true,
+  /// tEnter receives a lower bound on t over the box's part of the cone (for front-to-back ordering).
+  bool overlaps(const Vec3& lo, const Vec3& hi, float& tEnter) const {
+    // Projection of the box on the axis, clipped to [tMin, tMax].
+    const Vec3 c = (lo + hi) * 0.5f - m_origin;
+    const Vec3 half = (hi - lo) * 0.5f;
+    const float along = dot(c, m_axis);
+    const float ext = dot(half, m_absAxis);
+    float t0 = std::max(m_tMin, along - ext);
+    float t1 = std::min(m_tMax, along + ext);
+    // Test 1: fat slabs, one axis at a time. Candidates that are NaN (0 * inf) are ignored by the
+    // std::max/std::min argument order (the NaN is always the second argument).
+    for (int i = 0; i < 3; ++i) {
+      const float bl = (lo[i] - m_origin[i]) * m_invP[i];  // P_i t >= lo_i - o_i
+      const float bh = (hi[i] - m_origin[i]) * m_invM[i];  // M_i t <= hi_i - o_i
+      if (m_pPos[i]) t0 = std::max(t0, bl); else t1 = std::min(t1, bl);
+      if (m_mPos[i]) t1 = std::min(t1, bh); else t0 = std::max(t0, bh);
+    }
+    if (!(t0 <= t1)) return false;
+    // Test 2: the box's bounding sphere against the lateral surface.
+    const float r = length(half);
+    const float rhs = r + along * m_sin;
+    if (rhs < 0) return false;
+    const Vec3 x = cross(c, m_axis);
+    if (dot(x, x) * m_cos2 > rhs * rhs) return false;
+    tEnter = t0;
+    return true;
+  }
+
+ private:
+  Vec3 m_origin, m_axis, m_absAxis;
+  float m_tMin, m_tMax;
+  float m_invP[3], m_invM[3];  ///< 1 / (a_i + e_i) and 1 / (a_i - e_i)
+  bool m_pPos[3], m_mPos[3];   ///< signs of a_i + e_i and a_i - e_i (>= 0)
+  float m_sin, m_cos2;         ///< sin(alpha), cos^2(alpha) of the half-angle alpha
+};
+
+/// Conservative test: false only if NO point of the box lies inside the cone between tMin and tMax.
+/// See ConeBoxTester for the two tests used. An empty box (lo > hi) is rejected.
+bool coneOverlapsBox(const Cone& cone, const Bounds3& box);
+
+/// Build options; the defaults are the measured best (bench/cone_bvh_bench.cpp).
+struct ConeBvhOptions {
+  int maxLeafSize = 4;          ///< in [1, 32]; Embree's SAH decides below this
+  bool cullPrimitives = true;   ///< test each leaf primitive's own box before calling the visitor
+};
+
+class ConeBvh {
+ public:
+  /// Builds over every triangle of every mesh and every sphere of `scene` (sphere lights are not included: they
+  /// never occlude). Creates its own Embree device, builds with rtcBuildBVH (RTC_BUILD_QUALITY_HIGH, which
+  /// without split callbacks is Embree's binned SAH, so no primitive is duplicated), flattens the tree into
+  /// m_nodes / m_prims and releases all Embree objects before returning. Degenerate triangles are kept.
+  /// Throws std::runtime_error if Embree fails.
+  explicit ConeBvh(const Scene& scene, const ConeBvhOptions& options = {});
+  ~ConeBvh();
+  ConeBvh(ConeBvh&&) noexcept;
+  ConeBvh& operator=(ConeBvh&&) noexcept;
+
+  /// Calls visit(const ConePrimitive&) for every primitive whose box the cone may overlap (conservative: never
+  /// misses one that intersects the cone segment [tMin, tMax]); each primitive at most once. visit returns
+  /// bool: false stops the traversal (void visitors are allowed and never stop it). Children are visited
+  /// nearer-first along the axis. Allocates nothing; thread-safe for concurrent queries.
+  template <class Visitor>
+  void query(const Cone& cone, Visitor&& visit) const;
+
+  /// Number of primitives (triangles + spheres) in the tree.
+  size_t primitiveCount() const { return m_prims.size(); }
+  /// Number of inner (two-child) nodes; 0 when the tree is empty or a single leaf.
+  size_t nodeCount() const { return m_nodes.size(); }
+  /// Number of inner nodes on the longest root-to-leaf path (0 for an empty tree or a lone leaf).
+  int depth() const { return m_depth; }
+  /// Bounds of all primitives (empty Bounds3 when there are none).
+  Bounds3 bounds() const { return m_bounds; }
+  /// Infinite planes, handled beside the tree (copied from the scene).
+  const std::vector<Plane>& planes() const { return m_planes; }
+  /// The primitives in leaf order (for tests and statistics).
+  const std::vector<ConePrimitive>& primitives() const { return m_prims; }
+
+  /// Traversal stack size; the build's depth limit keeps every path shorter.
+  static constexpr int kStackSize = 64;
+  static constexpr int kMaxBuildDepth = 56;
+
+ private:
+  /// A child reference: bit 31 set = leaf (bits 0-4: count - 1, bits 5-30: first primitive), else a node index.
+  static constexpr uint32_t kLeafBit = 0x80000000u;
+  static bool isLeaf(uint32_t ref) { return (ref & kLeafBit) != 0; }
+  static uint32_t leafFirst(uint32_t ref) { return (ref & ~kLeafBit) >> 5; }
+  static uint32_t leafCount(uint32_t ref) { return (ref & 31u) + 1; }
+
+  /// BVH2 node: both child boxes side by side (Embree's layout), one cache line.
+  struct alignas(64) Node {
+    Vec3 lo[2], hi[2];
+    uint32_t child[2];
+  };
+
+  template <class Visitor>
+  bool visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visit) const;
+
+  friend struct ConeBvhBuilder;
+  std::vector<Node> m_nodes;
+  std::vector<ConePrimitive> m_prims;
+  std::vector<Plane> m_planes;
+  Bounds3 m_bounds;
+  uint32_t m_root = 0;  ///< child reference of the root (node 0 or a lone leaf)
+  float m_pad = 0;      ///< absolute padding of primitive boxes against rounding (~1e-6 of the scene's size)
+  bool m_cullPrimitives = true;
+  int m_depth = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+
+inline Bounds3 ConePrimitive::bounds() const {
+  Bounds3 b;
+  if (kind == Kind::Sphere) {
+    const Vec3 r{v1.x, v1.x, v1.x};
+    b.lo = v0 - r;
+    b.hi = v0 + r;
+  } else {
+    b.lo = vmin(v0, vmin(v1, v2));
+    b.hi = vmax(v0, vmax(v1, v2));
+  }
+  return b;
+}
+
+template <class Visitor>
+bool ConeBvh::visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visit) const {
+  const ConePrimitive* p = m_prims.data() + leafFirst(ref);
+  const uint32_t n = leafCount(ref);
+  const Vec3 pad{m_pad, m_pad, m_pad};
+  for (uint32_t k = 0; k < n; ++k) {
+    if (m_cullPrimitives) {
+      const Bounds3 b = p[k].bounds();
+      float t;
+      if (!tester.overlaps(b.lo - pad, b.hi + pad, t)) continue;
+    }
+    if constexpr (std::is_void_v<std::invoke_result_t<Visitor&, const ConePrimitive&>>) {
+      visit(p[k]);
+    } else {
+      if (!visit(p[k])) return false;
+    }
+  }
+  return true;
+}
+
+template <class Visitor>
+void ConeBvh::query(const Cone& cone, Visitor&& visit) const {
+  if (m_prims.empty()) return;
+  const ConeBoxTester tester(cone);
+  float tRoot;
+  if (!tester.overlaps(m_bounds.lo, m_bounds.hi, tRoot)) return;
+
+  // Depth-first walk; every reference on the stack has passed its box test already.
+  uint32_t stack[kStackSize];
+  int sp = 0;
+  stack[sp++] = m_root;
+  while (sp > 0) {
+    const uint32_t ref = stack[--sp];
+    if (isLeaf(ref)) {
+      if (!visitLeaf(ref, tester, visit)) return;
+      continue;
+    }
+    const Node& node = m_nodes[ref];
+    float t0, t1;
+    const bool hit0 = tester.overlaps(node.lo[0], node.hi[0], t0);
+    const bool hit1 = tester.overlaps(node.lo[1], node.hi[1], t1);
+    if (hit0 && hit1) {
+      // Nearer child on top of the stack (front to back along the axis).
+      const bool firstIs0 = t0 <= t1;
+      assert(sp + 2 <= kStackSize);
+      stack[sp++] = node.child[firstIs0 ? 1 : 0];
+      stack[sp++] = node.child[firstIs0 ? 0 : 1];
+    } else if (hit0) {
+      stack[sp++] = node.child[0];
+    } else if (hit1) {
+      stack[sp++] = node.child[1];
+    }
+  }
+}
+
+}  // namespace ct
