@@ -114,18 +114,24 @@ bool transformMirrors(const MeshTransform& t) {
 }
 
 Mesh importMesh(const std::string& path, const MeshTransform& t) {
-  // Step 1: read with assimp. Node transforms are baked in, polygons triangulated, points and lines dropped.
+  // Step 1: read with assimp. Node transforms are baked in, polygons triangulated, points and lines split off
+  // (and skipped below).
   if (const std::string problem = readableProblem(path); !problem.empty())
     throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
   Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* ai = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                aiProcess_ValidateDataStructure);
+  const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  if (ai == nullptr) throw std::runtime_error(fmt::format("cannot read '{}': {}", path, importer.GetErrorString()));
+  size_t faces = 0;
+  for (unsigned m = 0; m < ai->mNumMeshes; ++m)
+    if (ai->mMeshes[m]->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) faces += ai->mMeshes[m]->mNumFaces;
+  if (faces == 0) throw std::runtime_error(fmt::format("'{}' contains no triangles", path));
+  ai = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
   if (ai == nullptr) throw std::runtime_error(fmt::format("cannot read '{}': {}", path, importer.GetErrorString()));
 
-  bool hasNormals = ai->mNumMeshes > 0;
-  for (unsigned m = 0; m < ai->mNumMeshes; ++m) hasNormals = hasNormals && ai->mMeshes[m]->HasNormals();
+  auto hasTriangles = [](const aiMesh* m) { return (m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) != 0; };
+  bool hasNormals = true;
+  for (unsigned m = 0; m < ai->mNumMeshes; ++m)
+    if (hasTriangles(ai->mMeshes[m])) hasNormals = hasNormals && ai->mMeshes[m]->HasNormals();
 
   // Step 2: merge all meshes into one vertex list (file order) and one triangle list.
   std::vector<Vec3> rawPositions, rawNormals;
@@ -133,6 +139,7 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
   bool normalsUsable = hasNormals;
   for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
     const aiMesh* am = ai->mMeshes[m];
+    if (!hasTriangles(am)) continue;  // point and line meshes
     const auto base = static_cast<uint32_t>(rawPositions.size());
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D& p = am->mVertices[v];
@@ -149,6 +156,10 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= am->mNumVertices)
+          throw std::runtime_error(fmt::format("cannot read '{}': face {} has vertex index {} out of range ({} vertices)",
+                                               path, f, face.mIndices[k], am->mNumVertices));
       rawTriangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
