@@ -1,6 +1,7 @@
 // Image metrics (RMSE, PSNR, mean relative error, SSIM) and the error heatmap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -123,6 +124,35 @@ TEST(ImageCompare, SsimDetectsStructureThatRmseMisses) {
   EXPECT_NEAR(mo.rmse, mc.rmse, 1e-6);
   EXPECT_GT(mo.ssim, 0.99);
   EXPECT_LT(mc.ssim, 0.5);
+}
+
+TEST(ImageCompare, SsimMatchesDirectDefinition) {
+  // Independent oracle: the stated definition evaluated directly per pixel with the 2D 11x11 Gaussian
+  // (sigma 1.5) truncated to the image and renormalised, no separability, C1 = 1e-4, C2 = 9e-4.
+  const int w = 17, h = 13;
+  const Image b = texturedImage(w, h), a = withNoise(b, 0.1f, 9);
+  auto lum = [](const Color& c) { return std::clamp(0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b, 0.0, 1.0); };
+  double sum = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double W = 0, ma = 0, mb = 0, saa = 0, sbb = 0, sab = 0;
+      for (int dy = -5; dy <= 5; ++dy)
+        for (int dx = -5; dx <= 5; ++dx) {
+          const int u = x + dx, v = y + dy;
+          if (u < 0 || v < 0 || u >= w || v >= h) continue;
+          const double g = std::exp(-(dx * dx + dy * dy) / (2 * 1.5 * 1.5));
+          const double pa = lum(a.at(u, v)), pb = lum(b.at(u, v));
+          W += g;
+          ma += g * pa;
+          mb += g * pb;
+          saa += g * pa * pa;
+          sbb += g * pb * pb;
+          sab += g * pa * pb;
+        }
+      ma /= W, mb /= W, saa = saa / W - ma * ma, sbb = sbb / W - mb * mb, sab = sab / W - ma * mb;
+      sum += (2 * ma * mb + 1e-4) * (2 * sab + 9e-4) / ((ma * ma + mb * mb + 1e-4) * (saa + sbb + 9e-4));
+    }
+  EXPECT_NEAR(compareImages(a, b).ssim, sum / (w * h), 1e-9);
 }
 
 TEST(ImageCompare, TinyImagesWork) {
