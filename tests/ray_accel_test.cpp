@@ -57,9 +57,10 @@ TEST(RayAccel, ClosestHitOverAllShapeKinds) {
   EXPECT_EQ(h.kind, SurfaceHit::Kind::Plane);
   EXPECT_NEAR(h.t, 2.0f, 1e-6);
 
-  ASSERT_TRUE(accel.intersect(Ray{{0, 1, 0.9f}, {1, 0, 0}}, h));  // the light, seen as an emitter
+  ASSERT_TRUE(accel.intersect(Ray{{1, 1, 0.3f}, {1, 0, 0}}, h));  // the light, seen as an emitter
   EXPECT_EQ(h.kind, SurfaceHit::Kind::Light);
-  EXPECT_FALSE(accel.occluded(Ray{{0, 1, 0.9f}, {1, 0, 0}, 0, 100}));  // lights never occlude
+  EXPECT_NEAR(h.t, 4.0f - 0.4f, 1e-5);
+  EXPECT_FALSE(accel.occluded(Ray{{1, 1, 0.3f}, {1, 0, 0}, 0, 100}));  // lights never occlude
 
   EXPECT_FALSE(accel.intersect(Ray{{0, 2, 0}, {0, 1, 0}, 0, 0.5f}, h));  // tMax before the quad
   EXPECT_TRUE(accel.occluded(Ray{{0, 2, 0}, {0, 1, 0}, 0, 1.5f}));

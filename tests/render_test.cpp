@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "test_scenes.h"
 

@@ -37,14 +37,16 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     if (!diffuse && !wantVisibility) continue;
     const Light& light = scene.lights[i];
     if (light.type == Light::Type::Point) {
-      const Vec3 v = light.position - sp.spawn;
+      // Geometry from the surface point itself; only the occlusion ray starts from the offset origin.
+      const Vec3 v = light.position - sp.p;
       const float d2 = lengthSquared(v);
-      const float d = std::sqrt(d2);
-      const Vec3 l = v / d;
+      const Vec3 l = v / std::sqrt(d2);
       const float cosTheta = dot(sp.ns, l);
       if (cosTheta <= 0 && !wantVisibility) continue;
       ++scratch.counters.shadowRays;
-      const bool blocked = m_access.rays.occluded(Ray{sp.spawn, l, 0.0f, d});
+      const Vec3 toLight = light.position - sp.spawn;
+      const float dSpawn = length(toLight);
+      const bool blocked = m_access.rays.occluded(Ray{sp.spawn, toLight / dSpawn, 0.0f, dSpawn});
       if (wantVisibility) *visibility = blocked ? 0.0 : 1.0;
       if (!blocked && cosTheta > 0) L += mat.diffuse * light.power * (kInvPi * cosTheta / d2);
       continue;

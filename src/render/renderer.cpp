@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -63,6 +64,8 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
 
   RenderResult result;
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  // Allow more workers than cores when asked (e.g. --threads 3 on 2 cores), so the request is honoured.
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, result.threads);
   tbb::task_arena arena(result.threads);
 
   // Setup: acceleration structures.
