@@ -10,17 +10,30 @@ namespace ct {
 ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resolution)
     : m_access(access), m_resolution(resolution) {}
 
-double ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer,
-                                      std::vector<DrawnPrimitive>* drawn, uint64_t* primitivesDrawn) const {
+ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light,
+                                                           ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
+                                                           uint64_t* primitivesDrawn) const {
+  Result result;
   const Scene& scene = m_access.scene;
-  const Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
+  Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
+  // Nothing nearer than a quarter of the spawn offset counts, so the receiver's own surface (an offset away) is
+  // always in front of the near plane, however far the light.
+  cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
+  // The receiver's tangent plane first: it covers exactly the part of the light below the horizon, which the
+  // surface itself hides (rays towards it would hit the surface). Recording its share lets the estimator scale
+  // the above-horizon integral by the visible share of the above-horizon part only: near a terminator the
+  // unoccluded integral already accounts for the horizon, and must not be darkened twice.
+  buffer.drawPlane(sp.p, sp.ng);
+  result.horizonFraction = buffer.blockedFraction();
+  if (drawn && result.horizonFraction > 0) drawn->push_back({"horizon (tangent plane of the receiver)", true});
+  if (buffer.isFull()) return result;
   // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   for (const Plane& pl : m_access.cones->planes()) {
     const bool covered = buffer.drawPlane(pl.point, pl.normal);
     if (primitivesDrawn) ++*primitivesDrawn;
     if (drawn) drawn->push_back({fmt::format("objects[{}] plane", pl.objectIndex), covered});
-    if (buffer.isFull()) return 0.0;
+    if (buffer.isFull()) return result;
   }
   m_access.cones->query(cone, [&](const ConePrimitive& p) {
     bool covered;
@@ -38,7 +51,8 @@ double ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light
     if (primitivesDrawn) ++*primitivesDrawn;
     return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
   });
-  return buffer.visibleFraction();
+  result.visibleFraction = buffer.visibleFraction();
+  return result;
 }
 
 LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const PathContext&,
@@ -53,8 +67,9 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution)
     scratch.shadowBuffer = std::make_unique<ConeBuffer>(m_resolution);
   ++scratch.counters.cones;
-  e.visibleFraction = traceInto(sp, light, *scratch.shadowBuffer, nullptr, &scratch.counters.conePrimitives);
-  e.cosIntegral = unoccluded * e.visibleFraction;
+  const Result r = traceInto(sp, light, *scratch.shadowBuffer, nullptr, &scratch.counters.conePrimitives);
+  e.visibleFraction = r.visibleFraction;
+  e.cosIntegral = unoccluded * r.visibleAboveHorizon();
   return e;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,17 @@ class ConeShadowEstimator final : public ShadowEstimator {
     std::string what;  ///< e.g. "objects[2] sphere", "objects[4] triangle 17"
     bool covered;      ///< it covered at least one new pixel
   };
+  struct Result {
+    double visibleFraction = 0;  ///< uncovered share of the whole cap (solid angle), the receiver's horizon included
+    double horizonFraction = 0;  ///< share of the cap below the receiver's tangent plane
+    /// Visible share of the part of the cap above the horizon (0 when the cap is wholly below).
+    double visibleAboveHorizon() const {
+      return horizonFraction < 1 ? std::min(1.0, visibleFraction / (1.0 - horizonFraction)) : 0.0;
+    }
+  };
   /// Traces the shadow cone of light `lightIndex` from sp into `buffer` (already sized); lists what it drew when
-  /// `drawn` is given. Returns the visible fraction. Shared by estimate() and `conetrace cone-view`.
-  double traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer,
+  /// `drawn` is given. Shared by estimate() and `conetrace cone-view`.
+  Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer,
                    std::vector<DrawnPrimitive>* drawn, uint64_t* primitivesDrawn) const;
 
  private:

@@ -1,0 +1,116 @@
+// `conetrace cone-view SCENE.json --pixel X Y -o OUT.png`: the cone buffers of one pixel's primary hit.
+#include <fmt/core.h>
+
+#include <optional>
+
+#include "accel/cone_bvh.h"
+#include "cone/cone_buffer.h"
+#include "cone/cone_debug.h"
+#include "commands.h"
+#include "estimators/cone_shadow.h"
+#include "io/image_io.h"
+#include "render/camera.h"
+#include "scene/scene_json.h"
+
+namespace ct::app {
+namespace {
+
+struct ConeViewArgs {
+  std::string scene;
+  std::vector<int> pixel;
+  std::string output;
+  int light = 0;
+  std::optional<int> coneBuffer;
+  int magnify = 8;
+};
+
+std::string vec(const Vec3& v) { return fmt::format("({:.4g}, {:.4g}, {:.4g})", v.x, v.y, v.z); }
+
+int runConeView(const ConeViewArgs& a) {
+  Scene scene;
+  try {
+    scene = loadSceneFile(a.scene);
+  } catch (const SceneError& e) {
+    fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
+    return kExitBadInput;
+  }
+  const int W = scene.render.width, H = scene.render.height;
+  const int px = a.pixel[0], py = a.pixel[1];
+  if (px < 0 || px >= W || py < 0 || py >= H) {
+    fmt::print(stderr, "conetrace cone-view: --pixel {} {} is outside the {}x{} image\n", px, py, W, H);
+    return kExitBadInput;
+  }
+  if (a.light < 0 || a.light >= static_cast<int>(scene.lights.size()) ||
+      scene.lights[a.light].type != Light::Type::Sphere) {
+    fmt::print(stderr, "conetrace cone-view: --light {}: the scene has no sphere light with that index\n", a.light);
+    return kExitBadInput;
+  }
+  if (!isSupportedImageExtension(a.output)) {
+    fmt::print(stderr, "conetrace cone-view: cannot write '{}': the output must end in .png or .exr\n", a.output);
+    return kExitBadInput;
+  }
+  const int resolution = a.coneBuffer.value_or(scene.render.coneBuffer);
+
+  const RayAccel rays(scene);
+  const ConeBvh cones(scene);
+  const SceneAccess access{scene, rays, &cones};
+  const PinholeCamera camera(scene.camera, W, H);
+  const Ray ray = camera.generateRay(px + 0.5f, py + 0.5f);
+  SurfaceHit hit;
+  if (!rays.intersect(ray, hit)) {
+    fmt::print(stderr, "conetrace cone-view: pixel ({}, {}) sees the background: there is no shading point\n", px, py);
+    return kExitFailure;
+  }
+  if (hit.kind == SurfaceHit::Kind::Light) {
+    fmt::print(stderr, "conetrace cone-view: pixel ({}, {}) sees light {} itself: there is no shading point\n", px,
+               py, hit.geom);
+    return kExitFailure;
+  }
+  const ShadingPoint sp = makeShadingPoint(hit, ray.dir, scene);
+  const Light& light = scene.lights[a.light];
+  fmt::print("pixel ({}, {}): hit at {} t = {:.5g}, geometric normal {}\n", px, py, vec(sp.p), hit.t, vec(sp.ng));
+  if (length(light.position - sp.spawn) <= light.radius) {
+    fmt::print(stderr, "conetrace cone-view: the shading point lies inside light {}\n", a.light);
+    return kExitFailure;
+  }
+
+  const ConeShadowEstimator estimator(access, resolution);
+  ConeBuffer buffer(resolution);
+  std::vector<ConeShadowEstimator::DrawnPrimitive> drawn;
+  const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, &drawn, nullptr);
+  const Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
+  fmt::print("shadow cone to light {}: origin {}, axis {}, spread h = {:.6g} (half-angle {:.4g} deg), "
+             "t in [{:.3g}, {:.5g}]\n",
+             a.light, vec(cone.origin), vec(cone.axis), cone.spread, cone.halfAngle() * 180 / kPi,
+             0.25f * spawnOffset(sp.p), cone.tMax);
+  fmt::print("buffer {}x{}: {} light pixels, {} covered\n", resolution, resolution, buffer.lightPixels(),
+             buffer.coveredPixels());
+  fmt::print("drew {} primitives{}\n", drawn.size(), buffer.isFull() ? " (stopped: buffer full)" : "");
+  for (const auto& d : drawn) fmt::print("  {}{}\n", d.what, d.covered ? "" : "  (covered nothing new)");
+  fmt::print("visible fraction {:.6f} (horizon {:.6f}, visible above the horizon {:.6f})\n", r.visibleFraction,
+             r.horizonFraction, r.visibleAboveHorizon());
+  try {
+    writeImage(a.output, shadowBufferImage(buffer, a.magnify));
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
+    return kExitFailure;
+  }
+  fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerConeView(CLI::App& app, CommandAction& action) {
+  auto args = std::make_shared<ConeViewArgs>();
+  CLI::App* cmd = app.add_subcommand("cone-view", "Show the cone buffer of one pixel's primary hit (debug view)");
+  cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--pixel", args->pixel, "Pixel column and row (X Y), from the top-left")->expected(2)->required();
+  cmd->add_option("-o,--output", args->output, "Image of the shadow cone buffer (.png or .exr)")->required();
+  cmd->add_option("--light", args->light, "Which sphere light (index in `lights`)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--cone-buffer", args->coneBuffer, "Buffer resolution N")->check(CLI::Range(4, 256));
+  cmd->add_option("--magnify", args->magnify, "Image pixels per buffer pixel")->check(CLI::Range(1, 64));
+  cmd->callback([&action, args] { action = [args] { return runConeView(*args); }; });
+}
+
+}  // namespace ct::app
