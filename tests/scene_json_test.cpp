@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -451,4 +453,27 @@ TEST(SceneJsonErrors, CameraGeometry) {
                        "must not be parallel to the view direction"));
   EXPECT_TRUE(hasError(with(baseScene(), "/camera/up", Json::array({0, 0, 0})), "camera.up", "must be a non-zero"));
   EXPECT_EQ(errorOf(with(baseScene(), "/camera/up", Json::array({0, 0.5, 0.1}))), "(no error)");
+}
+
+// ---- the documentation's examples ---------------------------------------------------------------------------
+
+TEST(SceneFormatDoc, ExamplesParse) {
+  const std::string docPath = std::string(CONETRACE_SOURCE_DIR) + "/docs/scene-format.md";
+  std::ifstream in(docPath);
+  ASSERT_TRUE(in) << docPath;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  int examples = 0;
+  for (size_t at = doc.find("```json\n"); at != std::string::npos; at = doc.find("```json\n", at)) {
+    at += 8;
+    const size_t end = doc.find("```", at);
+    ASSERT_NE(end, std::string::npos);
+    const std::string name = "example " + std::to_string(++examples);
+    Scene s;
+    EXPECT_NO_THROW(s = parseSceneText(doc.substr(at, end - at), name, std::string(CONETRACE_SOURCE_DIR) + "/scenes"));
+    EXPECT_FALSE(s.spheres.empty() && s.meshes.empty()) << name;
+    at = end;
+  }
+  EXPECT_EQ(examples, 3);
 }
