@@ -183,3 +183,13 @@ TEST(BunnyMeshes, LoadWithExpectedCountsAndAreClosed) {
     EXPECT_NEAR(b.hi.y - b.lo.y, 9.658, 0.1);  // 1%: the simplified one loses a little height
   }
 }
+
+TEST(MeshImport, GltfNodeTransformIsBakedBeforeTheObjectTransform) {
+  // triangle_node.gltf: triangle (0,0,0),(1,0,0),(0,1,0) under a node with scale 3, translation (0,0,-2).
+  const Mesh m = importMesh(kData + "/triangle_node.gltf", {{1, 1, 1}, {}, {10, 0, 0}});
+  ASSERT_EQ(m.triangles.size(), 1u);
+  ASSERT_EQ(m.positions.size(), 3u);
+  std::set<std::array<float, 3>> got;
+  for (const Vec3& p : m.positions) got.insert({p.x, p.y, p.z});
+  EXPECT_EQ(got, (std::set<std::array<float, 3>>{{10, 0, -2}, {13, 0, -2}, {10, 3, -2}}));
+}
