@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.h"
 #include "io/image.h"
 #include "io/image_io.h"
 
@@ -20,52 +21,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string out, err;
-};
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-class CompareCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("conetrace_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(m_dir, ec);
-  }
-  std::string file(const std::string& name) const { return (m_dir / name).string(); }
-
-  /// Runs `conetrace <args>` (args already quoted), capturing stdout and stderr and the exit code.
-  RunResult run(const std::string& args) const {
-    RunResult r;
-    const std::string errFile = file("stderr.txt");
-    const std::string cmd = quoted(CONETRACE_BINARY) + " " + args + " 2>" + quoted(errFile);
-    FILE* p = ::popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int status = ::pclose(p);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(errFile);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    r.err = ss.str();
-    return r;
-  }
-
-  fs::path m_dir;
-};
+using CompareCli = ct::test::CliTest;
+using ct::test::quoted;
+using ct::test::RunResult;
 
 /// The number after `key` at the start of a line of `text`; NaN if there is no such line.
 double metricOf(const std::string& text, const std::string& key) {

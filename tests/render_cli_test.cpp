@@ -1,0 +1,151 @@
+// End-to-end tests of `conetrace render`: flags, outputs, statistics and every kind of bad input.
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "io/image_io.h"
+
+using namespace ct;
+using namespace ct::test;
+
+namespace {
+
+const char* kTinyScene = R"({
+  "camera": {"eye": [0, 2, 5], "look_at": [0, 0.5, 0], "fov": 40},
+  "image": {"width": 24, "height": 16},
+  "render": {"spp": 2, "shadows": "rays", "shadow_samples": 4},
+  "materials": {"white": {"diffuse": [0.8, 0.8, 0.8]}},
+  "lights": [{"type": "sphere", "center": [1, 4, 1], "radius": 0.5, "radiance": [10, 10, 10]}],
+  "objects": [
+    {"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "white"},
+    {"type": "sphere", "center": [0, 0.5, 0], "radius": 0.5, "material": "white"}
+  ]
+})";
+
+class RenderCli : public CliTest {
+ protected:
+  std::string writeScene(const std::string& name, const std::string& text) const {
+    const std::string path = file(name);
+    std::ofstream(path) << text;
+    return path;
+  }
+  /// Files in the test folder other than the scene files and the captured stderr.
+  std::vector<std::string> outputs() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(m_dir)) {
+      const std::string n = e.path().filename().string();
+      if (n != "stderr.txt" && e.path().extension() != ".json") out.push_back(n);
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST_F(RenderCli, RendersPngAndExrAndWritesStatistics) {
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("a.png")) + " --stats-json " +
+                          quoted(file("stats.json")) + " --threads 2 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Image png = readImage(file("a.png"));
+  EXPECT_EQ(png.width, 24);
+  EXPECT_EQ(png.height, 16);
+  EXPECT_NE(r.out.find("24x16"), std::string::npos) << r.out;  // the summary line
+  EXPECT_NE(r.out.find("a.png"), std::string::npos) << r.out;
+
+  std::ifstream in(file("stats.json"));
+  const auto j = nlohmann::json::parse(in);
+  for (const char* key : {"render_seconds", "setup_seconds", "primary_rays", "shadow_rays", "reflection_rays", "cones",
+                          "width", "height", "spp", "threads"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["width"], 24);
+  EXPECT_EQ(j["spp"], 2);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["primary_rays"], 24 * 16 * 2);
+  EXPECT_GT(j["shadow_rays"].get<int>(), 0);
+
+  // Flags override the scene; EXR keeps linear floats.
+  const RunResult e = run("render " + quoted(scene) + " -o " + quoted(file("b.exr")) +
+                          " --width 8 --height 6 --spp 1 --shadows hard -q");
+  ASSERT_EQ(e.exitCode, 0) << e.err;
+  const Image exr = readImage(file("b.exr"));
+  EXPECT_EQ(exr.width, 8);
+  EXPECT_EQ(exr.height, 6);
+}
+
+TEST_F(RenderCli, DefaultOutputIsTheSceneNameInTheCurrentFolder) {
+  const std::string scene = writeScene("my-scene.json", kTinyScene);
+  const RunResult r = run("--version >/dev/null && cd " + quoted(m_dir.string()) + " && " +
+                          quoted(CONETRACE_BINARY) + " render my-scene.json -q --width 4 --height 4");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(m_dir / "my-scene.png"));
+}
+
+TEST_F(RenderCli, VisibilityAovIsGrey) {
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("v.exr")) + " --aov visibility -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Image v = readImage(file("v.exr"));
+  bool someShadow = false, someLit = false;
+  for (const Color& c : v.pixels) {
+    EXPECT_EQ(c.r, c.g);
+    EXPECT_EQ(c.r, c.b);
+    EXPECT_GE(c.r, 0.0f);
+    EXPECT_LE(c.r, 1.0f);
+    someShadow |= c.r < 0.5f;
+    someLit |= c.r == 1.0f;
+  }
+  EXPECT_TRUE(someShadow);
+  EXPECT_TRUE(someLit);
+}
+
+TEST_F(RenderCli, MalformedJsonReportsLineAndColumnAndWritesNothing) {
+  const std::string scene = writeScene("bad.json", "{\n  \"camera\": {\"eye\": [0, 1, 2],,}\n}\n");
+  const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("out.png")));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("bad.json:2:"), std::string::npos) << r.err;
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(RenderCli, SemanticErrorNamesTheJsonPathAndWritesNothing) {
+  std::string text = kTinyScene;
+  text.replace(text.find("\"radius\": 0.5, \"material\""), 13, "\"radius\": -1");
+  const std::string scene = writeScene("neg.json", text);
+  const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("out.png")) + " --stats-json " +
+                          quoted(file("s.json")));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("objects[1].radius"), std::string::npos) << r.err;
+  EXPECT_TRUE(outputs().empty());
+  EXPECT_FALSE(fs::exists(file("s.json")));
+}
+
+TEST_F(RenderCli, BadFlagsAreRefused) {
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  for (const std::string flags : {"--no-such-flag", "--spp 0", "--shadows soft", "--aov depth", "--cone-buffer 2",
+                                  "--width abc", "--threads 0"}) {
+    const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("out.png")) + " " + flags);
+    EXPECT_EQ(r.exitCode, 2) << flags << ": " << r.err;
+    EXPECT_FALSE(r.err.empty()) << flags;
+  }
+  EXPECT_EQ(run("").exitCode, 2);  // no subcommand
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(RenderCli, UnsupportedOrUnwritableOutputWritesNothing) {
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult ext = run("render " + quoted(scene) + " -o " + quoted(file("out.jpg")));
+  EXPECT_EQ(ext.exitCode, 2);
+  EXPECT_NE(ext.err.find(".png or .exr"), std::string::npos) << ext.err;
+  const RunResult dir = run("render " + quoted(scene) + " -o " + quoted(file("missing/out.png")) + " -q");
+  EXPECT_EQ(dir.exitCode, 1);
+  EXPECT_NE(dir.err.find("missing"), std::string::npos) << dir.err;
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(RenderCli, HelpAndVersion) {
+  const RunResult h = run("render --help");
+  EXPECT_EQ(h.exitCode, 0);
+  EXPECT_NE(h.out.find("--shadow-samples"), std::string::npos);
+  const RunResult v = run("--version");
+  EXPECT_EQ(v.exitCode, 0);
+  EXPECT_NE(v.out.find("conetrace"), std::string::npos);
+}
