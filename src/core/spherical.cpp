@@ -1,0 +1,204 @@
+// Exact spherical-geometry answers (double precision). See spherical.h for the formulas and their sources.
+#include "core/spherical.h"
+
+#include <algorithm>
+#include <array>
+
+namespace ct {
+namespace {
+
+constexpr double kPi64 = 3.14159265358979323846;
+constexpr double kHalfPi64 = 0.5 * kPi64;
+
+double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
+
+// Gauss-Kronrod 7-15 rule on [-1, 1] (nodes/weights as tabulated in QUADPACK, Piessens et al. 1983).
+constexpr std::array<double, 8> kXk = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+                                       0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+                                       0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+                                       0.207784955007898467600689403773245, 0.0};
+constexpr std::array<double, 8> kWk = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+                                       0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+                                       0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+                                       0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+// Gauss 7-point weights for the Kronrod nodes with odd index (1, 3, 5, 7).
+constexpr std::array<double, 4> kWg = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                                       0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+template <class F>
+double gk15(const F& f, double lo, double hi, double* err) {
+  const double c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+  double fc = f(c);
+  double k = fc * kWk[7], g = fc * kWg[3];
+  for (int i = 0; i < 7; ++i) {
+    const double s = f(c - h * kXk[i]) + f(c + h * kXk[i]);
+    k += kWk[i] * s;
+    if (i % 2 == 1) g += kWg[i / 2] * s;
+  }
+  *err = std::fabs((k - g) * h);
+  return k * h;
+}
+
+template <class F>
+double adaptiveGk(const F& f, double lo, double hi, double tol, int depth) {
+  double err = 0;
+  const double v = gk15(f, lo, hi, &err);
+  if (err <= tol || depth >= 40) return v;
+  const double mid = 0.5 * (lo + hi);
+  return adaptiveGk(f, lo, mid, 0.5 * tol, depth + 1) + adaptiveGk(f, mid, hi, 0.5 * tol, depth + 1);
+}
+
+/// Measure of the intersection of the circle arcs [-h1, h1] and [d - h2, d + h2] (h1, h2 in [0, pi]).
+double arcOverlap(double h1, double h2, double d) {
+  double sum = 0;
+  for (int k = -1; k <= 1; ++k) {
+    const double c = d + 2.0 * kPi64 * k;
+    sum += std::max(0.0, std::min(h1, c + h2) - std::max(-h1, c - h2));
+  }
+  return std::min(sum, 2.0 * kPi64);
+}
+
+/// Half-width in [0, pi] of the azimuth arc where A + B cos(phi) >= t (B >= 0).
+double arcHalfWidth(double A, double B, double t) {
+  if (B < 1e-300) return A >= t ? kPi64 : 0.0;
+  return std::acos(clampd((t - A) / B, -1.0, 1.0));
+}
+
+}  // namespace
+
+double capSolidAngle(double halfAngle) {
+  const double s = std::sin(0.5 * clampd(halfAngle, 0.0, kPi64));
+  return 4.0 * kPi64 * s * s;
+}
+
+double capOverlapSolidAngle(double a1, double a2, double gamma) {
+  a1 = clampd(a1, 0.0, kPi64);
+  a2 = clampd(a2, 0.0, kPi64);
+  gamma = clampd(gamma, 0.0, kPi64);
+  if (a1 <= 0.0 || a2 <= 0.0) return 0.0;
+  // Caps wider than a hemisphere: A n B = B \ (A^c n B), A^c the cap of half-angle pi - a about the antipode.
+  if (a1 > kHalfPi64) return std::max(0.0, capSolidAngle(a2) - capOverlapSolidAngle(kPi64 - a1, a2, kPi64 - gamma));
+  if (a2 > kHalfPi64) return std::max(0.0, capSolidAngle(a1) - capOverlapSolidAngle(a1, kPi64 - a2, kPi64 - gamma));
+  if (gamma >= a1 + a2) return 0.0;                                          // disjoint
+  if (gamma <= std::fabs(a1 - a2)) return capSolidAngle(std::min(a1, a2));  // one inside the other
+  // Partial overlap: spherical triangle with sides a1 (axis1-P), a2 (axis2-P), gamma (axis1-axis2), P a point where
+  // the two boundary circles cross. Half-angle formulas for its angles at the axes, L'Huilier for its excess.
+  const double s = 0.5 * (a1 + a2 + gamma);
+  const double ss = std::sin(s), s1 = std::sin(s - a1), s2 = std::sin(s - a2), sg = std::sin(s - gamma);
+  const double alpha1 = 2.0 * std::atan2(std::sqrt(s1 * sg), std::sqrt(ss * s2));  // at axis1, opposite side a2
+  const double alpha2 = 2.0 * std::atan2(std::sqrt(s2 * sg), std::sqrt(ss * s1));  // at axis2, opposite side a1
+  const double t = std::tan(0.5 * s) * std::tan(0.5 * (s - a1)) * std::tan(0.5 * (s - a2)) *
+                   std::tan(0.5 * (s - gamma));
+  const double excess = 4.0 * std::atan(std::sqrt(std::max(0.0, t)));
+  // Lens = sector of cap 1 + sector of cap 2 - the kite (two copies of the triangle), by Gauss-Bonnet.
+  const double h1 = std::sin(0.5 * a1), h2 = std::sin(0.5 * a2);
+  const double area = 4.0 * alpha1 * h1 * h1 + 4.0 * alpha2 * h2 * h2 - 2.0 * excess;
+  return clampd(area, 0.0, capSolidAngle(std::min(a1, a2)));
+}
+
+double visibleFractionBehindSphere(Vec3d x, Vec3d c, double R, Vec3d o, double r) {
+  const Vec3d toC = c - x, toO = o - x;
+  const double dL = length(toC), dO = length(toO);
+  if (dO <= r) return 0.0;          // x inside the occluder
+  if (dL <= R) return 1.0;          // x inside the light: outside the documented domain
+  const Vec3d co = c - o;
+  const double dco = length(co);
+  if (dco > 0.0 && dot(x - o, co) / dco >= dco - R) return 1.0;  // occluder behind the light
+  const double aL = std::asin(std::min(1.0, R / dL));
+  const double aO = std::asin(std::min(1.0, r / dO));
+  const double gamma = angleBetween(toC, toO);
+  return clampd(1.0 - capOverlapSolidAngle(aL, aO, gamma) / capSolidAngle(aL), 0.0, 1.0);
+}
+
+double sphereLightCosineIntegral(double sinA, double cosTheta) {
+  sinA = clampd(sinA, 0.0, 1.0);
+  cosTheta = clampd(cosTheta, -1.0, 1.0);
+  const double sin2 = sinA * sinA;
+  if (cosTheta >= sinA) return kPi64 * sin2 * cosTheta;  // wholly above the horizon
+  if (cosTheta <= -sinA) return 0.0;                    // wholly below
+  if (sinA >= 1.0) return 0.5 * kPi64 * (1.0 + cosTheta);  // hemisphere cap: limit of the formula below (x -> 0)
+  // Horizon cuts the cap (Snyder 1996). Here |cosTheta| < sinA <= 1, so sinTheta > 0 and |y| < 1.
+  const double sinTheta = std::sqrt(std::max(0.0, (1.0 - cosTheta) * (1.0 + cosTheta)));
+  const double x = std::sqrt(std::max(0.0, (1.0 - sinA) * (1.0 + sinA))) / sinA;  // cot a
+  const double y = clampd(-x * cosTheta / sinTheta, -1.0, 1.0);
+  const double sy = sinTheta * std::sqrt(std::max(0.0, (1.0 - y) * (1.0 + y)));
+  const double v = (cosTheta * std::acos(y) - x * sy) * sin2 + std::atan2(sy, x);
+  return clampd(v, 0.0, kPi64 * sin2);
+}
+
+double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3]) {
+  const Vec3d R = normalize({r[0], r[1], r[2]});
+  const Vec3d L = normalize({toLight[0], toLight[1], toLight[2]});
+  const Vec3d N = normalize({n[0], n[1], n[2]});
+  a = clampd(a, 0.0, kPi64);
+  if (a <= 0.0) return 0.0;
+  const double cosA = std::cos(a);
+  // Angles of the cap axis and the normal from the lobe axis, and the azimuth between them about the lobe axis.
+  const double gl = angleBetween(R, L), gn = angleBetween(R, N);
+  const double cgl = std::cos(gl), sgl = std::sin(gl), cgn = std::cos(gn), sgn = std::sin(gn);
+  const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
+  const double delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
+
+  // Integrand over the lobe's polar angle theta: pdf(theta) sin(theta) times the azimuth measure where the
+  // direction is both inside the cap and above the horizon (found in closed form).
+  auto f = [&](double theta) {
+    const double ct = std::cos(theta), st = std::sin(theta);
+    if (ct <= 0.0) return 0.0;
+    const double hl = arcHalfWidth(ct * cgl, st * sgl, cosA);
+    if (hl <= 0.0) return 0.0;
+    const double hn = arcHalfWidth(ct * cgn, st * sgn, 0.0);
+    const double phiMeasure = arcOverlap(hl, hn, delta);
+    return (e + 1.0) * std::pow(ct, e) * st * phiMeasure / (2.0 * kPi64);
+  };
+
+  // Breakpoints where the azimuth measure is not smooth: tangencies of the theta-circle with the cap boundary and
+  // with the horizon, and the polar angles of the points where the cap boundary crosses the horizon.
+  double bp[12];
+  int nb = 0;
+  bp[nb++] = 0.0;
+  bp[nb++] = kHalfPi64;
+  bp[nb++] = std::fabs(gl - a);
+  bp[nb++] = std::min(gl + a, 2.0 * kPi64 - gl - a);
+  bp[nb++] = std::fabs(kHalfPi64 - gn);
+  {
+    const double c = dot(L, N), q = 1.0 - c * c;
+    if (q > 1e-14) {
+      const double xl = cosA / q, yn = -c * cosA / q;
+      const Vec3d w0 = L * xl + N * yn;
+      const double t2 = 1.0 - cosA * cosA / q;
+      if (t2 > 0.0) {
+        const Vec3d m = normalize(cross(L, N));
+        const double t = std::sqrt(t2);
+        bp[nb++] = angleBetween(R, w0 + m * t);
+        bp[nb++] = angleBetween(R, w0 - m * t);
+      }
+    }
+  }
+  for (int i = 0; i < nb; ++i) bp[i] = clampd(bp[i], 0.0, kHalfPi64);
+  std::sort(bp, bp + nb);
+  nb = static_cast<int>(std::unique(bp, bp + nb) - bp);
+
+  // Each piece [lo, hi] by the smoothstep substitution theta = lo + (hi - lo)(3 s^2 - 2 s^3), which removes the
+  // square-root behaviour of the azimuth measure at tangencies; then adaptive Gauss-Kronrod in s.
+  auto piece = [&](double lo, double hi) {
+    return [=, &f](double s) {
+      const double w = hi - lo;
+      return f(lo + w * s * s * (3.0 - 2.0 * s)) * w * 6.0 * s * (1.0 - s);
+    };
+  };
+  double estimate = 0;
+  for (int i = 0; i + 1 < nb; ++i) {
+    if (bp[i + 1] <= bp[i]) continue;
+    double err = 0;
+    estimate += gk15(piece(bp[i], bp[i + 1]), 0.0, 1.0, &err);
+  }
+  const double tol = std::max(1e-10 * std::fabs(estimate), 1e-16);
+  double total = 0;
+  for (int i = 0; i + 1 < nb; ++i) {
+    if (bp[i + 1] <= bp[i]) continue;
+    total += adaptiveGk(piece(bp[i], bp[i + 1]), 0.0, 1.0, tol / (nb - 1), 0);
+  }
+  return clampd(total, 0.0, 1.0);
+}
+
+}  // namespace ct
