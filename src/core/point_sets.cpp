@@ -51,16 +51,28 @@ uint32_t owenScramble(uint32_t x, uint32_t seed) {
   return reverseBits(x);
 }
 
-Vec2 sobolOwen2D(uint32_t index, uint64_t seed) {
-  const auto s0 = static_cast<uint32_t>(hashWords(seed, 0x536f626f6cull, 0));
-  const auto s1 = static_cast<uint32_t>(hashWords(seed, 0x536f626f6cull, 1));
+namespace {
+
+/// Per-dimension scrambling seeds derived from the caller's seed.
+uint32_t dimensionSeed(uint64_t seed, int dim) {
+  return static_cast<uint32_t>(hashWords(seed, 0x536f626f6cull, static_cast<uint64_t>(dim)));
+}
+
+Vec2 sobolOwen2DSeeded(uint32_t index, uint32_t s0, uint32_t s1) {
   const uint32_t x = owenScramble(reverseBits(index), s0);  // van der Corput radical inverse
   const uint32_t y = owenScramble(sobolDim1(index), s1);
   return {toUnitFloat(x), toUnitFloat(y)};
 }
 
+}  // namespace
+
+Vec2 sobolOwen2D(uint32_t index, uint64_t seed) {
+  return sobolOwen2DSeeded(index, dimensionSeed(seed, 0), dimensionSeed(seed, 1));
+}
+
 void sobolPoints2D(int n, uint64_t seed, Vec2* out) {
-  for (int i = 0; i < n; ++i) out[i] = sobolOwen2D(static_cast<uint32_t>(i), seed);
+  const uint32_t s0 = dimensionSeed(seed, 0), s1 = dimensionSeed(seed, 1);
+  for (int i = 0; i < n; ++i) out[i] = sobolOwen2DSeeded(static_cast<uint32_t>(i), s0, s1);
 }
 
 void jitteredGrid2D(int k, uint64_t seed, Vec2* out) {
