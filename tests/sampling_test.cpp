@@ -95,7 +95,10 @@ TEST(Chi2Helper, RejectsWrongPdfsAndSamplers) {
         [&](const Vec3& w) { return w.z > 0 ? e / (2.0 * kPiD) * std::pow(w.z, e) : 0.0; }, n, 11, b);
     EXPECT_FALSE(r.passes(kSignificance)) << "wrong normalization accepted, p=" << r.pValue;
   }
-  for (float e : {10.0f, 40.0f}) {  // Sampler shape uses exponent e - 1 (u^(1/e)) against the true pdf.
+  // Sampler shape uses exponent e - 1 (u^(1/e)) against the true pdf. The chi-square noncentrality is about
+  // N / (e+1)^2 here (600 at e = 40 with 800 cells: certain rejection); at e = 200 it is ~25 and 1e6 samples
+  // cannot see the difference, so larger exponents are not asserted.
+  for (float e : {10.0f, 40.0f}) {
     chi2::Binning b;
     b.cosLo = phongCosLo(e);
     const chi2::Result r = chi2::run([&](Vec2 u) { return samplePhongLobe(e - 1.0f, u); },

@@ -92,6 +92,21 @@ TEST(Spherical, CapOverlapLimitsAndSymmetry) {
   for (double a : {0.01, 0.3, 1.0}) EXPECT_NEAR(capOverlapSolidAngle(kPi64 / 2, a, kPi64 / 2), 0.5 * capSolidAngle(a), 1e-12);
 }
 
+// Tiny caps (distant small lights) are nearly flat: the overlap must match the planar lens of two discs, to the
+// spherical correction O(a^2) ~ 1e-8 relative, which also checks the formula stays well conditioned there.
+TEST(Spherical, CapOverlapOfTinyCapsMatchesPlanarLens) {
+  for (double scale : {1e-2, 1e-3, 1e-4}) {
+    for (double g : {0.6, 1.0, 1.7, 2.4}) {  // partial overlap: 0.5 < g < 2.5
+      const double r1 = scale, r2 = 1.5 * scale, d = g * scale;
+      const double lens = r1 * r1 * std::acos((d * d + r1 * r1 - r2 * r2) / (2 * d * r1)) +
+                          r2 * r2 * std::acos((d * d + r2 * r2 - r1 * r1) / (2 * d * r2)) -
+                          0.5 * std::sqrt((-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2));
+      EXPECT_NEAR(capOverlapSolidAngle(r1, r2, d) / lens, 1.0, 2.0 * scale * scale + 1e-9)
+          << "scale " << scale << " gamma " << d;
+    }
+  }
+}
+
 TEST(Spherical, CapOverlapMatchesMonteCarlo) {
   Rng rng(23);
   const int n = 10000000;
