@@ -166,6 +166,40 @@ TEST(ConeOverlapsBox, RandomBoxesAgainstSampledConePoints) {
   EXPECT_GT(rejected, 300);
 }
 
+// The four-wide (SSE) test used by the traversal must give exactly the scalar answers, so the witness tests above
+// cover it too.
+TEST(ConeOverlapsBox, FourWideMatchesScalar) {
+  Rng rng(13);
+  int hits = 0, misses = 0;
+  for (int c = 0; c < 3000; ++c) {
+    const Cone k = randomCone(rng, 4);
+    const ConeBoxTester tester(k);
+    alignas(16) float lo[3][4], hi[3][4], t4[4];
+    for (int lane = 0; lane < 4; ++lane) {
+      const Vec3 half{uniform(rng, 0.01f, 2), uniform(rng, 0.01f, 2), uniform(rng, 0.01f, 2)};
+      const Vec3 centre = lane % 2 ? Vec3{uniform(rng, -8, 8), uniform(rng, -8, 8), uniform(rng, -8, 8)}
+                                   : pointInCone(rng, k, 0) + randomDirection(rng) * (1.2f * length(half));
+      for (int i = 0; i < 3; ++i) {
+        lo[i][lane] = centre[i] - half[i];
+        hi[i][lane] = centre[i] + half[i];
+      }
+    }
+    const int mask = tester.overlaps4(lo, hi, t4);
+    for (int lane = 0; lane < 4; ++lane) {
+      float t = -1;
+      const bool scalar = tester.overlaps({lo[0][lane], lo[1][lane], lo[2][lane]},
+                                          {hi[0][lane], hi[1][lane], hi[2][lane]}, t);
+      ASSERT_EQ(scalar, ((mask >> lane) & 1) != 0) << "cone " << c << " lane " << lane;
+      if (scalar) {
+        EXPECT_EQ(t, t4[lane]);
+      }
+      (scalar ? hits : misses)++;
+    }
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 1000);
+}
+
 TEST(ConeOverlapsBox, RejectsClearlySeparatedBoxes) {
   Cone k;
   k.origin = {0, 0, 0};
@@ -198,11 +232,13 @@ TEST(ConeOverlapsBox, RejectsClearlySeparatedBoxes) {
 TEST(ConeBvh, QueryIsASupersetOfBruteForce) {
   Rng rng(21);
   const Scene scene = randomSoup(rng, 3000, 200, 10, 0.6f);
-  const ConeBvh bvh(scene);
+  // Brute force works on the BVH's own primitive list (PrimitivesMatchTheScene checks it against the scene).
+  // Large leaves exercise the per-primitive culling path.
+  for (const ConeBvhOptions options : {ConeBvhOptions{4, false}, ConeBvhOptions{16, true}}) {
+  const ConeBvh bvh(scene, options);
   ASSERT_EQ(bvh.primitiveCount(), 3200u);
-  // Brute force works on the BVH's own primitive list, checked below to match the scene.
   int found = 0;
-  for (int c = 0; c < 150; ++c) {
+  for (int c = 0; c < 100; ++c) {
     const Cone k = randomCone(rng, 10);
     std::vector<char> visited(bvh.primitiveCount(), 0);
     const ConePrimitive* base = bvh.primitives().data();
@@ -219,6 +255,7 @@ TEST(ConeBvh, QueryIsASupersetOfBruteForce) {
     }
   }
   EXPECT_GT(found, 1000);  // the cones do meet geometry
+  }
 }
 
 TEST(ConeBvh, PrimitivesMatchTheScene) {
@@ -403,14 +440,14 @@ TEST(ConeBvh, GridBuildIsBalancedEnough) {
   for (int leaf : {1, 4, 8}) {
     const ConeBvh bvh(s, ConeBvhOptions{leaf, true});
     EXPECT_EQ(bvh.primitiveCount(), 20000u);
-    // A binary tree with leaves of at most `leaf` primitives has at least n / leaf - 1 inner nodes and at most
-    // n - 1; a SAH tree over a uniform grid should be within a few levels of log2(n / leaf).
-    EXPECT_GE(bvh.nodeCount(), 20000u / leaf - 1);
+    // A 2- to 4-ary tree with leaves of at most `leaf` primitives has at least (n / leaf - 1) / 3 inner nodes and
+    // at most n - 1; a SAH tree over a uniform grid should be within a few levels of log4(n / leaf).
+    EXPECT_GE(bvh.nodeCount(), (20000u / leaf - 1) / 3);
     EXPECT_LE(bvh.nodeCount(), 19999u);
-    const double ideal = std::log2(20000.0 / leaf);
+    const double ideal = std::log2(20000.0 / leaf) / 2;
     EXPECT_GE(bvh.depth(), int(ideal));
-    EXPECT_LE(bvh.depth(), int(ideal) + 10);
-    EXPECT_LT(bvh.depth() + 1, ConeBvh::kStackSize);
+    EXPECT_LE(bvh.depth(), int(ideal) + 8);
+    EXPECT_LE(3 * bvh.depth() + 1, ConeBvh::kStackSize);
     EXPECT_NEAR(bvh.bounds().hi.x, 100.0f, 1e-3f);
     EXPECT_NEAR(bvh.bounds().lo.x, 0.0f, 1e-3f);
   }

@@ -37,6 +37,58 @@ ConeBoxTester::ConeBoxTester(const Cone& cone)
   m_cos2 = 1.0f / (1.0f + h * h);
 }
 
+int ConeBoxTester::overlaps4(const float (&lo)[3][4], const float (&hi)[3][4], float (&tEnter)[4]) const {
+#if defined(__SSE2__)
+  // overlaps() lane by lane; the comments name the scalar expressions. _mm_max_ps(x, y) is (x > y ? x : y)
+  // and so keeps y when x is NaN, like std::max(y, x).
+  const __m128 halfC = _mm_set1_ps(0.5f);
+  __m128 c[3], h[3], l[3], u[3];
+  for (int i = 0; i < 3; ++i) {
+    l[i] = _mm_load_ps(lo[i]);
+    u[i] = _mm_load_ps(hi[i]);
+    const __m128 o = _mm_set1_ps(m_origin[i]);
+    c[i] = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(l[i], u[i]), halfC), o);  // (lo + hi) * 0.5 - o
+    h[i] = _mm_mul_ps(_mm_sub_ps(u[i], l[i]), halfC);                // (hi - lo) * 0.5
+    l[i] = _mm_sub_ps(l[i], o);                                       // lo - o
+    u[i] = _mm_sub_ps(u[i], o);                                       // hi - o
+  }
+  const auto dot3 = [](const __m128* v, float x, float y, float z) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(v[0], _mm_set1_ps(x)), _mm_mul_ps(v[1], _mm_set1_ps(y))),
+                      _mm_mul_ps(v[2], _mm_set1_ps(z)));
+  };
+  const __m128 along = dot3(c, m_axis.x, m_axis.y, m_axis.z);
+  const __m128 ext = dot3(h, m_absAxis.x, m_absAxis.y, m_absAxis.z);
+  __m128 t0 = _mm_max_ps(_mm_sub_ps(along, ext), _mm_set1_ps(m_tMin));
+  __m128 t1 = _mm_min_ps(_mm_add_ps(along, ext), _mm_set1_ps(m_tMax));
+  for (int i = 0; i < 3; ++i) {
+    const __m128 bl = _mm_mul_ps(l[i], _mm_set1_ps(m_invP[i]));
+    const __m128 bh = _mm_mul_ps(u[i], _mm_set1_ps(m_invM[i]));
+    if (m_pPos[i]) t0 = _mm_max_ps(bl, t0); else t1 = _mm_min_ps(bl, t1);
+    if (m_mPos[i]) t1 = _mm_min_ps(bh, t1); else t0 = _mm_max_ps(bh, t0);
+  }
+  __m128 keep = _mm_cmple_ps(t0, t1);
+  // Bounding sphere against the lateral surface.
+  const __m128 hh = _mm_add_ps(_mm_add_ps(_mm_mul_ps(h[0], h[0]), _mm_mul_ps(h[1], h[1])), _mm_mul_ps(h[2], h[2]));
+  const __m128 rhs = _mm_add_ps(_mm_sqrt_ps(hh), _mm_mul_ps(along, _mm_set1_ps(m_sin)));
+  keep = _mm_and_ps(keep, _mm_cmpnlt_ps(rhs, _mm_setzero_ps()));
+  const __m128 ax = _mm_set1_ps(m_axis.x), ay = _mm_set1_ps(m_axis.y), az = _mm_set1_ps(m_axis.z);
+  const __m128 x0 = _mm_sub_ps(_mm_mul_ps(c[1], az), _mm_mul_ps(c[2], ay));
+  const __m128 x1 = _mm_sub_ps(_mm_mul_ps(c[2], ax), _mm_mul_ps(c[0], az));
+  const __m128 x2 = _mm_sub_ps(_mm_mul_ps(c[0], ay), _mm_mul_ps(c[1], ax));
+  const __m128 xx = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(x1, x1)), _mm_mul_ps(x2, x2));
+  keep = _mm_and_ps(keep, _mm_cmpngt_ps(_mm_mul_ps(xx, _mm_set1_ps(m_cos2)), _mm_mul_ps(rhs, rhs)));
+  _mm_store_ps(tEnter, t0);
+  return _mm_movemask_ps(keep);
+#else
+  int mask = 0;
+  for (int k = 0; k < 4; ++k) {
+    tEnter[k] = 0;
+    if (overlaps({lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}, tEnter[k])) mask |= 1 << k;
+  }
+  return mask;
+#endif
+}
+
 bool coneOverlapsBox(const Cone& cone, const Bounds3& box) {
   if (!(box.lo.x <= box.hi.x && box.lo.y <= box.hi.y && box.lo.z <= box.hi.z)) return false;
   float t;
@@ -57,8 +109,9 @@ struct BuildItem {
 
 struct BuildNode {
   BuildItem header{false};
-  const BuildItem* child[2] = {nullptr, nullptr};
-  RTCBounds box[2] = {};
+  unsigned int count = 0;  ///< 2 to 4
+  const BuildItem* child[4] = {nullptr, nullptr, nullptr, nullptr};
+  RTCBounds box[4] = {};
 };
 
 struct BuildLeaf {
@@ -68,9 +121,11 @@ struct BuildLeaf {
 };
 
 void* createNode(RTCThreadLocalAllocator alloc, unsigned int childCount, void*) {
-  assert(childCount == 2);
+  assert(childCount >= 2 && childCount <= 4);
   void* mem = rtcThreadLocalAlloc(alloc, sizeof(BuildNode), alignof(BuildNode));
-  return ::new (mem) BuildNode();
+  auto* node = ::new (mem) BuildNode();
+  node->count = childCount;
+  return node;
 }
 
 void setNodeChildren(void* nodePtr, void** children, unsigned int childCount, void*) {
@@ -101,8 +156,6 @@ struct BvhDeleter {
   void operator()(RTCBVHTy* b) const { rtcReleaseBVH(b); }
 };
 
-Vec3 toVec(float x, float y, float z) { return {x, y, z}; }
-
 }  // namespace
 
 /// Copies Embree's pointer tree into the flat arrays, depth first (a node's first child follows it).
@@ -118,18 +171,19 @@ struct ConeBvhBuilder {
       return ConeBvh::kLeafBit | (first << 5) | (leaf->count - 1);
     }
     bvh.m_depth = std::max(bvh.m_depth, depth + 1);
-    if (bvh.m_depth + 1 > ConeBvh::kStackSize) throw std::runtime_error("ConeBvh: tree deeper than the stack");
+    if (3 * bvh.m_depth + 1 > ConeBvh::kStackSize) throw std::runtime_error("ConeBvh: tree deeper than the stack");
     const auto* node = reinterpret_cast<const BuildNode*>(item);
     const auto index = static_cast<uint32_t>(bvh.m_nodes.size());
     bvh.m_nodes.emplace_back();
-    for (int c = 0; c < 2; ++c) {
+    ConeBvh::Node out{};  // zero boxes and references in unused lanes
+    for (unsigned int c = 0; c < node->count; ++c) {
       const RTCBounds& b = node->box[c];
-      const uint32_t ref = flatten(node->child[c], depth + 1);
-      ConeBvh::Node& out = bvh.m_nodes[index];  // re-fetched: the vector may have grown
-      out.lo[c] = toVec(b.lower_x, b.lower_y, b.lower_z);
-      out.hi[c] = toVec(b.upper_x, b.upper_y, b.upper_z);
-      out.child[c] = ref;
+      out.lo[0][c] = b.lower_x; out.lo[1][c] = b.lower_y; out.lo[2][c] = b.lower_z;
+      out.hi[0][c] = b.upper_x; out.hi[1][c] = b.upper_y; out.hi[2][c] = b.upper_z;
+      out.child[c] = flatten(node->child[c], depth + 1);
+      out.validMask |= 1u << c;
     }
+    bvh.m_nodes[index] = out;  // the vector may have grown meanwhile
     return index;
   }
 };
@@ -193,7 +247,7 @@ ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options)
   RTCBuildArguments args = rtcDefaultBuildArguments();
   args.byteSize = sizeof(args);
   args.buildQuality = RTC_BUILD_QUALITY_HIGH;  // no splitPrimitive callback: binned SAH, no duplicates
-  args.maxBranchingFactor = 2;
+  args.maxBranchingFactor = 4;
   args.maxDepth = kMaxBuildDepth;
   args.sahBlockSize = 1;
   args.minLeafSize = 1;

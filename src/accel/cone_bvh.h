@@ -1,12 +1,17 @@
 // The cone BVH: an acceleration structure for cone queries (the paper, §5, paid for every polygon; this does not).
-// Built with Embree 3's rtcBuildBVH (binned SAH), flattened into a compact BVH2 array owned by this object, and
-// traversed by our own code with a conservative cone-vs-box test.
+// Built with Embree 3's rtcBuildBVH (binned SAH), flattened into a compact BVH4 array owned by this object, and
+// traversed by our own code with a conservative cone-vs-box test, four child boxes per SSE test.
 #pragma once
 
+#include <bit>
 #include <cassert>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "cone/cone.h"
 #include "core/math.h"
@@ -69,6 +74,11 @@ class ConeBoxTester {
     return true;
   }
 
+  /// The same test on four boxes in structure-of-arrays form (lo[axis][lane], hi[axis][lane], 16-byte aligned),
+  /// with SSE2 where available. Bit k of the result is overlaps(lane k); tEnter[k] is set for every lane.
+  /// The operations are those of overlaps() in the same order, so both give identical answers.
+  int overlaps4(const float (&lo)[3][4], const float (&hi)[3][4], float (&tEnter)[4]) const;
+
  private:
   Vec3 m_origin, m_axis, m_absAxis;
   float m_tMin, m_tMax;
@@ -81,10 +91,13 @@ class ConeBoxTester {
 /// See ConeBoxTester for the two tests used. An empty box (lo > hi) is rejected.
 bool coneOverlapsBox(const Cone& cone, const Bounds3& box);
 
-/// Build options; the defaults are the measured best (bench/cone_bvh_bench.cpp).
+/// Build options; the defaults are the measured best (bench/cone_bvh_bench.cpp). The SAH (unit traversal and
+/// intersection costs) makes leaves of 1.7 primitives on average, so maxLeafSize 2, 4 or 8 give the same speed.
+/// Culling leaf primitives removes 1-8% of the visits but costs 15-50% more query time with a trivial visitor;
+/// it pays only if the visitor costs more than ~100 ns per primitive, so it is off by default.
 struct ConeBvhOptions {
   int maxLeafSize = 4;          ///< in [1, 32]; Embree's SAH decides below this
-  bool cullPrimitives = true;   ///< test each leaf primitive's own box before calling the visitor
+  bool cullPrimitives = false;  ///< test each primitive of a multi-primitive leaf by its own box first
 };
 
 class ConeBvh {
@@ -108,7 +121,7 @@ class ConeBvh {
 
   /// Number of primitives (triangles + spheres) in the tree.
   size_t primitiveCount() const { return m_prims.size(); }
-  /// Number of inner (two-child) nodes; 0 when the tree is empty or a single leaf.
+  /// Number of inner (two- to four-child) nodes; 0 when the tree is empty or a single leaf.
   size_t nodeCount() const { return m_nodes.size(); }
   /// Number of inner nodes on the longest root-to-leaf path (0 for an empty tree or a lone leaf).
   int depth() const { return m_depth; }
@@ -119,9 +132,10 @@ class ConeBvh {
   /// The primitives in leaf order (for tests and statistics).
   const std::vector<ConePrimitive>& primitives() const { return m_prims; }
 
-  /// Traversal stack size; the build's depth limit keeps every path shorter.
-  static constexpr int kStackSize = 64;
-  static constexpr int kMaxBuildDepth = 56;
+  /// Traversal stack size. A pop pushes at most 3 more entries than it removes, so depth d needs 3 d + 1;
+  /// the build's depth limit keeps every tree within that (checked when flattening).
+  static constexpr int kStackSize = 128;
+  static constexpr int kMaxBuildDepth = 40;
 
  private:
   /// A child reference: bit 31 set = leaf (bits 0-4: count - 1, bits 5-30: first primitive), else a node index.
@@ -130,12 +144,14 @@ class ConeBvh {
   static uint32_t leafFirst(uint32_t ref) { return (ref & ~kLeafBit) >> 5; }
   static uint32_t leafCount(uint32_t ref) { return (ref & 31u) + 1; }
 
-  /// BVH2 node: both child boxes side by side (Embree's layout), one cache line.
+  /// BVH4 node (Embree's BVH4 layout): the four child boxes as structure of arrays, so one SSE test covers all
+  /// four; two cache lines. Unused lanes (nodes with 2 or 3 children) have valid bit 0 and a zero box.
   struct alignas(64) Node {
-    Vec3 lo[2], hi[2];
-    uint32_t child[2];
+    float lo[3][4];
+    float hi[3][4];
+    uint32_t child[4];
+    uint32_t validMask;
   };
-
   template <class Visitor>
   bool visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visit) const;
 
@@ -146,7 +162,7 @@ class ConeBvh {
   Bounds3 m_bounds;
   uint32_t m_root = 0;  ///< child reference of the root (node 0 or a lone leaf)
   float m_pad = 0;      ///< absolute padding of primitive boxes against rounding (~1e-6 of the scene's size)
-  bool m_cullPrimitives = true;
+  bool m_cullPrimitives = false;
   int m_depth = 0;
 };
 
@@ -170,8 +186,10 @@ bool ConeBvh::visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visi
   const ConePrimitive* p = m_prims.data() + leafFirst(ref);
   const uint32_t n = leafCount(ref);
   const Vec3 pad{m_pad, m_pad, m_pad};
+  // A one-primitive leaf's box is the box its parent just tested: culling it again would be redundant.
+  const bool cull = m_cullPrimitives && n > 1;
   for (uint32_t k = 0; k < n; ++k) {
-    if (m_cullPrimitives) {
+    if (cull) {
       const Bounds3 b = p[k].bounds();
       float t;
       if (!tester.overlaps(b.lo - pad, b.hi + pad, t)) continue;
@@ -203,20 +221,26 @@ void ConeBvh::query(const Cone& cone, Visitor&& visit) const {
       continue;
     }
     const Node& node = m_nodes[ref];
-    float t0, t1;
-    const bool hit0 = tester.overlaps(node.lo[0], node.hi[0], t0);
-    const bool hit1 = tester.overlaps(node.lo[1], node.hi[1], t1);
-    if (hit0 && hit1) {
-      // Nearer child on top of the stack (front to back along the axis).
-      const bool firstIs0 = t0 <= t1;
-      assert(sp + 2 <= kStackSize);
-      stack[sp++] = node.child[firstIs0 ? 1 : 0];
-      stack[sp++] = node.child[firstIs0 ? 0 : 1];
-    } else if (hit0) {
-      stack[sp++] = node.child[0];
-    } else if (hit1) {
-      stack[sp++] = node.child[1];
+    alignas(16) float tEnter[4];
+    int mask = tester.overlaps4(node.lo, node.hi, tEnter) & static_cast<int>(node.validMask);
+    if (mask == 0) continue;
+    // Push the hit children farthest first so the nearest (smallest entry t) is popped next: front to back.
+    uint32_t refs[4];
+    float ts[4];
+    int n = 0;
+    while (mask) {
+      const int k = std::countr_zero(static_cast<unsigned>(mask));
+      mask &= mask - 1;
+      int j = n++;
+      for (; j > 0 && ts[j - 1] < tEnter[k]; --j) {  // insertion sort, descending t
+        ts[j] = ts[j - 1];
+        refs[j] = refs[j - 1];
+      }
+      ts[j] = tEnter[k];
+      refs[j] = node.child[k];
     }
+    assert(sp + n <= kStackSize);
+    for (int j = 0; j < n; ++j) stack[sp++] = refs[j];
   }
 }
 
