@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <thread>
 #include <vector>
 
 #include "accel/cone_bvh.h"
@@ -62,19 +63,22 @@ Bounds3 boxAround(const Vec3& c, const Vec3& half) {
 }
 
 /// Random triangle soup spread over [-extent, extent]^3 plus spheres, one mesh per `meshes`.
-Scene randomSoup(Rng& rng, int triangles, int spheres, float extent, float size, int meshes = 3) {
+Scene randomSoup(Rng& rng, int triangles, int spheres, float extent, float size, int meshes = 3,
+                 const Vec3& offset = {}) {
   Scene s;
   s.meshes.resize(meshes);
   for (int i = 0; i < triangles; ++i) {
     Mesh& m = s.meshes[i % meshes];
-    const Vec3 c{uniform(rng, -extent, extent), uniform(rng, -extent, extent), uniform(rng, -extent, extent)};
+    const Vec3 c = offset + Vec3{uniform(rng, -extent, extent), uniform(rng, -extent, extent),
+                                 uniform(rng, -extent, extent)};
     const auto base = static_cast<uint32_t>(m.positions.size());
     for (int v = 0; v < 3; ++v) m.positions.push_back(c + randomDirection(rng) * (size * rng.nextFloat()));
     m.triangles.push_back({base, base + 1, base + 2});
   }
   for (int i = 0; i < spheres; ++i) {
     Sphere sp;
-    sp.center = {uniform(rng, -extent, extent), uniform(rng, -extent, extent), uniform(rng, -extent, extent)};
+    sp.center = offset + Vec3{uniform(rng, -extent, extent), uniform(rng, -extent, extent),
+                              uniform(rng, -extent, extent)};
     sp.radius = uniform(rng, 0.05f, size);
     s.spheres.push_back(sp);
   }
@@ -256,6 +260,53 @@ TEST(ConeBvh, QueryIsASupersetOfBruteForce) {
   }
   EXPECT_GT(found, 1000);  // the cones do meet geometry
   }
+}
+
+// Far from the origin (coordinates ~2e4, ulp 0.002) rounding must not make the box tests reject true hits.
+TEST(ConeBvh, QueryIsASupersetOfBruteForceFarFromTheOrigin) {
+  Rng rng(26);
+  const Vec3 offset{1e4f, -2e4f, 5e3f};
+  const Scene scene = randomSoup(rng, 1500, 100, 10, 0.6f, 2, offset);
+  const ConeBvh bvh(scene);
+  int found = 0;
+  for (int c = 0; c < 100; ++c) {
+    Cone k = randomCone(rng, 10);
+    k.origin += offset;
+    std::vector<char> visited(bvh.primitiveCount(), 0);
+    bvh.query(k, [&](const ConePrimitive& p) { return ++visited[&p - bvh.primitives().data()] > 0; });
+    for (size_t i = 0; i < bvh.primitiveCount(); ++i)
+      if (sampledHit(k, bvh.primitives()[i], rng)) {
+        ++found;
+        EXPECT_EQ(visited[i], 1) << "cone " << c << " missed primitive " << i;
+      }
+  }
+  EXPECT_GT(found, 300);
+}
+
+// Concurrent queries on one tree give the serial answers (the query is const and keeps its state on the stack).
+TEST(ConeBvh, ConcurrentQueriesMatchSerial) {
+  Rng rng(27);
+  const Scene scene = randomSoup(rng, 3000, 50, 10, 0.5f);
+  const ConeBvh bvh(scene);
+  std::vector<Cone> cones;
+  for (int c = 0; c < 400; ++c) cones.push_back(randomCone(rng, 10));
+  const auto run = [&](size_t begin, size_t step, std::vector<uint64_t>& out) {
+    for (size_t c = begin; c < cones.size(); c += step) {
+      uint64_t h = 0;
+      bvh.query(cones[c], [&](const ConePrimitive& p) {
+        h = h * 1000003u + static_cast<uint64_t>(&p - bvh.primitives().data()) + 1;  // order-sensitive
+        return true;
+      });
+      out[c] = h;
+    }
+  };
+  std::vector<uint64_t> serial(cones.size()), parallel(cones.size());
+  run(0, 1, serial);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < 4; ++t) threads.emplace_back(run, t, 4, std::ref(parallel));
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(serial, parallel);
+  EXPECT_GT(std::count_if(serial.begin(), serial.end(), [](uint64_t h) { return h != 0; }), 100);
 }
 
 TEST(ConeBvh, PrimitivesMatchTheScene) {
