@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <thread>
 #include <vector>
 
 #include "accel/cone_bvh.h"
@@ -62,19 +63,22 @@ Bounds3 boxAround(const Vec3& c, const Vec3& half) {
 }
 
 /// Random triangle soup spread over [-extent, extent]^3 plus spheres, one mesh per `meshes`.
-Scene randomSoup(Rng& rng, int triangles, int spheres, float extent, float size, int meshes = 3) {
+Scene randomSoup(Rng& rng, int triangles, int spheres, float extent, float size, int meshes = 3,
+                 const Vec3& offset = {}) {
   Scene s;
   s.meshes.resize(meshes);
   for (int i = 0; i < triangles; ++i) {
     Mesh& m = s.meshes[i % meshes];
-    const Vec3 c{uniform(rng, -extent, extent), uniform(rng, -extent, extent), uniform(rng, -extent, extent)};
+    const Vec3 c = offset + Vec3{uniform(rng, -extent, extent), uniform(rng, -extent, extent),
+                                 uniform(rng, -extent, extent)};
     const auto base = static_cast<uint32_t>(m.positions.size());
     for (int v = 0; v < 3; ++v) m.positions.push_back(c + randomDirection(rng) * (size * rng.nextFloat()));
     m.triangles.push_back({base, base + 1, base + 2});
   }
   for (int i = 0; i < spheres; ++i) {
     Sphere sp;
-    sp.center = {uniform(rng, -extent, extent), uniform(rng, -extent, extent), uniform(rng, -extent, extent)};
+    sp.center = offset + Vec3{uniform(rng, -extent, extent), uniform(rng, -extent, extent),
+                              uniform(rng, -extent, extent)};
     sp.radius = uniform(rng, 0.05f, size);
     s.spheres.push_back(sp);
   }
@@ -166,6 +170,40 @@ TEST(ConeOverlapsBox, RandomBoxesAgainstSampledConePoints) {
   EXPECT_GT(rejected, 300);
 }
 
+// The four-wide (SSE) test used by the traversal must give exactly the scalar answers, so the witness tests above
+// cover it too.
+TEST(ConeOverlapsBox, FourWideMatchesScalar) {
+  Rng rng(13);
+  int hits = 0, misses = 0;
+  for (int c = 0; c < 3000; ++c) {
+    const Cone k = randomCone(rng, 4);
+    const ConeBoxTester tester(k);
+    alignas(16) float lo[3][4], hi[3][4], t4[4];
+    for (int lane = 0; lane < 4; ++lane) {
+      const Vec3 half{uniform(rng, 0.01f, 2), uniform(rng, 0.01f, 2), uniform(rng, 0.01f, 2)};
+      const Vec3 centre = lane % 2 ? Vec3{uniform(rng, -8, 8), uniform(rng, -8, 8), uniform(rng, -8, 8)}
+                                   : pointInCone(rng, k, 0) + randomDirection(rng) * (1.2f * length(half));
+      for (int i = 0; i < 3; ++i) {
+        lo[i][lane] = centre[i] - half[i];
+        hi[i][lane] = centre[i] + half[i];
+      }
+    }
+    const int mask = tester.overlaps4(lo, hi, t4);
+    for (int lane = 0; lane < 4; ++lane) {
+      float t = -1;
+      const bool scalar = tester.overlaps({lo[0][lane], lo[1][lane], lo[2][lane]},
+                                          {hi[0][lane], hi[1][lane], hi[2][lane]}, t);
+      ASSERT_EQ(scalar, ((mask >> lane) & 1) != 0) << "cone " << c << " lane " << lane;
+      if (scalar) {
+        EXPECT_EQ(t, t4[lane]);
+      }
+      (scalar ? hits : misses)++;
+    }
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 1000);
+}
+
 TEST(ConeOverlapsBox, RejectsClearlySeparatedBoxes) {
   Cone k;
   k.origin = {0, 0, 0};
@@ -198,11 +236,13 @@ TEST(ConeOverlapsBox, RejectsClearlySeparatedBoxes) {
 TEST(ConeBvh, QueryIsASupersetOfBruteForce) {
   Rng rng(21);
   const Scene scene = randomSoup(rng, 3000, 200, 10, 0.6f);
-  const ConeBvh bvh(scene);
+  // Brute force works on the BVH's own primitive list (PrimitivesMatchTheScene checks it against the scene).
+  // Large leaves exercise the per-primitive culling path.
+  for (const ConeBvhOptions options : {ConeBvhOptions{4, false}, ConeBvhOptions{16, true}}) {
+  const ConeBvh bvh(scene, options);
   ASSERT_EQ(bvh.primitiveCount(), 3200u);
-  // Brute force works on the BVH's own primitive list, checked below to match the scene.
   int found = 0;
-  for (int c = 0; c < 150; ++c) {
+  for (int c = 0; c < 100; ++c) {
     const Cone k = randomCone(rng, 10);
     std::vector<char> visited(bvh.primitiveCount(), 0);
     const ConePrimitive* base = bvh.primitives().data();
@@ -219,6 +259,54 @@ TEST(ConeBvh, QueryIsASupersetOfBruteForce) {
     }
   }
   EXPECT_GT(found, 1000);  // the cones do meet geometry
+  }
+}
+
+// Far from the origin (coordinates ~2e4, ulp 0.002) rounding must not make the box tests reject true hits.
+TEST(ConeBvh, QueryIsASupersetOfBruteForceFarFromTheOrigin) {
+  Rng rng(26);
+  const Vec3 offset{1e4f, -2e4f, 5e3f};
+  const Scene scene = randomSoup(rng, 1500, 100, 10, 0.6f, 2, offset);
+  const ConeBvh bvh(scene);
+  int found = 0;
+  for (int c = 0; c < 100; ++c) {
+    Cone k = randomCone(rng, 10);
+    k.origin += offset;
+    std::vector<char> visited(bvh.primitiveCount(), 0);
+    bvh.query(k, [&](const ConePrimitive& p) { return ++visited[&p - bvh.primitives().data()] > 0; });
+    for (size_t i = 0; i < bvh.primitiveCount(); ++i)
+      if (sampledHit(k, bvh.primitives()[i], rng)) {
+        ++found;
+        EXPECT_EQ(visited[i], 1) << "cone " << c << " missed primitive " << i;
+      }
+  }
+  EXPECT_GT(found, 300);
+}
+
+// Concurrent queries on one tree give the serial answers (the query is const and keeps its state on the stack).
+TEST(ConeBvh, ConcurrentQueriesMatchSerial) {
+  Rng rng(27);
+  const Scene scene = randomSoup(rng, 3000, 50, 10, 0.5f);
+  const ConeBvh bvh(scene);
+  std::vector<Cone> cones;
+  for (int c = 0; c < 400; ++c) cones.push_back(randomCone(rng, 10));
+  const auto run = [&](size_t begin, size_t step, std::vector<uint64_t>& out) {
+    for (size_t c = begin; c < cones.size(); c += step) {
+      uint64_t h = 0;
+      bvh.query(cones[c], [&](const ConePrimitive& p) {
+        h = h * 1000003u + static_cast<uint64_t>(&p - bvh.primitives().data()) + 1;  // order-sensitive
+        return true;
+      });
+      out[c] = h;
+    }
+  };
+  std::vector<uint64_t> serial(cones.size()), parallel(cones.size());
+  run(0, 1, serial);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < 4; ++t) threads.emplace_back(run, t, 4, std::ref(parallel));
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(serial, parallel);
+  EXPECT_GT(std::count_if(serial.begin(), serial.end(), [](uint64_t h) { return h != 0; }), 100);
 }
 
 TEST(ConeBvh, PrimitivesMatchTheScene) {
@@ -403,14 +491,14 @@ TEST(ConeBvh, GridBuildIsBalancedEnough) {
   for (int leaf : {1, 4, 8}) {
     const ConeBvh bvh(s, ConeBvhOptions{leaf, true});
     EXPECT_EQ(bvh.primitiveCount(), 20000u);
-    // A binary tree with leaves of at most `leaf` primitives has at least n / leaf - 1 inner nodes and at most
-    // n - 1; a SAH tree over a uniform grid should be within a few levels of log2(n / leaf).
-    EXPECT_GE(bvh.nodeCount(), 20000u / leaf - 1);
+    // A 2- to 4-ary tree with leaves of at most `leaf` primitives has at least (n / leaf - 1) / 3 inner nodes and
+    // at most n - 1; a SAH tree over a uniform grid should be within a few levels of log4(n / leaf).
+    EXPECT_GE(bvh.nodeCount(), (20000u / leaf - 1) / 3);
     EXPECT_LE(bvh.nodeCount(), 19999u);
-    const double ideal = std::log2(20000.0 / leaf);
+    const double ideal = std::log2(20000.0 / leaf) / 2;
     EXPECT_GE(bvh.depth(), int(ideal));
-    EXPECT_LE(bvh.depth(), int(ideal) + 10);
-    EXPECT_LT(bvh.depth() + 1, ConeBvh::kStackSize);
+    EXPECT_LE(bvh.depth(), int(ideal) + 8);
+    EXPECT_LE(3 * bvh.depth() + 1, ConeBvh::kStackSize);
     EXPECT_NEAR(bvh.bounds().hi.x, 100.0f, 1e-3f);
     EXPECT_NEAR(bvh.bounds().lo.x, 0.0f, 1e-3f);
   }
