@@ -1,0 +1,354 @@
+#include "cone/cone_buffer.h"
+
+#include <bit>
+
+namespace ct {
+namespace {
+
+constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0},  {1, 1, 0, 0, 0, 0},  {1, 2, 1, 0, 0, 0},
+                                    {1, 3, 3, 1, 0, 0},  {1, 4, 6, 4, 1, 0},  {1, 5, 10, 10, 5, 1}};
+
+/// Solid-angle weight up to the constant (2h/N)^2, as a function of u' = 4 (X^2 + Y^2) in [0, 1].
+inline double weightOf(double h2, double u) {
+  const double a = 1 + h2 * u;
+  return 1.0 / (a * std::sqrt(a));
+}
+
+/// Real solution set of A x^2 + B x + C >= 0 as up to two closed intervals; returns their count.
+int quadraticNonNegative(double A, double B, double C, double lo[2], double hi[2]) {
+  if (A == 0) {
+    if (B > 0) { lo[0] = -C / B; hi[0] = INFINITY; return 1; }
+    if (B < 0) { lo[0] = -INFINITY; hi[0] = -C / B; return 1; }
+    if (C >= 0) { lo[0] = -INFINITY; hi[0] = INFINITY; return 1; }
+    return 0;
+  }
+  const double D = B * B - 4 * A * C;
+  if (D < 0) {
+    if (A > 0) { lo[0] = -INFINITY; hi[0] = INFINITY; return 1; }
+    return 0;
+  }
+  // Numerically stable roots.
+  const double q = -0.5 * (B + std::copysign(std::sqrt(D), B));
+  double r1 = q != 0 ? q / A : 0.0, r2 = q != 0 ? C / q : 0.0;
+  if (r1 > r2) std::swap(r1, r2);
+  if (A < 0) { lo[0] = r1; hi[0] = r2; return 1; }
+  lo[0] = -INFINITY; hi[0] = r1;
+  lo[1] = r2; hi[1] = INFINITY;
+  return 2;
+}
+
+}  // namespace
+
+ConeBuffer::ConeBuffer(int resolution) {
+  m_n = std::clamp(resolution, kMinResolution, kMaxResolution);
+  m_words = (m_n + 63) / 64;
+  const size_t cells = size_t(m_n) * m_words;
+  m_bits.assign(cells, 0);
+  m_discBits.assign(cells, 0);
+  m_discLo.assign(m_n, 0);
+  m_discHi.assign(m_n, 0);
+  m_rowFull.assign(m_n, 0);
+  Cone unit;  // any valid cone: the tables below depend on N only
+  unit.spread = 1;
+  m_view.set(unit, m_n);
+
+  // Light pixels: centre inside the disc of radius 0.5; each row's are one contiguous span.
+  m_lightPixels = 0;
+  for (int j = 0; j < m_n; ++j) {
+    int lo = m_n, hi = 0;
+    for (int i = 0; i < m_n; ++i) {
+      if (!m_view.inDisc(i, j)) continue;
+      lo = std::min(lo, i);
+      hi = i + 1;
+      m_discBits[size_t(j) * m_words + (i >> 6)] |= uint64_t(1) << (i & 63);
+    }
+    m_discLo[j] = lo < hi ? lo : 0;
+    m_discHi[j] = lo < hi ? hi : 0;
+    m_lightPixels += std::max(0, hi - lo);
+  }
+
+  // Weight tables (see blockedFraction): prefix sums of X'^(2m) over columns, Y'^2 per row, disc moments.
+  m_prefix.assign(size_t(m_n + 1) * kTerms, 0.0);
+  for (int i = 0; i < m_n; ++i) {
+    const double x2 = 4 * m_view.pixelCenter(i) * m_view.pixelCenter(i);
+    double p = 1;
+    for (int m = 0; m < kTerms; ++m, p *= x2) m_prefix[size_t(i + 1) * kTerms + m] = m_prefix[size_t(i) * kTerms + m] + p;
+  }
+  m_rowY2.resize(m_n);
+  for (int j = 0; j < m_n; ++j) m_rowY2[j] = 4 * m_view.pixelCenter(j) * m_view.pixelCenter(j);
+  m_discMoments.fill(0);
+  for (int j = 0; j < m_n; ++j)
+    for (int i = m_discLo[j]; i < m_discHi[j]; ++i) {
+      const double u = 4 * m_view.pixelCenter(i) * m_view.pixelCenter(i) + m_rowY2[j];
+      double p = 1;
+      for (int k = 0; k < kTerms; ++k, p *= u) m_discMoments[k] += p;
+    }
+
+  // Chebyshev nodes on [0, 1] and the inverse of their Vandermonde matrix (Gauss–Jordan, once).
+  std::array<double, kTerms * 2 * kTerms> aug{};
+  for (int l = 0; l < kTerms; ++l) {
+    m_nodes[l] = 0.5 * (1 + std::cos(kPiD * (l + 0.5) / kTerms));
+    double p = 1;
+    for (int k = 0; k < kTerms; ++k, p *= m_nodes[l]) aug[l * 2 * kTerms + k] = p;
+    aug[l * 2 * kTerms + kTerms + l] = 1;
+  }
+  for (int col = 0; col < kTerms; ++col) {
+    int piv = col;
+    for (int r = col + 1; r < kTerms; ++r)
+      if (std::fabs(aug[r * 2 * kTerms + col]) > std::fabs(aug[piv * 2 * kTerms + col])) piv = r;
+    for (int k = 0; k < 2 * kTerms; ++k) std::swap(aug[col * 2 * kTerms + k], aug[piv * 2 * kTerms + k]);
+    const double inv = 1.0 / aug[col * 2 * kTerms + col];
+    for (int k = 0; k < 2 * kTerms; ++k) aug[col * 2 * kTerms + k] *= inv;
+    for (int r = 0; r < kTerms; ++r) {
+      if (r == col) continue;
+      const double f = aug[r * 2 * kTerms + col];
+      for (int k = 0; k < 2 * kTerms; ++k) aug[r * 2 * kTerms + k] -= f * aug[col * 2 * kTerms + k];
+    }
+  }
+  for (int k = 0; k < kTerms; ++k)
+    for (int l = 0; l < kTerms; ++l) m_vinv[k * kTerms + l] = aug[k * 2 * kTerms + kTerms + l];
+
+  reset(unit);
+}
+
+void ConeBuffer::reset(const Cone& cone) {
+  m_view.set(cone, m_n);
+  m_clip.set(m_view, 0.5 + kGuardPixels / m_n);
+  m_pixelScale = 0.5 * m_n / m_view.spread();
+  std::fill(m_bits.begin(), m_bits.end(), 0);
+  std::fill(m_rowFull.begin(), m_rowFull.end(), 0);
+  m_fullRows = 0;
+  m_any = false;
+}
+
+bool ConeBuffer::orSpan(int j, int i0, int i1) {
+  i0 = std::max(i0, m_discLo[j]);
+  i1 = std::min(i1, m_discHi[j]);
+  if (i0 >= i1 || m_rowFull[j]) return false;
+  uint64_t* row = &m_bits[size_t(j) * m_words];
+  const uint64_t* disc = &m_discBits[size_t(j) * m_words];
+  bool changed = false;
+  for (int w = i0 >> 6, wEnd = (i1 - 1) >> 6; w <= wEnd; ++w) {
+    const int a = std::max(i0 - w * 64, 0), b = std::min(i1 - w * 64, 64);
+    const uint64_t mask = (b - a == 64 ? ~uint64_t(0) : ((uint64_t(1) << (b - a)) - 1)) << a;
+    changed |= (row[w] | mask) != row[w];
+    row[w] |= mask;
+  }
+  if (!changed) return false;
+  m_any = true;
+  bool full = true;
+  for (int w = 0; w < m_words; ++w) full &= row[w] == disc[w];
+  if (full) {
+    m_rowFull[j] = 1;
+    ++m_fullRows;
+  }
+  return true;
+}
+
+bool ConeBuffer::fillAll() {
+  if (isFull()) return false;
+  m_bits = m_discBits;  // same size: no allocation
+  std::fill(m_rowFull.begin(), m_rowFull.end(), 1);
+  m_fullRows = m_n;
+  m_any = true;
+  return true;
+}
+
+bool ConeBuffer::drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c) {
+  TriangleSpans tri;
+  if (!tri.setup(a, b, c, m_n, m_n)) return false;
+  bool changed = false;
+  for (int j = tri.rowBegin(); j < tri.rowEnd(); ++j) {
+    if (m_rowFull[j]) continue;
+    int i0, i1;
+    tri.span(j, i0, i1);
+    changed |= orSpan(j, i0, i1);
+  }
+  return changed;
+}
+
+bool ConeBuffer::drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  if (isFull() || !isFinite(a) || !isFinite(b) || !isFinite(c)) return false;
+  ClipPolygon poly;
+  poly.v[0] = m_view.toLocal(a);
+  poly.v[1] = m_view.toLocal(b);
+  poly.v[2] = m_view.toLocal(c);
+  poly.count = 3;
+  // §4 Trivial reject / accept by outcodes, else clip in 3D before projecting (Figure 11).
+  const uint32_t c0 = m_clip.outcode(poly.v[0]), c1 = m_clip.outcode(poly.v[1]), c2 = m_clip.outcode(poly.v[2]);
+  if (c0 & c1 & c2) return false;
+  if ((c0 | c1 | c2) != 0 && m_clip.clip(poly, c0 | c1 | c2) < 3) return false;
+
+  // Project to pixel units and snap: u = (X + 0.5) N with X = x / (2 h z).
+  FixedPoint fp[ClipPolygon::kMaxVertices];
+  const double half = 0.5 * m_n;
+  for (int k = 0; k < poly.count; ++k) {
+    const Vec3d& q = poly.v[k];
+    const double s = m_pixelScale / q.z;
+    fp[k] = snapToFixed(half + q.x * s, half + q.y * s);
+  }
+  // A clipped polygon is drawn as a fan; fan edges are shared inside it, so the top-left rule keeps it
+  // watertight too.
+  bool changed = false;
+  for (int k = 1; k + 1 < poly.count; ++k) changed |= drawFixedTriangle(fp[0], fp[k], fp[k + 1]);
+  return changed;
+}
+
+bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
+  if (isFull() || !isFinite(center) || !(radius > 0) || !std::isfinite(radius)) return false;
+  const Vec3d m = m_view.toLocal(center);
+  const double r = radius;
+  if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
+  const double k = dot(m, m) - r * r;
+  if (k <= 0) return fillAll();  // apex inside the sphere: every direction is blocked
+
+  const double s = 2 * m_view.spread();
+  int j0 = 0, j1 = m_n;
+  if (m.z > r) {
+    // Rows whose plane through the apex (containing the local x axis) meets the sphere:
+    // (m.z^2 - r^2) s^2 Y^2 - 2 s m.y m.z Y + m.y^2 - r^2 <= 0.
+    const double A = (m.z * m.z - r * r) * s * s, B = -2 * s * m.y * m.z, C = m.y * m.y - r * r;
+    const double D = B * B - 4 * A * C;
+    if (D < 0) return false;
+    const double sq = std::sqrt(D);
+    spanOfInterval((-B - sq) / (2 * A), (-B + sq) / (2 * A), m_n, j0, j1);
+  }
+
+  // §4 Per row, direction w = (s X, s Y, 1) hits the sphere iff (w.m)^2 - k (w.w) >= 0 and w.m > 0:
+  // a quadratic in X (the true conic outline) and a linear condition choosing the front nappe.
+  bool changed = false;
+  const double alpha = s * m.x;
+  const double A = alpha * alpha - k * s * s;
+  for (int j = j0; j < j1; ++j) {
+    if (m_rowFull[j]) continue;
+    const double Y = m_view.pixelCenter(j);
+    const double beta = s * Y * m.y + m.z;
+    const double gamma = s * s * Y * Y + 1;
+    double lo[2], hi[2];
+    const int count = quadraticNonNegative(A, 2 * alpha * beta, beta * beta - k * gamma, lo, hi);
+    double llo = -INFINITY, lhi = INFINITY;  // alpha X + beta > 0
+    if (alpha > 0) llo = -beta / alpha;
+    else if (alpha < 0) lhi = -beta / alpha;
+    else if (!(beta > 0)) continue;
+    for (int c = 0; c < count; ++c) {
+      int i0, i1;
+      spanOfInterval(std::max(lo[c], llo), std::min(hi[c], lhi), m_n, i0, i1);
+      changed |= orSpan(j, i0, i1);
+    }
+  }
+  return changed;
+}
+
+bool ConeBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal) {
+  if (isFull() || !isFinite(point) || !isFinite(unitNormal)) return false;
+  const Vec3d p = m_view.toLocal(point);
+  Vec3d n = m_view.dirToLocal(unitNormal);
+  double s = -dot(n, p);  // signed distance of the apex from the plane (times |n|)
+  if (!(std::fabs(s) > 0)) return false;  // through the apex: a line, no area
+  if (s < 0) {
+    n = {-n.x, -n.y, -n.z};
+    s = -s;
+  }
+  // §4 A direction w = (2hX, 2hY, 1) meets the plane at depth lambda = s / L, L = -n.w, so
+  // zNear <= lambda <= zFar is the strip s / zFar <= L <= s / zNear, linear in (X, Y).
+  const double lo = std::isfinite(m_view.zFar()) ? s / m_view.zFar() : 0.0;
+  const double hi = s / m_view.zNear();
+  if (!(lo <= hi)) return false;
+  const double twoH = 2 * m_view.spread();
+  const double a = -twoH * n.x;
+  bool changed = false;
+  for (int j = 0; j < m_n; ++j) {
+    if (m_rowFull[j]) continue;
+    const double b = -(twoH * n.y * m_view.pixelCenter(j) + n.z);
+    double xlo, xhi;
+    if (a > 0) {
+      xlo = (lo - b) / a;
+      xhi = (hi - b) / a;
+    } else if (a < 0) {
+      xlo = (hi - b) / a;
+      xhi = (lo - b) / a;
+    } else {
+      if (!(b >= lo && b <= hi)) continue;
+      xlo = -INFINITY;
+      xhi = INFINITY;
+    }
+    int i0, i1;
+    spanOfInterval(xlo, xhi, m_n, i0, i1);
+    changed |= orSpan(j, i0, i1);
+  }
+  return changed;
+}
+
+int ConeBuffer::coveredPixels() const {
+  int count = 0;
+  for (uint64_t w : m_bits) count += std::popcount(w);
+  return count;
+}
+
+double ConeBuffer::blockedFraction() const {
+  if (!m_any) return 0.0;
+  if (isFull()) return 1.0;
+  const double h = m_view.spread();
+  if (!(h <= kPolynomialMaxSpread)) return blockedFractionExact();
+
+  // §4 Solid-angle weights. With X' = 2X, Y' = 2Y and u' = X'^2 + Y'^2 in [0, 1], a light pixel's solid
+  // angle is (2h/N)^2 f(u'), f(u') = (1 + h^2 u')^(-3/2). Per cone, f is interpolated at Chebyshev nodes by
+  // a degree-5 polynomial sum_k c_k u'^k. Then sum over covered pixels = sum_k c_k S_k with
+  // S_k = sum_covered u'^k, which per row expands binomially into column sums of X'^(2m): differences of
+  // prefix tables over the runs of covered bits. The constant (2h/N)^2 cancels in the ratio.
+  std::array<double, kTerms> fv, c{};
+  for (int l = 0; l < kTerms; ++l) fv[l] = weightOf(h * h, m_nodes[l]);
+  for (int k = 0; k < kTerms; ++k)
+    for (int l = 0; l < kTerms; ++l) c[k] += m_vinv[k * kTerms + l] * fv[l];
+
+  std::array<double, kTerms> S{};
+  for (int j = 0; j < m_n; ++j) {
+    const uint64_t* row = &m_bits[size_t(j) * m_words];
+    std::array<double, kTerms> q{};
+    bool any = false;
+    for (int w = 0; w < m_words; ++w) {
+      uint64_t x = row[w];
+      while (x) {
+        const int lo = std::countr_zero(x);
+        const uint64_t y = ~(x >> lo);
+        const int len = y == 0 ? 64 - lo : std::countr_zero(y);
+        const double* p0 = &m_prefix[size_t(w * 64 + lo) * kTerms];
+        const double* p1 = &m_prefix[size_t(w * 64 + lo + len) * kTerms];
+        for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
+        x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
+        any = true;
+      }
+    }
+    if (!any) continue;
+    std::array<double, kTerms> yp;
+    yp[0] = 1;
+    for (int k = 1; k < kTerms; ++k) yp[k] = yp[k - 1] * m_rowY2[j];
+    for (int k = 0; k < kTerms; ++k) {
+      double acc = 0;
+      for (int m = 0; m <= k; ++m) acc += kBinomial[k][m] * yp[k - m] * q[m];
+      S[k] += acc;
+    }
+  }
+  double num = 0, den = 0;
+  for (int k = 0; k < kTerms; ++k) {
+    num += c[k] * S[k];
+    den += c[k] * m_discMoments[k];
+  }
+  return std::clamp(num / den, 0.0, 1.0);
+}
+
+double ConeBuffer::blockedFractionExact() const {
+  if (!m_any) return 0.0;
+  if (isFull()) return 1.0;
+  const double h2 = m_view.spread() * m_view.spread();
+  double num = 0, den = 0;
+  for (int j = 0; j < m_n; ++j)
+    for (int i = m_discLo[j]; i < m_discHi[j]; ++i) {
+      const double wgt = weightOf(h2, 4 * m_view.pixelCenter(i) * m_view.pixelCenter(i) + m_rowY2[j]);
+      den += wgt;
+      if (isCovered(i, j)) num += wgt;
+    }
+  return std::clamp(num / den, 0.0, 1.0);
+}
+
+}  // namespace ct

@@ -1,0 +1,105 @@
+// The shadow cone buffer (paper §4): a small scan-line renderer in the cone's-eye view whose
+// solid-angle-weighted covered fraction is the blocked fraction of a sphere light.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "cone/clip.h"
+#include "cone/cone.h"
+#include "cone/cone_view.h"
+#include "cone/raster.h"
+#include "core/math.h"
+
+namespace ct {
+
+/// Coverage buffer of one cone. One instance per thread, reused for every cone (reset allocates nothing).
+///
+/// Pixels are point-sampled at their centres; a pixel belongs to the light when its centre lies in the
+/// disc of radius 0.5 (see ConeView). Coverage is one bit per pixel, ceil(N/64) 64-bit words per row;
+/// every draw ORs spans into it, clamped to the light's disc, so drawing order never matters.
+/// blockedFraction() weighs covered pixels by their solid angle: exactly 0 when nothing is covered and
+/// exactly 1 when every light pixel is.
+class ConeBuffer {
+ public:
+  static constexpr int kMinResolution = 4;
+  static constexpr int kMaxResolution = 256;
+  /// Degree of the per-cone polynomial that approximates the solid-angle weight (see blockedFraction).
+  static constexpr int kWeightDegree = 5;
+  /// Cones wider than this spread (h = tan(half-angle) > 1, i.e. > 45 deg) sum exact per-pixel weights.
+  static constexpr double kPolynomialMaxSpread = 1.0;
+  /// Guard band of the triangle clipper, in pixels outside the buffer on every side.
+  static constexpr double kGuardPixels = 1.0;
+
+  /// N x N buffer, N in [4, 256] (clamped). Allocates once.
+  explicit ConeBuffer(int resolution = 64);
+
+  int resolution() const { return m_n; }
+
+  /// New cone (spread > 0, tMax > tMin): view set up, coverage cleared; no allocation.
+  void reset(const Cone& cone);
+
+  /// Draws a triangle (world space, either winding). Clipped in 3D against the near plane
+  /// z = zNear, the far plane z = tMax and a guard band, then scan-converted watertight (top-left rule).
+  /// Returns true when it covered at least one new light pixel.
+  bool drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c);
+  /// Draws a sphere by its exact projected outline (a conic, solved per row). If the apex lies inside
+  /// the sphere the whole light is covered. Spheres wholly nearer than zNear or farther than tMax draw
+  /// nothing; a sphere straddling the far plane is drawn whole (conservative). Returns true on new coverage.
+  bool drawSphere(const Vec3& center, float radius);
+  /// Draws the infinite plane through `point` with unit normal `unitNormal` (either orientation): the
+  /// directions whose hit depth lies in [zNear, tMax], a strip between two parallel lines of the view.
+  /// A plane through the apex covers nothing (it projects to a line). Returns true on new coverage.
+  bool drawPlane(const Vec3& point, const Vec3& unitNormal);
+
+  /// Every light pixel is covered: nothing drawn later can change the result.
+  bool isFull() const { return m_fullRows == m_n; }
+  /// True when no pixel is covered.
+  bool isEmpty() const { return !m_any; }
+  /// Solid-angle weighted covered fraction of the light, in [0, 1].
+  double blockedFraction() const;
+  double visibleFraction() const { return 1.0 - blockedFraction(); }
+  /// The same with exact per-pixel weights (slow; reference for tests, and the path for wide cones).
+  double blockedFractionExact() const;
+  /// Unweighted fraction coveredPixels / lightPixels.
+  double coveredPixelFraction() const { return double(coveredPixels()) / double(m_lightPixels); }
+
+  int coveredPixels() const;
+  int lightPixels() const { return m_lightPixels; }
+  /// Coverage of pixel (i, j): column i, row j, j = 0 is the bottom row (most negative local y, see ConeView).
+  bool isCovered(int i, int j) const {
+    return (m_bits[size_t(j) * m_words + (i >> 6)] >> (i & 63)) & 1u;
+  }
+  /// Light pixels of row j: the span [discBegin(j), discEnd(j)).
+  int discBegin(int j) const { return m_discLo[j]; }
+  int discEnd(int j) const { return m_discHi[j]; }
+  const ConeView& view() const { return m_view; }
+
+ private:
+  /// ORs the span [i0, i1) of row j (clamped to the light's disc); true when a bit changed.
+  bool orSpan(int j, int i0, int i1);
+  bool fillAll();
+  bool drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
+
+  static constexpr int kTerms = kWeightDegree + 1;
+  int m_n = 0, m_words = 1;
+  ConeView m_view;
+  ConeClipVolume m_clip;
+  std::vector<uint64_t> m_bits;      ///< coverage, m_words per row
+  std::vector<uint64_t> m_discBits;  ///< light pixels, m_words per row
+  std::vector<int> m_discLo, m_discHi;
+  std::vector<uint8_t> m_rowFull;
+  int m_fullRows = 0, m_lightPixels = 0;
+  bool m_any = false;
+  double m_pixelScale = 1;  ///< N / (2h): local x/z -> pixel units
+  // Weights (see blockedFraction): prefix sums over columns of X'^(2m), X' = 2X, m = 0..kWeightDegree;
+  // powers of Y'^2 per row; light-disc moments sum u'^k; inverse Vandermonde of the Chebyshev nodes.
+  std::vector<double> m_prefix;      ///< (N + 1) * kTerms, [i * kTerms + m]
+  std::vector<double> m_rowY2;       ///< Y'^2 per row
+  std::array<double, kTerms> m_discMoments{};
+  std::array<double, kTerms * kTerms> m_vinv{};
+  std::array<double, kTerms> m_nodes{};
+};
+
+}  // namespace ct

@@ -1,0 +1,550 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <vector>
+
+#include "cone/cone_buffer.h"
+#include "core/rng.h"
+
+using namespace ct;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------
+// Exact references.
+
+/// Solid angle of the overlap of two spherical caps (half-angles alpha, beta, axes gamma apart), by a
+/// 1D integral over the polar angle theta of the first cap whose azimuthal extent inside the second cap is
+/// closed-form: cos(angle to b) = cos(theta) cos(gamma) + sin(theta) sin(gamma) cos(phi) >= cos(beta).
+double capOverlapReference(double alpha, double beta, double gamma) {
+  const int steps = 20000;
+  double sum = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double th = alpha * (k + 0.5) / steps;
+    double arc;
+    if (std::sin(gamma) < 1e-12) {
+      arc = th <= beta ? 2 * kPiD : 0;
+    } else {
+      const double c = (std::cos(beta) - std::cos(th) * std::cos(gamma)) / (std::sin(th) * std::sin(gamma));
+      arc = c <= -1 ? 2 * kPiD : (c >= 1 ? 0 : 2 * std::acos(c));
+    }
+    sum += std::sin(th) * arc;
+  }
+  return sum * alpha / steps;
+}
+
+double capSolidAngle(double alpha) { return 2 * kPiD * (1 - std::cos(alpha)); }
+
+/// Exact visible fraction of the sphere light (c, R) from x behind the spherical occluders (o_k, r_k), whose
+/// caps are assumed pairwise disjoint and nearer than the light.
+double exactVisible(const Vec3& x, const Vec3& c, float R, const std::vector<std::pair<Vec3, float>>& occ) {
+  const Vec3 vl = c - x;
+  const double dl = length(vl), alpha = std::asin(R / dl);
+  double blocked = 0;
+  for (const auto& [o, r] : occ) {
+    const Vec3 vo = o - x;
+    const double dOcc = length(vo);
+    const double beta = std::asin(r / dOcc);
+    const double cg = std::clamp(double(dot(vl, vo)) / (dl * dOcc), -1.0, 1.0);
+    blocked += capOverlapReference(alpha, beta, std::acos(cg));
+  }
+  return 1 - blocked / capSolidAngle(alpha);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Meshes with shared vertices.
+
+struct Mesh {
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> tri;
+};
+
+Mesh icosphere(const Vec3& centre, float radius, int levels) {
+  const float t = (1 + std::sqrt(5.0f)) / 2;
+  std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : v) p = normalize(p);
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back(normalize(v[a] + v[b]));
+      return mid[key] = int(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> g;
+    for (const auto& tr : f) {
+      const int a = midpoint(tr[0], tr[1]), b = midpoint(tr[1], tr[2]), c = midpoint(tr[2], tr[0]);
+      g.push_back({tr[0], a, c});
+      g.push_back({tr[1], b, a});
+      g.push_back({tr[2], c, b});
+      g.push_back({a, b, c});
+    }
+    f = std::move(g);
+  }
+  Mesh m;
+  for (const auto& p : v) m.v.push_back(centre + p * radius);
+  m.tri = std::move(f);
+  return m;
+}
+
+void drawMesh(ConeBuffer& buf, const Mesh& m, int skip = -1) {
+  for (size_t k = 0; k < m.tri.size(); ++k)
+    if (int(k) != skip) buf.drawTriangle(m.v[m.tri[k][0]], m.v[m.tri[k][1]], m.v[m.tri[k][2]]);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Per-pixel ray casting in the cone frame: the ray through a pixel centre is lambda * w, w = (2hX, 2hY, 1),
+// so lambda is the axial depth.
+
+bool rayHitsTriangle(const Vec3d& w, const Vec3d& a, const Vec3d& b, const Vec3d& c, double zNear, double zFar) {
+  auto sub = [](const Vec3d& p, const Vec3d& q) { return Vec3d{p.x - q.x, p.y - q.y, p.z - q.z}; };
+  auto crs = [](const Vec3d& p, const Vec3d& q) {
+    return Vec3d{p.y * q.z - p.z * q.y, p.z * q.x - p.x * q.z, p.x * q.y - p.y * q.x};
+  };
+  const Vec3d e1 = sub(b, a), e2 = sub(c, a), pv = crs(w, e2);
+  const double det = dot(e1, pv);
+  if (det == 0) return false;
+  const Vec3d tv{-a.x, -a.y, -a.z};
+  const double u = dot(tv, pv) / det;
+  if (u < 0 || u > 1) return false;
+  const Vec3d qv = crs(tv, e1);
+  const double v = dot(w, qv) / det;
+  if (v < 0 || u + v > 1) return false;
+  const double t = dot(e2, qv) / det;
+  return t >= zNear && t <= zFar;
+}
+
+int countMismatches(const ConeBuffer& buf, const std::function<bool(const Vec3d& w)>& reference) {
+  int bad = 0;
+  const int n = buf.resolution();
+  for (int j = 0; j < n; ++j)
+    for (int i = buf.discBegin(j); i < buf.discEnd(j); ++i)
+      bad += buf.isCovered(i, j) != reference(buf.view().pixelDirection(i, j));
+  return bad;
+}
+
+Vec3 randomUnit(Rng& rng) {
+  for (;;) {
+    const Vec3 v{2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1};
+    const float l = length(v);
+    if (l > 0.1f && l <= 1) return v / l;
+  }
+}
+
+Cone randomCone(Rng& rng) {
+  Cone k;
+  k.origin = {4 * rng.nextFloat() - 2, 4 * rng.nextFloat() - 2, 4 * rng.nextFloat() - 2};
+  k.axis = randomUnit(rng);
+  k.spread = 0.05f + 0.9f * rng.nextFloat();
+  k.tMax = 1 + 4 * rng.nextFloat();
+  return k;
+}
+
+// Scene of the sphere-occluder tests: light (0, 4, 0) radius 1, occluder (0, 1.6, 0) radius 0.65, shading
+// points on y = 0 over [-2, 2]^2 (lit at the corners, penumbra, umbra at the centre).
+const Vec3 kLight{0, 4, 0};
+constexpr float kLightR = 1.0f;
+const Vec3 kOcc{0, 1.6f, 0};
+constexpr float kOccR = 0.65f;
+
+std::vector<Vec3> gridPoints(int n) {
+  std::vector<Vec3> pts;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) pts.push_back({-2.0f + 4.0f * a / (n - 1), 0, -2.0f + 4.0f * b / (n - 1)});
+  return pts;
+}
+
+struct ErrorStats {
+  double mean = 0, max = 0;
+};
+
+ErrorStats sphereOccluderErrors(int resolution, const std::vector<Vec3>& pts, const std::vector<double>& exact,
+                                const Mesh* mesh = nullptr) {
+  ConeBuffer buf(resolution);
+  ErrorStats e;
+  for (size_t k = 0; k < pts.size(); ++k) {
+    buf.reset(Cone::toSphere(pts[k], kLight, kLightR));
+    if (mesh) drawMesh(buf, *mesh);
+    else buf.drawSphere(kOcc, kOccR);
+    const double err = std::fabs(buf.visibleFraction() - exact[k]);
+    e.mean += err / pts.size();
+    e.max = std::max(e.max, err);
+  }
+  return e;
+}
+
+std::vector<double> exactGrid(const std::vector<Vec3>& pts) {
+  std::vector<double> ex;
+  for (const Vec3& p : pts) ex.push_back(exactVisible(p, kLight, kLightR, {{kOcc, kOccR}}));
+  return ex;
+}
+
+}  // namespace
+
+TEST(ConeBuffer, CapOverlapReferenceIsRight) {
+  // Concentric caps: the smaller cap; disjoint caps: zero; a half-plane-like check by symmetry.
+  EXPECT_NEAR(capOverlapReference(0.3, 0.2, 0), capSolidAngle(0.2), 1e-5);  // a step: midpoint error
+  EXPECT_NEAR(capOverlapReference(0.3, 0.2, 0.51), 0, 1e-12);
+  EXPECT_NEAR(capOverlapReference(0.3, kPiD / 2, kPiD / 2), capSolidAngle(0.3) / 2, 1e-5);
+}
+
+TEST(ConeBuffer, EmptyIsExactlyZeroAndFullIsExactlyOne) {
+  ConeBuffer buf(64);
+  buf.reset(Cone::toSphere({0, 0, 0}, {0, 0, 5}, 1));
+  EXPECT_EQ(buf.blockedFraction(), 0.0);
+  EXPECT_EQ(buf.visibleFraction(), 1.0);
+  EXPECT_FALSE(buf.isFull());
+  EXPECT_TRUE(buf.drawTriangle({-100, -100, 2}, {100, -100, 2}, {0, 100, 2}));
+  EXPECT_TRUE(buf.isFull());
+  EXPECT_EQ(buf.blockedFraction(), 1.0);
+  EXPECT_EQ(buf.visibleFraction(), 0.0);
+  EXPECT_EQ(buf.coveredPixels(), buf.lightPixels());
+  EXPECT_FALSE(buf.drawSphere({0, 0, 3}, 0.5f));  // full: nothing changes
+  buf.reset(Cone::toSphere({0, 0, 0}, {0, 0, 5}, 1));
+  EXPECT_EQ(buf.coveredPixels(), 0);
+  EXPECT_EQ(buf.blockedFraction(), 0.0);
+}
+
+TEST(ConeBuffer, SphereOccluderMatchesExactCapOverlap) {
+  const auto pts = gridPoints(11);
+  const auto exact = exactGrid(pts);
+  int lit = 0, umbra = 0;
+  for (double v : exact) {
+    lit += v > 0.999;
+    umbra += v < 0.001;
+  }
+  ASSERT_GT(lit, 3);  // the grid spans lit, penumbra and umbra
+  ASSERT_GT(umbra, 3);
+  const ErrorStats e64 = sphereOccluderErrors(64, pts, exact), e128 = sphereOccluderErrors(128, pts, exact);
+  std::printf("sphere occluder |visible - exact|: N=64 mean %.5f max %.5f, N=128 mean %.5f max %.5f\n", e64.mean,
+              e64.max, e128.mean, e128.max);
+  // Tolerances (measured: N=64 mean 4.9e-4 max 2.0e-3; N=128 mean 1.7e-4 max 6.5e-4).
+  EXPECT_LT(e64.mean, 0.0012);
+  EXPECT_LT(e64.max, 0.004);
+  EXPECT_LT(e128.mean, 0.0005);
+  EXPECT_LT(e128.max, 0.0015);
+}
+
+TEST(ConeBuffer, ErrorFallsAsTheBufferGrows) {
+  const auto pts = gridPoints(15);
+  const auto exact = exactGrid(pts);
+  double prev = 1;
+  for (int n : {16, 32, 64, 128}) {
+    const ErrorStats e = sphereOccluderErrors(n, pts, exact);
+    std::printf("N=%3d mean abs error %.5f max %.5f\n", n, e.mean, e.max);
+    EXPECT_LT(e.mean, 0.75 * prev) << "N = " << n;
+    prev = e.mean;
+  }
+}
+
+TEST(ConeBuffer, TessellatedSphereMatchesExact) {
+  const Mesh ico = icosphere(kOcc, kOccR, 4);
+  ASSERT_GE(ico.tri.size(), 5000u);
+  const auto pts = gridPoints(7);
+  const auto exact = exactGrid(pts);
+  const ErrorStats e = sphereOccluderErrors(64, pts, exact, &ico);
+  std::printf("icosphere (%zu triangles) N=64: mean %.5f max %.5f\n", ico.tri.size(), e.mean, e.max);
+  EXPECT_LT(e.mean, 0.0012);  // measured 4.5e-4
+  EXPECT_LT(e.max, 0.004);    // measured 2.1e-3
+}
+
+TEST(ConeBuffer, TwoDisjointOccludersAddUp) {
+  const Vec3 x{0, 0, 0}, light{0, 5, 0};
+  const float R = 1.2f;
+  const std::vector<std::pair<Vec3, float>> occ = {{{-0.35f, 2, 0.05f}, 0.25f}, {{0.3f, 2.5f, -0.1f}, 0.2f}};
+  const double exact = exactVisible(x, light, R, occ);
+  ASSERT_LT(exact, 0.8);
+  const Mesh m0 = icosphere(occ[0].first, occ[0].second, 3), m1 = icosphere(occ[1].first, occ[1].second, 3);
+  for (int n : {64, 128}) {
+    ConeBuffer buf(n);
+    buf.reset(Cone::toSphere(x, light, R));
+    buf.drawSphere(occ[0].first, occ[0].second);
+    buf.drawSphere(occ[1].first, occ[1].second);
+    EXPECT_NEAR(buf.visibleFraction(), exact, n == 64 ? 0.006 : 0.003) << "spheres, N = " << n;
+    buf.reset(Cone::toSphere(x, light, R));
+    drawMesh(buf, m0);
+    drawMesh(buf, m1);
+    EXPECT_NEAR(buf.visibleFraction(), exact, n == 64 ? 0.008 : 0.004) << "meshes, N = " << n;
+  }
+}
+
+TEST(ConeBuffer, WatertightMeshCoversEveryLightPixelExactlyOnce) {
+  // A cone with an exactly representable projection: apex 0, axis +z, h = 1/4, mesh near z = 2, where the
+  // normalised image coordinate is X = x / (2 h z) = x; vertices on pixel centres land exactly on them.
+  const int n = 64;
+  Cone cone;
+  cone.axis = {0, 0, 1};
+  cone.spread = 0.25f;
+  cone.tMax = 10;
+  for (int variant = 0; variant < 2; ++variant) {
+    Rng rng(100 + variant);
+    const int cells = 24;
+    Mesh mesh;
+    for (int b = 0; b <= cells; ++b)
+      for (int a = 0; a <= cells; ++a) {
+        // Grid on the centres of every third pixel from -4 to 68; the interior jittered by up to half a
+        // pixel in half of the vertices, the others stay exactly on pixel centres.
+        float x = ((-4 + 3 * a) + 0.5f) / n - 0.5f, y = ((-4 + 3 * b) + 0.5f) / n - 0.5f, z = 2;
+        const bool border = a == 0 || b == 0 || a == cells || b == cells;
+        if (!border && rng.nextU32() % 2) {
+          x += (rng.nextFloat() - 0.5f) / n;
+          y += (rng.nextFloat() - 0.5f) / n;
+        }
+        if (variant == 1) {  // tilted and wavy in depth: general perspective, same image-space grid
+          const float zz = 2 + 0.5f * x + 0.3f * y + 0.05f * std::sin(17 * x);
+          x *= zz / 2;
+          y *= zz / 2;
+          z = zz;
+        }
+        mesh.v.push_back({x, y, z});
+      }
+    for (int b = 0; b < cells; ++b)
+      for (int a = 0; a < cells; ++a) {
+        const int i00 = b * (cells + 1) + a, i10 = i00 + 1, i01 = i00 + cells + 1, i11 = i01 + 1;
+        if ((a + b) % 2) {
+          mesh.tri.push_back({i00, i10, i11});
+          mesh.tri.push_back({i00, i11, i01});
+        } else {
+          mesh.tri.push_back({i10, i01, i00});  // the other diagonal, clockwise
+          mesh.tri.push_back({i10, i11, i01});
+        }
+      }
+    ASSERT_GE(mesh.tri.size(), 1000u);
+
+    // Each triangle alone, counting per pixel.
+    ConeBuffer buf(n);
+    std::vector<int> count(n * n, 0);
+    std::vector<int> own(mesh.tri.size(), 0);
+    for (size_t k = 0; k < mesh.tri.size(); ++k) {
+      buf.reset(cone);
+      drawMesh(buf, {mesh.v, {mesh.tri[k]}});
+      own[k] = buf.coveredPixels();
+      for (int j = 0; j < n; ++j)
+        for (int i = buf.discBegin(j); i < buf.discEnd(j); ++i) count[j * n + i] += buf.isCovered(i, j);
+    }
+    for (int j = 0; j < n; ++j)
+      for (int i = buf.discBegin(j); i < buf.discEnd(j); ++i)
+        ASSERT_EQ(count[j * n + i], 1) << "variant " << variant << " pixel " << i << "," << j;
+
+    // All together: exactly zero visible.
+    buf.reset(cone);
+    drawMesh(buf, mesh);
+    EXPECT_TRUE(buf.isFull());
+    EXPECT_EQ(buf.visibleFraction(), 0.0);
+
+    // One triangle removed: exactly its own share.
+    const int removed = 2 * ((cells / 2) * cells + cells / 2) + 1;  // a triangle near the light's centre
+    ASSERT_GT(own[removed], 0);
+    buf.reset(cone);
+    drawMesh(buf, {mesh.v, {mesh.tri[removed]}});
+    const double share = buf.blockedFraction();
+    const int sharePixels = buf.coveredPixels();
+    buf.reset(cone);
+    drawMesh(buf, mesh, removed);
+    EXPECT_EQ(buf.coveredPixels(), buf.lightPixels() - sharePixels);
+    EXPECT_NEAR(buf.visibleFraction(), share, 1e-12);
+  }
+}
+
+TEST(ConeBuffer, GroundQuadMatchesInfinitePlaneIncludingThroughTheApex) {
+  // Figure 11: a shading point just above a ground quad that extends behind it, the light low on the
+  // horizon; the quad passes under and behind the apex and must give the half-plane's coverage.
+  const Vec3 light{5, 0.3f, 1};
+  for (float height : {0.01f, 0.2f, 1e-3f}) {
+    for (int n : {32, 64}) {
+      const Vec3 x{0.3f, height, -0.2f};
+      ConeBuffer quad(n), plane(n);
+      const Cone cone = Cone::toSphere(x, light, 1);
+      quad.reset(cone);
+      plane.reset(cone);
+      const Vec3 q00{-100, 0, -100}, q10{100, 0, -100}, q11{100, 0, 100}, q01{-100, 0, 100};
+      quad.drawTriangle(q00, q10, q11);
+      quad.drawTriangle(q00, q11, q01);
+      plane.drawPlane({0, 0, 0}, {0, 1, 0});
+      int differ = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) differ += quad.isCovered(i, j) != plane.isCovered(i, j);
+      EXPECT_LE(differ, 1) << "height " << height << " N " << n;
+      EXPECT_NEAR(quad.visibleFraction(), plane.visibleFraction(), 1.5 / plane.lightPixels());
+      // Roughly the part of the light below the horizon is blocked (the light's centre is 3.4 degrees up,
+      // its radius 11.3 degrees).
+      EXPECT_GT(plane.blockedFraction(), 0.15);
+      EXPECT_LT(plane.blockedFraction(), 0.45);
+      // And both agree with per-pixel ray casting against the quad.
+      const ConeView& v = quad.view();
+      const Vec3d a = v.toLocal(q00), b = v.toLocal(q10), c = v.toLocal(q11), d = v.toLocal(q01);
+      EXPECT_LE(countMismatches(quad, [&](const Vec3d& w) {
+                  return rayHitsTriangle(w, a, b, c, v.zNear(), v.zFar()) ||
+                         rayHitsTriangle(w, a, c, d, v.zNear(), v.zFar());
+                }),
+                1);
+    }
+  }
+  // Exactly through the apex: the plane projects to a line and covers (next to) nothing.
+  ConeBuffer quad(64), plane(64);
+  const Cone cone = Cone::toSphere({0, 0, 0}, light, 1);
+  quad.reset(cone);
+  plane.reset(cone);
+  quad.drawTriangle({-100, 0, -100}, {100, 0, -100}, {100, 0, 100});
+  quad.drawTriangle({-100, 0, -100}, {100, 0, 100}, {-100, 0, 100});
+  EXPECT_FALSE(plane.drawPlane({0, 0, 0}, {0, 1, 0}));
+  EXPECT_LE(quad.coveredPixels(), 64);
+  EXPECT_LT(quad.blockedFraction(), 0.02);
+}
+
+TEST(ConeBuffer, RandomTrianglesMatchPerPixelRayCasting) {
+  Rng rng(21);
+  int mismatches = 0, covered = 0, crossingNear = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Cone cone = randomCone(rng);
+    ConeBuffer buf(trial % 2 ? 64 : 100);  // 100: two words per row
+    buf.reset(cone);
+    const Frame f = Frame::fromZ(cone.axis);
+    // Triangles around the cone, some straddling the apex plane, some huge, some beyond tMax.
+    const float scale = trial % 10 == 0 ? 1000.0f : 1.5f;
+    Vec3 p[3];
+    for (auto& q : p) {
+      const float t = -1 + (cone.tMax + 2) * rng.nextFloat();
+      q = cone.origin + cone.axis * t +
+          (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1)) * (scale * cone.spread * (0.3f + t));
+    }
+    buf.drawTriangle(p[0], p[1], p[2]);
+    const ConeView& v = buf.view();
+    const Vec3d a = v.toLocal(p[0]), b = v.toLocal(p[1]), c = v.toLocal(p[2]);
+    crossingNear += (a.z < 0) + (b.z < 0) + (c.z < 0) == 1 || (a.z < 0) + (b.z < 0) + (c.z < 0) == 2;
+    mismatches += countMismatches(buf, [&](const Vec3d& w) { return rayHitsTriangle(w, a, b, c, v.zNear(), v.zFar()); });
+    covered += buf.coveredPixels();
+  }
+  EXPECT_GT(crossingNear, 50);
+  EXPECT_GT(covered, 100000);
+  EXPECT_LE(mismatches, 3);  // only pixel centres within 2^-16 pixel of an edge may differ
+}
+
+TEST(ConeBuffer, RandomSpheresMatchPerPixelRayCasting) {
+  Rng rng(23);
+  int mismatches = 0, covered = 0, wide = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Cone cone = randomCone(rng);
+    cone.tMax = 1000;
+    ConeBuffer buf(64);
+    buf.reset(cone);
+    const Frame f = Frame::fromZ(cone.axis);
+    // Centres near the cone, radii up to close to the apex distance (hyperbolic outlines when the sphere
+    // reaches behind the apex plane).
+    const float t = -0.5f + 3 * rng.nextFloat();
+    const Vec3 c = cone.origin + cone.axis * t +
+                   (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1)) * (2 * cone.spread * std::fabs(t));
+    const float dist = length(c - cone.origin);
+    const float r = dist * (trial % 4 == 0 ? 0.9f + 0.099f * rng.nextFloat() : 0.8f * rng.nextFloat());
+    buf.drawSphere(c, r);
+    const Vec3d m = buf.view().toLocal(c);
+    wide += m.z < r;
+    mismatches += countMismatches(buf, [&](const Vec3d& w) {
+      const double b = dot(w, m), ww = dot(w, w), k = dot(m, m) - double(r) * r;
+      return b > 0 && b * b - k * ww >= 0;
+    });
+    covered += buf.coveredPixels();
+  }
+  EXPECT_GT(wide, 20);
+  EXPECT_GT(covered, 50000);
+  EXPECT_LE(mismatches, 2);
+}
+
+TEST(ConeBuffer, RandomPlanesMatchPerPixelRayCasting) {
+  Rng rng(29);
+  int mismatches = 0, covered = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Cone cone = randomCone(rng);
+    ConeBuffer buf(64);
+    buf.reset(cone);
+    const Vec3 p = cone.origin + cone.axis * (cone.tMax * (1.2f * rng.nextFloat() - 0.1f)) + randomUnit(rng) * 0.3f;
+    const Vec3 nrm = randomUnit(rng);
+    buf.drawPlane(p, nrm);
+    const ConeView& v = buf.view();
+    const Vec3d pl = v.toLocal(p), nl = v.dirToLocal(nrm);
+    mismatches += countMismatches(buf, [&](const Vec3d& w) {
+      const double lambda = dot(nl, pl) / dot(nl, w);
+      return lambda >= v.zNear() && lambda <= v.zFar();
+    });
+    covered += buf.coveredPixels();
+  }
+  EXPECT_GT(covered, 50000);
+  EXPECT_LE(mismatches, 2);
+}
+
+TEST(ConeBuffer, TrianglesThatMustDrawNothing) {
+  ConeBuffer buf(64);
+  Cone cone;
+  cone.axis = {0, 0, 1};
+  cone.spread = 0.3f;
+  cone.tMax = 5;
+  buf.reset(cone);
+  EXPECT_FALSE(buf.drawTriangle({-10, -10, -1}, {10, -10, -1}, {0, 10, -1}));    // wholly behind the apex
+  EXPECT_FALSE(buf.drawTriangle({-10, -10, 6}, {10, -10, 6}, {0, 10, 7}));       // beyond tMax
+  EXPECT_FALSE(buf.drawTriangle({-1, -1, 2}, {1, 1, 2}, {2, 2, 2}));             // collinear
+  EXPECT_FALSE(buf.drawTriangle({0.1f, 0, 2}, {0.1f, 0, 2}, {0.1f, 0, 2}));      // a point
+  EXPECT_FALSE(buf.drawTriangle({0, 0, 1}, {0, 0, 3}, {0, 0.0f, 4}));           // along the axis: a point
+  EXPECT_FALSE(buf.drawTriangle({NAN, 0, 2}, {1, 0, 2}, {0, 1, 2}));             // NaN input
+  EXPECT_FALSE(buf.drawTriangle({INFINITY, 0, 2}, {1, 0, 2}, {0, 1, 2}));
+  EXPECT_FALSE(buf.drawTriangle({5, 5, 2}, {6, 5, 2}, {5, 6, 2}));               // outside the view
+  EXPECT_EQ(buf.coveredPixels(), 0);
+  EXPECT_EQ(buf.blockedFraction(), 0.0);
+  // Huge triangle through the apex region, partly behind: covers the upper half-plane y > 0 at z >= zNear.
+  EXPECT_TRUE(buf.drawTriangle({-1e6f, 1e-3f, -1e6f}, {1e6f, 1e-3f, -1e6f}, {0, 1e-3f, 1e6f}));
+  EXPECT_GT(buf.blockedFraction(), 0.3);
+  EXPECT_LT(buf.blockedFraction(), 0.7);
+  // Crossing the far plane: only the part nearer than tMax.
+  buf.reset(cone);
+  EXPECT_TRUE(buf.drawTriangle({-10, -1, 4}, {10, -1, 4}, {0, 1, 6}));
+  EXPECT_FALSE(buf.isFull());
+  EXPECT_TRUE(std::isfinite(buf.blockedFraction()));
+}
+
+TEST(ConeBuffer, SpheresNearAndFar) {
+  ConeBuffer buf(64);
+  Cone cone;
+  cone.axis = {0, 0, 1};
+  cone.spread = 0.3f;
+  cone.tMax = 5;
+  buf.reset(cone);
+  EXPECT_TRUE(buf.drawSphere({0.2f, 0, 0}, 0.5f));  // apex inside
+  EXPECT_TRUE(buf.isFull());
+  buf.reset(cone);
+  EXPECT_FALSE(buf.drawSphere({0, 0, 6}, 0.5f));   // wholly beyond tMax
+  EXPECT_FALSE(buf.drawSphere({0, 0, -2}, 0.5f));  // behind the apex
+  EXPECT_FALSE(buf.drawSphere({3, 0, 2}, 0.5f));   // beside the cone
+  EXPECT_FALSE(buf.drawSphere({0, 0, 2}, 0));      // zero radius
+  EXPECT_FALSE(buf.drawSphere({0, 0, 2}, NAN));
+  EXPECT_EQ(buf.coveredPixels(), 0);
+  // A sphere on the axis at distance d with radius r covers the cap of half-angle asin(r / d).
+  EXPECT_TRUE(buf.drawSphere({0, 0, 2}, 0.3f));
+  EXPECT_FALSE(buf.drawSphere({0, 0, 2}, 0.3f));  // drawing it again adds nothing
+  const double a = std::asin(0.3 / 2), alpha = std::atan(0.3);
+  EXPECT_NEAR(buf.blockedFraction(), capSolidAngle(a) / capSolidAngle(alpha), 0.01);
+}
+
+TEST(ConeBuffer, PolynomialWeightsMatchExactWeights) {
+  Rng rng(31);
+  for (float h : {0.02f, 0.3f, 0.7f, 1.0f}) {
+    ConeBuffer buf(64);
+    double worst = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+      Cone cone;
+      cone.axis = {0, 0, 1};
+      cone.spread = h;
+      cone.tMax = 10;
+      buf.reset(cone);
+      for (int s = 0; s < 3; ++s)
+        buf.drawSphere({(2 * rng.nextFloat() - 1) * 2 * h, (2 * rng.nextFloat() - 1) * 2 * h, 2}, 2 * h * rng.nextFloat());
+      worst = std::max(worst, std::fabs(buf.blockedFraction() - buf.blockedFractionExact()));
+    }
+    std::printf("h = %.2f: max |polynomial - exact weights| = %.2e\n", h, worst);
+    EXPECT_LT(worst, 1e-4) << "h = " << h;
+  }
+}
