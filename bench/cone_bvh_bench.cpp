@@ -136,6 +136,29 @@ void runQueries(benchmark::State& state, const Workload& w) {
 void BM_QuerySphere20k(benchmark::State& state) { runQueries(state, sphereWorkload()); }
 void BM_QueryGrid70k(benchmark::State& state) { runQueries(state, gridWorkload()); }
 
+/// Baseline without the tree (the paper's cost model: every primitive is examined): one box test per primitive,
+/// a lower bound on what an exact per-polygon test costs.
+void runBruteForce(benchmark::State& state, const Workload& w) {
+  const int deg = static_cast<int>(state.range(0));
+  const ConeBvh bvh(w.scene);
+  const std::vector<Cone>& cones = w.cones[deg];
+  size_t i = 0, visited = 0, queries = 0;
+  for (auto _ : state) {
+    const ConeBoxTester tester(cones[i]);
+    for (const ConePrimitive& p : bvh.primitives()) {
+      const Bounds3 b = p.bounds();
+      float t;
+      visited += tester.overlaps(b.lo, b.hi, t);
+    }
+    i = (i + 1) % cones.size();
+    ++queries;
+  }
+  state.counters["visited"] = double(visited) / double(queries);
+}
+
+void BM_BruteForceSphere20k(benchmark::State& state) { runBruteForce(state, sphereWorkload()); }
+void BM_BruteForceGrid70k(benchmark::State& state) { runBruteForce(state, gridWorkload()); }
+
 void runBuild(benchmark::State& state, const Workload& w) {
   for (auto _ : state) {
     const ConeBvh bvh(w.scene, ConeBvhOptions{static_cast<int>(state.range(0)), true});
@@ -159,5 +182,7 @@ void queryArgs(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_QuerySphere20k)->Apply(queryArgs);
 BENCHMARK(BM_QueryGrid70k)->Apply(queryArgs);
+BENCHMARK(BM_BruteForceSphere20k)->ArgName("deg")->Arg(1)->Arg(5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BruteForceGrid70k)->ArgName("deg")->Arg(1)->Arg(5)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BuildSphere20k)->ArgName("leaf")->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildGrid70k)->ArgName("leaf")->Arg(4)->Unit(benchmark::kMillisecond);
