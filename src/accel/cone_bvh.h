@@ -40,7 +40,9 @@ struct ConePrimitive {
 ///     This is a ray-vs-slab test against the box inflated by the axis-aligned extent of the cone's disc.
 ///  2. Bounding sphere of the box (centre c, radius R) against the lateral surface: the distance from c to the
 ///     cone is at least perp cos(alpha) - along sin(alpha) (Cauchy-Schwarz; equal when the nearest point is on
-///     the lateral surface), so perp cos(alpha) - along sin(alpha) > R proves separation. Evaluated without sqrt.
+///     the lateral surface), so perp cos(alpha) - along sin(alpha) > R proves separation. perp is taken from
+///     |(c - o) x a|^2 (no cancellation for far boxes near the axis) and compared squared.
+/// Dropping test 2 raises the visits of 5-degree cones by 11-18% without making queries faster (measured).
 class ConeBoxTester {
  public:
   explicit ConeBoxTester(const Cone& cone);
@@ -92,9 +94,9 @@ class ConeBoxTester {
 bool coneOverlapsBox(const Cone& cone, const Bounds3& box);
 
 /// Build options; the defaults are the measured best (bench/cone_bvh_bench.cpp). The SAH (unit traversal and
-/// intersection costs) makes leaves of 1.7 primitives on average, so maxLeafSize 2, 4 or 8 give the same speed.
-/// Culling leaf primitives removes 1-8% of the visits but costs 15-50% more query time with a trivial visitor;
-/// it pays only if the visitor costs more than ~100 ns per primitive, so it is off by default.
+/// intersection costs) makes small leaves (1.7 primitives on average in a binary build), so maxLeafSize 2, 4 and
+/// 8 measure the same. Culling leaf primitives removes 0.3-8% of the visits but costs 8-30% more query time
+/// with a trivial visitor; it pays only for visitors costing well over 100 ns a primitive, so it is off.
 struct ConeBvhOptions {
   int maxLeafSize = 4;          ///< in [1, 32]; Embree's SAH decides below this
   bool cullPrimitives = false;  ///< test each primitive of a multi-primitive leaf by its own box first
@@ -161,7 +163,7 @@ class ConeBvh {
   std::vector<Plane> m_planes;
   Bounds3 m_bounds;
   uint32_t m_root = 0;  ///< child reference of the root (node 0 or a lone leaf)
-  float m_pad = 0;      ///< absolute padding of primitive boxes against rounding (~1e-6 of the scene's size)
+  float m_pad = 0;      ///< padding of every primitive box against rounding: 2^-20 of the largest coordinate
   bool m_cullPrimitives = false;
   int m_depth = 0;
 };
