@@ -9,12 +9,6 @@
 
 namespace ct {
 
-/// A 3-vector in double precision: cone-local coordinates, where float round-off near the apex matters.
-struct Vec3d {
-  double x = 0, y = 0, z = 0;
-};
-
-inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 /// Relative size of the near-plane offset for cones starting at their apex: zNear = kNearRelative * tMax
 /// (or kNearRelative itself for an infinite cone). Geometry closer to the apex than zNear is ignored.

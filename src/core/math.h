@@ -62,6 +62,20 @@ inline bool isFinite(const Vec3& a) {
 /// Mirror reflection of d about the unit normal n (both pointing away from the surface for wo).
 inline Vec3 reflect(const Vec3& d, const Vec3& n) { return d - 2.0f * dot(d, n) * n; }
 
+/// Double-precision 3-vector: exact answers, and cone-local coordinates where float round-off near the apex
+/// matters (the renderer's Vec3 is float).
+struct Vec3d {
+  double x = 0, y = 0, z = 0;
+};
+inline Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+inline Vec3d normalize(const Vec3d& a) { return a * (1.0 / length(a)); }
 /// Right-handed orthonormal frame (s, t, n); n is the local +z axis.
 struct Frame {
   Vec3 s, t, n;

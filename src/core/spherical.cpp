@@ -127,9 +127,9 @@ double sphereLightCosineIntegral(double sinA, double cosTheta) {
 }
 
 double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3]) {
-  const Vec3d R = normalize({r[0], r[1], r[2]});
-  const Vec3d L = normalize({toLight[0], toLight[1], toLight[2]});
-  const Vec3d N = normalize({n[0], n[1], n[2]});
+  const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]});
+  const Vec3d L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
+  const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
   a = clampd(a, 0.0, kPi64);
   if (a <= 0.0) return 0.0;
   const double cosA = std::cos(a);

@@ -6,21 +6,10 @@
 
 #include <cmath>
 
+#include "core/math.h"
+
 namespace ct {
 
-/// Minimal double-precision 3-vector for the exact answers (the renderer's Vec3 is float).
-struct Vec3d {
-  double x = 0, y = 0, z = 0;
-};
-inline Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
-inline Vec3d normalize(const Vec3d& a) { return a * (1.0 / length(a)); }
 /// Angle (radians, [0, pi]) between two nonzero vectors, accurate for tiny and near-pi angles.
 inline double angleBetween(const Vec3d& a, const Vec3d& b) { return std::atan2(length(cross(a, b)), dot(a, b)); }
 

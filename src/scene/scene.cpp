@@ -34,7 +34,7 @@ std::optional<ReflectionMode> parseReflectionMode(const std::string& s) {
   return std::nullopt;
 }
 
-ShadowMode defaultShadowMode() { return ShadowMode::Hard; }
+ShadowMode defaultShadowMode() { return ShadowMode::Cone; }
 ReflectionMode defaultReflectionMode() { return ReflectionMode::Mirror; }
 
 size_t Scene::triangleCount() const {
