@@ -11,7 +11,8 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     : m_access(access), m_resolution(resolution) {}
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light,
-                                                           ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
+                                                           ConeBuffer& buffer, ConeBuffer& horizon,
+                                                           std::vector<DrawnPrimitive>* drawn,
                                                            uint64_t* primitivesDrawn) const {
   Result result;
   const Scene& scene = m_access.scene;
@@ -20,38 +21,55 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // always in front of the near plane, however far the light.
   cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
-  // The receiver's tangent plane first: it covers exactly the part of the light below the horizon, which the
-  // surface itself hides (rays towards it would hit the surface). Recording its share lets the estimator scale
-  // the above-horizon integral by the visible share of the above-horizon part only: near a terminator the
-  // unoccluded integral already accounts for the horizon, and must not be darkened twice.
-  buffer.drawPlane(sp.p, sp.ng);
-  result.horizonFraction = buffer.blockedFraction();
-  if (drawn && result.horizonFraction > 0) drawn->push_back({"horizon (tangent plane of the receiver)", true});
-  if (buffer.isFull()) return result;
   // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   for (const Plane& pl : m_access.cones->planes()) {
     const bool covered = buffer.drawPlane(pl.point, pl.normal);
     if (primitivesDrawn) ++*primitivesDrawn;
     if (drawn) drawn->push_back({fmt::format("objects[{}] plane", pl.objectIndex), covered});
-    if (buffer.isFull()) return result;
+    if (buffer.isFull()) break;
   }
-  m_access.cones->query(cone, [&](const ConePrimitive& p) {
-    bool covered;
-    if (p.kind == ConePrimitive::Kind::Triangle) {
-      covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
-      if (drawn)
-        drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
-                                      scene.meshes[p.geomIndex].source, p.primIndex),
-                          covered});
-    } else {
-      covered = buffer.drawSphere(p.v0, p.v1.x);
-      if (drawn)
-        drawn->push_back({fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
-    }
-    if (primitivesDrawn) ++*primitivesDrawn;
-    return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
-  });
+  if (!buffer.isFull()) {
+    m_access.cones->query(cone, [&](const ConePrimitive& p) {
+      bool covered;
+      if (p.kind == ConePrimitive::Kind::Triangle) {
+        covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
+        if (drawn)
+          drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
+                                        scene.meshes[p.geomIndex].source, p.primIndex),
+                            covered});
+      } else {
+        covered = buffer.drawSphere(p.v0, p.v1.x);
+        if (drawn)
+          drawn->push_back({fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
+      }
+      if (primitivesDrawn) ++*primitivesDrawn;
+      return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
+    });
+  }
   result.visibleFraction = buffer.visibleFraction();
+
+  // The horizon. Where the receiver's tangent plane cuts the light's cap, the part below it brings no light
+  // (max(0, n.w) = 0) and the unoccluded integral already leaves it out; the visible share that scales that
+  // integral must be the share of the part ABOVE the horizon, or a point near a terminator is darkened twice.
+  // The tangent plane is drawn over the scene's coverage (above-horizon share = uncovered / above-horizon
+  // weight) and alone into a second buffer (its own weight), both with the same raster, so they agree exactly.
+  const float cosToAxis = dot(sp.ng, cone.axis);
+  const float sinA = light.radius / length(light.position - sp.spawn);
+  if (cosToAxis >= sinA) {  // wholly above the horizon
+    result.visibleAboveHorizon = result.visibleFraction;
+  } else if (cosToAxis <= -sinA) {  // wholly below
+    result.horizonFraction = 1;
+    result.visibleAboveHorizon = 0;
+  } else {
+    horizon.reset(cone);
+    horizon.drawPlane(sp.p, sp.ng);
+    result.horizonFraction = horizon.blockedFraction();
+    buffer.drawPlane(sp.p, sp.ng);
+    result.visibleAboveHorizon = result.horizonFraction < 1
+                                     ? std::min(1.0, buffer.visibleFraction() / (1.0 - result.horizonFraction))
+                                     : 0.0;
+    if (drawn) drawn->push_back({"horizon (tangent plane of the receiver), drawn last", true});
+  }
   return result;
 }
 
@@ -64,12 +82,15 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
     e.cosIntegral = unoccluded;
     return e;
   }
-  if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution)
+  if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution) {
     scratch.shadowBuffer = std::make_unique<ConeBuffer>(m_resolution);
+    scratch.horizonBuffer = std::make_unique<ConeBuffer>(m_resolution);
+  }
   ++scratch.counters.cones;
-  const Result r = traceInto(sp, light, *scratch.shadowBuffer, nullptr, &scratch.counters.conePrimitives);
+  const Result r = traceInto(sp, light, *scratch.shadowBuffer, *scratch.horizonBuffer, nullptr,
+                             &scratch.counters.conePrimitives);
   e.visibleFraction = r.visibleFraction;
-  e.cosIntegral = unoccluded * r.visibleAboveHorizon();
+  e.cosIntegral = unoccluded * r.visibleAboveHorizon;
   return e;
 }
 

@@ -26,16 +26,13 @@ class ConeShadowEstimator final : public ShadowEstimator {
     bool covered;      ///< it covered at least one new pixel
   };
   struct Result {
-    double visibleFraction = 0;  ///< uncovered share of the whole cap (solid angle), the receiver's horizon included
-    double horizonFraction = 0;  ///< share of the cap below the receiver's tangent plane
-    /// Visible share of the part of the cap above the horizon (0 when the cap is wholly below).
-    double visibleAboveHorizon() const {
-      return horizonFraction < 1 ? std::min(1.0, visibleFraction / (1.0 - horizonFraction)) : 0.0;
-    }
+    double visibleFraction = 0;      ///< unblocked share of the whole cap (solid angle): the visibility AOV
+    double horizonFraction = 0;      ///< share of the cap below the receiver's tangent plane
+    double visibleAboveHorizon = 0;  ///< unblocked share of the part of the cap above the horizon
   };
-  /// Traces the shadow cone of light `lightIndex` from sp into `buffer` (already sized); lists what it drew when
-  /// `drawn` is given. Shared by estimate() and `conetrace cone-view`.
-  Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer,
+  /// Traces the shadow cone of `light` from sp into `buffer` (`horizon` is scratch of the same size); lists what it
+  /// drew when `drawn` is given. Shared by estimate() and `conetrace cone-view`.
+  Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer, ConeBuffer& horizon,
                    std::vector<DrawnPrimitive>* drawn, uint64_t* primitivesDrawn) const;
 
  private:

@@ -39,7 +39,8 @@ struct ThreadScratch {
   std::vector<Vec2> points;      ///< shadow sample points, grown once to the largest count needed
   std::vector<Vec2> lobePoints;  ///< glossy sample points of the first bounce
   std::vector<Vec2> pixelPoints; ///< pixel sample positions
-  std::unique_ptr<ConeBuffer> shadowBuffer;  ///< set up by the cone shadow estimator
+  std::unique_ptr<ConeBuffer> shadowBuffer;   ///< set up by the cone shadow estimator
+  std::unique_ptr<ConeBuffer> horizonBuffer;  ///< the receiver's horizon alone, same resolution
   ThreadScratch();
   ~ThreadScratch();
   ThreadScratch(ThreadScratch&&) noexcept;

@@ -1,0 +1,178 @@
+// The shadow-occlusion cone tracer in the renderer (issue 4): against exact answers and against many shadow rays.
+#include <gtest/gtest.h>
+
+#include "accel/ray_accel.h"
+#include "core/spherical.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "scene/mesh_import.h"
+#include "test_scenes.h"
+
+using namespace ct;
+using namespace ct::test;
+
+namespace {
+
+Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+Image render(Scene s, ShadowMode mode, Aov aov, int samples = 16) {
+  s.render.shadows = mode;
+  s.render.shadowSamples = samples;
+  RenderOptions o;
+  o.aov = aov;
+  return renderScene(s, o).image;
+}
+
+/// Floor y = 0 seen from below an occluder (so every pixel is a floor point), a sphere light above.
+Scene occluderScene(int size, int buffer) {
+  Scene s;
+  s.camera = Camera{{0, 1.2f, 0}, {0, 0, 0}, {0, 0, -1}, 2.0f * std::atan(3.0f / 1.2f) * 180.0f / kPi};
+  s.render.width = s.render.height = size;
+  s.render.spp = 1;
+  s.render.coneBuffer = buffer;
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(1)));
+  addSphere(s, {0.3f, 2.0f, 0.1f}, 0.6f, 0);
+  addSphereLight(s, {0, 6, 0}, 1.0f, Color(1));
+  return s;
+}
+
+Vec3 floorPoint(const Scene& s, int i, int j) {
+  const Ray r = PinholeCamera(s.camera, s.render.width, s.render.height).generateRay(i + 0.5f, j + 0.5f);
+  return r.origin + r.dir * (-r.origin.y / r.dir.y);
+}
+
+struct Errors {
+  double mean = 0, max = 0;
+};
+
+Errors visibilityErrors(int size, int buffer) {
+  const Scene s = occluderScene(size, buffer);
+  const Image img = render(s, ShadowMode::Cone, Aov::Visibility);
+  Errors e;
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i) {
+      const double exact = visibleFractionBehindSphere(toD(floorPoint(s, i, j)), toD(s.lights[0].position), 1.0,
+                                                       toD(s.spheres[0].center), 0.6);
+      const double d = std::fabs(img.at(i, j).r - exact);
+      e.mean += d;
+      e.max = std::max(e.max, d);
+    }
+  e.mean /= size * size;
+  return e;
+}
+
+}  // namespace
+
+// Through the whole pipeline (shading point offset, horizon, BVH, buffer), over lit, penumbra and umbra.
+TEST(ConeShadows, VisibleFractionBehindSphereMatchesExactAndConverges) {
+  const Errors e16 = visibilityErrors(24, 16), e32 = visibilityErrors(24, 32), e64 = visibilityErrors(24, 64);
+  std::printf("visible fraction vs exact, mean/max abs error: N=16 %.2e/%.2e, N=32 %.2e/%.2e, N=64 %.2e/%.2e\n",
+              e16.mean, e16.max, e32.mean, e32.max, e64.mean, e64.max);
+  EXPECT_LT(e64.mean, 1.5e-3);
+  EXPECT_LT(e64.max, 5e-3);
+  EXPECT_LT(e32.mean, e16.mean);
+  EXPECT_LT(e64.mean, e32.mean);
+}
+
+// With nothing else in the way the cone must not darken anything: the result is the closed form, exactly as hard
+// shadows give it — also where the horizon cuts the light's cap (the receiver hides that part; it must not count
+// twice). Each receiver alone: a floor, a sphere (its terminator in view), a flat-shaded convex mesh.
+TEST(ConeShadows, NoSelfShadowingOnPlanesAndCurvedReceivers) {
+  for (int receiver = 0; receiver < 3; ++receiver) {
+    for (const Vec3 lightPos : {Vec3{1, 5, 1}, Vec3{6, 0.3f, 0}, Vec3{-2, 1.0f, 4}}) {
+      Scene s;
+      s.camera = Camera{{0, 3, 6}, {0, 0.5f, 0}, {0, 1, 0}, 45};
+      s.render.width = 40;
+      s.render.height = 30;
+      s.render.spp = 1;
+      const uint32_t m = addMaterial(s, "white", Color(0.8f));
+      if (receiver == 0) addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
+      if (receiver == 1) addSphere(s, {0, 1, 0}, 1.0f, m);
+      if (receiver == 2) {
+        Mesh pyramid;
+        pyramid.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}, {0, 1.6f, 0}};
+        pyramid.triangles = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}, {0, 2, 1}, {0, 3, 2}};
+        pyramid.material = m;
+        s.meshes.push_back(pyramid);
+      }
+      addSphereLight(s, lightPos, 0.7f, Color(5));
+      // The exact answer per pixel: kd/pi * L_e * (horizon-clipped cosine integral over the cap).
+      const Image cone = render(s, ShadowMode::Cone, Aov::Color);
+      const RayAccel rays(s);
+      const PinholeCamera cam(s.camera, s.render.width, s.render.height);
+      int lit = 0, horizonCut = 0;
+      for (int j = 0; j < s.render.height; ++j)
+        for (int i = 0; i < s.render.width; ++i) {
+          const Ray ray = cam.generateRay(i + 0.5f, j + 0.5f);
+          SurfaceHit hit;
+          if (!rays.intersect(ray, hit) || hit.kind == SurfaceHit::Kind::Light) continue;
+          const Vec3 n = dot(hit.ng, ray.dir) < 0 ? hit.ng : -hit.ng;
+          const Vec3 v = lightPos - hit.p;
+          const double d = length(v), cosT = dot(n, v) / d, sinA = 0.7 / d;
+          const double exact = 0.8 / kPiD * 5.0 * sphereLightCosineIntegral(sinA, cosT);
+          const float c = cone.at(i, j).r;
+          EXPECT_NEAR(c, exact, 2e-3 * exact + 1e-6) << "receiver " << receiver << " pixel " << i << "," << j
+                                                     << " light y " << lightPos.y;
+          lit += exact > 0;
+          horizonCut += std::fabs(cosT) < sinA;
+        }
+      EXPECT_GT(lit, 40) << "receiver " << receiver;
+      if (lightPos.y < 0.5f) EXPECT_GT(horizonCut, 10) << "receiver " << receiver << " light y " << lightPos.y;
+    }
+  }
+}
+
+// Everything together (contact shadows, the sphere's shadow on the floor): cone against 1024 shadow rays.
+TEST(ConeShadows, MatchesManyRaysWhereObjectsShadowEachOther) {
+  Scene s;
+  s.camera = Camera{{0, 3, 6}, {0, 0.5f, 0}, {0, 1, 0}, 45};
+  s.render.width = 40;
+  s.render.height = 30;
+  s.render.spp = 1;
+  const uint32_t m = addMaterial(s, "white", Color(0.8f));
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
+  addSphere(s, {0, 1, 0}, 1.0f, m);
+  addSphereLight(s, {2, 3, 1}, 0.7f, Color(5));
+  const Image cone = render(s, ShadowMode::Cone, Aov::Color);
+  const Image rays = render(s, ShadowMode::Rays, Aov::Color, 1024);
+  double sum = 0;
+  for (size_t k = 0; k < cone.pixels.size(); ++k) {
+    EXPECT_NEAR(cone.pixels[k].r, rays.pixels[k].r, 0.02f * std::max(rays.pixels[k].r, 0.3f)) << k;
+    sum += std::fabs(cone.pixels[k].r - rays.pixels[k].r);
+  }
+  EXPECT_LT(sum / cone.pixels.size(), 2e-3);
+}
+
+// The Stanford bunny (3,674 triangles) on a ground quad: cone shadows against 4096 shadow rays.
+TEST(ConeShadows, BunnyMatchesManyShadowRays) {
+  Scene s;
+  s.camera = Camera{{0.5f, 6, 4}, {0, 0.6f, 0}, {0, 1, 0}, 40};
+  s.render.width = 48;
+  s.render.height = 36;
+  s.render.spp = 1;
+  const uint32_t m = addMaterial(s, "white", Color(0.8f));
+  addQuad(s, {-4, 0, -4}, {0, 0, 8}, {8, 0, 0}, m);
+  MeshTransform t;
+  t.scale = {0.2f, 0.2f, 0.2f};
+  Mesh bunny = importMesh(std::string(CONETRACE_SOURCE_DIR) + "/scenes/meshes/bunny-full.ply", t);
+  bunny.material = m;
+  s.meshes.push_back(std::move(bunny));
+  addSphereLight(s, {2.5f, 5, 1.5f}, 0.8f, Color(5));
+  const Image cone = render(s, ShadowMode::Cone, Aov::Visibility);
+  const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
+  double sum = 0, maxDiff = 0;
+  int penumbra = 0;
+  for (size_t k = 0; k < cone.pixels.size(); ++k) {
+    const double d = std::fabs(cone.pixels[k].r - rays.pixels[k].r);
+    sum += d;
+    maxDiff = std::max(maxDiff, d);
+    penumbra += rays.pixels[k].r > 0.05f && rays.pixels[k].r < 0.95f;
+  }
+  const double mean = sum / cone.pixels.size();
+  std::printf("bunny: cone (N=64) vs 4096 rays: mean abs difference %.2e, max %.2e over %d penumbra pixels\n", mean,
+              maxDiff, penumbra);
+  EXPECT_GT(penumbra, 40);
+  // Measured: mean 1e-4, max 5e-3 (4096 stratified rays carry ~1e-3 noise themselves in the penumbra).
+  EXPECT_LT(mean, 1e-3);
+  EXPECT_LT(maxDiff, 0.02);
+}
