@@ -13,6 +13,7 @@ using CommandAction = std::function<int()>;
 
 void registerRender(CLI::App& app, CommandAction& action);
 void registerCompare(CLI::App& app, CommandAction& action);
+void registerBench(CLI::App& app, CommandAction& action);
 
 /// Exit codes shared by every command.
 inline constexpr int kExitOk = 0;

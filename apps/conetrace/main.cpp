@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   ct::app::CommandAction action;
   ct::app::registerRender(app, action);
   ct::app::registerCompare(app, action);
+  ct::app::registerBench(app, action);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,88 @@
+#include "bench/bench_math.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ct {
+namespace {
+
+/// Linear interpolation of y at x over points sorted by x, extending the end segments; inputs already in log.
+Interpolated interpolateSorted(const std::vector<std::pair<double, double>>& pts, double x) {
+  if (pts.empty()) return {};
+  if (pts.size() == 1) return {pts[0].second, x != pts[0].first};
+  size_t i = 1;
+  while (i + 1 < pts.size() && pts[i].first < x) ++i;
+  const auto [x0, y0] = pts[i - 1];
+  const auto [x1, y1] = pts[i];
+  const double f = x1 != x0 ? (x - x0) / (x1 - x0) : 0.0;
+  return {y0 + f * (y1 - y0), x < pts.front().first || x > pts.back().first};
+}
+
+std::vector<std::pair<double, double>> logPoints(const std::vector<SweepPoint>& sweep, bool samples) {
+  std::vector<std::pair<double, double>> pts;
+  for (const SweepPoint& p : sweep) {
+    const double y = samples ? p.samples : p.rmse;
+    if (p.seconds > 0 && y > 0) pts.emplace_back(std::log(p.seconds), std::log(y));
+  }
+  std::sort(pts.begin(), pts.end());
+  return pts;
+}
+
+}  // namespace
+
+EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse) {
+  if (sweep.empty()) throw std::invalid_argument("equalQualitySpeedup: empty sweep");
+  if (!(seconds > 0)) throw std::invalid_argument("equalQualitySpeedup: seconds must be > 0");
+  const SweepPoint* best = nullptr;
+  double slowest = 0;
+  for (const SweepPoint& p : sweep) {
+    slowest = std::max(slowest, p.seconds);
+    if (p.rmse <= rmse && (!best || p.seconds < best->seconds)) best = &p;
+  }
+  if (!best) return {slowest / seconds, true, std::nullopt};
+  return {best->seconds / seconds, false, best->samples};
+}
+
+Interpolated rmseAtTime(const std::vector<SweepPoint>& sweep, double at) {
+  if (!(at > 0)) throw std::invalid_argument("rmseAtTime: time must be > 0");
+  const auto pts = logPoints(sweep, false);
+  if (pts.empty()) return {};
+  const Interpolated r = interpolateSorted(pts, std::log(at));
+  return {std::exp(r.value), r.extrapolated};
+}
+
+int samplesAtTime(const std::vector<SweepPoint>& sweep, double at, int maxSamples) {
+  if (sweep.empty()) throw std::invalid_argument("samplesAtTime: empty sweep");
+  if (!(at > 0)) throw std::invalid_argument("samplesAtTime: time must be > 0");
+  const auto pts = logPoints(sweep, true);
+  if (pts.empty()) return 1;
+  const double s = std::exp(interpolateSorted(pts, std::log(at)).value);
+  return static_cast<int>(std::clamp(std::round(s), 1.0, static_cast<double>(std::max(1, maxSamples))));
+}
+
+uint64_t fnv1a64(const std::string& bytes, uint64_t h) {
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string formatDuration(double seconds) {
+  if (seconds >= 3600) {
+    const long s = std::lround(seconds);
+    return fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60);
+  }
+  if (seconds >= 60) {
+    const long s = std::lround(seconds);
+    return fmt::format("{}:{:02}", s / 60, s % 60);
+  }
+  if (seconds >= 10) return fmt::format("{:.1f} s", seconds);
+  if (seconds >= 0.1) return fmt::format("{:.2f} s", seconds);
+  return fmt::format("{:.1f} ms", seconds * 1e3);
+}
+
+}  // namespace ct

@@ -1,0 +1,53 @@
+// The bench's derived figures as pure functions: equal-quality speed-up, log-log interpolation of a
+// distributed-ray sweep at a given time, and the content hash that keys the reference cache.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ct {
+
+/// One point of a distributed-ray sweep.
+struct SweepPoint {
+  int samples = 0;
+  double seconds = 0;  ///< render time, > 0
+  double rmse = 0;     ///< against the reference, >= 0
+};
+
+struct EqualQuality {
+  double speedup = 0;           ///< t(cheapest run with rmse <= target) / t(cone)
+  bool lowerBound = false;      ///< no run reached the target: speedup = t(slowest run) / t(cone), "more than"
+  std::optional<int> samples;   ///< the run that reached it (empty for a lower bound)
+};
+
+/// Equal-quality speed-up of a run taking `seconds` with error `rmse` against a sweep: the time of the
+/// cheapest sweep run whose RMSE is at or below `rmse`, divided by `seconds`. When none reaches it, the largest
+/// sweep time divided by `seconds`, flagged as a lower bound. Throws std::invalid_argument for an empty sweep
+/// or seconds <= 0.
+EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse);
+
+struct Interpolated {
+  double value = 0;
+  bool extrapolated = false;  ///< `at` lay outside the sweep's time range: the end segment was extended
+};
+
+/// The sweep's RMSE at time `at`, interpolated linearly in (log t, log rmse) between the two sweep points
+/// around `at` (sorted by time); outside the range the nearest end segment is extended (flagged). A single
+/// point gives its own RMSE. Points with seconds <= 0 or rmse <= 0 are ignored (log undefined); if none is
+/// left, returns 0. Throws std::invalid_argument for at <= 0.
+Interpolated rmseAtTime(const std::vector<SweepPoint>& sweep, double at);
+
+/// The ray count whose time would be `at`, interpolated log-log in (seconds, samples) as rmseAtTime, rounded
+/// and clamped to [1, maxSamples]. Throws std::invalid_argument for an empty sweep or at <= 0.
+int samplesAtTime(const std::vector<SweepPoint>& sweep, double at, int maxSamples);
+
+/// 64-bit FNV-1a of `bytes`, continuing from `h` (start with kFnvOffset). Order-sensitive.
+inline constexpr uint64_t kFnvOffset = 1469598103934665603ull;
+uint64_t fnv1a64(const std::string& bytes, uint64_t h = kFnvOffset);
+
+/// "0:04:59" style h:mm:ss for seconds >= 3600, "4:59" for >= 60, else "12.3 s".
+std::string formatDuration(double seconds);
+
+}  // namespace ct

@@ -1,0 +1,309 @@
+// results.json, report.md and the target checks of `conetrace bench`.
+#include "bench/bench_report.h"
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "bench/bench_math.h"
+#include "io/atomic_file.h"
+
+namespace ct {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json optionalNumber(std::optional<double> v) { return v && std::isfinite(*v) ? Json(*v) : Json(nullptr); }
+Json optionalInt(std::optional<int> v) { return v ? Json(*v) : Json(nullptr); }
+
+const BenchRun* findRun(const BenchResults& r, const std::string& scene, const std::string& mode,
+                        std::optional<int> samples) {
+  for (const BenchRun& run : r.runs)
+    if (run.group == "paper" && run.scene == scene && run.mode == mode && (!samples || run.samples == samples))
+      return &run;
+  return nullptr;
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const size_t colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(colon + 2);
+    }
+  return "unknown CPU";
+}
+
+std::string ratio(double v) { return std::isfinite(v) ? fmt::format("{:.2f}x", v) : "inf"; }
+
+}  // namespace
+
+const ConeFigures* headlineFigures(const SceneSummary& s, int headlineBuffer) {
+  const ConeFigures* best = nullptr;
+  for (const ConeFigures& f : s.cones)
+    if (!best || f.buffer == headlineBuffer) best = &f;
+  return best;
+}
+
+std::string speedupText(const ConeFigures& f) {
+  return f.speedupIsLowerBound ? fmt::format("more than {:.1f}x", f.equalQualitySpeedup)
+                               : fmt::format("{:.1f}x", f.equalQualitySpeedup);
+}
+
+std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
+  std::vector<TargetCheck> out;
+  const int hb = results.config.headlineConeBuffer;
+  for (const SceneSummary& s : results.summaries) {
+    const ConeFigures* f = headlineFigures(s, hb);
+    if (s.info.targetSpeedup) {
+      TargetCheck t;
+      t.name = fmt::format("{}: equal-quality speed-up (cone buffer {})", s.scene, hb);
+      t.target = fmt::format(">= {:.0f}x", *s.info.targetSpeedup);
+      if (s.info.kind == BenchKind::Glossy) t.target += " with RMSE at or below 64 glossy rays";
+      if (!f) {
+        t.measured = "no cone run";
+        t.status = "not measured";
+      } else if (!s.coneNote.empty()) {
+        t.measured = fmt::format("cone reflections not implemented (the stand-in run gives {}; not counted)",
+                                 speedupText(*f));
+        t.status = "not measured";
+      } else {
+        // A lower bound at or above the target still proves it.
+        bool met = f->equalQualitySpeedup >= *s.info.targetSpeedup;
+        t.measured = speedupText(*f);
+        if (f->equalQualitySamples) t.measured += fmt::format(" (rays need {} samples)", *f->equalQualitySamples);
+        if (s.info.kind == BenchKind::Glossy) {
+          const BenchRun* r64 = findRun(results, s.scene, "rays", 64);
+          if (!r64) {
+            t.measured += "; no 64-glossy-ray run in the sweep";
+            met = false;
+          } else {
+            t.measured += fmt::format("; cone RMSE {:.5f} vs 64 glossy rays {:.5f}", f->rmse, r64->rmse);
+            met = met && f->rmse <= r64->rmse;
+          }
+        }
+        t.status = met ? "met" : "missed";
+      }
+      out.push_back(t);
+    }
+    if (s.info.kind == BenchKind::Shadows && f && f->costVsHard) {
+      out.push_back({fmt::format("{}: cone soft shadows vs hard shadows (time)", s.scene), "<= 3x",
+                     fmt::format("{:.2f}x ({} vs {})", *f->costVsHard, formatDuration(f->seconds),
+                                 formatDuration(s.hardSeconds.value_or(0))),
+                     *f->costVsHard <= 3.0 ? "met" : "missed"});
+    }
+  }
+  if (results.scaling.size() >= 2) {
+    const ScalingRow& lo = results.scaling.front();
+    const ScalingRow& hi = results.scaling.back();
+    const double r = lo.coneSeconds > 0 ? hi.coneSeconds / lo.coneSeconds : INFINITY;
+    out.push_back({fmt::format("scaling: cone time at {} vs {} triangles", hi.triangles, lo.triangles), "<= 3x",
+                   fmt::format("{} ({} vs {})", ratio(r), formatDuration(hi.coneSeconds),
+                               formatDuration(lo.coneSeconds)),
+                   hi.triangles >= 50000 && r <= 3.0 ? "met" : "missed"});
+  }
+  return out;
+}
+
+void writeResultsJson(const BenchResults& results, const std::string& path) {
+  const BenchConfig& c = results.config;
+  Json j;
+  j["suite"] = c.suite;
+  j["quick"] = c.quick;
+  j["width"] = c.width;
+  j["height"] = results.height;
+  j["spp"] = 1;
+  j["threads"] = results.threads;
+  j["cpu"] = cpuModel();
+  j["wall_seconds"] = results.wallSeconds;
+  j["reference"] = {{"shadow_samples", c.referenceShadowSamples}, {"glossy_samples", c.referenceGlossySamples}};
+  j["timing"] = fmt::format("render seconds from the renderer's timer (setup excluded), after one untimed warm-up "
+                            "render per scene; runs under {} s rendered twice, minimum kept",
+                            c.shortRunSeconds);
+  Json runs = Json::array();
+  for (const BenchRun& r : results.runs) {
+    Json o;
+    o["scene"] = r.scene;
+    o["group"] = r.group;
+    o["mode"] = r.mode;
+    o["label"] = r.label;
+    o["samples"] = optionalInt(r.samples);
+    o["buffer"] = optionalInt(r.buffer);
+    o["seconds"] = r.seconds;
+    o["rmse"] = r.scored ? Json(r.rmse) : Json(nullptr);
+    o["ssim"] = r.scored ? Json(r.ssim) : Json(nullptr);
+    o["shadows"] = r.shadows;
+    o["reflections"] = r.reflections;
+    o["shadow_samples"] = r.shadowSamples;
+    o["glossy_samples"] = r.glossySamples;
+    o["cone_buffer"] = r.coneBuffer;
+    o["setup_seconds"] = r.setupSeconds;
+    o["repeats"] = r.repeats;
+    o["cached"] = r.cached;
+    o["image"] = r.image.empty() ? Json(nullptr) : Json(r.image);
+    runs.push_back(o);
+  }
+  j["runs"] = runs;
+  Json summary = Json::object();
+  for (const SceneSummary& s : results.summaries) {
+    Json o;
+    o["figure"] = s.info.figure;
+    o["paper"] = {{"distributed", s.info.paperRays}, {"cone", s.info.paperCone}, {"ratio", s.info.paperRatio}};
+    o["sweep_varies"] = s.sweepVaries;
+    o["sweep_fixed"] = s.sweepFixed;
+    o["cone_note"] = s.coneNote.empty() ? Json(nullptr) : Json(s.coneNote);
+    o["hard_seconds"] = optionalNumber(s.hardSeconds);
+    const ConeFigures* h = headlineFigures(s, c.headlineConeBuffer);
+    o["headline_buffer"] = h ? Json(h->buffer) : Json(nullptr);
+    o["equal_quality_speedup"] = h ? optionalNumber(h->equalQualitySpeedup) : Json(nullptr);
+    o["speedup_is_lower_bound"] = h ? Json(h->speedupIsLowerBound) : Json(nullptr);
+    o["equal_time_error_ratio"] = h ? optionalNumber(h->equalTimeErrorRatio) : Json(nullptr);
+    o["cone_vs_hard"] = h ? optionalNumber(h->costVsHard) : Json(nullptr);
+    o["equal_time_samples"] = optionalInt(s.equalTimeSamples);
+    Json cones = Json::array();
+    for (const ConeFigures& f : s.cones) {
+      cones.push_back({{"buffer", f.buffer},
+                       {"mode", f.mode},
+                       {"seconds", f.seconds},
+                       {"rmse", f.rmse},
+                       {"equal_quality_speedup", optionalNumber(f.equalQualitySpeedup)},
+                       {"speedup_is_lower_bound", f.speedupIsLowerBound},
+                       {"equal_quality_samples", optionalInt(f.equalQualitySamples)},
+                       {"equal_time_error_ratio", optionalNumber(f.equalTimeErrorRatio)},
+                       {"equal_time_extrapolated", f.equalTimeExtrapolated},
+                       {"cone_vs_hard", optionalNumber(f.costVsHard)}});
+    }
+    o["cones"] = cones;
+    o["compare_image"] = s.compareImage;
+    o["heatmap_image"] = s.heatmapImage;
+    o["plot_image"] = s.plotImage.empty() ? Json(nullptr) : Json(s.plotImage);
+    summary[s.scene] = o;
+  }
+  j["summary"] = summary;
+  Json scaling = Json::array();
+  for (const ScalingRow& r : results.scaling)
+    scaling.push_back({{"scene", r.scene},
+                       {"triangles", r.triangles},
+                       {"cone_buffer", c.scalingConeBuffer},
+                       {"cone_seconds", r.coneSeconds},
+                       {"ray_samples", c.scalingRaySamples},
+                       {"rays_seconds", r.raySeconds}});
+  j["scaling"] = scaling;
+  Json targets = Json::array();
+  for (const TargetCheck& t : results.targets)
+    targets.push_back({{"name", t.name}, {"target", t.target}, {"measured", t.measured}, {"status", t.status}});
+  j["targets"] = targets;
+  j["skipped"] = results.skipped;
+  j["plot_note"] = results.plotNote.empty() ? Json(nullptr) : Json(results.plotNote);
+  writeTextFileAtomically(path, j.dump(2) + "\n");
+}
+
+void writeReport(const BenchResults& results, const std::string& path) {
+  const BenchConfig& c = results.config;
+  const int hb = c.headlineConeBuffer;
+  std::ostringstream md;
+  md << "# conetrace bench: cone tracing against distributed ray tracing\n\n";
+  md << fmt::format("Suite `{}`{}, {}x{} pixels, 1 sample per pixel (pixel centres: primary visibility is identical "
+                    "in every run, so the error is the shadow/reflection estimate's alone), {} threads on {}. "
+                    "Wall time of the whole bench: {}.\n\n",
+                    c.suite, c.quick ? " (quick)" : "", c.width, results.height, results.threads, cpuModel(),
+                    formatDuration(results.wallSeconds));
+  md << fmt::format("References: distributed rays with {} shadow samples and {} glossy samples, cached in "
+                    "`reference/` and reused while the scene file, its meshes and the settings are unchanged. "
+                    "Errors are RMSE (linear RGB) and SSIM against that reference. Times are the renderer's own "
+                    "render time (acceleration-structure setup excluded), after one untimed warm-up render per "
+                    "scene; runs under {} s were rendered twice and the faster kept.\n\n",
+                    c.referenceShadowSamples, c.referenceGlossySamples, c.shortRunSeconds);
+
+  md << "## The paper's table beside ours\n\n";
+  md << "Paper times are Brandt's (distributed ray tracing vs cone tracing, their machine and image size); ours are "
+        "one run on this machine. *Equal-quality speed-up* = time of the cheapest distributed-ray run whose RMSE is "
+        "at or below the cone run's, divided by the cone time (\"more than\" = no sweep run got there: a lower "
+        "bound from the slowest run). *Equal-time error ratio* = RMSE of distributed rays at the cone's time "
+        "(log-log interpolation of the sweep) / cone RMSE; above 1 means the cone image is better at equal time.\n\n";
+  md << fmt::format("| Scene | Paper: distributed | Paper: cone | Paper ratio | Cone run (buffer {}) | Cone time | "
+                    "Cone RMSE | Rays at that RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n",
+                    hb);
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const SceneSummary& s : results.summaries) {
+    const ConeFigures* f = headlineFigures(s, hb);
+    if (!f) continue;
+    const std::string raysAt =
+        f->equalQualitySamples ? fmt::format("{} samples", *f->equalQualitySamples) : std::string("none in sweep");
+    md << fmt::format("| {} ({}) | {} | {} | {:.1f}x | {} | {} | {:.5f} | {} | {} | {}{} | {} |\n", s.scene,
+                      s.info.figure, s.info.paperRays, s.info.paperCone, s.info.paperRatio,
+                      s.coneNote.empty() ? "cone" : "**stand-in** (cone shadows + ray reflections)",
+                      formatDuration(f->seconds), f->rmse, raysAt, speedupText(*f), ratio(f->equalTimeErrorRatio),
+                      f->equalTimeExtrapolated ? " (extrapolated)" : "",
+                      f->costVsHard ? ratio(*f->costVsHard) : "-");
+  }
+  md << "\n## Targets (issue 6)\n\n| Target | Goal | Measured | Status |\n|---|---|---|---|\n";
+  for (const TargetCheck& t : results.targets)
+    md << fmt::format("| {} | {} | {} | **{}** |\n", t.name, t.target, t.measured, t.status);
+  const long missed = std::count_if(results.targets.begin(), results.targets.end(),
+                                    [](const TargetCheck& t) { return t.status != "met"; });
+  md << fmt::format("\n{} of {} targets met; {} missed or not measured.\n", results.targets.size() - missed,
+                    results.targets.size(), missed);
+
+  for (const SceneSummary& s : results.summaries) {
+    md << fmt::format("\n## {} ({})\n\n", s.scene, s.info.figure);
+    md << fmt::format("The sweep varies `{}`; {}.\n\n", s.sweepVaries, s.sweepFixed);
+    if (!s.coneNote.empty()) md << "> " << s.coneNote << "\n\n";
+    const ConeFigures* f = headlineFigures(s, hb);
+    const BenchRun* eq = findRun(results, s.scene, "rays-equal-time", std::nullopt);
+    if (!s.compareImage.empty() && f && eq) {
+      md << fmt::format("![{0}: cone | rays at equal time | reference]({1})\n\n", s.scene, s.compareImage);
+      md << fmt::format("*Left:* {} ({}, RMSE {:.5f}). *Middle:* distributed rays at equal time, {} {} samples "
+                        "({}, RMSE {:.5f}). *Right:* the reference.\n\n",
+                        s.coneNote.empty() ? fmt::format("cone, buffer {}", f->buffer) : "stand-in (cone shadows + ray reflections)",
+                        formatDuration(f->seconds), f->rmse, *eq->samples,
+                        s.info.kind == BenchKind::Glossy ? "glossy" : "shadow", formatDuration(eq->seconds), eq->rmse);
+      md << fmt::format("![{} error heatmaps]({})\n\n*Luminance error against the reference, same colour scale in "
+                        "both (black = none, red = the larger of the two 99th percentiles). Left: cone; right: rays "
+                        "at equal time.*\n\n",
+                        s.scene, s.heatmapImage);
+    }
+    if (!s.plotImage.empty())
+      md << fmt::format("![{} RMSE against time]({})\n\n*RMSE against render time, log-log: the distributed-ray "
+                        "sweep (line), cone runs and the hard-shadow run (points). Lower-left is better.*\n\n",
+                        s.scene, s.plotImage);
+    md << "| Run | Samples / buffer | Seconds | RMSE | SSIM | Timed renders |\n|---|---|---|---|---|---|\n";
+    for (const BenchRun& r : results.runs) {
+      if (r.scene != s.scene || r.group != "paper") continue;
+      const std::string sb = r.buffer ? fmt::format("buffer {}", *r.buffer)
+                                      : (r.samples ? std::to_string(*r.samples) : std::string("-"));
+      md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.4f} | {} |\n", r.label, sb, r.seconds,
+                        r.cached ? " (cached)" : "", r.rmse, r.ssim, r.repeats);
+    }
+    if (!s.cones.empty()) {
+      md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n"
+            "|---|---|---|---|---|---|\n";
+      for (const ConeFigures& cf : s.cones)
+        md << fmt::format("| {} | {:.4f} | {:.5f} | {} | {}{} | {} |\n", cf.buffer, cf.seconds, cf.rmse,
+                          speedupText(cf), ratio(cf.equalTimeErrorRatio), cf.equalTimeExtrapolated ? " (extrap.)" : "",
+                          cf.costVsHard ? ratio(*cf.costVsHard) : "-");
+    }
+  }
+
+  if (!results.scaling.empty()) {
+    md << fmt::format("\n## Scaling with triangle count (bunny)\n\nFixed quality: cone buffer {}, distributed rays "
+                      "{} shadow samples.\n\n| Scene | Triangles | Cone seconds | Rays seconds |\n|---|---|---|---|\n",
+                      c.scalingConeBuffer, c.scalingRaySamples);
+    for (const ScalingRow& r : results.scaling)
+      md << fmt::format("| {} | {} | {:.4f} | {:.4f} |\n", r.scene, r.triangles, r.coneSeconds, r.raySeconds);
+  }
+  if (!results.skipped.empty()) {
+    md << "\n## Runs not made\n\n";
+    for (const std::string& s : results.skipped) md << "- " << s << "\n";
+  }
+  if (!results.plotNote.empty()) md << "\n## Plots\n\n" << results.plotNote << "\n";
+  md << "\nAll run images are in `images/`; the numbers are in `results.json`.\n";
+  writeTextFileAtomically(path, md.str());
+}
+
+}  // namespace ct
