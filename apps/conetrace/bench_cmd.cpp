@@ -21,7 +21,7 @@ struct BenchArgs {
   std::string suite = "paper";
   std::string out;
   std::string scenes;
-  std::optional<int> threads;
+  std::optional<int> threads, width;
   bool quick = false;
   bool tiny = false;
 };
@@ -43,6 +43,7 @@ int runBenchCommand(const BenchArgs& a) {
   config.outDir = a.out;
   config.scenesDir = a.scenes.empty() ? findScenesDir() : a.scenes;
   if (a.threads) config.threads = *a.threads;
+  if (a.width) config.width = *a.width;
   config.progress = [](const std::string& line) { fmt::print(stderr, "bench {}\n", line); };
   try {
     const BenchResults r = runBench(config);
@@ -70,6 +71,8 @@ void registerBench(CLI::App& app, CommandAction& action) {
   cmd->add_option("--out", args->out, "Output folder (created; references are cached here)")->required();
   cmd->add_option("--scenes", args->scenes, "Folder of the suite's scene files (default: ./scenes or the source tree's)");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--width", args->width, "Image width (default 320, quick 160); height keeps the aspect ratio")
+      ->check(CLI::Range(8, 4096));
   // Hidden: a 32-pixel-wide smoke-test configuration.
   cmd->add_flag("--tiny", args->tiny, "")->group("");
   cmd->callback([&action, args] { action = [args] { return runBenchCommand(*args); }; });

@@ -87,7 +87,7 @@ void writePlots(BenchResults& results) {
           gnuplotQuote(glossy ? "distributed rays (glossy samples)" : "distributed rays (shadow samples)"));
       if (!cones.str().empty())
         plot += fmt::format(", {0} using 1:2 with points pt 5 ps 1.5 title {1}, {0} using 1:2:3 with labels offset "
-                            "1,-0.8 notitle",
+                            "1,-0.8 font \",8\" notitle",
                             gnuplotQuote(base + "-cone.dat"),
                             gnuplotQuote(s.coneNote.empty() ? "cone tracing (buffer)" : "stand-in: cone shadows + ray reflections"));
       if (!hard.str().empty())

@@ -217,8 +217,11 @@ void writeReport(const BenchResults& results, const std::string& path) {
                     "`reference/` and reused while the scene file, its meshes and the settings are unchanged. "
                     "Errors are RMSE (linear RGB) and SSIM against that reference. Times are the renderer's own "
                     "render time (acceleration-structure setup excluded), after one untimed warm-up render per "
-                    "scene; runs under {} s were rendered twice and the faster kept.\n\n",
-                    c.referenceShadowSamples, c.referenceGlossySamples, c.shortRunSeconds);
+                    "scene; {}.\n\n",
+                    c.referenceShadowSamples, c.referenceGlossySamples,
+                    c.shortRunSeconds > 0
+                        ? fmt::format("runs under {} s were rendered twice and the faster kept", c.shortRunSeconds)
+                        : std::string("each run was rendered once"));
 
   md << "## The paper's table beside ours\n\n";
   md << "Paper times are Brandt's (distributed ray tracing vs cone tracing, their machine and image size); ours are "

@@ -1,0 +1,207 @@
+// The bench harness: its derived-figure maths on known answers, and a tiny end-to-end run (files and their
+// structure only; no speeds are asserted).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "bench/bench.h"
+#include "bench/bench_images.h"
+#include "bench/bench_math.h"
+
+namespace ct {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A sweep with RMSE ~ 1/sqrt(samples) and time ~ samples: rmse = 0.4 / sqrt(n), t = n / 100.
+std::vector<SweepPoint> idealSweep() {
+  std::vector<SweepPoint> s;
+  for (int n : {4, 16, 64, 256}) s.push_back({n, n / 100.0, 0.4 / std::sqrt(double(n))});
+  return s;
+}
+
+TEST(BenchMath, EqualQualityPicksCheapestRunAtOrBelowTheRmse) {
+  const auto sweep = idealSweep();  // rmse: 0.2, 0.1, 0.05, 0.025
+  const EqualQuality q = equalQualitySpeedup(sweep, 0.02, 0.06);
+  EXPECT_FALSE(q.lowerBound);
+  ASSERT_TRUE(q.samples.has_value());
+  EXPECT_EQ(*q.samples, 64);
+  EXPECT_DOUBLE_EQ(q.speedup, 0.64 / 0.02);
+  // "At or below": an exact tie counts.
+  EXPECT_EQ(*equalQualitySpeedup(sweep, 0.02, 0.1).samples, 16);
+}
+
+TEST(BenchMath, EqualQualityIsALowerBoundWhenNoRunReachesIt) {
+  const EqualQuality q = equalQualitySpeedup(idealSweep(), 0.5, 0.001);
+  EXPECT_TRUE(q.lowerBound);
+  EXPECT_FALSE(q.samples.has_value());
+  EXPECT_DOUBLE_EQ(q.speedup, 2.56 / 0.5);  // the slowest run's time
+  EXPECT_THROW(equalQualitySpeedup({}, 1.0, 0.1), std::invalid_argument);
+}
+
+TEST(BenchMath, LogLogInterpolationIsExactOnAPowerLaw) {
+  // rmse = 0.4 / sqrt(100 t) is a straight line in log-log: interpolation reproduces it anywhere.
+  const auto sweep = idealSweep();
+  for (double t : {0.05, 0.3, 1.7}) {
+    const Interpolated r = rmseAtTime(sweep, t);
+    EXPECT_NEAR(r.value, 0.4 / std::sqrt(100 * t), 1e-12) << t;
+    EXPECT_FALSE(r.extrapolated);
+  }
+  // Outside the range the end segment is extended, and flagged.
+  const Interpolated lo = rmseAtTime(sweep, 0.01);
+  EXPECT_NEAR(lo.value, 0.4, 1e-12);
+  EXPECT_TRUE(lo.extrapolated);
+  EXPECT_NEAR(samplesAtTime(sweep, 0.32, 4096), 32, 0);
+  EXPECT_EQ(samplesAtTime(sweep, 1e-6, 4096), 1);     // clamped below
+  EXPECT_EQ(samplesAtTime(sweep, 1e6, 4096), 4096);   // clamped above
+}
+
+TEST(BenchMath, LogLogInterpolationBetweenUnevenPoints) {
+  // Two points (1 s, 0.1) and (4 s, 0.0125): slope -1.5 in log-log; at 2 s: 0.1 * 2^-1.5.
+  const std::vector<SweepPoint> s = {{8, 4.0, 0.0125}, {1, 1.0, 0.1}};  // unsorted on purpose
+  EXPECT_NEAR(rmseAtTime(s, 2.0).value, 0.1 * std::pow(2.0, -1.5), 1e-12);
+}
+
+TEST(BenchMath, Fnv1aKnownValues) {
+  // FNV-1a 64 test vectors (Fowler/Noll/Vo): "" -> offset basis, "a" -> 0xaf63dc4c8601ec8c.
+  EXPECT_EQ(fnv1a64(""), kFnvOffset);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(fnv1a64("bar", fnv1a64("foo")), fnv1a64("foobar"));  // continuation = concatenation
+}
+
+TEST(BenchMath, FormatDuration) {
+  EXPECT_EQ(formatDuration(299), "4:59");
+  EXPECT_EQ(formatDuration(19492), "5:24:52");
+  EXPECT_EQ(formatDuration(12.34), "12.3 s");
+}
+
+TEST(BenchImages, SideBySideAndUpscale) {
+  Image a(2, 1, Color(1, 0, 0)), b(1, 2, Color(0, 0, 1));
+  const Image s = sideBySide({&a, &b}, 1, Color(0.5f));
+  ASSERT_EQ(s.width, 4);
+  ASSERT_EQ(s.height, 2);
+  EXPECT_EQ(s.at(1, 0), Color(1, 0, 0));
+  EXPECT_EQ(s.at(2, 0), Color(0.5f));  // gap
+  EXPECT_EQ(s.at(0, 1), Color(0.5f));  // padding below the shorter image
+  EXPECT_EQ(s.at(3, 1), Color(0, 0, 1));
+  const Image u = upscaleNearest(b, 3);
+  ASSERT_EQ(u.width, 3);
+  ASSERT_EQ(u.height, 6);
+  EXPECT_EQ(u.at(2, 5), Color(0, 0, 1));
+}
+
+TEST(BenchImages, ErrorQuantile) {
+  Image ref(10, 1), a(10, 1);
+  for (int x = 0; x < 10; ++x) a.at(x, 0) = Color(float(x));  // luminance error x (weights sum to 1)
+  EXPECT_NEAR(luminanceErrorQuantile(a, ref, 0.0), 0.0, 1e-6);
+  EXPECT_NEAR(luminanceErrorQuantile(a, ref, 1.0), 9.0, 1e-5);
+  EXPECT_NEAR(luminanceErrorQuantile(a, ref, 0.5), 5.0, 1e-5);  // index round(0.5 * 9) = 5
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST(BenchSmoke, TinyRunWritesReportAndResults) {
+  const fs::path out = fs::temp_directory_path() / ("conetrace-bench-test-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  BenchConfig config = BenchConfig::tiny();
+  config.scenesDir = std::string(CONETRACE_SOURCE_DIR) + "/scenes";
+  config.outDir = out.string();
+  int progressLines = 0;
+  config.progress = [&](const std::string&) { ++progressLines; };
+  const BenchResults r = runBench(config);
+  EXPECT_GT(progressLines, 0);
+
+  ASSERT_TRUE(fs::exists(out / "report.md"));
+  std::ifstream md(out / "report.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  for (const char* s : {"# conetrace bench", "91 min", "4:59", "5:24:52", "## Targets", "| bunny (Figure 1) |",
+                        "three-spheres-compare.png", "Scaling"})
+    EXPECT_NE(text.str().find(s), std::string::npos) << s;
+
+  const nlohmann::json j = readJson(out / "results.json");
+  ASSERT_TRUE(j.at("runs").is_array());
+  const std::set<std::string> scenes = {"three-spheres", "bunny", "glossy"};
+  std::set<std::string> seen;
+  for (const auto& run : j.at("runs")) {
+    for (const char* k : {"scene", "mode", "samples", "buffer", "seconds", "rmse", "ssim"})
+      EXPECT_TRUE(run.contains(k)) << k;
+    EXPECT_GE(run.at("seconds").get<double>(), 0.0);
+    if (run.at("group") == "paper") {
+      seen.insert(run.at("scene").get<std::string>());
+      const double rmse = run.at("rmse").get<double>(), ssim = run.at("ssim").get<double>();
+      EXPECT_GE(rmse, 0.0);
+      EXPECT_LE(ssim, 1.0);
+      if (run.at("mode") == "reference") {
+        EXPECT_EQ(rmse, 0.0);
+      }
+      if (run.at("mode") == "rays") {
+        EXPECT_TRUE(run.at("samples").is_number_integer());
+      }
+      if (run.at("mode") == "cone") {
+        EXPECT_TRUE(run.at("buffer").is_number_integer());
+      }
+      ASSERT_TRUE(run.at("image").is_string());
+      EXPECT_TRUE(fs::exists(out / run.at("image").get<std::string>()));
+    }
+  }
+  EXPECT_EQ(seen, scenes);
+  // Per scene: reference + sweep + cones + hard + the equal-time run.
+  EXPECT_EQ(r.runs.size(), 3 * (1 + config.sweep.size() + config.coneBuffers.size() + 2) + 6);
+  for (const std::string& s : scenes) {
+    const auto& sum = j.at("summary").at(s);
+    for (const char* k : {"equal_quality_speedup", "speedup_is_lower_bound", "equal_time_error_ratio",
+                          "cone_vs_hard", "sweep_varies", "cones", "paper", "compare_image", "heatmap_image"})
+      EXPECT_TRUE(sum.contains(k)) << s << "." << k;
+    EXPECT_TRUE(fs::exists(out / sum.at("compare_image").get<std::string>()));
+    EXPECT_TRUE(fs::exists(out / sum.at("heatmap_image").get<std::string>()));
+    EXPECT_EQ(sum.at("cones").size(), config.coneBuffers.size());
+  }
+  EXPECT_EQ(j.at("summary").at("glossy").at("sweep_varies"), "glossy_samples");
+  EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
+  ASSERT_EQ(j.at("scaling").size(), 3u);
+  EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
+  for (const auto& t : j.at("targets")) {
+    const std::string status = t.at("status");
+    EXPECT_TRUE(status == "met" || status == "missed" || status == "not measured") << status;
+  }
+
+  // A second run reuses the cached references (same scenes, same settings).
+  config.progress = nullptr;
+  const BenchResults again = runBench(config);
+  int cached = 0;
+  for (const BenchRun& run : again.runs) cached += run.cached;
+  EXPECT_EQ(cached, 3);
+  fs::remove_all(out);
+}
+
+int runCli(const std::string& args) {
+  const int status = std::system((std::string(CONETRACE_BINARY) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(BenchCli, BadFlagsExit2AndUnwritableOutExits1) {
+  EXPECT_EQ(runCli("bench --no-such-flag --out /tmp/x"), 2);
+  EXPECT_EQ(runCli("bench --suite nope --out /tmp/x"), 2);
+  EXPECT_EQ(runCli("bench --tiny"), 2);  // --out is required
+  // A regular file in the way of the output folder: cannot be created.
+  const fs::path file = fs::temp_directory_path() / ("conetrace-bench-file-" + std::to_string(getpid()));
+  std::ofstream(file) << "x";
+  EXPECT_EQ(runCli("bench --tiny --out " + (file / "out").string()), 1);
+  fs::remove(file);
+}
+
+}  // namespace
+}  // namespace ct
