@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   ct::app::registerRender(app, action);
   ct::app::registerCompare(app, action);
   ct::app::registerConeView(app, action);
+  ct::app::registerBench(app, action);
 
   try {
     app.parse(argc, argv);
