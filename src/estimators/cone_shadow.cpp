@@ -4,6 +4,7 @@
 
 #include "accel/cone_bvh.h"
 #include "cone/cone_buffer.h"
+#include "cone/cone_hit.h"
 
 namespace ct {
 
@@ -23,6 +24,9 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   buffer.reset(cone);
   // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   for (const Plane& pl : m_access.cones->planes()) {
+    // §3.3 first: a plane that misses the cone solid (the receiving floor under a light above it) costs ~10 ns
+    // instead of a strip scan.
+    if (!coneIntersectsPlane(cone, pl.point, pl.normal)) continue;
     const bool covered = buffer.drawPlane(pl.point, pl.normal);
     if (primitivesDrawn) ++*primitivesDrawn;
     if (drawn) drawn->push_back({fmt::format("objects[{}] plane", pl.objectIndex), covered});
@@ -38,6 +42,8 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
                                         scene.meshes[p.geomIndex].source, p.primIndex),
                             covered});
       } else {
+        // §3.1: the exact cone-sphere test rejects spheres whose box merely touched the cone.
+        if (!coneIntersectsSphere(cone, p.v0, p.v1.x)) return true;
         covered = buffer.drawSphere(p.v0, p.v1.x);
         if (drawn)
           drawn->push_back({fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
