@@ -10,42 +10,12 @@
 #include <vector>
 
 #include "accel/cone_bvh.h"
+#include "scene/procedural.h"
 #include "core/rng.h"
 
 using namespace ct;
 
 namespace {
-
-/// Icosahedron subdivided `levels` times (20 * 4^levels triangles), projected onto a sphere.
-Mesh icosphere(int levels, const Vec3& centre, float radius) {
-  const float g = (1 + std::sqrt(5.0f)) / 2;
-  std::vector<Vec3> p = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
-                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
-  std::vector<std::array<uint32_t, 3>> t = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
-    const auto midpoint = [&](uint32_t a, uint32_t b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      p.push_back((p[a] + p[b]) * 0.5f);
-      return mid[key] = static_cast<uint32_t>(p.size() - 1);
-    };
-    std::vector<std::array<uint32_t, 3>> next;
-    for (const auto& f : t) {
-      const uint32_t a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      next.insert(next.end(), {{f[0], a, c}, {f[1], b, a}, {f[2], c, b}, {a, b, c}});
-    }
-    t.swap(next);
-  }
-  Mesh m;
-  for (const Vec3& v : p) m.positions.push_back(centre + normalize(v) * radius);
-  m.triangles = std::move(t);
-  return m;
-}
 
 float terrainHeight(float x, float z) { return 1.5f * std::sin(0.31f * x) * std::cos(0.23f * z) + 0.4f * std::sin(1.7f * x + z); }
 
@@ -80,7 +50,7 @@ Cone shadowCone(const Vec3& x, const Vec3& light, float deg) {
 const Workload& sphereWorkload() {
   static const Workload w = [] {
     Workload r;
-    r.scene.meshes.push_back(icosphere(5, {0, 1.5f, 0}, 1));
+    r.scene.meshes.push_back(makeIcosphere({0, 1.5f, 0}, 1, 5));
     Rng rng(1);
     for (int deg = 1; deg <= 5; ++deg)
       for (int i = 0; i < 4096; ++i) {

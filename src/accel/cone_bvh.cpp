@@ -1,5 +1,7 @@
 #include "accel/cone_bvh.h"
 
+#include "scene/mesh_topology.h"
+
 #include <embree3/rtcore.h>
 
 #include <memory>
@@ -198,10 +200,12 @@ ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options)
   source.reserve(scene.triangleCount() + scene.spheres.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
+    const bool closed = isClosedOriented(mesh);
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& tri = mesh.triangles[t];
       ConePrimitive p;
       p.kind = ConePrimitive::Kind::Triangle;
+      p.closedMesh = closed;
       p.geomIndex = static_cast<uint32_t>(m);
       p.primIndex = static_cast<uint32_t>(t);
       p.v0 = mesh.positions.at(tri[0]);

@@ -23,6 +23,9 @@ namespace ct {
 struct ConePrimitive {
   enum class Kind : uint8_t { Triangle, Sphere };
   Kind kind = Kind::Triangle;
+  /// The triangle belongs to a closed, consistently oriented mesh (see isClosedOriented): a shadow cone may skip
+  /// those of its triangles that face the apex.
+  bool closedMesh = false;
   uint32_t geomIndex = 0;  ///< index into Scene::meshes (triangles) or Scene::spheres
   uint32_t primIndex = 0;  ///< triangle index within the mesh (0 for spheres)
   Vec3 v0, v1, v2;         ///< triangle vertices (world); for a sphere v0 = centre, v1.x = radius
@@ -119,7 +122,13 @@ class ConeBvh {
   /// bool: false stops the traversal (void visitors are allowed and never stop it). Children are visited
   /// nearer-first along the axis. Allocates nothing; thread-safe for concurrent queries.
   template <class Visitor>
-  void query(const Cone& cone, Visitor&& visit) const;
+  void query(const Cone& cone, Visitor&& visit) const {
+    query(cone, visit, [](const Vec3&, const Vec3&) { return true; });
+  }
+  /// The same, with keep(lo, hi) asked for every child box that overlaps the cone before it is entered; false
+  /// skips the whole subtree (e.g. the part of the cone buffer it can project to is already covered).
+  template <class Visitor, class NodeFilter>
+  void query(const Cone& cone, Visitor&& visit, NodeFilter&& keep) const;
 
   /// Number of primitives (triangles + spheres) in the tree.
   size_t primitiveCount() const { return m_prims.size(); }
@@ -205,8 +214,8 @@ bool ConeBvh::visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visi
   return true;
 }
 
-template <class Visitor>
-void ConeBvh::query(const Cone& cone, Visitor&& visit) const {
+template <class Visitor, class NodeFilter>
+void ConeBvh::query(const Cone& cone, Visitor&& visit, NodeFilter&& keep) const {
   if (m_prims.empty()) return;
   const ConeBoxTester tester(cone);
   float tRoot;
@@ -233,6 +242,8 @@ void ConeBvh::query(const Cone& cone, Visitor&& visit) const {
     while (mask) {
       const int k = std::countr_zero(static_cast<unsigned>(mask));
       mask &= mask - 1;
+      if (!keep(Vec3{node.lo[0][k], node.lo[1][k], node.lo[2][k]}, Vec3{node.hi[0][k], node.hi[1][k], node.hi[2][k]}))
+        continue;
       int j = n++;
       for (; j > 0 && ts[j - 1] < tEnter[k]; --j) {  // insertion sort, descending t
         ts[j] = ts[j - 1];

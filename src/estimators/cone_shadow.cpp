@@ -8,6 +8,17 @@
 
 namespace ct {
 
+namespace {
+
+/// The apex lies on the side of the triangle's winding normal (computed in double: the sign matters).
+bool facesPoint(const ConePrimitive& p, const Vec3& x) {
+  const Vec3d a{p.v0.x, p.v0.y, p.v0.z};
+  const Vec3d n = cross(Vec3d{p.v1.x, p.v1.y, p.v1.z} - a, Vec3d{p.v2.x, p.v2.y, p.v2.z} - a);
+  return dot(n, Vec3d{x.x, x.y, x.z} - a) > 0;
+}
+
+}  // namespace
+
 ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resolution)
     : m_access(access), m_resolution(resolution) {}
 
@@ -36,6 +47,9 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     m_access.cones->query(cone, [&](const ConePrimitive& p) {
       bool covered;
       if (p.kind == ConePrimitive::Kind::Triangle) {
+        // Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone
+        // give the same coverage (back-face culling halves the work on dense meshes).
+        if (p.closedMesh && facesPoint(p, cone.origin)) return true;
         covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
         if (drawn)
           drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
