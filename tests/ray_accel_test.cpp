@@ -114,3 +114,121 @@ TEST(RayAccel, NoSelfIntersectionAtLargeCoordinates) {
     EXPECT_EQ(selfHits, 0) << "scale " << scale;
   }
 }
+
+namespace {
+
+/// A scene with every occluder kind: two planes, spheres, quads and a random triangle soup, plus a sphere light.
+Scene batchScene() {
+  Scene s;
+  const uint32_t m = addMaterial(s, "a", Color(1));
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
+  addPlane(s, {0, 0, -6}, normalize(Vec3{0.1f, 0.2f, 1}), m);
+  addSphere(s, {-1.5f, 1, 0}, 0.8f, m);
+  addSphere(s, {1.5f, 0.6f, 1}, 0.6f, m);
+  addSphere(s, {0, 2.5f, -1}, 0.4f, m);
+  addQuad(s, {-1, 3, -1}, {2, 0, 0}, {0, 0, 2}, m);
+  Mesh soup;
+  Rng rng(11);
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 c{6 * rng.nextFloat() - 3, 4 * rng.nextFloat(), 6 * rng.nextFloat() - 3};
+    for (int k = 0; k < 3; ++k)
+      soup.positions.push_back(c + Vec3{rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f} * 0.6f);
+    soup.triangles.push_back({3u * i, 3u * i + 1, 3u * i + 2});
+  }
+  soup.material = m;
+  s.meshes.push_back(soup);
+  addSphereLight(s, {0, 6, 0}, 1.0f, Color(10));
+  return s;
+}
+
+Vec3 randomDir(Rng& rng) {
+  Vec3 d;
+  do d = {2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1};
+  while (lengthSquared(d) > 1 || lengthSquared(d) < 1e-4f);
+  return normalize(d);
+}
+
+/// Random rays: free origins, origins on surfaces (offset and exactly on them), bundles sharing one origin,
+/// with tMax infinite, limited, or ending right at a surface.
+std::vector<Ray> randomRays(const RayAccel& accel, int count, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Ray> rays;
+  while (static_cast<int>(rays.size()) < count) {
+    Vec3 o{8 * rng.nextFloat() - 4, 5 * rng.nextFloat() - 0.5f, 8 * rng.nextFloat() - 4};
+    const int kind = static_cast<int>(rng.nextFloat() * 4);
+    if (kind >= 2) {  // start on a surface met by a random ray
+      SurfaceHit h;
+      if (!accel.intersect(Ray{o, randomDir(rng)}, h) || h.kind == SurfaceHit::Kind::Light) continue;
+      o = kind == 2 ? offsetRayOrigin(h.p, h.ng) : h.p;
+    }
+    // A bundle of 1..40 rays from o, coherent (a cone about one axis) or not.
+    const int bundle = 1 + static_cast<int>(rng.nextFloat() * 40);
+    const Vec3 axis = randomDir(rng);
+    const bool coherent = rng.nextFloat() < 0.5f;
+    for (int i = 0; i < bundle; ++i) {
+      const Vec3 d = coherent ? normalize(axis + randomDir(rng) * 0.2f) : randomDir(rng);
+      float tMax = INFINITY;
+      const float r = rng.nextFloat();
+      if (r < 0.3f) {
+        tMax = 6 * rng.nextFloat();
+      } else if (r < 0.5f) {  // ending exactly at, just before or just after the first surface
+        SurfaceHit h;
+        if (accel.intersect(Ray{o, d}, h)) tMax = h.t * (r < 0.37f ? 1.0f : r < 0.44f ? 0.999f : 1.001f);
+      }
+      rays.push_back(Ray{o, d, r > 0.9f ? 0.01f : 0.0f, tMax});
+    }
+  }
+  rays.resize(count);
+  return rays;
+}
+
+}  // namespace
+
+// The batched query must give exactly the single-ray answers, for every batch size and batching method.
+TEST(RayAccel, OccludedNAgreesWithOccluded) {
+  const Scene s = batchScene();
+  const RayAccel accel(s);
+  const std::vector<Ray> rays = randomRays(accel, 20000, 5);
+  std::vector<char> single(rays.size());
+  int blocked = 0;
+  for (size_t i = 0; i < rays.size(); ++i) blocked += single[i] = accel.occluded(rays[i]);
+  // Both outcomes must be common, or the comparison proves little.
+  EXPECT_GT(blocked, 4000);
+  EXPECT_LT(blocked, 16000);
+  bool out[128];
+  for (OcclusionBatching how : {OcclusionBatching::Auto, OcclusionBatching::Packets, OcclusionBatching::Stream}) {
+    int mismatches = 0;
+    size_t i = 0;
+    for (int n : {1, 3, 16, 17, 64, 100, 128, 0, 31}) {
+      for (int rep = 0; rep < 40 && i + n <= rays.size(); ++rep, i += n) {
+        accel.occludedN(rays.data() + i, n, out, how);
+        for (int k = 0; k < n; ++k) mismatches += out[k] != static_cast<bool>(single[i + k]);
+      }
+    }
+    // The rest in batches of 64, the shadow estimator's size.
+    for (; i + 64 <= rays.size(); i += 64) {
+      accel.occludedN(rays.data() + i, 64, out, how);
+      for (int k = 0; k < 64; ++k) mismatches += out[k] != static_cast<bool>(single[i + k]);
+    }
+    EXPECT_EQ(mismatches, 0) << "batching " << static_cast<int>(how);
+  }
+}
+
+// Rays leaving a sphere from its inside must see the exit point in the batched path too.
+TEST(RayAccel, OccludedNFromInsideSpheresAndLightsNeverBlock) {
+  Scene s;
+  const uint32_t m = addMaterial(s, "a", Color(1));
+  addSphere(s, {0, 0, 0}, 1.0f, m);
+  addSphereLight(s, {5, 0, 0}, 1.0f, Color(10));
+  const RayAccel accel(s);
+  Rng rng(2);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 64; ++i) rays.push_back(Ray{{0, 0, 0}, randomDir(rng), 0.0f, i % 2 ? 0.999f : 1.001f});
+  rays.push_back(Ray{{2, 0, 0}, {1, 0, 0}, 0.0f, 10.0f});  // through the light only
+  bool out[65];
+  for (OcclusionBatching how : {OcclusionBatching::Packets, OcclusionBatching::Stream}) {
+    accel.occludedN(rays.data(), 65, out, how);
+    for (int i = 0; i < 64; ++i) EXPECT_EQ(out[i], i % 2 == 0) << i;  // blocked only when tMax passes r = 1
+    EXPECT_FALSE(out[64]);
+  }
+}

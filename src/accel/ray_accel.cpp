@@ -9,32 +9,6 @@
 
 namespace ct {
 
-double intersectSphere(const Vec3& o, const Vec3& d, const Vec3& c, float radius, double tMin, double tMax) {
-  const double ox = double(o.x) - c.x, oy = double(o.y) - c.y, oz = double(o.z) - c.z;
-  const double dx = d.x, dy = d.y, dz = d.z;
-  const double a = dx * dx + dy * dy + dz * dz;
-  const double b = ox * dx + oy * dy + oz * dz;
-  const double cc = ox * ox + oy * oy + oz * oz - double(radius) * radius;
-  const double disc = b * b - a * cc;
-  if (disc < 0) return -1;
-  // Numerically stable roots (no cancellation between -b and sqrt(disc)).
-  const double sq = std::sqrt(disc);
-  const double q = b > 0 ? -(b + sq) : -(b - sq);
-  double t0 = q / a, t1 = (q != 0) ? cc / q : t0;
-  if (t0 > t1) std::swap(t0, t1);
-  if (t0 > tMin && t0 <= tMax) return t0;
-  if (t1 > tMin && t1 <= tMax) return t1;
-  return -1;
-}
-
-double intersectPlane(const Vec3& o, const Vec3& d, const Vec3& p, const Vec3& n, double tMin, double tMax) {
-  const double dn = double(d.x) * n.x + double(d.y) * n.y + double(d.z) * n.z;
-  if (dn == 0) return -1;
-  const double s = (double(p.x) - o.x) * n.x + (double(p.y) - o.y) * n.y + (double(p.z) - o.z) * n.z;
-  const double t = s / dn;
-  return (t > tMin && t <= tMax) ? t : -1;
-}
-
 namespace {
 
 struct SphereGeom {
@@ -109,6 +83,7 @@ struct RayAccel::Impl {
   SphereGeom sphereGeom;
   std::vector<uint32_t> meshOfGeomId;  ///< Embree geometry id -> mesh index (or ~0u for the sphere geometry)
   unsigned sphereGeomId = RTC_INVALID_GEOMETRY_ID;
+  OcclusionBatching autoBatching = OcclusionBatching::Packets;
 };
 
 RayAccel::RayAccel(const Scene& scene) : m_scene(scene), m_impl(std::make_unique<Impl>()) {
@@ -153,6 +128,9 @@ RayAccel::RayAccel(const Scene& scene) : m_scene(scene), m_impl(std::make_unique
     im.sphereGeomId = rtcAttachGeometry(im.scene, g);
     rtcReleaseGeometry(g);
   }
+  // occludedN's default, from shadow rays/s measured with 64 rays per shading point (bench/ray_bench.cpp):
+  // packets won by ~25% on the 200-triangle bunny, tied at 3.7k triangles, and the stream won by ~20% at 59k.
+  im.autoBatching = scene.triangleCount() >= 16384 ? OcclusionBatching::Stream : OcclusionBatching::Packets;
   rtcCommitScene(im.scene);
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE)
     throw std::runtime_error("Embree failed to build the scene");
@@ -257,12 +235,57 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
   return found;
 }
 
-bool RayAccel::occluded(const Ray& ray) const {
-  for (const Plane& pl : m_scene.planes)
+namespace {
+
+/// True when one of the infinite planes blocks the ray (same test as intersectPlane, t in (tMin, tMax]).
+inline bool planesBlock(const std::vector<Plane>& planes, const Ray& ray) {
+  for (const Plane& pl : planes)
     if (intersectPlane(ray.origin, ray.dir, pl.point, pl.normal, ray.tMin, ray.tMax) >= 0) return true;
-  RTCIntersectContext ctx;
+  return false;
+}
+
+inline void initOcclusionContext(RTCIntersectContext& ctx, bool coherent) {
   rtcInitIntersectContext(&ctx);
-  RTCRay r;
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+}
+
+/// One Embree packet of K <= 16 lanes (RTCRay4/8/16): lanes whose ray a plane already blocks stay inactive.
+template <int K, typename RayK, void (*Trace)(const int*, RTCScene, RTCIntersectContext*, RayK*)>
+void occludedPacket(RTCScene scene, RTCIntersectContext* ctx, const std::vector<Plane>& planes, const Ray* rays,
+                    int n, bool* out) {
+  RayK r;
+  alignas(64) int valid[K];
+  int active = 0;
+  for (int i = 0; i < K; ++i) {
+    valid[i] = 0;
+    const bool inRange = i < n;
+    const Ray& ray = rays[inRange ? i : 0];
+    r.org_x[i] = ray.origin.x;
+    r.org_y[i] = ray.origin.y;
+    r.org_z[i] = ray.origin.z;
+    r.dir_x[i] = ray.dir.x;
+    r.dir_y[i] = ray.dir.y;
+    r.dir_z[i] = ray.dir.z;
+    r.tnear[i] = ray.tMin;
+    r.tfar[i] = ray.tMax;
+    r.time[i] = 0;
+    r.mask[i] = ~0u;
+    r.id[i] = static_cast<unsigned>(i);
+    r.flags[i] = 0;
+    if (!inRange) continue;
+    out[i] = planesBlock(planes, ray);
+    if (!out[i]) {
+      valid[i] = -1;
+      ++active;
+    }
+  }
+  if (active == 0) return;
+  Trace(valid, scene, ctx, &r);
+  for (int i = 0; i < n && i < K; ++i)
+    if (valid[i]) out[i] = r.tfar[i] == -INFINITY;
+}
+
+void fillRay(RTCRay& r, const Ray& ray) {
   r.org_x = ray.origin.x;
   r.org_y = ray.origin.y;
   r.org_z = ray.origin.z;
@@ -275,8 +298,50 @@ bool RayAccel::occluded(const Ray& ray) const {
   r.mask = ~0u;
   r.id = 0;
   r.flags = 0;
+}
+
+}  // namespace
+
+bool RayAccel::occluded(const Ray& ray) const {
+  if (planesBlock(m_scene.planes, ray)) return true;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r;
+  fillRay(r, ray);
   rtcOccluded1(m_impl->scene, &ctx, &r);
   return r.tfar == -INFINITY;
+}
+
+void RayAccel::occludedN(const Ray* rays, int n, bool* out, OcclusionBatching how) const {
+  const std::vector<Plane>& planes = m_scene.planes;
+  RTCScene scene = m_impl->scene;
+  if (how == OcclusionBatching::Auto) how = m_impl->autoBatching;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  if (how == OcclusionBatching::Packets) {
+    // Packets of 16 (AVX-512 width; 8 and 4 measured slower) with Embree's coherent hybrid traversal.
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (int i = 0; i < n; i += 16)
+      occludedPacket<16, RTCRay16, rtcOccluded16>(scene, &ctx, planes, rays + i, n - i, out + i);
+    return;
+  }
+  // Stream: the rays no plane blocks go to rtcOccluded1M in chunks of 64 (incoherent flag: Embree's stream
+  // traversal, which measured faster than the coherent packetising of the stream on dense meshes).
+  constexpr int kChunk = 64;
+  RTCRay buf[kChunk];
+  int idx[kChunk];
+  for (int i0 = 0; i0 < n; i0 += kChunk) {
+    int m = 0;
+    for (int i = i0; i < n && i < i0 + kChunk; ++i) {
+      out[i] = planesBlock(planes, rays[i]);
+      if (out[i]) continue;
+      fillRay(buf[m], rays[i]);
+      idx[m++] = i;
+    }
+    if (m == 0) continue;
+    rtcOccluded1M(scene, &ctx, buf, static_cast<unsigned>(m), sizeof(RTCRay));
+    for (int k = 0; k < m; ++k) out[idx[k]] = buf[k].tfar == -INFINITY;
+  }
 }
 
 }  // namespace ct

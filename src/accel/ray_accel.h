@@ -2,7 +2,9 @@
 // The only place that includes Embree's rtcore for rays.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <utility>
 #include <memory>
 
 #include "render/camera.h"
@@ -29,6 +31,13 @@ inline float spawnOffset(const Vec3& p) { return 2e-5f * (1.0f + maxAbsComponent
 /// Origin for a ray leaving a surface at p towards the side of `sideNormal` (a unit normal facing that side).
 inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& sideNormal) { return p + sideNormal * spawnOffset(p); }
 
+/// How RayAccel::occludedN hands a batch to Embree.
+enum class OcclusionBatching : uint8_t {
+  Auto,     ///< Packets for small scenes, Stream for large ones (the faster of the two, as measured on the bunnies)
+  Packets,  ///< rtcOccluded16 packets with the coherent flag: best when rays share an origin and few triangles
+  Stream,   ///< rtcOccluded1M incoherent stream (Embree's stream traversal): best on dense meshes
+};
+
 class RayAccel {
  public:
   explicit RayAccel(const Scene& scene);
@@ -38,8 +47,11 @@ class RayAccel {
 
   /// Closest hit with t in (ray.tMin, ray.tMax], sphere lights included (as emitters). Thread-safe.
   bool intersect(const Ray& ray, SurfaceHit& hit) const;
-  /// True when any surface blocks the ray within (ray.tMin, ray.tMax). Sphere lights never block. Thread-safe.
+  /// True when any surface blocks the ray within (ray.tMin, ray.tMax]. Sphere lights never block. Thread-safe.
   bool occluded(const Ray& ray) const;
+  /// Batched occlusion: out[i] = occluded(rays[i]) for i in [0, n), the same answers, any n >= 0. Meant for
+  /// the shadow rays of one shading point (one origin, directions in one cap). Thread-safe; allocates nothing.
+  void occludedN(const Ray* rays, int n, bool* out, OcclusionBatching how = OcclusionBatching::Auto) const;
 
   const Scene& scene() const { return m_scene; }
 
@@ -51,10 +63,34 @@ class RayAccel {
 
 /// Ray-sphere intersection in double precision: the smallest t in (tMin, tMax], or a negative value for none.
 /// Handles origins inside the sphere (the exit point) and grazing rays (a tangent ray touches once).
-double intersectSphere(const Vec3& origin, const Vec3& dir, const Vec3& center, float radius, double tMin,
-                       double tMax);
+/// Inline: it sits in the shadow-ray inner loops.
+inline double intersectSphere(const Vec3& o, const Vec3& d, const Vec3& c, float radius, double tMin,
+                              double tMax) {
+  const double ox = double(o.x) - c.x, oy = double(o.y) - c.y, oz = double(o.z) - c.z;
+  const double dx = d.x, dy = d.y, dz = d.z;
+  const double a = dx * dx + dy * dy + dz * dz;
+  const double b = ox * dx + oy * dy + oz * dz;
+  const double cc = ox * ox + oy * oy + oz * oz - double(radius) * radius;
+  const double disc = b * b - a * cc;
+  if (disc < 0) return -1;
+  // Numerically stable roots (no cancellation between -b and sqrt(disc)).
+  const double sq = std::sqrt(disc);
+  const double q = b > 0 ? -(b + sq) : -(b - sq);
+  double t0 = q / a, t1 = (q != 0) ? cc / q : t0;
+  if (t0 > t1) std::swap(t0, t1);
+  if (t0 > tMin && t0 <= tMax) return t0;
+  if (t1 > tMin && t1 <= tMax) return t1;
+  return -1;
+}
+
 /// Ray-plane intersection: t in (tMin, tMax] or negative; a ray parallel to the plane misses.
-double intersectPlane(const Vec3& origin, const Vec3& dir, const Vec3& point, const Vec3& normal, double tMin,
-                      double tMax);
+inline double intersectPlane(const Vec3& o, const Vec3& d, const Vec3& p, const Vec3& n, double tMin,
+                             double tMax) {
+  const double dn = double(d.x) * n.x + double(d.y) * n.y + double(d.z) * n.z;
+  if (dn == 0) return -1;
+  const double s = (double(p.x) - o.x) * n.x + (double(p.y) - o.y) * n.y + (double(p.z) - o.z) * n.z;
+  const double t = s / dn;
+  return (t > tMin && t <= tMax) ? t : -1;
+}
 
 }  // namespace ct
