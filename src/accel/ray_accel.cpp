@@ -128,9 +128,10 @@ RayAccel::RayAccel(const Scene& scene) : m_scene(scene), m_impl(std::make_unique
     im.sphereGeomId = rtcAttachGeometry(im.scene, g);
     rtcReleaseGeometry(g);
   }
-  // occludedN's default, from shadow rays/s measured with 64 rays per shading point (bench/ray_bench.cpp):
-  // packets won by ~25% on the 200-triangle bunny, tied at 3.7k triangles, and the stream won by ~20% at 59k.
-  im.autoBatching = scene.triangleCount() >= 16384 ? OcclusionBatching::Stream : OcclusionBatching::Packets;
+  // occludedN's default, from shadow rays/s with 64 rays per shading point (renders and bench/ray_bench.cpp):
+  // packets won by ~25% on the 200-triangle bunny and the sphere scene, the stream tied (renders) or won by
+  // ~25% (bench) at 3.7k triangles, and won by ~20% (renders) to ~35% (bench) at 59k.
+  im.autoBatching = scene.triangleCount() >= 1024 ? OcclusionBatching::Stream : OcclusionBatching::Packets;
   rtcCommitScene(im.scene);
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE)
     throw std::runtime_error("Embree failed to build the scene");

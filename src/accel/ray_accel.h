@@ -33,7 +33,7 @@ inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& sideNormal) { return p + 
 
 /// How RayAccel::occludedN hands a batch to Embree.
 enum class OcclusionBatching : uint8_t {
-  Auto,     ///< Packets for small scenes, Stream for large ones (the faster of the two, as measured on the bunnies)
+  Auto,     ///< Packets below 1024 triangles, Stream above (the faster of the two, as measured on the bunnies)
   Packets,  ///< rtcOccluded16 packets with the coherent flag: best when rays share an origin and few triangles
   Stream,   ///< rtcOccluded1M incoherent stream (Embree's stream traversal): best on dense meshes
 };
