@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "estimators/cone_reflection.h"
 #include "estimators/mirror_reflection.h"
 #include "estimators/ray_reflection.h"
 
@@ -12,9 +13,14 @@ std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode
   switch (mode) {
     case ReflectionMode::Mirror: return std::make_unique<MirrorReflectionEstimator>();
     case ReflectionMode::Rays: return std::make_unique<RayReflectionEstimator>(settings.glossySamples);
-    case ReflectionMode::Cone: break;
+    case ReflectionMode::Cone: {
+      if (!access.cones) break;
+      ConeReflectionOptions options;
+      options.resolution = settings.coneBuffer;
+      return std::make_unique<ConeReflectionEstimator>(access, settings, options);
+    }
   }
-  throw std::invalid_argument(std::string("reflection mode '") + toString(mode) + "' is not implemented yet");
+  throw std::invalid_argument(std::string("reflection mode '") + toString(mode) + "' needs the cone BVH");
 }
 
 }  // namespace ct

@@ -25,7 +25,7 @@ Color Integrator::radiance(const Ray& ray, const PathContext& path, ThreadScratc
 }
 
 Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
-                        double* visibility) const {
+                        double* visibility, const Color* presetIncoming) const {
   const Scene& scene = m_access.scene;
   const Material& mat = *sp.material;
   Color L = mat.diffuse * scene.ambient;
@@ -61,7 +61,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
 
   // L_spec, at most max_depth specular bounces.
   if (mat.isSpecular() && path.depth < m_settings.maxDepth)
-    L += mat.specular * m_reflections->incoming(sp, *this, path, scratch);
+    L += mat.specular * (presetIncoming ? *presetIncoming : m_reflections->incoming(sp, *this, path, scratch));
   return L;
 }
 

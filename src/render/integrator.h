@@ -18,9 +18,11 @@ class Integrator {
   /// light 0 at the hit (0 on a miss, 1 on an emitter).
   Color radiance(const Ray& ray, const PathContext& path, ThreadScratch& scratch, double* visibility = nullptr) const;
 
-  /// L at a surface point (not on a light).
+  /// L at a surface point (not on a light). `presetIncoming`, when given, replaces the reflection estimator's
+  /// incoming radiance of the specular term (the reflection cone tracer's secondary cones, paper §5.1); the
+  /// max_depth check still applies.
   Color shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
-              double* visibility = nullptr) const;
+              double* visibility = nullptr, const Color* presetIncoming = nullptr) const;
 
   const SceneAccess& access() const { return m_access; }
   const RenderSettings& settings() const { return m_settings; }

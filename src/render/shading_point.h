@@ -32,6 +32,7 @@ inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, con
 }
 
 class ConeBuffer;
+struct ReflectionConeScratch;
 
 /// Per-thread mutable state: counters and scratch memory, so the hot path allocates nothing.
 struct ThreadScratch {
@@ -40,6 +41,8 @@ struct ThreadScratch {
   std::vector<Vec2> lobePoints;  ///< glossy sample points of the first bounce
   std::vector<Vec2> pixelPoints; ///< pixel sample positions
   std::unique_ptr<ConeBuffer> shadowBuffer;  ///< set up by the cone shadow estimator
+  /// Reflection cone buffers, one per path depth (a cone at depth d only nests cones at depths > d).
+  std::vector<std::unique_ptr<ReflectionConeScratch>> reflectionLevels;
   ThreadScratch();
   ~ThreadScratch();
   ThreadScratch(ThreadScratch&&) noexcept;

@@ -1,4 +1,5 @@
 #include "cone/cone_buffer.h"
+#include "estimators/cone_reflection.h"
 #include "render/shading_point.h"
 
 namespace ct {

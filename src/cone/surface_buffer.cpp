@@ -1,0 +1,217 @@
+#include "cone/surface_buffer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ct {
+namespace {
+
+/// Guard band of the triangle clipper, in pixels outside the buffer on every side (as the shadow buffer).
+constexpr double kGuardPixels = 1.0;
+
+}  // namespace
+
+SurfaceBuffer::SurfaceBuffer(int resolution) {
+  m_n = std::clamp(resolution, kMinResolution, kMaxResolution);
+  m_depth.assign(size_t(m_n) * m_n, INFINITY);
+  m_ids.assign(size_t(m_n) * m_n, kBackground);
+  m_discLo.assign(m_n, 0);
+  m_discHi.assign(m_n, 0);
+  m_items.reserve(64);
+  Cone unit;
+  unit.spread = 1;
+  m_view.set(unit, m_n);
+  m_discPixels = 0;
+  for (int j = 0; j < m_n; ++j) {
+    int lo = m_n, hi = 0;
+    for (int i = 0; i < m_n; ++i)
+      if (m_view.inDisc(i, j)) {
+        lo = std::min(lo, i);
+        hi = i + 1;
+      }
+    m_discLo[j] = lo < hi ? lo : 0;
+    m_discHi[j] = lo < hi ? hi : 0;
+    m_discPixels += std::max(0, hi - lo);
+  }
+  reset(unit);
+}
+
+void SurfaceBuffer::reset(const Cone& cone) {
+  m_view.set(cone, m_n);
+  m_clip.set(m_view, 0.5 + kGuardPixels / m_n);
+  m_pixelScale = 0.5 * m_n / m_view.spread();
+  std::fill(m_depth.begin(), m_depth.end(), INFINITY);
+  std::fill(m_ids.begin(), m_ids.end(), kBackground);
+  m_items.clear();
+}
+
+int SurfaceBuffer::coveredPixels() const {
+  int n = 0;
+  for (uint32_t id : m_ids) n += id != kBackground;
+  return n;
+}
+
+inline bool SurfaceBuffer::write(int i, int j, double z, uint32_t id) {
+  if (!(z >= m_view.zNear() && z <= m_view.zFar())) return false;
+  float& d = m_depth[size_t(j) * m_n + i];
+  const float zf = static_cast<float>(z);
+  if (!(zf < d)) return false;
+  d = zf;
+  m_ids[size_t(j) * m_n + i] = id;
+  return true;
+}
+
+uint32_t SurfaceBuffer::push(const SurfaceItem& item) {
+  m_items.push_back(item);
+  return static_cast<uint32_t>(m_items.size() - 1);
+}
+
+bool SurfaceBuffer::finish(bool won) {
+  if (!won) m_items.pop_back();  // nothing refers to it: keep the list to the items that show
+  return won;
+}
+
+bool SurfaceBuffer::drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c, const SurfaceItem& item) {
+  if (!isFinite(a) || !isFinite(b) || !isFinite(c)) return false;
+  ClipPolygon poly;
+  poly.v[0] = m_view.toLocal(a);
+  poly.v[1] = m_view.toLocal(b);
+  poly.v[2] = m_view.toLocal(c);
+  poly.count = 3;
+  // The plane n.q = k of the triangle (cone-local), for exact per-pixel depth.
+  const Vec3d n = cross(poly.v[1] - poly.v[0], poly.v[2] - poly.v[0]);
+  const double k = dot(n, poly.v[0]);
+  if (!(std::fabs(k) > 0)) return false;  // plane through the apex: seen edge-on, no area
+  // §4 Trivial reject by outcodes, else clip in 3D before projecting (the shadow buffer's Figure 11 fix).
+  const uint32_t c0 = m_clip.outcode(poly.v[0]), c1 = m_clip.outcode(poly.v[1]), c2 = m_clip.outcode(poly.v[2]);
+  if (c0 & c1 & c2) return false;
+  if ((c0 | c1 | c2) != 0 && m_clip.clip(poly, c0 | c1 | c2) < 3) return false;
+
+  FixedPoint fp[ClipPolygon::kMaxVertices];
+  const double half = 0.5 * m_n;
+  for (int v = 0; v < poly.count; ++v) {
+    const double s = m_pixelScale / poly.v[v].z;
+    fp[v] = snapToFixed(half + poly.v[v].x * s, half + poly.v[v].y * s);
+  }
+  const uint32_t id = push(item);
+  const double twoH = 2 * m_view.spread();
+  bool won = false;
+  for (int f = 1; f + 1 < poly.count; ++f) {
+    TriangleSpans tri;
+    if (!tri.setup(fp[0], fp[f], fp[f + 1], m_n, m_n)) continue;
+    for (int j = tri.rowBegin(); j < tri.rowEnd(); ++j) {
+      int i0, i1;
+      tri.span(j, i0, i1);
+      i0 = std::max(i0, m_discLo[j]);
+      i1 = std::min(i1, m_discHi[j]);
+      // Depth along w = (2hX, 2hY, 1): z = k / (n.w), with n.w affine in X along the row.
+      const double rowTerm = n.y * twoH * m_view.pixelCenter(j) + n.z;
+      for (int i = i0; i < i1; ++i) {
+        const double nw = n.x * twoH * m_view.pixelCenter(i) + rowTerm;
+        won |= write(i, j, k / nw, id);
+      }
+    }
+  }
+  return finish(won);
+}
+
+bool SurfaceBuffer::drawSphere(const Vec3& center, float radius, const SurfaceItem& item) {
+  if (!isFinite(center) || !(radius > 0) || !std::isfinite(radius)) return false;
+  const Vec3d m = m_view.toLocal(center);
+  const double r = radius;
+  if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
+  const double k = dot(m, m) - r * r;  // > 0: apex outside the sphere
+  const double s = 2 * m_view.spread();
+  const uint32_t id = push(item);
+  bool won = false;
+  // §4 Per row, w = (sX, sY, 1) meets the sphere iff (w.m)^2 - k (w.w) >= 0: a quadratic in X. Where its
+  // solution is one bounded interval (an ellipse row) only that span is visited; otherwise the whole row, with
+  // the discriminant tested per pixel.
+  const double alpha = s * m.x;
+  const double A = alpha * alpha - k * s * s;
+  for (int j = 0; j < m_n; ++j) {
+    const double Y = m_view.pixelCenter(j);
+    const double beta = s * Y * m.y + m.z;
+    const double gamma = s * s * Y * Y + 1;
+    const double B = 2 * alpha * beta, C = beta * beta - k * gamma;
+    int i0 = m_discLo[j], i1 = m_discHi[j];
+    if (A < 0) {
+      const double D = B * B - 4 * A * C;
+      if (D < 0) continue;
+      const double sq = std::sqrt(D);
+      int a0, a1;
+      spanOfInterval((-B + sq) / (2 * A), (-B - sq) / (2 * A), m_n, a0, a1);
+      // Widen by a pixel each side: the per-pixel test below decides, so rounding here never loses a pixel.
+      i0 = std::max(i0, a0 - 1);
+      i1 = std::min(i1, a1 + 1);
+    }
+    for (int i = i0; i < i1; ++i) {
+      const double X = m_view.pixelCenter(i);
+      const double wm = alpha * X + beta;        // w.m
+      const double ww = s * s * X * X + gamma;   // w.w
+      const double disc = wm * wm - k * ww;
+      if (disc < 0) continue;
+      const double sq = std::sqrt(disc);
+      // Stable roots of ww z^2 - 2 wm z + k = 0 (z = depth: w.z = 1).
+      const double q = wm + std::copysign(sq, wm);
+      double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
+      if (z0 > z1) std::swap(z0, z1);
+      const double z = z0 >= m_view.zNear() ? z0 : z1;
+      won |= write(i, j, z, id);
+    }
+  }
+  return finish(won);
+}
+
+bool SurfaceBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal, const SurfaceItem& item) {
+  if (!isFinite(point) || !isFinite(unitNormal)) return false;
+  const Vec3d p = m_view.toLocal(point);
+  Vec3d n = m_view.dirToLocal(unitNormal);
+  double s = -dot(n, p);
+  if (!(std::fabs(s) > 0)) return false;
+  if (s < 0) {
+    n = n * -1.0;
+    s = -s;
+  }
+  // §4 w = (2hX, 2hY, 1) meets the plane at depth s / L, L = -n.w (> 0 for directions towards the plane).
+  const uint32_t id = push(item);
+  const double twoH = 2 * m_view.spread();
+  bool won = false;
+  for (int j = 0; j < m_n; ++j) {
+    const double rowTerm = -(n.y * twoH * m_view.pixelCenter(j) + n.z);
+    for (int i = m_discLo[j]; i < m_discHi[j]; ++i) {
+      const double L = rowTerm - n.x * twoH * m_view.pixelCenter(i);
+      if (L > 0) won |= write(i, j, s / L, id);
+    }
+  }
+  return finish(won);
+}
+
+double phongLobeWeights(int resolution, double spread, double exponent, float* out) {
+  Cone c;
+  c.spread = static_cast<float>(spread);
+  const ConeView view(c, resolution);
+  const int n = resolution;
+  const double norm = (exponent + 1) / (2 * kPiD);
+  double sum = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double w = 0;
+      if (view.inDisc(i, j)) {
+        const double x = view.pixelCenter(i), y = view.pixelCenter(j);
+        const double cosT = 1.0 / std::sqrt(1 + 4 * spread * spread * (x * x + y * y));
+        w = view.pixelSolidAngle(i, j) * norm * std::pow(cosT, exponent);
+      }
+      out[size_t(j) * n + i] = static_cast<float>(w);
+      sum += w;
+    }
+  // Exact mass inside the half-angle: 1 - cos^(e+1), cos = 1 / sqrt(1 + h^2).
+  const double mass = -std::expm1(-0.5 * (exponent + 1) * std::log1p(spread * spread));
+  if (sum > 0) {
+    const double scale = mass / sum;
+    for (int p = 0; p < n * n; ++p) out[p] = static_cast<float>(out[p] * scale);
+  }
+  return mass;
+}
+
+}  // namespace ct

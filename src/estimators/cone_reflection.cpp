@@ -1,0 +1,438 @@
+// reflections: "cone" — the reflection cone tracer (paper §5, §5.1). See cone_reflection.h and
+// docs/cone-tracing.md §7 for the design and the measured choices.
+#include "estimators/cone_reflection.h"
+
+#include <fmt/core.h>
+
+#include "accel/cone_bvh.h"
+#include "cone/cone_hit.h"
+#include "core/point_sets.h"
+#include "render/integrator.h"
+
+namespace ct {
+namespace {
+
+Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
+Vec3 toF(const Vec3d& v) { return {float(v.x), float(v.y), float(v.z)}; }
+
+/// Path-tree branches of a cone's children: shading cells, secondary regions and tail rays never collide.
+constexpr uint64_t kBranchRegion = uint64_t(1) << 40;
+constexpr uint64_t kBranchTail = uint64_t(2) << 40;
+
+}  // namespace
+
+double phongHalfAngle(double exponent, double mass) {
+  if (mass <= 0) return 0;
+  if (mass >= 1) return 0.5 * kPiD;
+  // cos a = (1 - m)^(1/(e+1)); a = 2 asin(sqrt((1 - cos a) / 2)) stays accurate for tiny a.
+  const double oneMinusCos = -std::expm1(std::log1p(-mass) / (exponent + 1));
+  return 2 * std::asin(std::sqrt(0.5 * oneMinusCos));
+}
+
+void GlossyRegion::add(double w, const Vec3& p, const Vec3& r, const Vec3& ng) {
+  if (weight == 0) origin = toD(p);
+  const Vec3d d = toD(p) - origin;
+  weight += w;
+  sumP = sumP + d * w;
+  sumP2 += w * dot(d, d);
+  sumR = sumR + toD(r) * w;
+  sumN = sumN + toD(ng) * w;
+}
+
+SecondaryCone makeSecondaryCone(const GlossyRegion& region, double exponent, const ConeReflectionOptions& o) {
+  SecondaryCone s;
+  const double w = region.weight;
+  const Vec3d meanR = region.sumR * (1.0 / w);
+  const double lenR = std::min(1.0, length(meanR));
+  const Vec3d axis = meanR * (1.0 / length(meanR));
+  // rho^2 = E[angle^2] ~ 2 (1 - E[cos]), E[cos] = |mean r| about the mean axis.
+  const double rho2 = 2 * (1 - lenR);
+  s.rmsSpread = std::sqrt(rho2);
+  s.exponent = 1.0 / (1.0 / exponent + 0.5 * rho2);
+  s.halfAngle = std::min(phongHalfAngle(s.exponent, o.lobeMass), o.maxHalfAngle);
+  const Vec3d c = region.origin + region.sumP * (1.0 / w);
+  const Vec3d cRel = region.sumP * (1.0 / w);
+  const double var = std::max(0.0, region.sumP2 / w - dot(cRel, cRel));
+  const double r0 = std::sqrt(2 * var);
+  const Vec3d n = normalize(region.sumN);
+  s.normal = toF(n);
+  const Vec3 cf = toF(c);
+  const Vec3 start = cf + s.normal * spawnOffset(cf);
+  const float spread = static_cast<float>(std::tan(s.halfAngle));
+  s.cone = Cone::fromDisc(start, toF(axis), spread, std::max(static_cast<float>(r0), 0.25f * spawnOffset(cf)),
+                          INFINITY);
+  return s;
+}
+
+ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
+    : buffer(resolution),
+      weights(size_t(buffer.resolution()) * buffer.resolution()),
+      lobe(weights.size()),
+      entryOf(objects, -1),
+      regionOf(objects, -1) {
+  regions.reserve(16);
+  regionIncoming.reserve(16);
+  regionObject.reserve(16);
+}
+
+/// One cone to gather: its buffer weights, the surface below which directions bring 0, and how deep it is.
+struct ConeReflectionEstimator::Gather {
+  Cone cone;
+  const float* lobe = nullptr;  ///< N x N lobe weights of the cone (sum = mass)
+  double mass = 1;              ///< sum of the lobe weights
+  Vec3 normal;                  ///< unit geometric normal of the reflecting surface (facing the viewer)
+  int cells = 4;
+  int64_t exclude = -1;         ///< object not drawn (the convex reflector of a secondary cone)
+  bool renormalize = false;
+};
+
+ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, const RenderSettings& settings,
+                                                 const ConeReflectionOptions& options)
+    : m_access(access), m_settings(settings), m_options(options) {
+  const Scene& scene = access.scene;
+  m_objects = scene.spheres.size() + scene.meshes.size() + scene.planes.size();
+  // §5 The buffer weights depend only on (e, aperture, N): one table per glossy material, computed once.
+  m_tables.resize(scene.materials.size());
+  const int np = std::clamp(options.resolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
+  const int ns = std::clamp(options.secondaryResolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
+  for (size_t m = 0; m < scene.materials.size(); ++m) {
+    const Material& mat = scene.materials[m];
+    if (!mat.isGlossy()) continue;
+    Table& t = m_tables[m];
+    const double e = *mat.exponent;
+    const double a = std::min(phongHalfAngle(e, options.lobeMass), options.maxHalfAngle);
+    t.spread = std::tan(a);
+    t.primary.resize(size_t(np) * np);
+    t.secondary.resize(size_t(ns) * ns);
+    t.mass = phongLobeWeights(np, t.spread, e, t.primary.data());
+    phongLobeWeights(ns, t.spread, e, t.secondary.data());
+  }
+}
+
+uint32_t ConeReflectionEstimator::objectOf(const SurfaceItem& item) const {
+  const Scene& s = m_access.scene;
+  switch (item.kind) {
+    case SurfaceItem::Kind::Sphere: return item.geom;
+    case SurfaceItem::Kind::Triangle: return uint32_t(s.spheres.size()) + item.geom;
+    case SurfaceItem::Kind::Plane: return uint32_t(s.spheres.size() + s.meshes.size()) + item.geom;
+    case SurfaceItem::Kind::Light: break;
+  }
+  return ~0u;
+}
+
+ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, int depth) const {
+  if (scratch.reflectionLevels.size() <= size_t(depth)) scratch.reflectionLevels.resize(depth + 1);
+  auto& l = scratch.reflectionLevels[depth];
+  const int n = depth == 0 ? m_options.resolution : m_options.secondaryResolution;
+  if (!l || l->buffer.resolution() != std::clamp(n, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution) ||
+      l->entryOf.size() != m_objects)
+    l = std::make_unique<ReflectionConeScratch>(n, m_objects);
+  return *l;
+}
+
+bool ConeReflectionEstimator::pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const {
+  const uint32_t id = b.itemAt(i, j);
+  if (id == SurfaceBuffer::kBackground) return false;
+  const SurfaceItem& it = b.item(id);
+  const Scene& scene = m_access.scene;
+  hit.geom = it.geom;
+  hit.prim = it.prim;
+  hit.t = b.depthAt(i, j);
+  Vec3 p = b.pointAt(i, j);
+  switch (it.kind) {
+    case SurfaceItem::Kind::Sphere: {
+      const Sphere& s = scene.spheres[it.geom];
+      hit.kind = SurfaceHit::Kind::Sphere;
+      hit.ng = hit.ns = normalize(p - s.center);
+      hit.p = s.center + hit.ng * s.radius;
+      hit.material = s.material;
+      return true;
+    }
+    case SurfaceItem::Kind::Plane: {
+      const Plane& pl = scene.planes[it.geom];
+      hit.kind = SurfaceHit::Kind::Plane;
+      hit.p = p - pl.normal * dot(p - pl.point, pl.normal);
+      hit.ng = hit.ns = pl.normal;
+      hit.material = pl.material;
+      return true;
+    }
+    case SurfaceItem::Kind::Triangle: {
+      const Mesh& mesh = scene.meshes[it.geom];
+      const auto& tri = mesh.triangles[it.prim];
+      const Vec3 &a = mesh.positions[tri[0]], &bb = mesh.positions[tri[1]], &c = mesh.positions[tri[2]];
+      hit.kind = SurfaceHit::Kind::Triangle;
+      const Vec3 e1 = bb - a, e2 = c - a;
+      hit.ng = normalize(cross(e1, e2));
+      // Barycentrics of the point in the triangle's plane.
+      p = p - hit.ng * dot(p - a, hit.ng);
+      const Vec3 d = p - a;
+      const float d00 = dot(e1, e1), d01 = dot(e1, e2), d11 = dot(e2, e2), d20 = dot(d, e1), d21 = dot(d, e2);
+      const float den = d00 * d11 - d01 * d01;
+      float u = den != 0 ? (d11 * d20 - d01 * d21) / den : 0.0f;
+      float v = den != 0 ? (d00 * d21 - d01 * d20) / den : 0.0f;
+      u = std::clamp(u, 0.0f, 1.0f);
+      v = std::clamp(v, 0.0f, 1.0f - u);
+      hit.p = a + e1 * u + e2 * v;
+      if (!mesh.normals.empty()) {
+        const Vec3 ns = mesh.normals[tri[0]] * (1 - u - v) + mesh.normals[tri[1]] * u + mesh.normals[tri[2]] * v;
+        const float len = length(ns);
+        hit.ns = len > 0 ? ns / len : hit.ng;
+      } else {
+        hit.ns = hit.ng;
+      }
+      hit.material = mesh.material;
+      return true;
+    }
+    case SurfaceItem::Kind::Light: break;
+  }
+  return false;
+}
+
+Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integrator, const PathContext& path,
+                                      ThreadScratch& scratch, Debug* debug) const {
+  const Scene& scene = m_access.scene;
+  ReflectionConeScratch& L = level(scratch, path.depth);
+  SurfaceBuffer& B = L.buffer;
+  const int N = B.resolution();
+  ++scratch.counters.cones;
+
+  // §5 Draw everything the cone sees with the depth test: the cone BVH (no early exit), planes and lights beside.
+  B.reset(g.cone);
+  const uint32_t nSpheres = uint32_t(scene.spheres.size()), nMeshes = uint32_t(scene.meshes.size());
+  for (uint32_t k = 0; k < scene.planes.size(); ++k) {
+    if (g.exclude == int64_t(nSpheres + nMeshes + k)) continue;
+    const Plane& pl = scene.planes[k];
+    B.drawPlane(pl.point, pl.normal, {SurfaceItem::Kind::Plane, k, 0});
+    ++scratch.counters.conePrimitives;
+  }
+  m_access.cones->query(g.cone, [&](const ConePrimitive& p) {
+    if (p.kind == ConePrimitive::Kind::Triangle) {
+      if (g.exclude == int64_t(nSpheres + p.geomIndex)) return;
+      B.drawTriangle(p.v0, p.v1, p.v2, {SurfaceItem::Kind::Triangle, p.geomIndex, p.primIndex});
+    } else {
+      if (g.exclude == int64_t(p.geomIndex)) return;
+      B.drawSphere(p.v0, p.v1.x, {SurfaceItem::Kind::Sphere, p.geomIndex, 0});
+    }
+    ++scratch.counters.conePrimitives;
+  });
+  for (uint32_t k = 0; k < scene.lights.size(); ++k) {
+    const Light& l = scene.lights[k];
+    if (l.type != Light::Type::Sphere || !coneIntersectsSphere(g.cone, l.position, l.radius)) continue;
+    B.drawSphere(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
+  }
+
+  // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
+  const ConeView& view = B.view();
+  const Vec3d nl = view.dirToLocal(g.normal);
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < N; ++i) {
+      const size_t p = size_t(j) * N + i;
+      L.weights[p] = dot(nl, view.pixelDirection(i, j)) > 0 ? g.lobe[p] : 0.0f;
+    }
+
+  // §5.1 Glossy regions seen: one secondary cone each (per object over the whole buffer), evaluated first so that
+  // its result is the specular term of every shade point of the region.
+  const bool deeper = path.depth + 1 < m_settings.maxDepth;
+  L.regions.clear();
+  L.regionIncoming.clear();
+  L.regionObject.clear();
+  if (deeper) {
+    for (int j = 0; j < N; ++j)
+      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
+        const float w = L.weights[size_t(j) * N + i];
+        const uint32_t id = B.itemAt(i, j);
+        if (w <= 0 || id == SurfaceBuffer::kBackground || B.item(id).kind == SurfaceItem::Kind::Light) continue;
+        SurfaceHit hit;
+        pixelHit(B, i, j, hit);
+        if (!scene.materials[hit.material].isGlossy()) continue;
+        const uint32_t obj = objectOf(B.item(id));
+        int& r = L.regionOf[obj];
+        if (r < 0) {
+          r = int(L.regions.size());
+          L.regions.emplace_back();
+          L.regionObject.push_back(obj);
+        }
+        const Vec3 dir = view.pixelDirectionWorld(i, j);
+        const Vec3 ng = dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
+        const Vec3 ns = dot(hit.ns, dir) > 0 ? -hit.ns : hit.ns;
+        L.regions[r].add(w, hit.p, reflect(dir, ns), ng);
+      }
+    for (size_t r = 0; r < L.regions.size(); ++r) {
+      const uint32_t obj = L.regionObject[r];
+      uint32_t material;
+      if (obj < nSpheres) material = scene.spheres[obj].material;
+      else if (obj < nSpheres + nMeshes) material = scene.meshes[obj - nSpheres].material;
+      else material = scene.planes[obj - nSpheres - nMeshes].material;
+      const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
+      ReflectionConeScratch& child = level(scratch, path.depth + 1);
+      Gather cg;
+      cg.cone = sc.cone;
+      cg.normal = sc.normal;
+      cg.cells = m_options.secondaryCells;
+      // A convex reflector (sphere, plane) never sees itself; a mesh might, but its own surface near the disc
+      // would shadow the cone's start, so it is excluded too (limitation: concave meshes lose their
+      // inter-reflection at depth >= 2).
+      cg.exclude = obj;
+      cg.renormalize = true;
+      cg.mass = phongLobeWeights(child.buffer.resolution(), cg.cone.spread, sc.exponent, child.lobe.data());
+      cg.lobe = child.lobe.data();
+      const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
+      L.regionIncoming.push_back(c);
+      if (debug)
+        debug->secondaries.push_back(fmt::format(
+            "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
+            "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, incoming ({:.4f}, "
+            "{:.4f}, {:.4f})",
+            obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
+            sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
+            L.regions[r].weight, c.r, c.g, c.b));
+    }
+  }
+
+  // §5 Shade what the cone sees, cell by cell: emitters and background exactly per pixel; each surface once per
+  // cell at its pixel nearest the weighted centroid direction (midpoint rule), weighted by its pixels' sum.
+  struct Entry {
+    uint32_t object;
+    double w;
+    Vec3d dir;
+    double best;
+    int bi, bj;
+  };
+  Entry entries[64];
+  Color sum;
+  const int M = std::clamp(g.cells, 1, N);
+  for (int cj = 0; cj < M; ++cj) {
+    const int j0 = cj * N / M, j1 = (cj + 1) * N / M;
+    for (int ci = 0; ci < M; ++ci) {
+      const int i0 = ci * N / M, i1 = (ci + 1) * N / M;
+      int count = 0;
+      for (int j = j0; j < j1; ++j)
+        for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
+          const float w = L.weights[size_t(j) * N + i];
+          if (w <= 0) continue;
+          const uint32_t id = B.itemAt(i, j);
+          if (id == SurfaceBuffer::kBackground) {
+            sum += scene.background * w;
+            continue;
+          }
+          const SurfaceItem& it = B.item(id);
+          if (it.kind == SurfaceItem::Kind::Light) {
+            sum += scene.lights[it.geom].power * w;
+            continue;
+          }
+          const uint32_t obj = objectOf(it);
+          int& e = L.entryOf[obj];
+          if (e < 0) {
+            if (count == 64) continue;  // more than 64 objects in one cell: the rest is dropped (never seen)
+            e = count++;
+            entries[e] = {obj, 0.0, {}, -2.0, i, j};
+          }
+          const Vec3d d = normalize(view.pixelDirection(i, j));
+          entries[e].w += w;
+          entries[e].dir = entries[e].dir + d * double(w);
+        }
+      if (count == 0) continue;
+      for (int e = 0; e < count; ++e) entries[e].dir = normalize(entries[e].dir);
+      // The representative pixel of each entry: nearest (in direction) to its weighted centroid.
+      for (int j = j0; j < j1; ++j)
+        for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
+          const uint32_t id = B.itemAt(i, j);
+          if (L.weights[size_t(j) * N + i] <= 0 || id == SurfaceBuffer::kBackground) continue;
+          const SurfaceItem& it = B.item(id);
+          if (it.kind == SurfaceItem::Kind::Light) continue;
+          const int e = L.entryOf[objectOf(it)];
+          if (e < 0) continue;
+          const double c = dot(normalize(view.pixelDirection(i, j)), entries[e].dir);
+          if (c > entries[e].best) {
+            entries[e].best = c;
+            entries[e].bi = i;
+            entries[e].bj = j;
+          }
+        }
+      for (int e = 0; e < count; ++e) {
+        Entry& en = entries[e];
+        L.entryOf[en.object] = -1;
+        SurfaceHit hit;
+        if (!pixelHit(B, en.bi, en.bj, hit)) continue;
+        const ShadingPoint sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.bi, en.bj), scene);
+        const Color* preset = nullptr;
+        if (deeper && sp.material->isGlossy() && L.regionOf[en.object] >= 0)
+          preset = &L.regionIncoming[L.regionOf[en.object]];
+        const PathContext child = path.child((uint64_t(cj * M + ci) << 20) + en.object);
+        sum += integrator.shade(sp, child, scratch, nullptr, preset) * float(en.w);
+        if (debug) ++debug->shadePoints;
+      }
+    }
+  }
+  for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
+  if (debug) {
+    debug->buffer = &B;
+    debug->weights.assign(L.weights.begin(), L.weights.end());
+    debug->cone = g.cone;
+    debug->apertureMass = g.mass;
+  }
+  return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
+}
+
+Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integrator& integrator,
+                                            const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
+  if (!sp.material->exponent || !m_access.cones) return mirrorIncoming(sp, integrator, path, scratch);
+  const uint32_t mi = uint32_t(sp.material - m_access.scene.materials.data());
+  const Table& t = m_tables[mi];
+  const double e = *sp.material->exponent;
+  const Vec3 r = mirrorDirection(sp);
+  const bool first = path.primary();
+
+  Gather g;
+  g.cone.origin = sp.spawn;
+  g.cone.axis = r;
+  g.cone.spread = static_cast<float>(t.spread);
+  g.cone.tMin = 0.25f * spawnOffset(sp.p);  // the receiver's own surface (an offset away) stays in front
+  g.cone.tMax = INFINITY;
+  g.lobe = first ? t.primary.data() : t.secondary.data();
+  g.mass = t.mass;
+  g.normal = sp.ng;
+  g.cells = first ? m_options.cells : m_options.secondaryCells;
+  const bool tail = first && m_options.tailRays > 0 && t.mass < 1;
+  g.renormalize = !tail;
+  const Color inside = gather(g, integrator, path, scratch, debug);
+
+  // The lobe outside the aperture, unbiased: stratified directions from the lobe restricted to angles > a,
+  // cos = cos(a) u^(1/(e+1)) (the lobe's cos^(e+1) CDF scaled to [0, cos^(e+1) a]), each carrying (1 - mass)/K.
+  Color outside;
+  if (tail) {
+    const int K = m_options.tailRays;
+    Vec2 u[16];
+    const int k = std::min(K, 16);
+    stratifiedPoints2D(k, path.sampler->streamSeed(SampleDim::Lobe, path.key, 1), u);
+    const double cosA = 1.0 / std::sqrt(1 + t.spread * t.spread);
+    const Frame lobe = Frame::fromZ(r);
+    for (int s = 0; s < k; ++s) {
+      const double c = cosA * std::pow(std::max(double(u[s].x), 1e-12), 1.0 / (e + 1));
+      const double sn = std::sqrt(std::max(0.0, 1 - c * c));
+      const double phi = 2 * kPiD * u[s].y;
+      const Vec3 w = lobe.toWorld({float(sn * std::cos(phi)), float(sn * std::sin(phi)), float(c)});
+      if (dot(w, sp.ng) <= 0) continue;
+      ++scratch.counters.reflectionRays;
+      outside += integrator.radiance(Ray{sp.spawn, w, 0.0f, INFINITY}, path.child(kBranchTail + s), scratch);
+    }
+    outside = outside * float((1 - t.mass) / k);
+  }
+  if (debug) {
+    debug->inAperture = inside;
+    debug->tail = outside;
+  }
+  return inside + outside;
+}
+
+Color ConeReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                                        ThreadScratch& scratch) const {
+  return incomingImpl(sp, integrator, path, scratch, nullptr);
+}
+
+Color ConeReflectionEstimator::incomingDebug(const ShadingPoint& sp, const Integrator& integrator,
+                                             const PathContext& path, ThreadScratch& scratch, Debug& debug) const {
+  return incomingImpl(sp, integrator, path, scratch, &debug);
+}
+
+}  // namespace ct

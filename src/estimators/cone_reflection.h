@@ -1,0 +1,116 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cone/surface_buffer.h"
+#include "estimators/reflection_estimator.h"
+
+namespace ct {
+
+/// Tuning of the reflection cone tracer (measured choices in docs/cone-tracing.md §7).
+struct ConeReflectionOptions {
+  int resolution = 64;           ///< buffer N of the first-bounce cone (the primary hit's reflection)
+  int cells = 6;                 ///< shading grid M x M over that buffer
+  int secondaryResolution = 24;  ///< buffer N of every deeper cone
+  int secondaryCells = 3;        ///< shading grid of every deeper cone
+  double lobeMass = 0.99;        ///< share of the Phong lobe the aperture holds, when below the cap
+  double maxHalfAngle = 65.0 * kPiD / 180.0;  ///< aperture cap (radians): a perspective buffer cannot reach 90 deg
+  int tailRays = 4;              ///< first bounce: stratified rays over the lobe outside the aperture (0 = renormalise)
+};
+
+/// Statistics of a glossy region seen in a cone buffer: the basis of its secondary cone (paper §5.1).
+struct GlossyRegion {
+  double weight = 0;  ///< sum of the lobe weights of its pixels
+  Vec3d origin;       ///< first point seen (positions are accumulated relative to it)
+  Vec3d sumP;         ///< sum w (p - origin)
+  double sumP2 = 0;   ///< sum w |p - origin|^2
+  Vec3d sumR;         ///< sum w r, r the unit mirror direction at the pixel's point
+  Vec3d sumN;         ///< sum w ng (facing the viewer)
+  void add(double w, const Vec3& p, const Vec3& r, const Vec3& ng);
+};
+
+/// The secondary cone of a region and the effective lobe its buffer is weighted by.
+struct SecondaryCone {
+  Cone cone;
+  double exponent = 0;   ///< effective Phong exponent e' (the seen lobe widened by the region's spread)
+  double halfAngle = 0;  ///< aperture (radians), <= the cap
+  double rmsSpread = 0;  ///< rms angle (radians) of the region's mirror directions about the axis
+  Vec3 normal;           ///< mean geometric normal: directions below it bring 0
+};
+
+/// §5.1 One secondary cone for a region: axis = the weighted mean mirror direction; its rms angular spread rho
+/// (from |mean r| = E[cos], rho^2 ~ 2 (1 - |mean r|)) combines with the seen material's lobe as Gaussians do
+/// (Phong cos^e ~ exp(-e theta^2 / 2), per-axis variance 1/e): 1/e' = 1/e + rho^2 / 2. A flat region's mirror
+/// directions spread exactly as its view directions do; a convex one's spread more (normals vary): both enter
+/// through rho. Aperture = the half-angle holding `lobeMass` of the e' lobe, capped; start disc = the region's
+/// rms footprint (times sqrt 2, the radius of a uniform disc with that rms), pushed off along the mean normal.
+SecondaryCone makeSecondaryCone(const GlossyRegion& region, double exponent, const ConeReflectionOptions& options);
+
+/// Half-angle (radians) holding `mass` of the normalized Phong lobe of exponent e (double precision).
+double phongHalfAngle(double exponent, double mass);
+
+/// Per thread and recursion level: the buffer and working arrays of one reflection cone.
+struct ReflectionConeScratch {
+  explicit ReflectionConeScratch(int resolution, size_t objects);
+  SurfaceBuffer buffer;
+  std::vector<float> weights;   ///< effective weight per pixel (lobe, 0 below the surface)
+  std::vector<float> lobe;      ///< lobe table of a secondary cone
+  std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
+  std::vector<int> regionOf;    ///< object -> glossy region (-1)
+  std::vector<GlossyRegion> regions;
+  std::vector<Color> regionIncoming;
+  std::vector<uint32_t> regionObject;
+};
+
+/// reflections: "cone" (paper §5): one reflection cone about the mirror direction whose aperture holds the Phong
+/// lobe; the colour cone buffer (SurfaceBuffer) finds what it sees; emitters and the background are summed exactly
+/// per pixel with the lobe weights; surfaces are shaded once per shading cell (an M x M grid) and object, at the
+/// pixel nearest their weighted centroid (midpoint rule), with the scene's shadow mode; glossy surfaces seen get
+/// one secondary cone per object (makeSecondaryCone) whose result is their specular term. The first bounce's
+/// lobe tail outside the aperture is estimated with a few stratified rays (unbiased); deeper cones renormalise.
+class ConeReflectionEstimator final : public ReflectionEstimator {
+ public:
+  ConeReflectionEstimator(const SceneAccess& access, const RenderSettings& settings,
+                          const ConeReflectionOptions& options = {});
+  Color incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                 ThreadScratch& scratch) const override;
+
+  /// What the debug view reports about one cone.
+  struct Debug {
+    const SurfaceBuffer* buffer = nullptr;  ///< the first-bounce buffer (valid until the scratch is reused)
+    std::vector<float> weights;             ///< its effective weights
+    Cone cone;
+    double apertureMass = 0;  ///< lobe mass inside the aperture
+    Color inAperture, tail;   ///< the two parts of the result
+    int shadePoints = 0;
+    std::vector<std::string> secondaries;  ///< one line per secondary cone spawned by the first buffer
+  };
+  /// incoming() for a glossy sp at path depth 0, filling `debug`.
+  Color incomingDebug(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                      ThreadScratch& scratch, Debug& debug) const;
+
+  const ConeReflectionOptions& options() const { return m_options; }
+
+ private:
+  struct Table {
+    double spread = 0, mass = 0;
+    std::vector<float> primary, secondary;  ///< N x N lobe weights at both resolutions
+  };
+  struct Gather;
+  Color incomingImpl(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
+                     ThreadScratch& scratch, Debug* debug) const;
+  Color gather(const Gather& g, const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
+               Debug* debug) const;
+  ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
+  uint32_t objectOf(const SurfaceItem& item) const;
+  bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
+
+  SceneAccess m_access;
+  RenderSettings m_settings;
+  ConeReflectionOptions m_options;
+  std::vector<Table> m_tables;  ///< per material (empty for non-glossy ones)
+  size_t m_objects = 0;
+};
+
+}  // namespace ct
