@@ -80,3 +80,178 @@ TEST(ConeReflection, GlossyFloorMatchesLobeIntegralOverTheLight) {
     EXPECT_LT(e.mean, 0.06) << "N " << n;
   }
 }
+
+namespace {
+
+/// A glossy floor y = 0 (kd 0, ks, exponent e) seen by a camera at `eye` under a uniform background.
+Scene backgroundFloorScene(float e, Vec3 eye, Color background) {
+  Scene s;
+  s.camera = Camera{eye, {0, 0, -3}, {0, 1, 0}, 50};
+  s.render.width = 24;
+  s.render.height = 16;
+  s.render.spp = 1;
+  s.render.reflections = ReflectionMode::Cone;
+  s.background = background;
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(0.8f), e));
+  return s;
+}
+
+}  // namespace
+
+// A uniformly bright background seen in a glossy surface: ks times the background times the lobe's mass above the
+// surface (the below-horizon share brings 0). Grazing views put the horizon through the aperture. Tolerance 1 %
+// relative for exponents whose aperture holds 99 % of the lobe (renormalised: the tail is given the aperture's
+// above-horizon share) where the horizon is outside the aperture, 2.5 % where it crosses it, 6 % for e = 3 (aperture capped at 65 deg, the 18 % tail estimated by 4 stratified rays).
+TEST(ConeReflection, UniformBackgroundGivesKsTimesBackgroundAboveTheHorizon) {
+  const Color bg(0.5f, 1.0f, 2.0f);
+  for (float e : {3.0f, 40.0f, 400.0f})
+    for (Vec3 eye : {Vec3{0, 3, 1}, Vec3{0, 0.4f, 2}}) {
+      const Scene s = backgroundFloorScene(e, eye, bg);
+      const Image img = renderScene(s, RenderOptions{}).image;
+      const PinholeCamera cam(s.camera, s.render.width, s.render.height);
+      double maxRel = 0, minMass = 1;
+      int pixels = 0;
+      for (int j = 0; j < s.render.height; ++j)
+        for (int i = 0; i < s.render.width; ++i) {
+          const Ray ray = cam.generateRay(i + 0.5f, j + 0.5f);
+          if (ray.dir.y >= -1e-3f) continue;
+          const Vec3 rr = reflect(ray.dir, {0, 1, 0});
+          const double r3[3] = {rr.x, rr.y, rr.z}, n3[3] = {0, 1, 0};
+          const double mass = phongLobeOverCap(r3, e, n3, 0.5 * kPiD, n3);
+          const double exact = 0.8 * 2.0 * mass;
+          maxRel = std::max(maxRel, std::fabs(img.at(i, j).b - exact) / exact);
+          EXPECT_NEAR(img.at(i, j).r / img.at(i, j).b, 0.25, 1e-4);
+          minMass = std::min(minMass, mass);
+          ++pixels;
+        }
+      std::printf("uniform background e=%g eye y %.1f: %d pixels, lowest above-horizon mass %.3f, max rel error %.4f\n",
+                  e, eye.y, pixels, minMass, maxRel);
+      EXPECT_GT(pixels, 100);
+      // Where the horizon crosses the aperture (grazing views) its point-sampled pixel rows add up to 1.7 %
+      // (measured at N = 64); elsewhere only float rounding remains.
+      // With e = 3 the capped aperture leaves 18 % of the lobe to 4 tail rays: one of them flipping across the
+      // horizon moves the answer by 4.5 %, so the bound is 6 % there.
+      EXPECT_LT(maxRel, e < 8 ? 0.06 : (minMass < 0.999 ? 0.025 : 1e-3)) << "e " << e << " eye y " << eye.y;
+    }
+}
+
+// A very high exponent converges to the mirror image: a floor with e = 1e5 (aperture 0.55 deg) reflecting a lit
+// diffuse sphere, against one mirror ray per pixel.
+TEST(ConeReflection, VeryHighExponentConvergesToTheMirrorImage) {
+  Scene s;
+  s.camera = Camera{{0, 1.2f, 4}, {0, 0.3f, 0}, {0, 1, 0}, 40};
+  s.render.width = 40;
+  s.render.height = 30;
+  s.render.spp = 1;
+  s.background = Color(0.1f, 0.2f, 0.3f);
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "sharp", Color(0), Color(1), 1e5f));
+  addSphere(s, {0, 0.8f, 0}, 0.7f, addMaterial(s, "diffuse", Color(0.8f, 0.5f, 0.3f)));
+  addSphereLight(s, {2, 4, 2}, 0.5f, Color(20));
+  s.render.reflections = ReflectionMode::Mirror;
+  const Image mirror = renderScene(s, RenderOptions{}).image;
+  s.render.reflections = ReflectionMode::Cone;
+  const Image cone = renderScene(s, RenderOptions{}).image;
+  const PinholeCamera cam(s.camera, s.render.width, s.render.height);
+  int pixels = 0, close = 0;
+  double sumDiff = 0, sumMirror = 0;
+  for (int j = 0; j < s.render.height; ++j)
+    for (int i = 0; i < s.render.width; ++i) {
+      const Ray ray = cam.generateRay(i + 0.5f, j + 0.5f);
+      if (ray.dir.y >= 0) continue;
+      const Vec3 p = ray.origin + ray.dir * (-ray.origin.y / ray.dir.y);
+      if (intersectSphere(ray.origin, ray.dir, {0, 0.8f, 0}, 0.7f, 0, INFINITY) > 0) continue;  // the sphere itself
+      const Vec3 r = reflect(ray.dir, {0, 1, 0});
+      if (intersectSphere(p, r, {0, 0.8f, 0}, 0.7f, 0, INFINITY) < 0) continue;  // only the sphere's reflection
+      // Not within 3 % of its reflected silhouette: there the 0.55 deg cone rightly mixes in the background.
+      if (length(cross(Vec3{0, 0.8f, 0} - p, r)) > 0.97f * 0.7f) continue;
+      const double m = mirror.at(i, j).luminance(), c = cone.at(i, j).luminance();
+      sumDiff += std::fabs(c - m);
+      sumMirror += m;
+      close += std::fabs(c - m) < 0.05 * m + 1e-3;
+      ++pixels;
+    }
+  std::printf("e = 1e5 vs mirror: %d reflection pixels, mean |diff| / mean %.4f, %d within 5%%\n", pixels,
+              sumDiff / sumMirror, close);
+  EXPECT_GT(pixels, 60);
+  EXPECT_LT(sumDiff / sumMirror, 0.02);
+  EXPECT_GE(close, 0.9 * pixels);
+}
+
+namespace {
+
+Vec3 toF(const Vec3d& v) { return {float(v.x), float(v.y), float(v.z)}; }
+
+/// Region of the surface seen by a bundle of directions (a 9 x 9 grid within `spread` radians) from `apex`
+/// around `dir`: on the floor y = 0 (flat) or a sphere (convex). Returns the rms view-direction angle too.
+GlossyRegion bundleRegion(const Vec3& apex, const Vec3& dir, double spread, bool sphere, const Vec3& c, float r,
+                          double* rmsView, double* rmsNormal) {
+  const Frame f = Frame::fromZ(dir);
+  GlossyRegion g;
+  double sv = 0, sn = 0, w = 0;
+  Vec3 ns[81];
+  int k = 0;
+  for (int a = -4; a <= 4; ++a)
+    for (int b = -4; b <= 4; ++b) {
+      const Vec3 d = normalize(f.toWorld({float(spread * a / 4), float(spread * b / 4), 1}));
+      Vec3 p, n;
+      if (sphere) {
+        const double t = intersectSphere(apex, d, c, r, 0, INFINITY);
+        p = apex + d * float(t);
+        n = normalize(p - c);
+      } else {
+        p = apex + d * (-apex.y / d.y);
+        n = {0, 1, 0};
+      }
+      g.add(1.0, p, reflect(d, n), n);
+      ns[k++] = n;
+      sv += std::pow(std::acos(std::min(1.0f, dot(d, dir))), 2);
+      w += 1;
+    }
+  const Vec3 meanN = normalize(toF(g.sumN));
+  for (int q = 0; q < k; ++q) sn += std::pow(std::acos(std::min(1.0f, dot(ns[q], meanN))), 2);
+  *rmsView = std::sqrt(sv / w);
+  *rmsNormal = std::sqrt(sn / w);
+  return g;
+}
+
+}  // namespace
+
+// §5.1 spread of secondary cones: a flat surface keeps the spread of the view directions (a mirror is an
+// isometry), a convex one widens it by about twice the normals' deviation, and a glossier material widens the
+// aperture; the effective exponent follows 1/e' = 1/e + rho^2/2.
+TEST(ConeReflection, SecondaryConeSpread) {
+  const ConeReflectionOptions o;
+  const Vec3 apex{0, 2, 0};
+  const Vec3 dir = normalize(Vec3{0, -2, -2});
+  const double spread = 0.05;
+  double rvFlat, rnFlat, rvSph, rnSph;
+  const GlossyRegion flat = bundleRegion(apex, dir, spread, false, {}, 0, &rvFlat, &rnFlat);
+  // Sphere of radius 1 touching the floor's hit point from below, so the same bundle lands on it.
+  const Vec3 top{0, 0, -2};
+  const Vec3 c = top - Vec3{0, 1, 0};
+  const GlossyRegion sph = bundleRegion(apex, dir, spread, true, c, 1.0f, &rvSph, &rnSph);
+  const SecondaryCone sf = makeSecondaryCone(flat, 40, o);
+  const SecondaryCone ss = makeSecondaryCone(sph, 40, o);
+  std::printf("flat: view rms %.4f, mirror rms %.4f; sphere: view rms %.4f, normal rms %.4f, mirror rms %.4f\n",
+              rvFlat, sf.rmsSpread, rvSph, rnSph, ss.rmsSpread);
+  EXPECT_NEAR(sf.rmsSpread, rvFlat, 0.03 * rvFlat);                          // flat keeps the spread
+  EXPECT_GT(ss.rmsSpread, rvSph + 1.5 * rnSph);                             // convex widens it by ~2x normals
+  EXPECT_LT(ss.rmsSpread, rvSph + 2.5 * rnSph);
+  EXPECT_NEAR(sf.exponent, 1 / (1.0 / 40 + 0.5 * sf.rmsSpread * sf.rmsSpread), 1e-6 * sf.exponent);
+  EXPECT_GT(ss.halfAngle, sf.halfAngle);
+  // Mirror axis of the flat region: the reflected bundle axis.
+  const Vec3 r = reflect(dir, {0, 1, 0});
+  EXPECT_GT(dot(sf.cone.axis, r), std::cos(0.002));
+  // Glossier (lower exponent) -> wider; a single point keeps the seen lobe's own aperture.
+  EXPECT_GT(makeSecondaryCone(flat, 10, o).halfAngle, sf.halfAngle);
+  GlossyRegion point;
+  point.add(1.0, {0, 0, -2}, r, {0, 1, 0});
+  const SecondaryCone sp = makeSecondaryCone(point, 40, o);
+  EXPECT_NEAR(sp.exponent, 40, 1e-3);  // float mirror directions: rho ~ 1e-4 rad
+  EXPECT_NEAR(sp.halfAngle, phongHalfAngle(40, o.lobeMass), 1e-5);
+  // The start disc radius is sqrt(2) times the region's rms footprint (a uniform disc's radius).
+  const Vec3d cen = flat.sumP * (1.0 / flat.weight);
+  const double rms = std::sqrt(flat.sumP2 / flat.weight - dot(cen, cen));
+  EXPECT_NEAR(sf.cone.tMin * sf.cone.spread, std::sqrt(2.0) * rms, 1e-4 * rms);
+  EXPECT_GT(rms, 0.05);
+}

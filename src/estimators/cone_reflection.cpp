@@ -70,6 +70,7 @@ ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
       lobe(weights.size()),
       entryOf(objects, -1),
       regionOf(objects, -1) {
+  entries.reserve(256);
   regions.reserve(16);
   regionIncoming.reserve(16);
   regionObject.reserve(16);
@@ -222,90 +223,28 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   }
 
   // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
+  // n.w for w = (2hX, 2hY, 1) is affine in X along a row.
   const ConeView& view = B.view();
   const Vec3d nl = view.dirToLocal(g.normal);
-  for (int j = 0; j < N; ++j)
+  const double twoH = 2 * view.spread();
+  for (int j = 0; j < N; ++j) {
+    const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
     for (int i = 0; i < N; ++i) {
       const size_t p = size_t(j) * N + i;
-      L.weights[p] = dot(nl, view.pixelDirection(i, j)) > 0 ? g.lobe[p] : 0.0f;
-    }
-
-  // §5.1 Glossy regions seen: one secondary cone each (per object over the whole buffer), evaluated first so that
-  // its result is the specular term of every shade point of the region.
-  const bool deeper = path.depth + 1 < m_settings.maxDepth;
-  L.regions.clear();
-  L.regionIncoming.clear();
-  L.regionObject.clear();
-  if (deeper) {
-    for (int j = 0; j < N; ++j)
-      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
-        const float w = L.weights[size_t(j) * N + i];
-        const uint32_t id = B.itemAt(i, j);
-        if (w <= 0 || id == SurfaceBuffer::kBackground || B.item(id).kind == SurfaceItem::Kind::Light) continue;
-        SurfaceHit hit;
-        pixelHit(B, i, j, hit);
-        if (!scene.materials[hit.material].isGlossy()) continue;
-        const uint32_t obj = objectOf(B.item(id));
-        int& r = L.regionOf[obj];
-        if (r < 0) {
-          r = int(L.regions.size());
-          L.regions.emplace_back();
-          L.regionObject.push_back(obj);
-        }
-        const Vec3 dir = view.pixelDirectionWorld(i, j);
-        const Vec3 ng = dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
-        const Vec3 ns = dot(hit.ns, dir) > 0 ? -hit.ns : hit.ns;
-        L.regions[r].add(w, hit.p, reflect(dir, ns), ng);
-      }
-    for (size_t r = 0; r < L.regions.size(); ++r) {
-      const uint32_t obj = L.regionObject[r];
-      uint32_t material;
-      if (obj < nSpheres) material = scene.spheres[obj].material;
-      else if (obj < nSpheres + nMeshes) material = scene.meshes[obj - nSpheres].material;
-      else material = scene.planes[obj - nSpheres - nMeshes].material;
-      const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
-      ReflectionConeScratch& child = level(scratch, path.depth + 1);
-      Gather cg;
-      cg.cone = sc.cone;
-      cg.normal = sc.normal;
-      cg.cells = m_options.secondaryCells;
-      // A convex reflector (sphere, plane) never sees itself; a mesh might, but its own surface near the disc
-      // would shadow the cone's start, so it is excluded too (limitation: concave meshes lose their
-      // inter-reflection at depth >= 2).
-      cg.exclude = obj;
-      cg.renormalize = true;
-      cg.mass = phongLobeWeights(child.buffer.resolution(), cg.cone.spread, sc.exponent, child.lobe.data());
-      cg.lobe = child.lobe.data();
-      const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
-      L.regionIncoming.push_back(c);
-      if (debug)
-        debug->secondaries.push_back(fmt::format(
-            "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
-            "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, incoming ({:.4f}, "
-            "{:.4f}, {:.4f})",
-            obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
-            sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
-            L.regions[r].weight, c.r, c.g, c.b));
+      L.weights[p] = nl.x * twoH * view.pixelCenter(i) + row > 0 ? g.lobe[p] : 0.0f;
     }
   }
 
-  // §5 Shade what the cone sees, cell by cell: emitters and background exactly per pixel; each surface once per
-  // cell at its pixel nearest the weighted centroid direction (midpoint rule), weighted by its pixels' sum.
-  struct Entry {
-    uint32_t object;
-    double w;
-    Vec3d dir;
-    double best;
-    int bi, bj;
-  };
-  Entry entries[64];
+  // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,
+  // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
   Color sum;
+  L.entries.clear();
   const int M = std::clamp(g.cells, 1, N);
   for (int cj = 0; cj < M; ++cj) {
     const int j0 = cj * N / M, j1 = (cj + 1) * N / M;
     for (int ci = 0; ci < M; ++ci) {
       const int i0 = ci * N / M, i1 = (ci + 1) * N / M;
-      int count = 0;
+      const size_t first = L.entries.size();
       for (int j = j0; j < j1; ++j)
         for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
           const float w = L.weights[size_t(j) * N + i];
@@ -323,46 +262,105 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
           const uint32_t obj = objectOf(it);
           int& e = L.entryOf[obj];
           if (e < 0) {
-            if (count == 64) continue;  // more than 64 objects in one cell: the rest is dropped (never seen)
-            e = count++;
-            entries[e] = {obj, 0.0, {}, -2.0, i, j};
+            e = int(L.entries.size());
+            L.entries.push_back({});
+            L.entries.back().object = obj;
+            L.entries.back().cell = uint32_t(cj * M + ci);
           }
-          const Vec3d d = normalize(view.pixelDirection(i, j));
-          entries[e].w += w;
-          entries[e].dir = entries[e].dir + d * double(w);
+          ReflectionConeScratch::Entry& en = L.entries[e];
+          en.w += w;
+          en.ci += w * i;
+          en.cj += w * j;
         }
-      if (count == 0) continue;
-      for (int e = 0; e < count; ++e) entries[e].dir = normalize(entries[e].dir);
-      // The representative pixel of each entry: nearest (in direction) to its weighted centroid.
-      for (int j = j0; j < j1; ++j)
-        for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
-          const uint32_t id = B.itemAt(i, j);
-          if (L.weights[size_t(j) * N + i] <= 0 || id == SurfaceBuffer::kBackground) continue;
-          const SurfaceItem& it = B.item(id);
-          if (it.kind == SurfaceItem::Kind::Light) continue;
-          const int e = L.entryOf[objectOf(it)];
-          if (e < 0) continue;
-          const double c = dot(normalize(view.pixelDirection(i, j)), entries[e].dir);
-          if (c > entries[e].best) {
-            entries[e].best = c;
-            entries[e].bi = i;
-            entries[e].bj = j;
-          }
-        }
-      for (int e = 0; e < count; ++e) {
-        Entry& en = entries[e];
+      // Representative pixel: the centroid's own pixel when it shows the object, else the nearest that does.
+      for (size_t e = first; e < L.entries.size(); ++e) {
+        ReflectionConeScratch::Entry& en = L.entries[e];
         L.entryOf[en.object] = -1;
+        const double fi = en.ci / en.w, fj = en.cj / en.w;
+        int bi = std::clamp(int(std::lround(fi)), i0, i1 - 1), bj = std::clamp(int(std::lround(fj)), j0, j1 - 1);
+        auto shows = [&](int i, int j) {
+          const uint32_t id = B.itemAt(i, j);
+          return L.weights[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground &&
+                 B.item(id).kind != SurfaceItem::Kind::Light && objectOf(B.item(id)) == en.object;
+        };
+        if (!shows(bi, bj)) {
+          double best = INFINITY;
+          for (int j = j0; j < j1; ++j)
+            for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
+              const double d = (i - fi) * (i - fi) + (j - fj) * (j - fj);
+              if (d < best && shows(i, j)) {
+                best = d;
+                bi = i;
+                bj = j;
+              }
+            }
+        }
         SurfaceHit hit;
-        if (!pixelHit(B, en.bi, en.bj, hit)) continue;
-        const ShadingPoint sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.bi, en.bj), scene);
-        const Color* preset = nullptr;
-        if (deeper && sp.material->isGlossy() && L.regionOf[en.object] >= 0)
-          preset = &L.regionIncoming[L.regionOf[en.object]];
-        const PathContext child = path.child((uint64_t(cj * M + ci) << 20) + en.object);
-        sum += integrator.shade(sp, child, scratch, nullptr, preset) * float(en.w);
-        if (debug) ++debug->shadePoints;
+        en.valid = pixelHit(B, bi, bj, hit);
+        if (en.valid) en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(bi, bj), scene);
       }
     }
+  }
+
+  // §5.1 Glossy surfaces seen: one secondary cone per object over the whole buffer (from its shade points'
+  // mirror directions and positions), evaluated before shading so that its result is the specular term of every
+  // shade point of the object. Not per shade point: that would grow as M^(2 depth).
+  const bool deeper = path.depth + 1 < m_settings.maxDepth;
+  L.regions.clear();
+  L.regionIncoming.clear();
+  L.regionObject.clear();
+  if (deeper) {
+    for (const ReflectionConeScratch::Entry& en : L.entries) {
+      if (!en.valid || !en.sp.material->isGlossy()) continue;
+      int& r = L.regionOf[en.object];
+      if (r < 0) {
+        r = int(L.regions.size());
+        L.regions.emplace_back();
+        L.regionObject.push_back(en.object);
+      }
+      L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
+    }
+    for (size_t r = 0; r < L.regions.size(); ++r) {
+      const uint32_t obj = L.regionObject[r];
+      uint32_t material;
+      if (obj < nSpheres) material = scene.spheres[obj].material;
+      else if (obj < nSpheres + nMeshes) material = scene.meshes[obj - nSpheres].material;
+      else material = scene.planes[obj - nSpheres - nMeshes].material;
+      const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
+      ReflectionConeScratch& child = level(scratch, path.depth + 1);
+      Gather cg;
+      cg.cone = sc.cone;
+      cg.normal = sc.normal;
+      cg.cells = m_options.secondaryCells;
+      // A convex reflector (sphere, plane) never sees itself; a mesh might, but its own surface around the start
+      // disc would block the cone, so it is excluded too (limitation: a concave mesh loses its own
+      // inter-reflection from the second bounce on).
+      cg.exclude = obj;
+      cg.renormalize = true;
+      cg.mass = phongLobeWeights(child.buffer.resolution(), cg.cone.spread, sc.exponent, child.lobe.data());
+      cg.lobe = child.lobe.data();
+      const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
+      L.regionIncoming.push_back(c);
+      if (debug)
+        debug->secondaries.push_back(fmt::format(
+            "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
+            "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, incoming ({:.4f}, "
+            "{:.4f}, {:.4f})",
+            obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
+            sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
+            L.regions[r].weight, c.r, c.g, c.b));
+    }
+  }
+
+  // Shade: surfaces seen in a reflection use the scene's shadow mode (shadow cones inside reflections).
+  for (const ReflectionConeScratch::Entry& en : L.entries) {
+    if (!en.valid) continue;
+    const Color* preset = nullptr;
+    if (deeper && en.sp.material->isGlossy() && L.regionOf[en.object] >= 0)
+      preset = &L.regionIncoming[L.regionOf[en.object]];
+    const PathContext child = path.child((uint64_t(en.cell) << 20) + en.object);
+    sum += integrator.shade(en.sp, child, scratch, nullptr, preset) * float(en.w);
+    if (debug) ++debug->shadePoints;
   }
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
   if (debug) {
@@ -393,7 +391,10 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   g.mass = t.mass;
   g.normal = sp.ng;
   g.cells = first ? m_options.cells : m_options.secondaryCells;
-  const bool tail = first && m_options.tailRays > 0 && t.mass < 1;
+  // Tail rays only where the cap truncated the aperture (low exponents: a real share of the lobe is outside);
+  // elsewhere the missing 1 - lobeMass is renormalised away (see the header).
+  const bool capped = 1 - t.mass > 1.5 * (1 - m_options.lobeMass);
+  const bool tail = first && m_options.tailRays > 0 && capped;
   g.renormalize = !tail;
   const Color inside = gather(g, integrator, path, scratch, debug);
 

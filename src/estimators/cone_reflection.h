@@ -12,11 +12,13 @@ namespace ct {
 struct ConeReflectionOptions {
   int resolution = 64;           ///< buffer N of the first-bounce cone (the primary hit's reflection)
   int cells = 6;                 ///< shading grid M x M over that buffer
-  int secondaryResolution = 24;  ///< buffer N of every deeper cone
-  int secondaryCells = 3;        ///< shading grid of every deeper cone
+  int secondaryResolution = 16;  ///< buffer N of every deeper cone
+  int secondaryCells = 2;        ///< shading grid of every deeper cone
   double lobeMass = 0.99;        ///< share of the Phong lobe the aperture holds, when below the cap
   double maxHalfAngle = 65.0 * kPiD / 180.0;  ///< aperture cap (radians): a perspective buffer cannot reach 90 deg
-  int tailRays = 4;              ///< first bounce: stratified rays over the lobe outside the aperture (0 = renormalise)
+  /// First bounce with a capped aperture (the cap, not lobeMass, limits it): stratified rays over the lobe outside
+  /// it. Uncapped apertures, deeper cones and tailRays = 0 renormalise by the aperture's mass instead.
+  int tailRays = 4;
 };
 
 /// Statistics of a glossy region seen in a cone buffer: the basis of its secondary cone (paper §5.1).
@@ -58,6 +60,15 @@ struct ReflectionConeScratch {
   std::vector<float> lobe;      ///< lobe table of a secondary cone
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
   std::vector<int> regionOf;    ///< object -> glossy region (-1)
+  /// One surface in one shading cell: the sum of its pixels' weights, their weighted centroid (pixel units) and
+  /// the shading point at its representative pixel.
+  struct Entry {
+    uint32_t object = 0, cell = 0;
+    double w = 0, ci = 0, cj = 0;
+    bool valid = false;
+    ShadingPoint sp;
+  };
+  std::vector<Entry> entries;
   std::vector<GlossyRegion> regions;
   std::vector<Color> regionIncoming;
   std::vector<uint32_t> regionObject;
@@ -67,8 +78,12 @@ struct ReflectionConeScratch {
 /// lobe; the colour cone buffer (SurfaceBuffer) finds what it sees; emitters and the background are summed exactly
 /// per pixel with the lobe weights; surfaces are shaded once per shading cell (an M x M grid) and object, at the
 /// pixel nearest their weighted centroid (midpoint rule), with the scene's shadow mode; glossy surfaces seen get
-/// one secondary cone per object (makeSecondaryCone) whose result is their specular term. The first bounce's
-/// lobe tail outside the aperture is estimated with a few stratified rays (unbiased); deeper cones renormalise.
+/// one secondary cone per object (makeSecondaryCone) whose result is their specular term.
+/// Truncation: the buffer's weights sum to the exact lobe mass inside the aperture. Where the cap truncates the
+/// aperture at the first bounce (exponents below ~8 at the defaults), the lobe outside it is estimated with a few
+/// stratified rays from the lobe restricted to larger angles (unbiased). Elsewhere the result is divided by the
+/// aperture's mass (>= 0.99): it gives the 1 % tail the in-aperture mean, at most 1 % of the local contrast, and
+/// costs nothing, where tail rays cost a full shade each (measured: 40 % of the render time for 2 % less RMSE).
 class ConeReflectionEstimator final : public ReflectionEstimator {
  public:
   ConeReflectionEstimator(const SceneAccess& access, const RenderSettings& settings,

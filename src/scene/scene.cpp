@@ -35,7 +35,7 @@ std::optional<ReflectionMode> parseReflectionMode(const std::string& s) {
 }
 
 ShadowMode defaultShadowMode() { return ShadowMode::Cone; }
-ReflectionMode defaultReflectionMode() { return ReflectionMode::Mirror; }
+ReflectionMode defaultReflectionMode() { return ReflectionMode::Cone; }
 
 size_t Scene::triangleCount() const {
   size_t n = 0;

@@ -1,0 +1,149 @@
+// The colour cone buffer (issue 5): depth test (nearer wins, in either drawing order, also across intersecting
+// triangles), exact per-pixel depth of triangles, spheres and planes, watertight shared edges, and the Phong-lobe
+// weights (they sum to the lobe's mass inside the aperture and follow the lobe's shape).
+#include <gtest/gtest.h>
+
+#include "accel/ray_accel.h"
+#include "cone/surface_buffer.h"
+#include "core/rng.h"
+
+using namespace ct;
+
+namespace {
+
+/// A cone from the origin looking down -z with half-angle 30 degrees.
+Cone downCone() {
+  Cone c;
+  c.origin = {0, 0, 0};
+  c.axis = {0, 0, -1};
+  c.spread = std::tan(30.0f * kPi / 180.0f);
+  c.tMin = 1e-4f;
+  return c;
+}
+
+/// Unit world direction of pixel (i, j) and the distance along it of the triangle's plane (or -1).
+double rayTriangleT(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = cross(b - a, c - a);
+  const double den = dot(n, d);
+  if (den == 0) return -1;
+  return dot(n, a - o) / den;
+}
+
+constexpr SurfaceItem kTri{SurfaceItem::Kind::Triangle, 0, 0};
+
+}  // namespace
+
+TEST(SurfaceBuffer, NearerQuadWinsInEitherOrder) {
+  for (int order = 0; order < 2; ++order) {
+    SurfaceBuffer b(32);
+    b.reset(downCone());
+    // Two large quads (two triangles each) at z = -2 (near, id 0/1) and z = -5 (far), covering the whole view.
+    auto drawQuad = [&](float z, uint32_t geom) {
+      const Vec3 p0{-10, -10, z}, p1{10, -10, z}, p2{10, 10, z}, p3{-10, 10, z};
+      b.drawTriangle(p0, p1, p2, {SurfaceItem::Kind::Triangle, geom, 0});
+      b.drawTriangle(p0, p2, p3, {SurfaceItem::Kind::Triangle, geom, 1});
+    };
+    if (order == 0) {
+      drawQuad(-2, 7);
+      drawQuad(-5, 9);
+    } else {
+      drawQuad(-5, 9);
+      drawQuad(-2, 7);
+    }
+    for (int j = 0; j < 32; ++j)
+      for (int i = b.discBegin(j); i < b.discEnd(j); ++i) {
+        ASSERT_NE(b.itemAt(i, j), SurfaceBuffer::kBackground) << "gap at " << i << "," << j;  // watertight
+        EXPECT_EQ(b.item(b.itemAt(i, j)).geom, 7u);
+        EXPECT_NEAR(b.depthAt(i, j), 2.0f, 2e-6f);  // axial depth of the plane z = -2
+        const Vec3 p = b.pointAt(i, j);
+        EXPECT_NEAR(p.z, -2.0f, 2e-6f);
+      }
+    // Outside the disc nothing is drawn.
+    EXPECT_EQ(b.itemAt(0, 0), SurfaceBuffer::kBackground);
+    EXPECT_EQ(b.coveredPixels(), b.discPixels());
+  }
+}
+
+// Two triangles that cross each other in depth: each pixel shows the one whose plane is nearer along that
+// pixel's ray; both are seen (the intersection line runs through the view).
+TEST(SurfaceBuffer, IntersectingTrianglesResolvePerPixel) {
+  SurfaceBuffer b(64);
+  const Cone cone = downCone();
+  b.reset(cone);
+  const Vec3 a0{-6, -6, -2}, a1{6, -6, -6}, a2{0, 8, -4};  // tilted along x
+  const Vec3 b0{-6, -6, -6}, b1{6, -6, -2}, b2{0, 8, -4};  // tilted the other way
+  b.drawTriangle(a0, a1, a2, {SurfaceItem::Kind::Triangle, 1, 0});
+  b.drawTriangle(b0, b1, b2, {SurfaceItem::Kind::Triangle, 2, 0});
+  int seen1 = 0, seen2 = 0, checked = 0;
+  for (int j = 0; j < 64; ++j)
+    for (int i = b.discBegin(j); i < b.discEnd(j); ++i) {
+      if (b.itemAt(i, j) == SurfaceBuffer::kBackground) continue;
+      const Vec3 d = b.view().pixelDirectionWorld(i, j);
+      const double ta = rayTriangleT(cone.origin, d, a0, a1, a2), tb = rayTriangleT(cone.origin, d, b0, b1, b2);
+      if (std::fabs(ta - tb) < 1e-3 * ta) continue;  // on the intersection line
+      const uint32_t g = b.item(b.itemAt(i, j)).geom;
+      EXPECT_EQ(g, ta < tb ? 1u : 2u) << i << "," << j;
+      const double t = g == 1 ? ta : tb;
+      EXPECT_NEAR(length(b.pointAt(i, j) - cone.origin), t, 1e-5 * t);
+      ++checked;
+      (g == 1 ? seen1 : seen2)++;
+    }
+  EXPECT_GT(seen1, 200);
+  EXPECT_GT(seen2, 200);
+  EXPECT_GT(checked, 1000);
+}
+
+// A sphere in front of a plane: its pixels carry the exact near root, the plane the rest, at its exact depth.
+TEST(SurfaceBuffer, SphereInFrontOfPlaneWithExactDepths) {
+  SurfaceBuffer b(48);
+  const Cone cone = downCone();
+  b.reset(cone);
+  const Vec3 c{0.3f, -0.2f, -3};
+  const float r = 0.6f;
+  b.drawPlane({0, 0, -6}, normalize(Vec3{0, 0.3f, 1}), {SurfaceItem::Kind::Plane, 0, 0});
+  b.drawSphere(c, r, {SurfaceItem::Kind::Sphere, 0, 0});
+  int sphere = 0, plane = 0;
+  for (int j = 0; j < 48; ++j)
+    for (int i = b.discBegin(j); i < b.discEnd(j); ++i) {
+      const Vec3 d = b.view().pixelDirectionWorld(i, j);
+      const double ts = intersectSphere(cone.origin, d, c, r, 0, INFINITY);
+      ASSERT_NE(b.itemAt(i, j), SurfaceBuffer::kBackground);
+      const SurfaceItem& it = b.item(b.itemAt(i, j));
+      if (ts > 0) {
+        EXPECT_EQ(it.kind, SurfaceItem::Kind::Sphere) << i << "," << j;
+        EXPECT_NEAR(length(b.pointAt(i, j) - c), r, 1e-5);
+        ++sphere;
+      } else {
+        EXPECT_EQ(it.kind, SurfaceItem::Kind::Plane) << i << "," << j;
+        ++plane;
+      }
+    }
+  EXPECT_GT(sphere, 100);
+  EXPECT_GT(plane, 500);
+}
+
+// Lobe weights sum to the exact mass inside the aperture, 1 - cos^(e+1)(a), and follow the lobe's shape: the
+// scale applied to the point-sampled weights (pixel solid angle times the lobe's density) is close to 1.
+TEST(SurfaceBuffer, LobeWeightsSumToTheMassInsideTheAperture) {
+  for (double e : {3.0, 40.0, 1000.0})
+    for (int n : {16, 64}) {
+      const double a = std::min(std::acos(std::pow(0.01, 1.0 / (e + 1))), 65.0 * kPiD / 180.0);
+      const double h = std::tan(a);
+      std::vector<float> w(size_t(n) * n);
+      const double mass = phongLobeWeights(n, h, e, w.data());
+      EXPECT_NEAR(mass, 1 - std::pow(std::cos(a), e + 1), 1e-9);
+      double sum = 0;
+      for (float x : w) sum += x;
+      EXPECT_NEAR(sum, mass, 1e-5) << "e " << e << " N " << n;
+      // Shape: the centre-pixel weight against the lobe's density times its solid angle.
+      Cone c;
+      c.spread = float(h);
+      const ConeView v(c, n);
+      const int k = n / 2;
+      const double x = v.pixelCenter(k), y = v.pixelCenter(k);
+      const double cosT = 1 / std::sqrt(1 + 4 * h * h * (x * x + y * y));
+      const double raw = v.pixelSolidAngle(k, k) * (e + 1) / (2 * kPiD) * std::pow(cosT, e);
+      EXPECT_NEAR(w[size_t(k) * n + k] / raw, 1.0, n == 64 ? 0.01 : 0.05) << "e " << e << " N " << n;
+      EXPECT_EQ(w[0], 0.0f);  // corner: outside the disc
+    }
+}
