@@ -7,7 +7,9 @@
 #include "cone/cone_buffer.h"
 #include "cone/cone_debug.h"
 #include "commands.h"
+#include "estimators/cone_reflection.h"
 #include "estimators/cone_shadow.h"
+#include "render/integrator.h"
 #include "io/image_io.h"
 #include "render/camera.h"
 #include "scene/scene_json.h"
@@ -25,6 +27,85 @@ struct ConeViewArgs {
 };
 
 std::string vec(const Vec3& v) { return fmt::format("({:.4g}, {:.4g}, {:.4g})", v.x, v.y, v.z); }
+
+/// OUT.png -> OUT-<tag>.png (the same extension).
+std::string sibling(const std::string& out, const std::string& tag) {
+  const size_t dot = out.find_last_of('.');
+  return out.substr(0, dot) + "-" + tag + out.substr(dot);
+}
+
+/// The reflection cone buffer of a glossy primary hit: colour (what each pixel brings, dimmed where the lobe
+/// weight is 0 below the surface) and depth (near white to far dark, background black), plus the secondary cones.
+int writeReflectionViews(const Scene& scene, const SceneAccess& access, const ShadingPoint& sp, int resolution,
+                         int magnify, const std::string& output) {
+  RenderSettings settings = scene.render;
+  settings.reflections = ReflectionMode::Cone;
+  const Integrator integrator(access, settings);
+  ConeReflectionOptions options;
+  options.resolution = resolution;
+  const ConeReflectionEstimator estimator(access, settings, options);
+  ThreadScratch scratch;
+  const Sampler sampler(settings.seed, 0, 0, 0);
+  const PathContext path{&sampler, 0, 0};
+  ConeReflectionEstimator::Debug dbg;
+  const Color in = estimator.incomingDebug(sp, integrator, path, scratch, dbg);
+  const SurfaceBuffer& b = *dbg.buffer;
+  const int n = b.resolution(), m = std::max(1, magnify);
+  fmt::print("reflection cone: axis {}, half-angle {:.3f} deg (exponent {:g}), buffer {}x{}, lobe mass inside {:.5f}\n",
+             vec(dbg.cone.axis), dbg.cone.halfAngle() * 180 / kPi, *sp.material->exponent, n, n, dbg.apertureMass);
+  fmt::print("  {} shade points in {}x{} cells; incoming ({:.5f}, {:.5f}, {:.5f}) = aperture ({:.5f}, {:.5f}, {:.5f})"
+             " + tail rays ({:.5f}, {:.5f}, {:.5f})\n",
+             dbg.shadePoints, dbg.cells, dbg.cells, in.r, in.g, in.b, dbg.inAperture.r, dbg.inAperture.g,
+             dbg.inAperture.b, dbg.tail.r, dbg.tail.g, dbg.tail.b);
+  fmt::print("  {} secondary cones{}\n", dbg.secondaries.size(), dbg.secondaries.empty() ? "" : ":");
+  for (const std::string& line : dbg.secondaries) fmt::print("    {}\n", line);
+  Image colour(n * m, n * m), depth(n * m, n * m);
+  float zMin = INFINITY, zMax = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = b.discBegin(j); i < b.discEnd(j); ++i)
+      if (std::isfinite(b.depthAt(i, j))) {
+        zMin = std::min(zMin, b.depthAt(i, j));
+        zMax = std::max(zMax, b.depthAt(i, j));
+      }
+  for (int j = 0; j < n; ++j) {
+    const int row = n - 1 - j;  // buffer row 0 is the bottom
+    for (int i = 0; i < n; ++i) {
+      Color c(0.02f), d(0.02f);
+      if (i >= b.discBegin(j) && i < b.discEnd(j)) {
+        const uint32_t id = b.itemAt(i, j);
+        if (id == SurfaceBuffer::kBackground) {
+          c = scene.background;
+          d = Color(0);
+        } else {
+          const SurfaceItem& it = b.item(id);
+          if (it.kind == SurfaceItem::Kind::Light) {
+            c = scene.lights[it.geom].power;
+          } else {
+            const uint32_t cell = uint32_t((j * dbg.cells / n) * dbg.cells + i * dbg.cells / n);
+            const uint32_t obj = estimator.objectOf(it);
+            c = Color(1, 0, 1);  // not shaded (weight 0)
+            for (const auto& s : dbg.shaded)
+              if (s.cell == cell && s.object == obj) c = s.radiance;
+          }
+          const float z = b.depthAt(i, j);
+          const float t = zMax > zMin ? std::log(z / zMin) / std::log(zMax / zMin) : 0.0f;
+          d = Color(1.0f - 0.85f * t);
+        }
+        if (dbg.weights[size_t(j) * n + i] <= 0) c = c * 0.25f;  // below the surface: brings 0
+      }
+      for (int y = 0; y < m; ++y)
+        for (int x = 0; x < m; ++x) {
+          colour.at(i * m + x, row * m + y) = c;
+          depth.at(i * m + x, row * m + y) = d;
+        }
+    }
+  }
+  const std::string cPath = sibling(output, "reflection"), dPath = sibling(output, "depth");
+  writeImage(cPath, colour);
+  writeImage(dPath, depth);
+  fmt::print("wrote {} and {} (depth {:.4g} .. {:.4g}, log scale)\n", cPath, dPath, zMin, zMax);
+  return kExitOk;
+}
 
 int runConeView(const ConeViewArgs& a) {
   Scene scene;
@@ -96,6 +177,14 @@ int runConeView(const ConeViewArgs& a) {
     return kExitFailure;
   }
   fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
+  if (sp.material->isGlossy()) {
+    try {
+      return writeReflectionViews(scene, access, sp, scene.render.coneBuffer, a.magnify, a.output);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
+      return kExitFailure;
+    }
+  }
   return kExitOk;
 }
 

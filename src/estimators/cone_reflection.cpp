@@ -359,8 +359,12 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
     if (deeper && en.sp.material->isGlossy() && L.regionOf[en.object] >= 0)
       preset = &L.regionIncoming[L.regionOf[en.object]];
     const PathContext child = path.child((uint64_t(en.cell) << 20) + en.object);
-    sum += integrator.shade(en.sp, child, scratch, nullptr, preset) * float(en.w);
-    if (debug) ++debug->shadePoints;
+    const Color Lo = integrator.shade(en.sp, child, scratch, nullptr, preset);
+    sum += Lo * float(en.w);
+    if (debug) {
+      ++debug->shadePoints;
+      debug->shaded.push_back({en.cell, en.object, Lo});
+    }
   }
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
   if (debug) {
@@ -368,6 +372,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
     debug->weights.assign(L.weights.begin(), L.weights.end());
     debug->cone = g.cone;
     debug->apertureMass = g.mass;
+    debug->cells = M;
   }
   return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
 }

@@ -99,6 +99,12 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
     double apertureMass = 0;  ///< lobe mass inside the aperture
     Color inAperture, tail;   ///< the two parts of the result
     int shadePoints = 0;
+    int cells = 1;  ///< M of the first buffer
+    struct Shaded {
+      uint32_t cell, object;
+      Color radiance;
+    };
+    std::vector<Shaded> shaded;  ///< radiance of every shade point of the first buffer
     std::vector<std::string> secondaries;  ///< one line per secondary cone spawned by the first buffer
   };
   /// incoming() for a glossy sp at path depth 0, filling `debug`.
@@ -106,6 +112,8 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
                       ThreadScratch& scratch, Debug& debug) const;
 
   const ConeReflectionOptions& options() const { return m_options; }
+  /// Object index of a buffer item: spheres, then meshes, then planes (~0u for lights).
+  uint32_t objectOf(const SurfaceItem& item) const;
 
  private:
   struct Table {
@@ -118,7 +126,6 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   Color gather(const Gather& g, const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
                Debug* debug) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
-  uint32_t objectOf(const SurfaceItem& item) const;
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
 
   SceneAccess m_access;
