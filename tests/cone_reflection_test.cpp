@@ -31,7 +31,7 @@ Errors glossyFloorErrors(float e, int n, int width, int height) {
   s.render.spp = 1;
   s.render.shadows = ShadowMode::Cone;
   s.render.reflections = ReflectionMode::Cone;
-  s.render.coneBuffer = n;
+  s.render.coneBuffer = 2 * n;  // the reflection buffer is half the scene's cone_buffer
   const float ks = 0.9f, Le = 5.0f;
   addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(ks), e));
   const Vec3 c{0, 1.5f, -3};
@@ -76,8 +76,8 @@ TEST(ConeReflection, GlossyFloorMatchesLobeIntegralOverTheLight) {
     std::printf("glossy floor e=40, N=%d: %d highlight pixels, mean rel error %.4f, max %.4f\n", n, e.pixels,
                 e.mean, e.max);
     EXPECT_GT(e.pixels, 40);
-    if (n >= 64) EXPECT_LT(e.mean, 0.03) << "N " << n;
-    EXPECT_LT(e.mean, 0.06) << "N " << n;
+    EXPECT_LT(e.mean, 0.03) << "N " << n;
+    EXPECT_LT(e.max, 0.12) << "N " << n;
   }
 }
 
@@ -101,7 +101,7 @@ Scene backgroundFloorScene(float e, Vec3 eye, Color background) {
 // A uniformly bright background seen in a glossy surface: ks times the background times the lobe's mass above the
 // surface (the below-horizon share brings 0). Grazing views put the horizon through the aperture. Tolerance 1 %
 // relative for exponents whose aperture holds 99 % of the lobe (renormalised: the tail is given the aperture's
-// above-horizon share) where the horizon is outside the aperture, 2.5 % where it crosses it, 6 % for e = 3 (aperture capped at 65 deg, the 18 % tail estimated by 4 stratified rays).
+// above-horizon share) where the horizon is outside the aperture (0.1 %), 0.8 % where it crosses it, 4 % for e = 3 (aperture capped at 65 deg, the 18 % tail estimated by 4 stratified rays).
 TEST(ConeReflection, UniformBackgroundGivesKsTimesBackgroundAboveTheHorizon) {
   const Color bg(0.5f, 1.0f, 2.0f);
   for (float e : {3.0f, 40.0f, 400.0f})
@@ -127,11 +127,10 @@ TEST(ConeReflection, UniformBackgroundGivesKsTimesBackgroundAboveTheHorizon) {
       std::printf("uniform background e=%g eye y %.1f: %d pixels, lowest above-horizon mass %.3f, max rel error %.4f\n",
                   e, eye.y, pixels, minMass, maxRel);
       EXPECT_GT(pixels, 100);
-      // Where the horizon crosses the aperture (grazing views) its point-sampled pixel rows add up to 1.7 %
-      // (measured at N = 64); elsewhere only float rounding remains.
-      // With e = 3 the capped aperture leaves 18 % of the lobe to 4 tail rays: one of them flipping across the
-      // horizon moves the answer by 4.5 %, so the bound is 6 % there.
-      EXPECT_LT(maxRel, e < 8 ? 0.06 : (minMass < 0.999 ? 0.025 : 1e-3)) << "e " << e << " eye y " << eye.y;
+      // Where the horizon crosses the aperture (grazing views) the weights are rescaled by the pixel area above
+      // it: 0.3 % remains at N = 32 (5 % without). With e = 3 the capped aperture leaves 18 % of the lobe to 4
+      // tail rays, one of which flipping across the horizon moves the answer by 4.5 %: bound 4 % (measured 1.7 %).
+      EXPECT_LT(maxRel, e < 8 ? 0.04 : (minMass < 0.999 ? 0.008 : 1e-3)) << "e " << e << " eye y " << eye.y;
     }
 }
 

@@ -179,7 +179,7 @@ int runConeView(const ConeViewArgs& a) {
   fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
   if (sp.material->isGlossy()) {
     try {
-      return writeReflectionViews(scene, access, sp, scene.render.coneBuffer, a.magnify, a.output);
+      return writeReflectionViews(scene, access, sp, std::max(8, resolution / 2), a.magnify, a.output);
     } catch (const std::exception& e) {
       fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
       return kExitFailure;

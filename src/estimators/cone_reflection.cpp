@@ -226,13 +226,29 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // n.w for w = (2hX, 2hY, 1) is affine in X along a row.
   const ConeView& view = B.view();
   const Vec3d nl = view.dirToLocal(g.normal);
+  // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
+  // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
+  // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from a
+  // linear ramp of the line's signed distance across the pixel: the mass is right, the content is the centres'.
   const double twoH = 2 * view.spread();
+  const double gx = nl.x * twoH / N, gy = nl.y * twoH / N;
+  const double halfWidth = 0.5 * (std::fabs(gx) + std::fabs(gy));
+  double above = 0, covered = 0;
   for (int j = 0; j < N; ++j) {
     const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
-    for (int i = 0; i < N; ++i) {
+    for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
       const size_t p = size_t(j) * N + i;
-      L.weights[p] = nl.x * twoH * view.pixelCenter(i) + row > 0 ? g.lobe[p] : 0.0f;
+      const double gv = nl.x * twoH * view.pixelCenter(i) + row;
+      const float w = gv > 0 ? g.lobe[p] : 0.0f;
+      L.weights[p] = w;
+      above += w;
+      covered += halfWidth > 0 ? g.lobe[p] * std::clamp(0.5 + 0.5 * gv / halfWidth, 0.0, 1.0) : w;
     }
+  }
+  if (above > 0 && covered != above) {
+    const float scale = float(covered / above);
+    for (int j = 0; j < N; ++j)
+      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) L.weights[size_t(j) * N + i] *= scale;
   }
 
   // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,

@@ -10,8 +10,8 @@ namespace ct {
 
 /// Tuning of the reflection cone tracer (measured choices in docs/cone-tracing.md §7).
 struct ConeReflectionOptions {
-  int resolution = 64;           ///< buffer N of the first-bounce cone (the primary hit's reflection)
-  int cells = 6;                 ///< shading grid M x M over that buffer
+  int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: half the scene's cone_buffer)
+  int cells = 4;                 ///< shading grid M x M over that buffer
   int secondaryResolution = 16;  ///< buffer N of every deeper cone
   int secondaryCells = 2;        ///< shading grid of every deeper cone
   double lobeMass = 0.99;        ///< share of the Phong lobe the aperture holds, when below the cap
