@@ -99,9 +99,10 @@ Scene backgroundFloorScene(float e, Vec3 eye, Color background) {
 }  // namespace
 
 // A uniformly bright background seen in a glossy surface: ks times the background times the lobe's mass above the
-// surface (the below-horizon share brings 0). Grazing views put the horizon through the aperture. Tolerance 1 %
-// relative for exponents whose aperture holds 99 % of the lobe (renormalised: the tail is given the aperture's
-// above-horizon share) where the horizon is outside the aperture (0.1 %), 0.8 % where it crosses it, 4 % for e = 3 (aperture capped at 65 deg, the 18 % tail estimated by 4 stratified rays).
+// surface (the below-horizon share brings 0). Grazing views put the horizon through the aperture. Tolerances:
+// for exponents whose aperture holds 99 % of the lobe (renormalised: the tail is given the aperture's
+// above-horizon share) where the horizon is outside the aperture (0.1 %), 0.8 % where it crosses it, 4 % for
+// e = 3 (aperture capped at 65 deg, the 18 % tail estimated by 4 stratified rays).
 TEST(ConeReflection, UniformBackgroundGivesKsTimesBackgroundAboveTheHorizon) {
   const Color bg(0.5f, 1.0f, 2.0f);
   for (float e : {3.0f, 40.0f, 400.0f})
