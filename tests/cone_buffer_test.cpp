@@ -548,3 +548,82 @@ TEST(ConeBuffer, PolynomialWeightsMatchExactWeights) {
     EXPECT_LT(worst, 1e-4) << "h = " << h;
   }
 }
+
+// ---------------------------------------------------------------------------------------------------------
+// The fast paths (bounding-box and already-covered pre-tests, stepped spans, one-word masks, per-row weight
+// tables) against the straightforward reference path, pixel by pixel.
+
+/// Every pixel of a and b agrees; counts differing pixels.
+int pixelDifferences(const ConeBuffer& a, const ConeBuffer& b) {
+  int diff = 0;
+  for (int j = 0; j < a.resolution(); ++j)
+    for (int i = 0; i < a.resolution(); ++i) diff += a.isCovered(i, j) != b.isCovered(i, j);
+  return diff;
+}
+
+TEST(ConeBuffer, FastTrianglePathMatchesReferencePixelForPixel) {
+  Rng rng(41);
+  int drawn = 0, changedDraws = 0, unchangedDraws = 0, fullBuffers = 0, differences = 0, returnMismatches = 0;
+  double worstFraction = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const Cone cone = randomCone(rng);
+    const int n = trial % 3 == 0 ? 100 : (trial % 3 == 1 ? 64 : 17);  // two words, one full word, one partial
+    ConeBuffer fast(n), ref(n);
+    fast.reset(cone);
+    ref.reset(cone);
+    const Frame f = Frame::fromZ(cone.axis);
+    // Many triangles per cone, from sub-pixel slivers to ones far wider than the light, some straddling the apex
+    // plane and the far plane, so the buffer fills up in stages and the covered pre-test is exercised.
+    const int count = 5 + int(rng.nextFloat() * 60);
+    for (int k = 0; k < count; ++k) {
+      const float size = std::pow(10.0f, -2.5f + 3.5f * rng.nextFloat());
+      const float t = -0.5f + (cone.tMax + 1) * rng.nextFloat();
+      const Vec3 centre = cone.origin + cone.axis * t +
+                          (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1)) * (1.2f * cone.spread * std::fabs(t));
+      Vec3 p[3];
+      for (auto& q : p)
+        q = centre + (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1) +
+                      cone.axis * (rng.nextFloat() - 0.5f)) * (size * cone.spread * (0.2f + std::fabs(t)));
+      const bool a = fast.drawTriangle(p[0], p[1], p[2]);
+      const bool b = ref.drawTriangleReference(p[0], p[1], p[2]);
+      returnMismatches += a != b;
+      (a ? changedDraws : unchangedDraws) += 1;
+      ++drawn;
+    }
+    differences += pixelDifferences(fast, ref);
+    EXPECT_EQ(fast.coveredPixels(), ref.coveredPixels());
+    EXPECT_EQ(fast.isFull(), ref.isFull());
+    fullBuffers += fast.isFull();
+    worstFraction = std::max(worstFraction, std::fabs(fast.blockedFraction() - ref.blockedFractionReference()));
+  }
+  EXPECT_EQ(differences, 0);
+  EXPECT_EQ(returnMismatches, 0);
+  EXPECT_GT(changedDraws, 2000);
+  EXPECT_GT(unchangedDraws, 2000);
+  EXPECT_GT(fullBuffers, 5);
+  EXPECT_LT(worstFraction, 1e-13);
+}
+
+TEST(ConeBuffer, FastSphereAndPlanePathsMatchReferenceFraction) {
+  // Spheres and planes share the one-word span writer and the per-row weight tables with triangles; the
+  // reference fraction (no tables) must agree, and the exact per-pixel sum within the polynomial's error.
+  Rng rng(43);
+  double worst = 0;
+  int partial = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Cone cone = randomCone(rng);
+    ConeBuffer buf(trial % 2 ? 64 : 100);
+    buf.reset(cone);
+    const Frame f = Frame::fromZ(cone.axis);
+    for (int k = 0; k < 3; ++k) {
+      const float t = cone.tMax * (0.1f + 0.8f * rng.nextFloat());
+      const Vec3 c = cone.origin + cone.axis * t + (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1)) * (cone.spread * t);
+      if (k == 2 && trial % 2) buf.drawPlane(c, normalize(f.s * (2 * rng.nextFloat() - 1) + cone.axis * rng.nextFloat()));
+      else buf.drawSphere(c, cone.spread * t * 0.6f * rng.nextFloat());
+    }
+    partial += !buf.isEmpty() && !buf.isFull();
+    worst = std::max(worst, std::fabs(buf.blockedFraction() - buf.blockedFractionReference()));
+  }
+  EXPECT_GT(partial, 100);
+  EXPECT_LT(worst, 1e-13);
+}

@@ -182,3 +182,41 @@ TEST(Raster, IntervalSpans) {
   spanOfInterval(3, 7, 8, i0, i1);
   EXPECT_GE(i0, i1);
 }
+
+TEST(Raster, SteppedSpansMatchPerRowSpans) {
+  // forEachSpan steps floor(c / D) exactly from row to row; it must give span(j) on every non-empty row and skip
+  // exactly the empty ones, for tiny, thin and huge (guard-band sized) triangles, at any sub-range of rows.
+  Rng rng(17);
+  int rowsCompared = 0, mismatches = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int n = trial % 2 ? 64 : 256;
+    const double extent = trial % 4 == 0 ? 2.0 : (trial % 4 == 1 ? 8.0 : n + 2.0);
+    const double cx = -1 + (n + 2) * rng.nextFloat(), cy = -1 + (n + 2) * rng.nextFloat();
+    FixedPoint v[3];
+    for (auto& p : v) {
+      const double u = cx + extent * (2 * rng.nextFloat() - 1), w = cy + extent * (2 * rng.nextFloat() - 1);
+      p = trial % 7 == 0 ? FixedPoint{int64_t(std::lround(u)) * kSubpixelOne + kSubpixelHalf,
+                                      int64_t(std::lround(w)) * kSubpixelOne + kSubpixelHalf}  // on pixel centres
+                         : snapToFixed(u, w);
+    }
+    if (trial % 11 == 0) v[2].y = v[1].y;  // a horizontal edge
+    TriangleSpans t;
+    if (!t.setup(v[0], v[1], v[2], n, n)) continue;
+    const int j0 = trial % 3 == 0 ? t.rowBegin() + int(rng.nextFloat() * 3) : 0;
+    const int j1 = trial % 3 == 0 ? t.rowEnd() - int(rng.nextFloat() * 3) : n;
+    std::vector<int> lo(n, -1), hi(n, -1);
+    t.forEachSpan(j0, j1, [&](int j, int i0, int i1) {
+      lo[j] = i0;
+      hi[j] = i1;
+    });
+    for (int j = 0; j < n; ++j) {
+      int i0 = 0, i1 = 0;
+      if (j >= std::max(j0, t.rowBegin()) && j < std::min(j1, t.rowEnd())) t.span(j, i0, i1);
+      const bool expectRow = i0 < i1;
+      mismatches += expectRow ? (lo[j] != i0 || hi[j] != i1) : lo[j] != -1;
+      rowsCompared += expectRow;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(rowsCompared, 200000);
+}

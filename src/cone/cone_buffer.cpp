@@ -84,6 +84,17 @@ ConeBuffer::ConeBuffer(int resolution) {
       for (int k = 0; k < kTerms; ++k, p *= u) m_discMoments[k] += p;
     }
 
+  // S_k of each wholly covered row: the same per-row expansion blockedFraction applies to runs, over the disc span.
+  m_rowMoments.assign(size_t(m_n) * kTerms, 0.0);
+  for (int j = 0; j < m_n; ++j) {
+    std::array<double, kTerms> q{}, S{};
+    const double* p0 = &m_prefix[size_t(m_discLo[j]) * kTerms];
+    const double* p1 = &m_prefix[size_t(m_discHi[j]) * kTerms];
+    for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
+    addRowMoments(j, q, S);
+    for (int k = 0; k < kTerms; ++k) m_rowMoments[size_t(j) * kTerms + k] = S[k];
+  }
+
   // Chebyshev nodes on [0, 1] and the inverse of their Vandermonde matrix (Gauss–Jordan, once).
   std::array<double, kTerms * 2 * kTerms> aug{};
   for (int l = 0; l < kTerms; ++l) {
@@ -119,12 +130,25 @@ void ConeBuffer::reset(const Cone& cone) {
   std::fill(m_rowFull.begin(), m_rowFull.end(), 0);
   m_fullRows = 0;
   m_any = false;
+  m_coefValid = false;
 }
 
 bool ConeBuffer::orSpan(int j, int i0, int i1) {
   i0 = std::max(i0, m_discLo[j]);
   i1 = std::min(i1, m_discHi[j]);
   if (i0 >= i1 || m_rowFull[j]) return false;
+  if (m_words == 1) {  // N <= 64: one mask, one word
+    const uint64_t mask = (~uint64_t(0) >> (64 - (i1 - i0))) << i0;
+    uint64_t& row = m_bits[j];
+    if ((row | mask) == row) return false;
+    row |= mask;
+    m_any = true;
+    if (row == m_discBits[j]) {
+      m_rowFull[j] = 1;
+      ++m_fullRows;
+    }
+    return true;
+  }
   uint64_t* row = &m_bits[size_t(j) * m_words];
   const uint64_t* disc = &m_discBits[size_t(j) * m_words];
   bool changed = false;
@@ -154,7 +178,42 @@ bool ConeBuffer::fillAll() {
   return true;
 }
 
+bool ConeBuffer::rowNeeds(int j, int i0, int i1) const {
+  if (m_rowFull[j]) return false;
+  i0 = std::max(i0, m_discLo[j]);
+  i1 = std::min(i1, m_discHi[j]);
+  if (i0 >= i1) return false;
+  const uint64_t* row = &m_bits[size_t(j) * m_words];
+  for (int w = i0 >> 6, wEnd = (i1 - 1) >> 6; w <= wEnd; ++w) {
+    const int a = std::max(i0 - w * 64, 0), b = std::min(i1 - w * 64, 64);
+    const uint64_t mask = (~uint64_t(0) >> (64 - (b - a))) << a;
+    if (mask & ~row[w]) return true;  // [i0, i1) lies within the disc span: every masked bit is a light pixel
+  }
+  return false;
+}
+
 bool ConeBuffer::drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c) {
+  // Exact pre-tests on the bounding box of pixel centres: a covered centre lies in the vertices' closed box, so
+  // a box holding no centre, or only centres outside the light or already covered, cannot change anything.
+  const int64_t xmin = std::min({a.x, b.x, c.x}) - kSubpixelHalf, xmax = std::max({a.x, b.x, c.x}) - kSubpixelHalf;
+  const int64_t ymin = std::min({a.y, b.y, c.y}) - kSubpixelHalf, ymax = std::max({a.y, b.y, c.y}) - kSubpixelHalf;
+  const int i0 = static_cast<int>(std::clamp<int64_t>(-((-xmin) >> kSubpixelBits), 0, m_n));  // ceil
+  const int i1 = static_cast<int>(std::clamp<int64_t>((xmax >> kSubpixelBits) + 1, 0, m_n));  // floor + 1
+  int j0 = static_cast<int>(std::clamp<int64_t>(-((-ymin) >> kSubpixelBits), 0, m_n));
+  int j1 = static_cast<int>(std::clamp<int64_t>((ymax >> kSubpixelBits) + 1, 0, m_n));
+  if (i0 >= i1) return false;
+  while (j0 < j1 && !rowNeeds(j0, i0, i1)) ++j0;
+  while (j1 > j0 && !rowNeeds(j1 - 1, i0, i1)) --j1;
+  if (j0 >= j1) return false;
+
+  TriangleSpans tri;
+  if (!tri.setup(a, b, c, m_n, m_n)) return false;
+  bool changed = false;
+  tri.forEachSpan(j0, j1, [&](int j, int s0, int s1) { changed |= orSpan(j, s0, s1); });
+  return changed;
+}
+
+bool ConeBuffer::drawFixedTriangleReference(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c) {
   TriangleSpans tri;
   if (!tri.setup(a, b, c, m_n, m_n)) return false;
   bool changed = false;
@@ -167,30 +226,42 @@ bool ConeBuffer::drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, con
   return changed;
 }
 
-bool ConeBuffer::drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+bool ConeBuffer::drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c) { return drawTriangleImpl(a, b, c, false); }
+
+bool ConeBuffer::drawTriangleReference(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return drawTriangleImpl(a, b, c, true);
+}
+
+bool ConeBuffer::drawTriangleImpl(const Vec3& a, const Vec3& b, const Vec3& c, bool reference) {
   if (isFull() || !isFinite(a) || !isFinite(b) || !isFinite(c)) return false;
-  ClipPolygon poly;
-  poly.v[0] = m_view.toLocal(a);
-  poly.v[1] = m_view.toLocal(b);
-  poly.v[2] = m_view.toLocal(c);
-  poly.count = 3;
+  const Vec3d q0 = m_view.toLocal(a), q1 = m_view.toLocal(b), q2 = m_view.toLocal(c);
   // §4 Trivial reject / accept by outcodes, else clip in 3D before projecting (Figure 11).
-  const uint32_t c0 = m_clip.outcode(poly.v[0]), c1 = m_clip.outcode(poly.v[1]), c2 = m_clip.outcode(poly.v[2]);
+  const uint32_t c0 = m_clip.outcode(q0), c1 = m_clip.outcode(q1), c2 = m_clip.outcode(q2);
   if (c0 & c1 & c2) return false;
-  if ((c0 | c1 | c2) != 0 && m_clip.clip(poly, c0 | c1 | c2) < 3) return false;
 
   // Project to pixel units and snap: u = (X + 0.5) N with X = x / (2 h z).
-  FixedPoint fp[ClipPolygon::kMaxVertices];
   const double half = 0.5 * m_n;
-  for (int k = 0; k < poly.count; ++k) {
-    const Vec3d& q = poly.v[k];
+  const auto project = [&](const Vec3d& q) {
     const double s = m_pixelScale / q.z;
-    fp[k] = snapToFixed(half + q.x * s, half + q.y * s);
-  }
+    return snapToFixed(half + q.x * s, half + q.y * s);
+  };
+  const auto drawFixed = [&](const FixedPoint& u, const FixedPoint& v, const FixedPoint& w) {
+    return reference ? drawFixedTriangleReference(u, v, w) : drawFixedTriangle(u, v, w);
+  };
+  if ((c0 | c1 | c2) == 0) return drawFixed(project(q0), project(q1), project(q2));  // wholly inside: no clipping
+
+  ClipPolygon poly;
+  poly.v[0] = q0;
+  poly.v[1] = q1;
+  poly.v[2] = q2;
+  poly.count = 3;
+  if (m_clip.clip(poly, c0 | c1 | c2) < 3) return false;
+  FixedPoint fp[ClipPolygon::kMaxVertices];
+  for (int k = 0; k < poly.count; ++k) fp[k] = project(poly.v[k]);
   // A clipped polygon is drawn as a fan; fan edges are shared inside it, so the top-left rule keeps it
   // watertight too.
   bool changed = false;
-  for (int k = 1; k + 1 < poly.count; ++k) changed |= drawFixedTriangle(fp[0], fp[k], fp[k + 1]);
+  for (int k = 1; k + 1 < poly.count; ++k) changed |= drawFixed(fp[0], fp[k], fp[k + 1]);
   return changed;
 }
 
@@ -285,7 +356,77 @@ int ConeBuffer::coveredPixels() const {
   return count;
 }
 
+const std::array<double, ConeBuffer::kTerms>& ConeBuffer::weightCoefficients() const {
+  if (!m_coefValid) {
+    const double h = m_view.spread();
+    std::array<double, kTerms> fv;
+    for (int l = 0; l < kTerms; ++l) fv[l] = weightOf(h * h, m_nodes[l]);
+    m_coef.fill(0);
+    for (int k = 0; k < kTerms; ++k)
+      for (int l = 0; l < kTerms; ++l) m_coef[k] += m_vinv[k * kTerms + l] * fv[l];
+    m_coefValid = true;
+  }
+  return m_coef;
+}
+
+void ConeBuffer::addRowMoments(int j, const std::array<double, kTerms>& q, std::array<double, kTerms>& S) const {
+  std::array<double, kTerms> yp;
+  yp[0] = 1;
+  for (int k = 1; k < kTerms; ++k) yp[k] = yp[k - 1] * m_rowY2[j];
+  for (int k = 0; k < kTerms; ++k) {
+    double acc = 0;
+    for (int m = 0; m <= k; ++m) acc += kBinomial[k][m] * yp[k - m] * q[m];
+    S[k] += acc;
+  }
+}
+
 double ConeBuffer::blockedFraction() const {
+  if (!m_any) return 0.0;
+  if (isFull()) return 1.0;
+  const double h = m_view.spread();
+  if (!(h <= kPolynomialMaxSpread)) return blockedFractionExact();
+
+  // §4 Solid-angle weights. With X' = 2X, Y' = 2Y and u' = X'^2 + Y'^2 in [0, 1], a light pixel's solid
+  // angle is (2h/N)^2 f(u'), f(u') = (1 + h^2 u')^(-3/2). Per cone, f is interpolated at Chebyshev nodes by
+  // a degree-5 polynomial sum_k c_k u'^k. Then sum over covered pixels = sum_k c_k S_k with
+  // S_k = sum_covered u'^k, which per row expands binomially into column sums of X'^(2m): differences of
+  // prefix tables over the runs of covered bits. S_k does not depend on the cone, so a wholly covered row
+  // adds its tabled S_k; empty rows add nothing. The constant (2h/N)^2 cancels in the ratio.
+  const std::array<double, kTerms>& c = weightCoefficients();
+  std::array<double, kTerms> S{};
+  for (int j = 0; j < m_n; ++j) {
+    if (m_rowFull[j]) {
+      const double* rm = &m_rowMoments[size_t(j) * kTerms];
+      for (int k = 0; k < kTerms; ++k) S[k] += rm[k];
+      continue;
+    }
+    const uint64_t* row = &m_bits[size_t(j) * m_words];
+    std::array<double, kTerms> q{};
+    bool any = false;
+    for (int w = 0; w < m_words; ++w) {
+      uint64_t x = row[w];
+      while (x) {
+        const int lo = std::countr_zero(x);
+        const uint64_t y = ~(x >> lo);
+        const int len = y == 0 ? 64 - lo : std::countr_zero(y);
+        const double* p0 = &m_prefix[size_t(w * 64 + lo) * kTerms];
+        const double* p1 = &m_prefix[size_t(w * 64 + lo + len) * kTerms];
+        for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
+        x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
+        any = true;
+      }
+    }
+    if (any) addRowMoments(j, q, S);
+  }
+  double num = 0, den = 0;
+  for (int k = 0; k < kTerms; ++k) {
+    num += c[k] * S[k];
+    den += c[k] * m_discMoments[k];
+  }
+  return std::clamp(num / den, 0.0, 1.0);
+}
+
+double ConeBuffer::blockedFractionReference() const {
   if (!m_any) return 0.0;
   if (isFull()) return 1.0;
   const double h = m_view.spread();

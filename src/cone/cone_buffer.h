@@ -53,6 +53,12 @@ class ConeBuffer {
   /// A plane through the apex covers nothing (it projects to a line). Returns true on new coverage.
   bool drawPlane(const Vec3& point, const Vec3& unitNormal);
 
+  /// Reference paths for tests: the straightforward per-row versions (every row of the triangle's extent,
+  /// one floorDiv per edge per row; blockedFraction without the per-row tables). They cover exactly the same
+  /// pixels, return the same values, and blockedFractionReference agrees with blockedFraction to rounding.
+  bool drawTriangleReference(const Vec3& a, const Vec3& b, const Vec3& c);
+  double blockedFractionReference() const;
+
   /// Every light pixel is covered: nothing drawn later can change the result.
   bool isFull() const { return m_fullRows == m_n; }
   /// True when no pixel is covered.
@@ -81,6 +87,14 @@ class ConeBuffer {
   bool orSpan(int j, int i0, int i1);
   bool fillAll();
   bool drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
+  bool drawFixedTriangleReference(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
+  bool drawTriangleImpl(const Vec3& a, const Vec3& b, const Vec3& c, bool reference);
+  /// True when row j has a light pixel in [i0, i1) (0 <= i0 < i1 <= N) that is not covered yet.
+  bool rowNeeds(int j, int i0, int i1) const;
+  /// Per-cone polynomial coefficients of the weight (see blockedFraction), computed on first use per cone.
+  const std::array<double, kWeightDegree + 1>& weightCoefficients() const;
+  /// S_k contribution of covered run sums q (per-row column sums of X'^(2m)) in row j.
+  void addRowMoments(int j, const std::array<double, kWeightDegree + 1>& q, std::array<double, kWeightDegree + 1>& S) const;
 
   static constexpr int kTerms = kWeightDegree + 1;
   int m_n = 0, m_words = 1;
@@ -100,6 +114,9 @@ class ConeBuffer {
   std::array<double, kTerms> m_discMoments{};
   std::array<double, kTerms * kTerms> m_vinv{};
   std::array<double, kTerms> m_nodes{};
+  std::vector<double> m_rowMoments;  ///< N * kTerms: S_k of row j when it is wholly covered
+  mutable std::array<double, kTerms> m_coef{};
+  mutable bool m_coefValid = false;
 };
 
 }  // namespace ct

@@ -87,6 +87,13 @@ class TriangleSpans {
     i1 = static_cast<int>(std::clamp<int64_t>(hi, 0, m_width));
   }
 
+  /// Calls visit(j, i0, i1) for every row j in [j0, j1) within [rowBegin, rowEnd) whose span is non-empty,
+  /// with exactly the span [i0, i1) that span(j) returns. The edge bounds are stepped from row to row by exact
+  /// integer quotient/remainder updates (floor(c / D) with c growing by cStep per row), so a call costs two
+  /// divisions per edge instead of one per edge per row.
+  template <class Visit>
+  void forEachSpan(int j0, int j1, Visit&& visit) const;
+
   /// Twice the (positive) area in sub-pixel units squared.
   int64_t doubleArea() const { return m_area2; }
   /// Vertex k in counter-clockwise order (the input order, or with the last two swapped: see swapped()).
@@ -115,5 +122,48 @@ class TriangleSpans {
   int m_row0 = 0, m_row1 = 0, m_width = 0;
   bool m_swapped = false;
 };
+
+template <class Visit>
+void TriangleSpans::forEachSpan(int j0, int j1, Visit&& visit) const {
+  j0 = std::max(j0, m_row0);
+  j1 = std::min(j1, m_row1);
+  if (j0 >= j1) return;
+  // Per sloped edge, c(j) = q D + r with 0 <= r < D, D = |dy| 2^S, and cStep = qs D + rs likewise; then
+  // c(j + 1) = (q + qs) D + (r + rs) with one conditional carry. A horizontal edge keeps c(j) itself (q).
+  int64_t q[3], r[3], qs[3], rs[3], d[3];
+  for (int k = 0; k < 3; ++k) {
+    const Edge& e = m_edges[k];
+    const int64_t c = e.c0 + int64_t(j0) * e.cStep;
+    if (e.dy == 0) {
+      d[k] = 0;
+      q[k] = c;
+      qs[k] = e.cStep;
+      r[k] = rs[k] = 0;
+      continue;
+    }
+    d[k] = (e.dy > 0 ? e.dy : -e.dy) * kSubpixelOne;
+    q[k] = floorDiv(c, d[k]);
+    r[k] = c - q[k] * d[k];
+    qs[k] = floorDiv(e.cStep, d[k]);
+    rs[k] = e.cStep - qs[k] * d[k];
+  }
+  for (int j = j0; j < j1; ++j) {
+    int64_t lo = 0, hi = m_width;
+    bool empty = false;
+    for (int k = 0; k < 3; ++k) {
+      const int64_t dy = m_edges[k].dy;
+      if (dy > 0) hi = std::min(hi, q[k] + 1);          // floor(c / D) + 1, as span()
+      else if (dy < 0) lo = std::max(lo, -q[k]);        // ceil(-c / D) = -floor(c / D)
+      else empty |= q[k] < 0;
+      q[k] += qs[k];
+      r[k] += rs[k];
+      if (d[k] != 0 && r[k] >= d[k]) {
+        r[k] -= d[k];
+        ++q[k];
+      }
+    }
+    if (!empty && lo < hi) visit(j, static_cast<int>(lo), static_cast<int>(hi));
+  }
+}
 
 }  // namespace ct
