@@ -241,7 +241,7 @@ bool ConeBuffer::drawTriangleImpl(const Vec3& a, const Vec3& b, const Vec3& c, b
 
   // Project to pixel units and snap: u = (X + 0.5) N with X = x / (2 h z).
   const double half = 0.5 * m_n;
-  const auto project = [&](const Vec3d& q) {
+  const auto project = [&](const Vec3d& q) __attribute__((always_inline)) {
     const double s = m_pixelScale / q.z;
     return snapToFixed(half + q.x * s, half + q.y * s);
   };
@@ -369,18 +369,25 @@ const std::array<double, ConeBuffer::kTerms>& ConeBuffer::weightCoefficients() c
   return m_coef;
 }
 
-void ConeBuffer::addRowMoments(int j, const std::array<double, kTerms>& q, std::array<double, kTerms>& S) const {
-  std::array<double, kTerms> yp;
+/// S[k] += sum_m binom(k, m) Y'^(2(k - m)) q[m]: one row's S_k from its column sums q[m] of X'^(2m).
+[[gnu::always_inline]] inline void expandRow(double y2, const std::array<double, 6>& q, std::array<double, 6>& S) {
+  std::array<double, 6> yp;
   yp[0] = 1;
-  for (int k = 1; k < kTerms; ++k) yp[k] = yp[k - 1] * m_rowY2[j];
-  for (int k = 0; k < kTerms; ++k) {
+  for (int k = 1; k < 6; ++k) yp[k] = yp[k - 1] * y2;
+  for (int k = 0; k < 6; ++k) {
     double acc = 0;
     for (int m = 0; m <= k; ++m) acc += kBinomial[k][m] * yp[k - m] * q[m];
     S[k] += acc;
   }
 }
 
-double ConeBuffer::blockedFraction() const {
+void ConeBuffer::addRowMoments(int j, const std::array<double, kTerms>& q, std::array<double, kTerms>& S) const {
+  expandRow(m_rowY2[j], q, S);
+}
+
+// The run sums and the row expansion stay scalar: GCC's pairwise vectorisation of the 6-term arrays stalls on
+// store forwarding (measured 25% slower).
+__attribute__((optimize("no-tree-vectorize"))) double ConeBuffer::blockedFraction() const {
   if (!m_any) return 0.0;
   if (isFull()) return 1.0;
   const double h = m_view.spread();
@@ -416,7 +423,7 @@ double ConeBuffer::blockedFraction() const {
         any = true;
       }
     }
-    if (any) addRowMoments(j, q, S);
+    if (any) expandRow(m_rowY2[j], q, S);
   }
   double num = 0, den = 0;
   for (int k = 0; k < kTerms; ++k) {
