@@ -627,3 +627,49 @@ TEST(ConeBuffer, FastSphereAndPlanePathsMatchReferenceFraction) {
   EXPECT_GT(partial, 100);
   EXPECT_LT(worst, 1e-13);
 }
+
+// The cosine-weighted visible share: the moment (polynomial) path against the exact per-pixel sum, over random
+// coverage and normals whose horizon lies outside the light; and its limits.
+TEST(ConeBuffer, CosineWeightedShareMomentsMatchExactSum) {
+  Rng rng(47);
+  double worst = 0;
+  int partial = 0, polynomial = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Cone cone = randomCone(rng);
+    ConeBuffer buf(trial % 3 == 0 ? 100 : 64);
+    buf.reset(cone);
+    const Frame f = Frame::fromZ(cone.axis);
+    for (int k = 0; k < 3; ++k) {
+      const float t = cone.tMax * (0.1f + 0.8f * rng.nextFloat());
+      const Vec3 c = cone.origin + cone.axis * t +
+                     (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1)) * (cone.spread * t);
+      buf.drawSphere(c, cone.spread * t * 0.6f * rng.nextFloat());
+    }
+    // A normal within 60 degrees of the axis, local coordinates.
+    const float th = 1.05f * rng.nextFloat(), ph = 6.283f * rng.nextFloat();
+    const Vec3d n{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+    const double exact = buf.visibleCosineFractionExact(n), fast = buf.visibleCosineFraction(n);
+    if (!buf.isEmpty() && !buf.isFull()) ++partial;
+    if (cone.spread <= ConeBuffer::kPolynomialMaxSpread && n.z - std::hypot(n.x * cone.spread, n.y * cone.spread) > 0)
+      ++polynomial;
+    worst = std::max(worst, std::fabs(exact - fast));
+    ASSERT_GE(fast, 0.0);
+    ASSERT_LE(fast, 1.0);
+  }
+  EXPECT_GT(partial, 100);
+  EXPECT_GT(polynomial, 100);
+  EXPECT_LT(worst, 2e-5);  // the degree-5 fit of (1 + h^2 u)^-2 at h <= 1
+
+  // Limits: nothing covered is exactly 1, everything exactly 0; with a normal along the axis and a narrow cone the
+  // cosine is nearly constant, so the share is the plain visible fraction.
+  ConeBuffer buf(64);
+  Cone narrow;
+  narrow.spread = 0.01f;
+  narrow.tMax = 10;
+  buf.reset(narrow);
+  EXPECT_EQ(buf.visibleCosineFraction({0, 0, 1}), 1.0);
+  buf.drawSphere({0.02f, 0, 5}, 0.03f);
+  EXPECT_NEAR(buf.visibleCosineFraction({0, 0, 1}), buf.visibleFraction(), 1e-4);
+  buf.drawSphere({0, 0, 5}, 1.0f);
+  EXPECT_EQ(buf.visibleCosineFraction({0, 0, 1}), 0.0);
+}

@@ -156,9 +156,9 @@ int runConeView(const ConeViewArgs& a) {
   }
 
   const ConeShadowEstimator estimator(access, resolution);
-  ConeBuffer buffer(resolution), horizon(resolution);
+  ConeBuffer buffer(resolution);
   std::vector<ConeShadowEstimator::DrawnPrimitive> drawn;
-  const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, horizon, &drawn, nullptr);
+  const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, true, &drawn, nullptr);
   const Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
   fmt::print("shadow cone to light {}: origin {}, axis {}, spread h = {:.6g} (half-angle {:.4g} deg), "
              "t in [{:.3g}, {:.5g}]\n",
@@ -168,8 +168,8 @@ int runConeView(const ConeViewArgs& a) {
              buffer.coveredPixels());
   fmt::print("drew {} primitives{}\n", drawn.size(), buffer.isFull() ? " (stopped: buffer full)" : "");
   for (const auto& d : drawn) fmt::print("  {}{}\n", d.what, d.covered ? "" : "  (covered nothing new)");
-  fmt::print("visible fraction {:.6f} (horizon {:.6f}, visible above the horizon {:.6f})\n", r.visibleFraction,
-             r.horizonFraction, r.visibleAboveHorizon);
+  fmt::print("visible fraction {:.6f}; cosine-weighted visible share {:.6f}{}\n", r.visibleFraction,
+             r.visibleCosine, r.horizonCut ? " (the receiver's horizon cuts the light)" : "");
   try {
     writeImage(a.output, shadowBufferImage(buffer, a.magnify));
   } catch (const std::exception& e) {

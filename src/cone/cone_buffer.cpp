@@ -74,6 +74,14 @@ ConeBuffer::ConeBuffer(int resolution) {
     double p = 1;
     for (int m = 0; m < kTerms; ++m, p *= x2) m_prefix[size_t(i + 1) * kTerms + m] = m_prefix[size_t(i) * kTerms + m] + p;
   }
+  // The odd moments X'^(2m+1), for the cosine-weighted share (visibleCosineFraction).
+  m_prefixOdd.assign(size_t(m_n + 1) * kTerms, 0.0);
+  for (int i = 0; i < m_n; ++i) {
+    const double x = 2 * m_view.pixelCenter(i), x2 = x * x;
+    double p = x;
+    for (int m = 0; m < kTerms; ++m, p *= x2)
+      m_prefixOdd[size_t(i + 1) * kTerms + m] = m_prefixOdd[size_t(i) * kTerms + m] + p;
+  }
   m_rowY2.resize(m_n);
   for (int j = 0; j < m_n; ++j) m_rowY2[j] = 4 * m_view.pixelCenter(j) * m_view.pixelCenter(j);
   m_discMoments.fill(0);
@@ -497,6 +505,113 @@ double ConeBuffer::blockedFractionExact() const {
       if (isCovered(i, j)) num += wgt;
     }
   return std::clamp(num / den, 0.0, 1.0);
+}
+
+
+double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
+  if (!m_any) return 1.0;
+  if (isFull()) return 0.0;
+  // A light pixel's direction is d = (h X', h Y', 1) with X' = 2X, Y' = 2Y; its solid angle is proportional to
+  // |d|^-3 and the cosine is (n.d)/|d|, so its weight is max(0, L) g(u'), L = a X' + b Y' + c (a = h n_x,
+  // b = h n_y, c = n_z), g(u') = (1 + h^2 u')^(-2), u' = X'^2 + Y'^2 in [0, 1].
+  const double h = m_view.spread();
+  const double a = nLocal.x * h, b = nLocal.y * h, c = nLocal.z;
+  // Where L > 0 over the whole disc (its minimum there is c - |(a, b)|: the light wholly above the shading
+  // normal's horizon) and the cone is narrow, the sums reduce to moments, as in blockedFraction: g is
+  // interpolated by a degree-5 polynomial per cone, sum g = sum_k c_k S_k, sum X' g = sum_k c_k R_k with the odd
+  // moments R_k from prefix tables of X'^(2m+1). A row's sum of X' u'^k is 0 when the row is wholly covered
+  // (its span is symmetric), so covered rows cost nothing; uncovered rows add their tabled moments.
+  if (!(h <= kPolynomialMaxSpread) || c - std::hypot(a, b) <= 0) return visibleCosineFractionExact(nLocal);
+  std::array<double, kTerms> fv, cg{};
+  for (int l = 0; l < kTerms; ++l) {
+    const double q = 1.0 / (1.0 + h * h * m_nodes[l]);
+    fv[l] = q * q;
+  }
+  for (int k = 0; k < kTerms; ++k)
+    for (int l = 0; l < kTerms; ++l) cg[k] += m_vinv[k * kTerms + l] * fv[l];
+  double total = 0, covered = 0;
+  for (int j = 0; j < m_n; ++j) {
+    if (m_discLo[j] >= m_discHi[j]) continue;
+    const double y = 2 * m_view.pixelCenter(j), lin = b * y + c;
+    const double* rm = &m_rowMoments[size_t(j) * kTerms];
+    double rowG = 0;
+    for (int k = 0; k < kTerms; ++k) rowG += cg[k] * rm[k];
+    total += lin * rowG;
+    if (m_rowFull[j]) {
+      covered += lin * rowG;
+      continue;
+    }
+    const uint64_t* row = &m_bits[size_t(j) * m_words];
+    std::array<double, kTerms> qe{}, qo{};
+    bool any = false;
+    for (int w = 0; w < m_words; ++w) {
+      uint64_t x = row[w];
+      while (x) {
+        const int lo = std::countr_zero(x);
+        const uint64_t inv = ~(x >> lo);
+        const int len = inv == 0 ? 64 - lo : std::countr_zero(inv);
+        const size_t i0 = size_t(w * 64 + lo) * kTerms, i1 = size_t(w * 64 + lo + len) * kTerms;
+        for (int m = 0; m < kTerms; ++m) {
+          qe[m] += m_prefix[i1 + m] - m_prefix[i0 + m];
+          qo[m] += m_prefixOdd[i1 + m] - m_prefixOdd[i0 + m];
+        }
+        x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
+        any = true;
+      }
+    }
+    if (!any) continue;
+    std::array<double, kTerms> Se{}, So{};
+    expandRow(m_rowY2[j], qe, Se);
+    expandRow(m_rowY2[j], qo, So);
+    for (int k = 0; k < kTerms; ++k) covered += cg[k] * (lin * Se[k] + a * So[k]);
+  }
+  return total > 0 ? std::clamp(1.0 - covered / total, 0.0, 1.0) : 0.0;
+}
+
+double ConeBuffer::visibleCosineFractionExact(const Vec3d& nLocal) const {
+  if (!m_any) return 1.0;
+  if (isFull()) return 0.0;
+  const double h = m_view.spread(), h2 = h * h;
+  const double a = nLocal.x * h, b = nLocal.y * h, c = nLocal.z;
+  double visible = 0, total = 0;
+  for (int j = 0; j < m_n; ++j) {
+    const int lo = m_discLo[j], hi = m_discHi[j];
+    if (lo >= hi) continue;
+    const double y = 2 * m_view.pixelCenter(j), y2 = y * y, rowConst = b * y + c;
+    const uint64_t* row = &m_bits[size_t(j) * m_words];
+    const bool full = m_rowFull[j] != 0;
+    for (int i = lo; i < hi; ++i) {
+      const double x = 2 * m_view.pixelCenter(i);
+      const double q = 1.0 / (1.0 + h2 * (x * x + y2));
+      const double w = std::max(0.0, a * x + rowConst) * q * q;
+      total += w;
+      if (!full && !((row[i >> 6] >> (i & 63)) & 1u)) visible += w;
+    }
+  }
+  return total > 0 ? std::min(1.0, visible / total) : 0.0;
+}
+
+bool ConeBuffer::isRegionCovered(double x0, double x1, double y0, double y1) const {
+  if (!m_any) return false;
+  if (isFull()) return true;
+  // Pixel centres (k + 0.5)/N - 0.5 inside [lo, hi]: k from ceil(N (lo + 0.5) - 0.5) to floor(N (hi + 0.5) - 0.5).
+  const auto first = [&](double lo) { return std::max(0, int(std::ceil(m_n * (lo + 0.5) - 0.5))); };
+  const auto last = [&](double hi) { return std::min(m_n - 1, int(std::floor(m_n * (hi + 0.5) - 0.5))); };
+  if (!(x0 <= x1) || !(y0 <= y1)) return false;  // NaN or empty: no claim
+  const int i0 = first(std::max(x0, -1.0)), i1 = last(std::min(x1, 1.0));
+  const int j0 = first(std::max(y0, -1.0)), j1 = last(std::min(y1, 1.0));
+  for (int j = j0; j <= j1; ++j) {
+    if (m_rowFull[j]) continue;
+    const int lo = std::max(i0, m_discLo[j]), hi = std::min(i1 + 1, m_discHi[j]);
+    if (lo >= hi) continue;
+    const uint64_t* row = &m_bits[size_t(j) * m_words];
+    for (int w = lo >> 6; w <= (hi - 1) >> 6; ++w) {
+      const int a = std::max(lo - w * 64, 0), e = std::min(hi - w * 64, 64);  // bits [a, e) of word w
+      const uint64_t need = (e == 64 ? ~uint64_t(0) : (uint64_t(1) << e) - 1) & ~((uint64_t(1) << a) - 1);
+      if ((row[w] & need) != need) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace ct

@@ -68,6 +68,19 @@ class ConeBuffer {
   double visibleFraction() const { return 1.0 - blockedFraction(); }
   /// The same with exact per-pixel weights (slow; reference for tests, and the path for wide cones).
   double blockedFractionExact() const;
+  /// Cosine-weighted visible share: sum over uncovered light pixels of dOmega * max(0, n.w) divided by the same
+  /// sum over all light pixels, for the unit direction `nLocal` in the cone's frame (ConeView::dirToLocal of the
+  /// shading normal). Times the unoccluded integral of max(0, n.w) over the cap it converges to the integral of
+  /// V(w) max(0, n.w) dw itself, which a plain visible fraction does not (the cosine varies across a large light).
+  /// Exactly 1 when nothing is covered, 0 when everything is or no light pixel faces n. Moments of a per-cone
+  /// polynomial (as blockedFraction) where the cosine is positive over the whole light; the exact per-pixel sum
+  /// otherwise (the horizon of n cuts the light, or the cone is wider than kPolynomialMaxSpread).
+  double visibleCosineFraction(const Vec3d& nLocal) const;
+  /// The same by the exact per-pixel sum: the reference for tests, and the path where the cosine changes sign.
+  double visibleCosineFractionExact(const Vec3d& nLocal) const;
+  /// True when every light pixel whose centre lies in the normalised image rectangle [x0, x1] x [y0, y1] is
+  /// covered (also when the rectangle holds no light pixel): nothing projecting inside it can change the result.
+  bool isRegionCovered(double x0, double x1, double y0, double y1) const;
   /// Unweighted fraction coveredPixels / lightPixels.
   double coveredPixelFraction() const { return double(coveredPixels()) / double(m_lightPixels); }
 
@@ -110,6 +123,7 @@ class ConeBuffer {
   // Weights (see blockedFraction): prefix sums over columns of X'^(2m), X' = 2X, m = 0..kWeightDegree;
   // powers of Y'^2 per row; light-disc moments sum u'^k; inverse Vandermonde of the Chebyshev nodes.
   std::vector<double> m_prefix;      ///< (N + 1) * kTerms, [i * kTerms + m]
+  std::vector<double> m_prefixOdd;   ///< the same for X'^(2m+1)
   std::vector<double> m_rowY2;       ///< Y'^2 per row
   std::array<double, kTerms> m_discMoments{};
   std::array<double, kTerms * kTerms> m_vinv{};

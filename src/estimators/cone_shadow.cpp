@@ -23,7 +23,7 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     : m_access(access), m_resolution(resolution) {}
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light,
-                                                           ConeBuffer& buffer, ConeBuffer& horizon,
+                                                           ConeBuffer& buffer, bool wantVisibility,
                                                            std::vector<DrawnPrimitive>* drawn,
                                                            uint64_t* primitivesDrawn) const {
   Result result;
@@ -44,57 +44,68 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     if (buffer.isFull()) break;
   }
   if (!buffer.isFull()) {
-    m_access.cones->query(cone, [&](const ConePrimitive& p) {
-      bool covered;
-      if (p.kind == ConePrimitive::Kind::Triangle) {
-        // Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone
-        // give the same coverage (back-face culling halves the work on dense meshes).
-        if (p.closedMesh && facesPoint(p, cone.origin)) return true;
-        covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
-        if (drawn)
-          drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
-                                        scene.meshes[p.geomIndex].source, p.primIndex),
-                            covered});
-      } else {
-        // §3.1: the exact cone-sphere test rejects spheres whose box merely touched the cone.
-        if (!coneIntersectsSphere(cone, p.v0, p.v1.x)) return true;
-        covered = buffer.drawSphere(p.v0, p.v1.x);
-        if (drawn)
-          drawn->push_back({fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
+    const ConeView& view = buffer.view();
+    // Occlusion culling of whole subtrees: a box that projects (all corners in front of the near plane) into a
+    // part of the buffer that is already covered cannot change it. The walk is front to back, so near occluders
+    // cover the buffer before the boxes behind them are reached (dense meshes in umbra and penumbra).
+    const auto keep = [&](const Vec3& lo, const Vec3& hi) {
+      if (buffer.isEmpty()) return true;
+      double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3d q = view.toLocal({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+        if (!(q.z >= view.zNear())) return true;  // straddles the apex plane: no bounded projection
+        const double x = view.projectX(q), y = view.projectY(q);
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
       }
-      if (primitivesDrawn) ++*primitivesDrawn;
-      return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
-    });
+      return !buffer.isRegionCovered(x0, x1, y0, y1);
+    };
+    m_access.cones->query(
+        cone,
+        [&](const ConePrimitive& p) {
+          bool covered;
+          if (p.kind == ConePrimitive::Kind::Triangle) {
+            // Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those
+            // alone give the same coverage (back-face culling halves the work on dense meshes).
+            if (p.closedMesh && facesPoint(p, cone.origin)) return true;
+            covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
+            if (drawn)
+              drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
+                                            scene.meshes[p.geomIndex].source, p.primIndex),
+                                covered});
+          } else {
+            // §3.1: the exact cone-sphere test rejects spheres whose box merely touched the cone.
+            if (!coneIntersectsSphere(cone, p.v0, p.v1.x)) return true;
+            covered = buffer.drawSphere(p.v0, p.v1.x);
+            if (drawn)
+              drawn->push_back(
+                  {fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
+          }
+          if (primitivesDrawn) ++*primitivesDrawn;
+          return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
+        },
+        keep);
   }
-  result.visibleFraction = buffer.visibleFraction();
+  // The visibility AOV: the unweighted share of the light the scene leaves open.
+  if (wantVisibility) result.visibleFraction = buffer.visibleFraction();
 
-  // The horizon. Where the receiver's tangent plane cuts the light's cap, the part below it brings no light
-  // (max(0, n.w) = 0) and the unoccluded integral already leaves it out; the visible share that scales that
-  // integral must be the share of the part ABOVE the horizon, or a point near a terminator is darkened twice.
-  // The tangent plane is drawn over the scene's coverage (above-horizon share = uncovered / above-horizon
-  // weight) and alone into a second buffer (its own weight), both with the same raster, so they agree exactly.
+  // The horizon. Where the receiver's tangent plane cuts the light's cap, the part below it is hidden by the
+  // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
   const float cosToAxis = dot(sp.ng, cone.axis);
   const float sinA = light.radius / length(light.position - sp.spawn);
-  if (cosToAxis >= sinA) {  // wholly above the horizon
-    result.visibleAboveHorizon = result.visibleFraction;
-  } else if (cosToAxis <= -sinA) {  // wholly below
-    result.horizonFraction = 1;
-    result.visibleAboveHorizon = 0;
-  } else {
-    horizon.reset(cone);
-    horizon.drawPlane(sp.p, sp.ng);
-    result.horizonFraction = horizon.blockedFraction();
+  if (cosToAxis <= -sinA) return result;  // wholly below: nothing of the light reaches the point
+  if (cosToAxis < sinA) {
+    result.horizonCut = true;
     buffer.drawPlane(sp.p, sp.ng);
-    result.visibleAboveHorizon = result.horizonFraction < 1
-                                     ? std::min(1.0, buffer.visibleFraction() / (1.0 - result.horizonFraction))
-                                     : 0.0;
     if (drawn) drawn->push_back({"horizon (tangent plane of the receiver), drawn last", true});
   }
+  // The share that scales the unoccluded integral is weighted by the cosine as that integral is, so the product
+  // converges to the integral of V(w) max(0, n.w) dw (the shading model) as the buffer grows.
+  result.visibleCosine = buffer.visibleCosineFraction(buffer.view().dirToLocal(sp.ns));
   return result;
 }
 
-LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const PathContext&,
-                                            ThreadScratch& scratch) const {
+LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, bool wantVisibility,
+                                            const PathContext&, ThreadScratch& scratch) const {
   const Light& light = m_access.scene.lights[lightIndex];
   LightEstimate e;
   const double unoccluded = unoccludedCosineIntegral(sp.p, sp.ns, light);
@@ -102,15 +113,13 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
     e.cosIntegral = unoccluded;
     return e;
   }
-  if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution) {
+  if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution)
     scratch.shadowBuffer = std::make_unique<ConeBuffer>(m_resolution);
-    scratch.horizonBuffer = std::make_unique<ConeBuffer>(m_resolution);
-  }
   ++scratch.counters.cones;
-  const Result r = traceInto(sp, light, *scratch.shadowBuffer, *scratch.horizonBuffer, nullptr,
+  const Result r = traceInto(sp, light, *scratch.shadowBuffer, wantVisibility, nullptr,
                              &scratch.counters.conePrimitives);
   e.visibleFraction = r.visibleFraction;
-  e.cosIntegral = unoccluded * r.visibleAboveHorizon;
+  e.cosIntegral = unoccluded * r.visibleCosine;
   return e;
 }
 

@@ -3,8 +3,8 @@
 
 namespace ct {
 
-LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const PathContext&,
-                                            ThreadScratch& scratch) const {
+LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, bool,
+                                            const PathContext&, ThreadScratch& scratch) const {
   const Light& light = m_access.scene.lights[lightIndex];
   const Vec3 toCenter = light.position - sp.spawn;
   const float d = length(toCenter);

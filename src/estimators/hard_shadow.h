@@ -8,8 +8,8 @@ namespace ct {
 class HardShadowEstimator final : public ShadowEstimator {
  public:
   explicit HardShadowEstimator(const SceneAccess& access) : m_access(access) {}
-  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const PathContext& path,
-                         ThreadScratch& scratch) const override;
+  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+                         const PathContext& path, ThreadScratch& scratch) const override;
 
  private:
   SceneAccess m_access;

@@ -7,7 +7,7 @@
 
 namespace ct {
 
-LightEstimate RayShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples,
+LightEstimate RayShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool,
                                            const PathContext& path, ThreadScratch& scratch) const {
   const Light& light = m_access.scene.lights[lightIndex];
   const Vec3 toCenter = light.position - sp.spawn;

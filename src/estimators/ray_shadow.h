@@ -10,8 +10,8 @@ namespace ct {
 class RayShadowEstimator final : public ShadowEstimator {
  public:
   explicit RayShadowEstimator(const SceneAccess& access) : m_access(access) {}
-  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const PathContext& path,
-                         ThreadScratch& scratch) const override;
+  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+                         const PathContext& path, ThreadScratch& scratch) const override;
 
  private:
   SceneAccess m_access;

@@ -29,9 +29,10 @@ class ShadowEstimator {
  public:
   virtual ~ShadowEstimator() = default;
   /// Estimate for sphere light `lightIndex` seen from sp. `samples` is the ray budget (the scene's
-  /// shadow_samples at the primary hit, 1 at deeper hits; ignored by hard and cone shadows).
-  virtual LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const PathContext& path,
-                                 ThreadScratch& scratch) const = 0;
+  /// shadow_samples at the primary hit, 1 at deeper hits; ignored by hard and cone shadows). visibleFraction is
+  /// only required to be filled when `wantVisibility` (the visibility AOV) asks for it.
+  virtual LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+                                 const PathContext& path, ThreadScratch& scratch) const = 0;
 };
 
 /// Name -> constructor table of the shadow modes; `resolution` is the cone buffer's N (cone mode only).

@@ -54,7 +54,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     // Sphere light: skip the estimator where the whole cap is below the horizon (the term is exactly 0).
     if (!wantVisibility && unoccludedCosineIntegral(sp.p, sp.ns, light) <= 0) continue;
     const int samples = path.primary() ? m_settings.shadowSamples : 1;
-    const LightEstimate e = m_shadows->estimate(sp, i, samples, path, scratch);
+    const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility, path, scratch);
     if (wantVisibility) *visibility = e.visibleFraction;
     L += mat.diffuse * light.power * static_cast<float>(kInvPi * e.cosIntegral);
   }
