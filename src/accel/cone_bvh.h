@@ -122,13 +122,7 @@ class ConeBvh {
   /// bool: false stops the traversal (void visitors are allowed and never stop it). Children are visited
   /// nearer-first along the axis. Allocates nothing; thread-safe for concurrent queries.
   template <class Visitor>
-  void query(const Cone& cone, Visitor&& visit) const {
-    query(cone, visit, [](const Vec3&, const Vec3&) { return true; });
-  }
-  /// The same, with keep(lo, hi) asked for every child box that overlaps the cone before it is entered; false
-  /// skips the whole subtree (e.g. the part of the cone buffer it can project to is already covered).
-  template <class Visitor, class NodeFilter>
-  void query(const Cone& cone, Visitor&& visit, NodeFilter&& keep) const;
+  void query(const Cone& cone, Visitor&& visit) const;
 
   /// Number of primitives (triangles + spheres) in the tree.
   size_t primitiveCount() const { return m_prims.size(); }
@@ -214,8 +208,8 @@ bool ConeBvh::visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visi
   return true;
 }
 
-template <class Visitor, class NodeFilter>
-void ConeBvh::query(const Cone& cone, Visitor&& visit, NodeFilter&& keep) const {
+template <class Visitor>
+void ConeBvh::query(const Cone& cone, Visitor&& visit) const {
   if (m_prims.empty()) return;
   const ConeBoxTester tester(cone);
   float tRoot;
@@ -242,8 +236,6 @@ void ConeBvh::query(const Cone& cone, Visitor&& visit, NodeFilter&& keep) const 
     while (mask) {
       const int k = std::countr_zero(static_cast<unsigned>(mask));
       mask &= mask - 1;
-      if (!keep(Vec3{node.lo[0][k], node.lo[1][k], node.lo[2][k]}, Vec3{node.hi[0][k], node.hi[1][k], node.hi[2][k]}))
-        continue;
       int j = n++;
       for (; j > 0 && ts[j - 1] < tEnter[k]; --j) {  // insertion sort, descending t
         ts[j] = ts[j - 1];

@@ -591,27 +591,5 @@ double ConeBuffer::visibleCosineFractionExact(const Vec3d& nLocal) const {
   return total > 0 ? std::min(1.0, visible / total) : 0.0;
 }
 
-bool ConeBuffer::isRegionCovered(double x0, double x1, double y0, double y1) const {
-  if (!m_any) return false;
-  if (isFull()) return true;
-  // Pixel centres (k + 0.5)/N - 0.5 inside [lo, hi]: k from ceil(N (lo + 0.5) - 0.5) to floor(N (hi + 0.5) - 0.5).
-  const auto first = [&](double lo) { return std::max(0, int(std::ceil(m_n * (lo + 0.5) - 0.5))); };
-  const auto last = [&](double hi) { return std::min(m_n - 1, int(std::floor(m_n * (hi + 0.5) - 0.5))); };
-  if (!(x0 <= x1) || !(y0 <= y1)) return false;  // NaN or empty: no claim
-  const int i0 = first(std::max(x0, -1.0)), i1 = last(std::min(x1, 1.0));
-  const int j0 = first(std::max(y0, -1.0)), j1 = last(std::min(y1, 1.0));
-  for (int j = j0; j <= j1; ++j) {
-    if (m_rowFull[j]) continue;
-    const int lo = std::max(i0, m_discLo[j]), hi = std::min(i1 + 1, m_discHi[j]);
-    if (lo >= hi) continue;
-    const uint64_t* row = &m_bits[size_t(j) * m_words];
-    for (int w = lo >> 6; w <= (hi - 1) >> 6; ++w) {
-      const int a = std::max(lo - w * 64, 0), e = std::min(hi - w * 64, 64);  // bits [a, e) of word w
-      const uint64_t need = (e == 64 ? ~uint64_t(0) : (uint64_t(1) << e) - 1) & ~((uint64_t(1) << a) - 1);
-      if ((row[w] & need) != need) return false;
-    }
-  }
-  return true;
-}
 
 }  // namespace ct

@@ -78,9 +78,6 @@ class ConeBuffer {
   double visibleCosineFraction(const Vec3d& nLocal) const;
   /// The same by the exact per-pixel sum: the reference for tests, and the path where the cosine changes sign.
   double visibleCosineFractionExact(const Vec3d& nLocal) const;
-  /// True when every light pixel whose centre lies in the normalised image rectangle [x0, x1] x [y0, y1] is
-  /// covered (also when the rectangle holds no light pixel): nothing projecting inside it can change the result.
-  bool isRegionCovered(double x0, double x1, double y0, double y1) const;
   /// Unweighted fraction coveredPixels / lightPixels.
   double coveredPixelFraction() const { return double(coveredPixels()) / double(m_lightPixels); }
 

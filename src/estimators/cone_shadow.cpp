@@ -44,21 +44,6 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     if (buffer.isFull()) break;
   }
   if (!buffer.isFull()) {
-    const ConeView& view = buffer.view();
-    // Occlusion culling of whole subtrees: a box that projects (all corners in front of the near plane) into a
-    // part of the buffer that is already covered cannot change it. The walk is front to back, so near occluders
-    // cover the buffer before the boxes behind them are reached (dense meshes in umbra and penumbra).
-    const auto keep = [&](const Vec3& lo, const Vec3& hi) {
-      if (buffer.isEmpty()) return true;
-      double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-      for (int k = 0; k < 8; ++k) {
-        const Vec3d q = view.toLocal({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
-        if (!(q.z >= view.zNear())) return true;  // straddles the apex plane: no bounded projection
-        const double x = view.projectX(q), y = view.projectY(q);
-        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-      }
-      return !buffer.isRegionCovered(x0, x1, y0, y1);
-    };
     m_access.cones->query(
         cone,
         [&](const ConePrimitive& p) {
@@ -82,8 +67,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
           }
           if (primitivesDrawn) ++*primitivesDrawn;
           return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
-        },
-        keep);
+        });
   }
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (wantVisibility) result.visibleFraction = buffer.visibleFraction();
