@@ -414,7 +414,7 @@ TEST(SceneJsonErrors, RangeChecks) {
   const Case cases[] = {
       {"/image/width", 0, "image.width", "must be in [1, 16384], got 0"},
       {"/image/height", 16385, "image.height", "must be in [1, 16384], got 16385"},
-      {"/render/spp", 0, "render.spp", "must be >= 1, got 0"},
+      {"/render/spp", 0, "render.spp", "must be in [1, 65536], got 0"},
       {"/render/shadow_samples", 0, "render.shadow_samples", "must be in [1, 65536], got 0"},
       {"/render/shadow_samples", 65537, "render.shadow_samples", "must be in [1, 65536], got 65537"},
       {"/render/glossy_samples", 70000, "render.glossy_samples", "must be in [1, 65536], got 70000"},

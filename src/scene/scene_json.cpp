@@ -333,7 +333,8 @@ void parseRender(const Node& root, RenderSettings& r) {
   const auto n = root.optional("render");
   if (!n) return;
   n->allowKeys({"spp", "shadows", "reflections", "shadow_samples", "glossy_samples", "cone_buffer", "max_depth", "seed"});
-  if (auto v = n->optional("spp")) r.spp = static_cast<int>(v->integer(1, INT_MAX));
+  // Same bound as `render --spp`: beyond it the per-thread sample scratch alone would need gigabytes.
+  if (auto v = n->optional("spp")) r.spp = static_cast<int>(v->integer(1, 65536));
   if (auto v = n->optional("shadows")) {
     const std::string s = v->string();
     const auto mode = parseShadowMode(s);
