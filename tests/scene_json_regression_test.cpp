@@ -45,3 +45,33 @@ TEST(SceneJsonRegression, SppHasTheSameUpperBoundAsTheCommandLine) {
   j["render"] = {{"spp", 65536}};
   EXPECT_EQ(errorOf(j), "(no error)");
 }
+
+// eye and look_at 6e38 apart: the difference overflowed to infinity and the camera's basis became NaN; the scene
+// loaded and rendered a background-only image.
+TEST(SceneJsonRegression, CameraLookAtBeyondFloatRangeOfEyeIsRejected) {
+  Json j = minimalScene();
+  j["camera"]["eye"] = {3e38, 0, 0};
+  j["camera"]["look_at"] = {-3e38, 0, 0};
+  EXPECT_EQ(errorOf(j), "t.json: camera.look_at: is too far from camera.eye (|look_at - eye| must stay below 1e19)");
+  j["camera"]["eye"] = {0, 0, 0};
+  j["camera"]["look_at"] = {1e18, 0, 0};  // far, but its squared length still fits a float
+  EXPECT_EQ(errorOf(j), "(no error)");
+}
+
+// A sphere whose centre + radius overflows: the loader accepted it and the render failed with exit code 1
+// ("ConeBvh: non-finite primitive coordinates") instead of a bad-input message naming the object.
+TEST(SceneJsonRegression, SphereAndSphereLightExtentMustBeFinite) {
+  Json j = minimalScene();
+  j["objects"][0]["center"] = {3e38, 0, 0};
+  j["objects"][0]["radius"] = 3e38;
+  EXPECT_EQ(errorOf(j).rfind("t.json: objects[0].radius: center +- radius overflows a 32-bit float", 0), 0u)
+      << errorOf(j);
+  j = minimalScene();
+  j["lights"][0]["center"] = {0, -3e38, 0};
+  j["lights"][0]["radius"] = 1e38;
+  EXPECT_EQ(errorOf(j).rfind("t.json: lights[0].radius: center +- radius overflows a 32-bit float (|center[1]|", 0),
+            0u)
+      << errorOf(j);
+  j["lights"][0]["radius"] = 1e37;  // 3.1e38 still fits
+  EXPECT_EQ(errorOf(j), "(no error)");
+}

@@ -312,6 +312,9 @@ Camera parseCamera(const Node& root) {
   const Node lookAt = n.child("look_at");
   c.lookAt = lookAt.vec3();
   if (c.lookAt == c.eye || !(lengthSquared(c.lookAt - c.eye) > 0)) lookAt.fail("must differ from camera.eye");
+  // The view direction is normalised in 32-bit floats: its squared length must not overflow.
+  if (!std::isfinite(lengthSquared(c.lookAt - c.eye)))
+    lookAt.fail("is too far from camera.eye (|look_at - eye| must stay below 1e19)");
   if (auto up = n.optional("up")) {
     c.up = up->direction();
     const Vec3 forward = normalize(c.lookAt - c.eye);
@@ -382,6 +385,13 @@ std::string typeOf(const Node& n, const std::vector<std::string>& types, const c
   return s;
 }
 
+/// A sphere's bounds (centre +- radius) must be finite 32-bit floats, or the accelerators see infinities.
+void requireFiniteExtent(const Node& radiusNode, const Vec3& center, float radius) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(std::fabs(center[i]) + radius))
+      radiusNode.fail(fmt::format("center +- radius overflows a 32-bit float (|center[{}]| + radius > {:g})", i, FLT_MAX));
+}
+
 std::vector<Light> parseLights(const Node& root) {
   std::vector<Light> out;
   const auto n = root.optional("lights");
@@ -401,6 +411,7 @@ std::vector<Light> parseLights(const Node& root) {
       light.type = Light::Type::Sphere;
       light.position = l.child("center").vec3();
       light.radius = l.child("radius").realAbove(0);
+      requireFiniteExtent(l.child("radius"), light.position, light.radius);
       light.power = l.child("radiance").color();
     }
     out.push_back(light);
@@ -488,6 +499,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
     if (type == "sphere") {
       o.allowKeys({"type", "center", "radius", "material"});
       Sphere s{o.child("center").vec3(), o.child("radius").realAbove(0), materialIndex(o, scene.materials), index};
+      requireFiniteExtent(o.child("radius"), s.center, s.radius);
       scene.spheres.push_back(s);
     } else if (type == "plane") {
       o.allowKeys({"type", "point", "normal", "material"});
