@@ -75,3 +75,13 @@ TEST(SceneJsonRegression, SphereAndSphereLightExtentMustBeFinite) {
   j["lights"][0]["radius"] = 1e37;  // 3.1e38 still fits
   EXPECT_EQ(errorOf(j), "(no error)");
 }
+
+// A folder given as the scene file was reported as "<dir>:1:1: syntax error ... unexpected end of input".
+TEST(SceneJsonRegression, SceneFileThatIsAFolderSaysSo) {
+  try {
+    loadSceneFile(kData);
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()), kData + ": cannot open scene file: is a directory");
+  }
+}

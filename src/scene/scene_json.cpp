@@ -568,6 +568,10 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
 }
 
 Scene loadSceneFile(const std::string& path) {
+  // A folder opens as a stream on Linux and reads as empty: say what it is instead of "unexpected end of input".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(fmt::format("{}: cannot open scene file: is a directory", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(fmt::format("{}: cannot open scene file", path));
   std::ostringstream text;
