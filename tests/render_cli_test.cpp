@@ -141,6 +141,24 @@ TEST_F(RenderCli, UnsupportedOrUnwritableOutputWritesNothing) {
   EXPECT_TRUE(outputs().empty());
 }
 
+// Regression: a missing --stats-json folder (or an output that is a folder) was found only after rendering, and
+// the image was written although the command failed.
+TEST_F(RenderCli, UnwritableStatisticsOrFolderOutputIsRefusedBeforeRendering) {
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult stats = run("render " + quoted(scene) + " -q -o " + quoted(file("out.png")) + " --stats-json " +
+                              quoted(file("missing/stats.json")));
+  EXPECT_EQ(stats.exitCode, 1);
+  EXPECT_NE(stats.err.find("folder '" + file("missing") + "' does not exist"), std::string::npos) << stats.err;
+  EXPECT_EQ(stats.out, "");  // no summary line: nothing was rendered
+  EXPECT_TRUE(outputs().empty());
+  fs::create_directories(file("taken.png"));
+  const RunResult dir = run("render " + quoted(scene) + " -q -o " + quoted(file("taken.png")));
+  EXPECT_EQ(dir.exitCode, 1);
+  EXPECT_NE(dir.err.find("is a directory"), std::string::npos) << dir.err;
+  EXPECT_EQ(dir.out, "");
+  EXPECT_TRUE(fs::is_empty(file("taken.png")));
+}
+
 TEST_F(RenderCli, HelpAndVersion) {
   const RunResult h = run("render --help");
   EXPECT_EQ(h.exitCode, 0);

@@ -59,6 +59,15 @@ int runRender(const RenderArgs& a) {
     return kExitBadInput;
   }
 
+  // Outputs that are bound to fail are refused before rendering, so no image is written without its statistics.
+  for (const std::string& target : {output, a.statsJson}) {
+    if (target.empty()) continue;
+    if (const std::string why = unwritableTargetReason(target); !why.empty()) {
+      fmt::print(stderr, "conetrace render: {}\n", why);
+      return kExitFailure;
+    }
+  }
+
   RenderOptions options;
   options.aov = a.aov == "visibility" ? Aov::Visibility : Aov::Color;
   options.threads = a.threads.value_or(0);

@@ -61,6 +61,17 @@ void writeFileAtomically(const std::string& path, const std::function<void(const
   syncPath(folder.empty() ? std::string(".") : folder.string(), true);
 }
 
+std::string unwritableTargetReason(const std::string& path) {
+  const fs::path target(path);
+  if (target.filename().empty()) return "cannot write '" + path + "': not a file name";
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) return "cannot write '" + path + "': is a directory";
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(folder, ec))
+    return "cannot write '" + path + "': folder '" + folder.string() + "' does not exist";
+  return {};
+}
+
 void writeTextFileAtomically(const std::string& path, const std::string& text) {
   writeFileAtomically(path, [&](const std::string& tmp) {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");

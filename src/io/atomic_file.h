@@ -15,6 +15,11 @@ namespace ct {
 /// Errors of the rename itself are std::runtime_error naming `path`.
 void writeFileAtomically(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
 
+/// Why writeFileAtomically(path, ...) is bound to fail, or "" when it can be tried: the folder of `path` must exist
+/// and `path` must not be a folder. Lets a command refuse before hours of work; permissions are only found out by
+/// writing. The reason reads "cannot write '<path>': <why>".
+std::string unwritableTargetReason(const std::string& path);
+
 /// Writes `text` verbatim (binary mode, no newline translation) to `path` atomically, as writeFileAtomically.
 /// Throws std::runtime_error naming `path` when the folder is missing or unwritable.
 void writeTextFileAtomically(const std::string& path, const std::string& text);
