@@ -15,6 +15,7 @@
 #include "bench/bench.h"
 #include "bench/bench_images.h"
 #include "bench/bench_math.h"
+#include "scene/scene_json.h"
 
 namespace ct {
 namespace {
@@ -185,6 +186,21 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   for (const BenchRun& run : again.runs) cached += run.cached;
   EXPECT_EQ(cached, 3);
   fs::remove_all(out);
+}
+
+// Regression: a missing scene was found only when its turn came, after earlier scenes had rendered, and the
+// output folder (images/, reference/) was left behind although the run failed with a bad-input error.
+TEST(BenchSmoke, BadSceneIsReportedBeforeTheOutputFolderIsCreated) {
+  const fs::path root = fs::temp_directory_path() / ("conetrace-bench-badscene-" + std::to_string(getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "scenes");
+  fs::copy_file(fs::path(CONETRACE_SOURCE_DIR) / "scenes" / "three-spheres.json", root / "scenes" / "three-spheres.json");
+  BenchConfig config = BenchConfig::tiny();
+  config.scenesDir = (root / "scenes").string();  // bunny.json and glossy.json are missing
+  config.outDir = (root / "out").string();
+  EXPECT_THROW(runBench(config), SceneError);
+  EXPECT_FALSE(fs::exists(root / "out"));
+  fs::remove_all(root);
 }
 
 int runCli(const std::string& args) {

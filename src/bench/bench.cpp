@@ -437,6 +437,10 @@ BenchResults runBench(const BenchConfig& configIn) {
   results.config = configIn;
   BenchConfig& config = results.config;
   if (config.scenes.empty()) config.scenes = suiteScenes(config.suite);
+  // Every scene file is validated before anything is created or rendered: a bad last scene must not cost the
+  // earlier scenes' render time, nor leave an output folder behind.
+  for (const BenchScene& info : config.scenes)
+    (void)loadSceneFile((fs::path(config.scenesDir) / (info.name + ".json")).string());
   prepareOutDir(config.outDir);
 
   const int perScene = 1 + static_cast<int>(config.sweep.size() + config.coneBuffers.size()) + 2;
