@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -144,6 +145,19 @@ TEST(MeshImport, MissingFileError) {
 TEST(MeshImport, UnreadableFileError) {
   const std::string msg = importError(kData + "/garbage.ply");
   EXPECT_EQ(msg.rfind("cannot read '" + kData + "/garbage.ply': ", 0), 0u) << msg;
+}
+
+// Regression: a 187-byte PLY whose header claims 4e9 vertices made assimp allocate 48 GB (an abort under ASan,
+// std::bad_alloc or the OOM killer otherwise). The header is checked against the file size first.
+TEST(MeshImport, PlyHeaderCountsBeyondTheFileSizeAreRejected) {
+  for (const char* name : {"huge_count_binary.ply", "huge_count_ascii.ply"}) {
+    const std::string path = kData + "/" + name;
+    const std::string msg = importError(path);
+    EXPECT_EQ(msg.rfind("cannot read '" + path + "': the header declares 4000000000 'vertex' elements but the file "
+                        "holds only " + std::to_string(std::filesystem::file_size(path)) + " bytes", 0),
+              0u)
+        << msg;
+  }
 }
 
 TEST(MeshImport, NoTrianglesError) {

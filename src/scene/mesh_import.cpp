@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -101,6 +102,49 @@ std::string readableProblem(const std::string& path) {
   return {};
 }
 
+/// PLY headers declare element counts that assimp allocates for before reading: a 200-byte file claiming 4e9
+/// vertices asks for 48 GB (out of memory, or the OOM killer). Every element needs at least one byte per property
+/// (binary) or two per property (ASCII: a digit and a separator), so a larger count cannot be honest.
+std::string plyHeaderProblem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return {};  // not a PLY file: assimp decides
+  std::error_code ec;
+  const uintmax_t fileSize = std::filesystem::file_size(path, ec);
+  if (ec) return {};
+  bool ascii = false;
+  std::string element;
+  uint64_t count = 0, properties = 0;
+  auto check = [&]() -> std::string {
+    if (element.empty()) return {};
+    const double needed = static_cast<double>(count) * static_cast<double>(properties) *
+                          (ascii ? 2.0 : 1.0);
+    if (needed <= static_cast<double>(fileSize)) return {};
+    return fmt::format("the header declares {} '{}' elements but the file holds only {} bytes", count, element,
+                       fileSize);
+  };
+  for (int lines = 0; lines < 10000 && std::getline(in, line); ++lines) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      std::string kind;
+      words >> kind;
+      ascii = kind == "ascii";
+    } else if (keyword == "element" || keyword == "end_header") {
+      if (std::string problem = check(); !problem.empty()) return problem;
+      if (keyword == "end_header") return {};
+      element.clear();
+      words >> element >> count;
+      if (!words) return {};  // malformed: assimp reports it
+      properties = 0;
+    } else if (keyword == "property") {
+      ++properties;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 Vec3 applyTransform(const MeshTransform& t, const Vec3& p) { return TransformMatrices(t).applyPoint(p); }
@@ -117,6 +161,8 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
   // Step 1: read with assimp. Node transforms are baked in, polygons triangulated, points and lines split off
   // (and skipped below).
   if (const std::string problem = readableProblem(path); !problem.empty())
+    throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
+  if (const std::string problem = plyHeaderProblem(path); !problem.empty())
     throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
   Assimp::Importer importer;
   const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
