@@ -312,6 +312,9 @@ Camera parseCamera(const Node& root) {
   const Node lookAt = n.child("look_at");
   c.lookAt = lookAt.vec3();
   if (c.lookAt == c.eye || !(lengthSquared(c.lookAt - c.eye) > 0)) lookAt.fail("must differ from camera.eye");
+  // The view direction is normalised in 32-bit floats: its squared length must not overflow.
+  if (!std::isfinite(lengthSquared(c.lookAt - c.eye)))
+    lookAt.fail("is too far from camera.eye (|look_at - eye| must stay below 1e19)");
   if (auto up = n.optional("up")) {
     c.up = up->direction();
     const Vec3 forward = normalize(c.lookAt - c.eye);
@@ -333,7 +336,8 @@ void parseRender(const Node& root, RenderSettings& r) {
   const auto n = root.optional("render");
   if (!n) return;
   n->allowKeys({"spp", "shadows", "reflections", "shadow_samples", "glossy_samples", "cone_buffer", "max_depth", "seed"});
-  if (auto v = n->optional("spp")) r.spp = static_cast<int>(v->integer(1, INT_MAX));
+  // Same bound as `render --spp`: beyond it the per-thread sample scratch alone would need gigabytes.
+  if (auto v = n->optional("spp")) r.spp = static_cast<int>(v->integer(1, 65536));
   if (auto v = n->optional("shadows")) {
     const std::string s = v->string();
     const auto mode = parseShadowMode(s);
@@ -381,6 +385,13 @@ std::string typeOf(const Node& n, const std::vector<std::string>& types, const c
   return s;
 }
 
+/// A sphere's bounds (centre +- radius) must be finite 32-bit floats, or the accelerators see infinities.
+void requireFiniteExtent(const Node& radiusNode, const Vec3& center, float radius) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(std::fabs(center[i]) + radius))
+      radiusNode.fail(fmt::format("center +- radius overflows a 32-bit float (|center[{}]| + radius > {:g})", i, FLT_MAX));
+}
+
 std::vector<Light> parseLights(const Node& root) {
   std::vector<Light> out;
   const auto n = root.optional("lights");
@@ -400,6 +411,7 @@ std::vector<Light> parseLights(const Node& root) {
       light.type = Light::Type::Sphere;
       light.position = l.child("center").vec3();
       light.radius = l.child("radius").realAbove(0);
+      requireFiniteExtent(l.child("radius"), light.position, light.radius);
       light.power = l.child("radiance").color();
     }
     out.push_back(light);
@@ -487,6 +499,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
     if (type == "sphere") {
       o.allowKeys({"type", "center", "radius", "material"});
       Sphere s{o.child("center").vec3(), o.child("radius").realAbove(0), materialIndex(o, scene.materials), index};
+      requireFiniteExtent(o.child("radius"), s.center, s.radius);
       scene.spheres.push_back(s);
     } else if (type == "plane") {
       o.allowKeys({"type", "point", "normal", "material"});
@@ -555,6 +568,10 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
 }
 
 Scene loadSceneFile(const std::string& path) {
+  // A folder opens as a stream on Linux and reads as empty: say what it is instead of "unexpected end of input".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(fmt::format("{}: cannot open scene file: is a directory", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(fmt::format("{}: cannot open scene file", path));
   std::ostringstream text;
