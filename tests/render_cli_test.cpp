@@ -127,6 +127,9 @@ TEST_F(RenderCli, BadFlagsAreRefused) {
     EXPECT_FALSE(r.err.empty()) << flags;
   }
   EXPECT_EQ(run("").exitCode, 2);  // no subcommand
+  const RunResult typo = run("rendr " + quoted(scene));
+  EXPECT_EQ(typo.exitCode, 2);
+  EXPECT_NE(typo.err.find("did you mean 'render'"), std::string::npos) << typo.err;
   EXPECT_TRUE(outputs().empty());
 }
 

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.h"
+#include "scene/scene_json.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"conetrace: soft shadows and glossy reflections with cone tracing"};
@@ -16,6 +17,23 @@ int main(int argc, char** argv) {
   ct::app::registerConeView(app, action);
   ct::app::registerBench(app, action);
 
+  // A mistyped command gets a hint rather than CLI11's bare "a subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string given = argv[1];
+    std::string best;
+    size_t bestDistance = 3;  // suggest only close names
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known |= sub->get_name() == given;
+      const size_t d = ct::editDistance(given, sub->get_name());
+      if (d < bestDistance) bestDistance = d, best = sub->get_name();
+    }
+    if (!known) {
+      fmt::print(stderr, "conetrace: unknown command '{}'{} Commands: render, compare, cone-view, bench (see "
+                 "conetrace --help).\n", given, best.empty() ? "." : fmt::format("; did you mean '{}'?", best));
+      return ct::app::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -71,7 +71,8 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
 }
 
 void embreeError(void*, RTCError code, const char* str) {
-  // Embree reports problems through this callback; surface them as exceptions at build time.
+  // Embree reports problems through this callback; they are printed here, and the constructor turns a failed
+  // build into an exception through rtcGetDeviceError.
   fmt::print(stderr, "conetrace: embree error {}: {}\n", static_cast<int>(code), str ? str : "");
 }
 
@@ -84,6 +85,11 @@ struct RayAccel::Impl {
   std::vector<uint32_t> meshOfGeomId;  ///< Embree geometry id -> mesh index (or ~0u for the sphere geometry)
   unsigned sphereGeomId = RTC_INVALID_GEOMETRY_ID;
   OcclusionBatching autoBatching = OcclusionBatching::Packets;
+  /// Releases what was made, also when the constructor throws half way.
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
 };
 
 RayAccel::RayAccel(const Scene& scene) : m_scene(scene), m_impl(std::make_unique<Impl>()) {
@@ -137,10 +143,7 @@ RayAccel::RayAccel(const Scene& scene) : m_scene(scene), m_impl(std::make_unique
     throw std::runtime_error("Embree failed to build the scene");
 }
 
-RayAccel::~RayAccel() {
-  if (m_impl->scene) rtcReleaseScene(m_impl->scene);
-  if (m_impl->device) rtcReleaseDevice(m_impl->device);
-}
+RayAccel::~RayAccel() = default;
 
 bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
   const Impl& im = *m_impl;

@@ -40,6 +40,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
       // Geometry from the surface point itself; only the occlusion ray starts from the offset origin.
       const Vec3 v = light.position - sp.p;
       const float d2 = lengthSquared(v);
+      if (!(d2 > 0)) continue;  // a point light exactly on the surface: no defined direction, no light
       const Vec3 l = v / std::sqrt(d2);
       const float cosTheta = dot(sp.ns, l);
       if (cosTheta <= 0 && !wantVisibility) continue;
