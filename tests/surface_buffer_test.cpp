@@ -147,3 +147,35 @@ TEST(SurfaceBuffer, LobeWeightsSumToTheMassInsideTheAperture) {
       EXPECT_EQ(w[0], 0.0f);  // corner: outside the disc
     }
 }
+
+// The per-distance layout gives every disc pixel the direct formula's weight (pixel solid angle times the lobe's
+// density, scaled to the exact mass), for even and odd N and the spreads and exponents secondary cones use.
+TEST(SurfaceBuffer, LobeLayoutMatchesThePerPixelFormula) {
+  for (int n : {8, 15, 16, 32})
+    for (double e : {2.5, 37.3, 800.0}) {
+      const double h = std::tan(std::min(std::acos(std::pow(0.01, 1.0 / (e + 1))), 65.0 * kPiD / 180.0));
+      PhongLobeLayout layout(n);
+      std::vector<float> w(size_t(n) * n, -1.0f);
+      const double mass = layout.fill(h, e, w.data());
+      Cone c;
+      c.spread = float(h);
+      const ConeView v(c, n);
+      std::vector<double> raw(size_t(n) * n, 0.0);
+      double sum = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          if (!v.inDisc(i, j)) continue;
+          // Direct: (2h/N)^2 / (1 + r2)^(3/2) (the pixel's solid angle at its centre) x (e+1)/(2 pi) cos^e.
+          const double x = v.pixelCenter(i), y = v.pixelCenter(j);
+          const double r2 = 4 * h * h * (x * x + y * y);
+          const double sa = std::pow(2 * h / n, 2) / std::pow(1 + r2, 1.5);
+          raw[size_t(j) * n + i] = sa * (e + 1) / (2 * kPiD) * std::pow(1 + r2, -0.5 * e);
+          sum += raw[size_t(j) * n + i];
+        }
+      EXPECT_NEAR(mass, -std::expm1(-0.5 * (e + 1) * std::log1p(h * h)), 1e-12);
+      for (int p = 0; p < n * n; ++p) {
+        const double expect = raw[p] * mass / sum;
+        EXPECT_NEAR(w[p], expect, 2e-6 * expect + 1e-12) << "N " << n << " e " << e << " pixel " << p;
+      }
+    }
+}

@@ -187,31 +187,57 @@ bool SurfaceBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal, const S
   return finish(won);
 }
 
-double phongLobeWeights(int resolution, double spread, double exponent, float* out) {
-  Cone c;
-  c.spread = static_cast<float>(spread);
-  const ConeView view(c, resolution);
-  const int n = resolution;
-  const double norm = (exponent + 1) / (2 * kPiD);
-  double sum = 0;
+PhongLobeLayout::PhongLobeLayout(int resolution) {
+  m_n = std::clamp(resolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
+  const int n = m_n;
+  // Pixel centre X = (i + 0.5)/N - 0.5 = a / (2N) with a = 2i + 1 - N; the disc test X^2 + Y^2 <= 1/4 is
+  // a^2 + b^2 <= N^2, exact in integers (as ConeView::inDisc, whose doubles are exact for these values).
+  std::vector<int32_t> classOfR2(size_t(2) * n * n + 1, -1);
+  m_classOf.assign(size_t(n) * n, -1);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      double w = 0;
-      if (view.inDisc(i, j)) {
-        const double x = view.pixelCenter(i), y = view.pixelCenter(j);
-        const double cosT = 1.0 / std::sqrt(1 + 4 * spread * spread * (x * x + y * y));
-        w = view.pixelSolidAngle(i, j) * norm * std::pow(cosT, exponent);
+      const int a = 2 * i + 1 - n, b = 2 * j + 1 - n;
+      const uint32_t r2 = uint32_t(a * a + b * b);
+      if (r2 > uint32_t(n * n)) continue;
+      int32_t& c = classOfR2[r2];
+      if (c < 0) {
+        c = int32_t(m_r2.size());
+        m_r2.push_back(r2);
+        m_count.push_back(0);
       }
-      out[size_t(j) * n + i] = static_cast<float>(w);
-      sum += w;
+      ++m_count[c];
+      m_classOf[size_t(j) * n + i] = c;
     }
+  m_w.resize(m_r2.size());
+}
+
+double PhongLobeLayout::fill(double spread, double exponent, float* out) {
+  // w = dOmega (e+1)/(2 pi) cos^e with dOmega = (2h/N)^2 / (1 + r2)^(3/2) and cos = (1 + r2)^(-1/2),
+  // r2 = 4 h^2 (X^2 + Y^2) = h^2 (a^2 + b^2) / N^2: one exp and log1p per class.
+  const double side = 2 * spread / m_n;
+  const double norm = side * side * (exponent + 1) / (2 * kPiD);
+  const double k = spread * spread / (double(m_n) * m_n);
+  const double power = -0.5 * (exponent + 3);
+  double sum = 0;
+  for (size_t c = 0; c < m_r2.size(); ++c) {
+    m_w[c] = norm * std::exp(power * std::log1p(k * m_r2[c]));
+    sum += m_w[c] * m_count[c];
+  }
   // Exact mass inside the half-angle: 1 - cos^(e+1), cos = 1 / sqrt(1 + h^2).
   const double mass = -std::expm1(-0.5 * (exponent + 1) * std::log1p(spread * spread));
-  if (sum > 0) {
-    const double scale = mass / sum;
-    for (int p = 0; p < n * n; ++p) out[p] = static_cast<float>(out[p] * scale);
+  const double scale = sum > 0 ? mass / sum : 0.0;
+  for (size_t c = 0; c < m_r2.size(); ++c) m_w[c] *= scale;
+  const size_t pixels = size_t(m_n) * m_n;
+  for (size_t p = 0; p < pixels; ++p) {
+    const int32_t c = m_classOf[p];
+    out[p] = c >= 0 ? static_cast<float>(m_w[c]) : 0.0f;
   }
   return mass;
+}
+
+double phongLobeWeights(int resolution, double spread, double exponent, float* out) {
+  PhongLobeLayout layout(resolution);
+  return layout.fill(spread, exponent, out);
 }
 
 }  // namespace ct

@@ -89,6 +89,25 @@ class SurfaceBuffer {
   std::vector<int> m_discLo, m_discHi;
 };
 
+/// The disc pixels of an N x N view grouped by their distance to the centre, on which alone a rotationally
+/// symmetric lobe's weight depends: a table costs one exp per distinct distance (N = 16: 30 instead of 200 pow
+/// calls). Built once per resolution and thread (fill() uses a working array); fill() allocates nothing.
+class PhongLobeLayout {
+ public:
+  /// N in [4, 256] (clamped as SurfaceBuffer does).
+  explicit PhongLobeLayout(int resolution);
+  int resolution() const { return m_n; }
+  /// phongLobeWeights(resolution(), spread, exponent, out), the same weights up to float rounding.
+  double fill(double spread, double exponent, float* out);
+
+ private:
+  int m_n = 0;
+  std::vector<uint32_t> m_r2;       ///< per class: a^2 + b^2, (a, b) the pixel centre in half pixels from the centre
+  std::vector<uint32_t> m_count;    ///< per class: its pixels
+  std::vector<int32_t> m_classOf;   ///< per pixel (row-major): its class, -1 outside the disc
+  std::vector<double> m_w;          ///< per class weight (fill's working array)
+};
+
 /// Phong-lobe weights of the disc pixels of an N x N view of spread h about the lobe axis (= the cone axis):
 /// w_ij = dOmega_ij (e+1)/(2 pi) cos^e(angle to the axis), 0 outside the disc, then scaled so that they sum to
 /// exactly the lobe's mass inside the half-angle atan(h), 1 - cos^(e+1) (the point-sampled solid angles alone

@@ -68,6 +68,7 @@ ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
     : buffer(resolution),
       weights(size_t(buffer.resolution()) * buffer.resolution()),
       lobe(weights.size()),
+      lobeLayout(buffer.resolution()),
       entryOf(objects, -1),
       regionOf(objects, -1) {
   entries.reserve(256);
@@ -211,7 +212,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       if (g.exclude == int64_t(nSpheres + p.geomIndex)) return;
       B.drawTriangle(p.v0, p.v1, p.v2, {SurfaceItem::Kind::Triangle, p.geomIndex, p.primIndex});
     } else {
-      if (g.exclude == int64_t(p.geomIndex)) return;
+      // §3.1 the exact cone-sphere test first: spheres whose box merely touched the cone cost a buffer pass.
+      if (g.exclude == int64_t(p.geomIndex) || !coneIntersectsSphere(g.cone, p.v0, p.v1.x)) return;
       B.drawSphere(p.v0, p.v1.x, {SurfaceItem::Kind::Sphere, p.geomIndex, 0});
     }
     ++scratch.counters.conePrimitives;
@@ -223,33 +225,49 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   }
 
   // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
-  // n.w for w = (2hX, 2hY, 1) is affine in X along a row.
+  // n.w for w = (2hX, 2hY, 1) is affine in the image: gv = nl.x 2h X + nl.y 2h Y + nl.z.
   const ConeView& view = B.view();
   const Vec3d nl = view.dirToLocal(g.normal);
-  // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
-  // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
-  // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from a
-  // linear ramp of the line's signed distance across the pixel: the mass is right, the content is the centres'.
   const double twoH = 2 * view.spread();
   const double gx = nl.x * twoH / N, gy = nl.y * twoH / N;
   const double halfWidth = 0.5 * (std::fabs(gx) + std::fabs(gy));
-  double above = 0, covered = 0;
-  for (int j = 0; j < N; ++j) {
-    const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
-    for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
-      const size_t p = size_t(j) * N + i;
-      const double gv = nl.x * twoH * view.pixelCenter(i) + row;
-      const float w = gv > 0 ? g.lobe[p] : 0.0f;
-      L.weights[p] = w;
-      above += w;
-      covered += halfWidth > 0 ? g.lobe[p] * std::clamp(0.5 + 0.5 * gv / halfWidth, 0.0, 1.0) : w;
+  // Pixel centres of the disc have |(X, Y)| <= 1/2, so gv >= nl.z - h |nl.xy| there: when that clears the ramp's
+  // half-width every disc pixel is wholly above the horizon and the lobe table is the weight table as it is.
+  const float* W = g.lobe;
+  if (nl.z - 0.5 * twoH * std::hypot(nl.x, nl.y) - halfWidth <= 0) {
+    // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
+    // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
+    // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from
+    // a linear ramp of the line's signed distance across the pixel: the mass is right, the content the centres'.
+    double above = 0, covered = 0;
+    for (int j = 0; j < N; ++j) {
+      const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
+      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
+        const size_t p = size_t(j) * N + i;
+        const double gv = nl.x * twoH * view.pixelCenter(i) + row;
+        const float w = gv > 0 ? g.lobe[p] : 0.0f;
+        L.weights[p] = w;
+        above += w;
+        covered += halfWidth > 0 ? g.lobe[p] * std::clamp(0.5 + 0.5 * gv / halfWidth, 0.0, 1.0) : w;
+      }
     }
+    if (above > 0 && covered != above) {
+      const float scale = float(covered / above);
+      for (int j = 0; j < N; ++j)
+        for (int i = B.discBegin(j); i < B.discEnd(j); ++i) L.weights[size_t(j) * N + i] *= scale;
+    }
+    W = L.weights.data();
   }
-  if (above > 0 && covered != above) {
-    const float scale = float(covered / above);
-    for (int j = 0; j < N; ++j)
-      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) L.weights[size_t(j) * N + i] *= scale;
+
+  // What each drawn item is: its object index, or kLightItem + light index.
+  constexpr uint32_t kLightItem = 0x80000000u;
+  L.itemObject.resize(B.itemCount());
+  for (uint32_t id = 0; id < B.itemCount(); ++id) {
+    const SurfaceItem& it = B.item(id);
+    L.itemObject[id] = it.kind == SurfaceItem::Kind::Light ? kLightItem + it.geom : objectOf(it);
   }
+  L.lightWeight.assign(scene.lights.size(), 0.0);
+  double backgroundWeight = 0;
 
   // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,
   // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
@@ -263,19 +281,18 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       const size_t first = L.entries.size();
       for (int j = j0; j < j1; ++j)
         for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
-          const float w = L.weights[size_t(j) * N + i];
+          const float w = W[size_t(j) * N + i];
           if (w <= 0) continue;
           const uint32_t id = B.itemAt(i, j);
           if (id == SurfaceBuffer::kBackground) {
-            sum += scene.background * w;
+            backgroundWeight += w;
             continue;
           }
-          const SurfaceItem& it = B.item(id);
-          if (it.kind == SurfaceItem::Kind::Light) {
-            sum += scene.lights[it.geom].power * w;
+          const uint32_t obj = L.itemObject[id];
+          if (obj >= kLightItem) {
+            L.lightWeight[obj - kLightItem] += w;
             continue;
           }
-          const uint32_t obj = objectOf(it);
           int& e = L.entryOf[obj];
           if (e < 0) {
             e = int(L.entries.size());
@@ -296,8 +313,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
         int bi = std::clamp(int(std::lround(fi)), i0, i1 - 1), bj = std::clamp(int(std::lround(fj)), j0, j1 - 1);
         auto shows = [&](int i, int j) {
           const uint32_t id = B.itemAt(i, j);
-          return L.weights[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground &&
-                 B.item(id).kind != SurfaceItem::Kind::Light && objectOf(B.item(id)) == en.object;
+          return W[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object;
         };
         if (!shows(bi, bj)) {
           double best = INFINITY;
@@ -317,6 +333,10 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       }
     }
   }
+
+  sum += scene.background * float(backgroundWeight);
+  for (uint32_t k = 0; k < scene.lights.size(); ++k)
+    if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
 
   // §5.1 Glossy surfaces seen: one secondary cone per object over the whole buffer (from its shade points'
   // mirror directions and positions), evaluated before shading so that its result is the specular term of every
@@ -353,7 +373,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       // inter-reflection from the second bounce on).
       cg.exclude = obj;
       cg.renormalize = true;
-      cg.mass = phongLobeWeights(child.buffer.resolution(), cg.cone.spread, sc.exponent, child.lobe.data());
+      cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
       cg.lobe = child.lobe.data();
       const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
       L.regionIncoming.push_back(c);
@@ -385,7 +405,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
   if (debug) {
     debug->buffer = &B;
-    debug->weights.assign(L.weights.begin(), L.weights.end());
+    debug->weights.assign(W, W + size_t(N) * N);
     debug->cone = g.cone;
     debug->apertureMass = g.mass;
     debug->cells = M;

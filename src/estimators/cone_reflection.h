@@ -58,6 +58,9 @@ struct ReflectionConeScratch {
   SurfaceBuffer buffer;
   std::vector<float> weights;   ///< effective weight per pixel (lobe, 0 below the surface)
   std::vector<float> lobe;      ///< lobe table of a secondary cone
+  PhongLobeLayout lobeLayout;   ///< fills `lobe`
+  std::vector<uint32_t> itemObject;  ///< buffer item -> object index (lights: 0x80000000 + light index)
+  std::vector<double> lightWeight;   ///< per light: the weight of its pixels
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
   std::vector<int> regionOf;    ///< object -> glossy region (-1)
   /// One surface in one shading cell: the sum of its pixels' weights, their weighted centroid (pixel units) and
