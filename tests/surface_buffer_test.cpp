@@ -179,3 +179,30 @@ TEST(SurfaceBuffer, LobeLayoutMatchesThePerPixelFormula) {
       }
     }
 }
+
+// Every pixel that shows an item lies in its row's covered span (the reflection tracer visits only those spans and
+// gives the rest to the background); rows that show nothing have an empty span.
+TEST(SurfaceBuffer, CoveredSpansHoldEveryCoveredPixel) {
+  SurfaceBuffer b(32);
+  Cone cone;
+  cone.origin = {0, 0, 0};
+  cone.axis = {0, 0, -1};
+  cone.spread = 0.6f;
+  b.reset(cone);
+  b.drawSphere({0.4f, 0.3f, -4}, 0.5f, {SurfaceItem::Kind::Sphere, 0, 0});
+  b.drawTriangle({-1, -1.2f, -3}, {0.2f, -1.5f, -3.5f}, {-0.5f, -0.4f, -2.5f}, {SurfaceItem::Kind::Triangle, 1, 0});
+  int covered = 0, emptyRows = 0;
+  for (int j = 0; j < 32; ++j) {
+    emptyRows += b.coveredBegin(j) >= b.coveredEnd(j);
+    for (int i = 0; i < 32; ++i) {
+      if (b.itemAt(i, j) == SurfaceBuffer::kBackground) continue;
+      ++covered;
+      EXPECT_GE(i, b.coveredBegin(j)) << i << "," << j;
+      EXPECT_LT(i, b.coveredEnd(j)) << i << "," << j;
+    }
+  }
+  EXPECT_GT(covered, 50);
+  EXPECT_GT(emptyRows, 2);
+  b.reset(cone);
+  for (int j = 0; j < 32; ++j) EXPECT_GE(b.coveredBegin(j), b.coveredEnd(j));
+}

@@ -17,6 +17,8 @@ SurfaceBuffer::SurfaceBuffer(int resolution) {
   m_ids.assign(size_t(m_n) * m_n, kBackground);
   m_discLo.assign(m_n, 0);
   m_discHi.assign(m_n, 0);
+  m_rowLo.assign(m_n, m_n);
+  m_rowHi.assign(m_n, 0);
   m_items.reserve(64);
   Cone unit;
   unit.spread = 1;
@@ -42,6 +44,8 @@ void SurfaceBuffer::reset(const Cone& cone) {
   m_pixelScale = 0.5 * m_n / m_view.spread();
   std::fill(m_depth.begin(), m_depth.end(), INFINITY);
   std::fill(m_ids.begin(), m_ids.end(), kBackground);
+  std::fill(m_rowLo.begin(), m_rowLo.end(), m_n);
+  std::fill(m_rowHi.begin(), m_rowHi.end(), 0);
   m_items.clear();
 }
 
@@ -106,10 +110,13 @@ bool SurfaceBuffer::drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c, co
       i1 = std::min(i1, m_discHi[j]);
       // Depth along w = (2hX, 2hY, 1): z = k / (n.w), with n.w affine in X along the row.
       const double rowTerm = n.y * twoH * m_view.pixelCenter(j) + n.z;
+      bool rowWon = false;
       for (int i = i0; i < i1; ++i) {
         const double nw = n.x * twoH * m_view.pixelCenter(i) + rowTerm;
-        won |= write(i, j, k / nw, id);
+        rowWon |= write(i, j, k / nw, id);
       }
+      if (rowWon) cover(j, i0, i1);
+      won |= rowWon;
     }
   }
   return finish(won);
@@ -145,6 +152,7 @@ bool SurfaceBuffer::drawSphere(const Vec3& center, float radius, const SurfaceIt
       i0 = std::max(i0, a0 - 1);
       i1 = std::min(i1, a1 + 1);
     }
+    bool rowWon = false;
     for (int i = i0; i < i1; ++i) {
       const double X = m_view.pixelCenter(i);
       const double wm = alpha * X + beta;        // w.m
@@ -157,8 +165,10 @@ bool SurfaceBuffer::drawSphere(const Vec3& center, float radius, const SurfaceIt
       double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
       if (z0 > z1) std::swap(z0, z1);
       const double z = z0 >= m_view.zNear() ? z0 : z1;
-      won |= write(i, j, z, id);
+      rowWon |= write(i, j, z, id);
     }
+    if (rowWon) cover(j, i0, i1);
+    won |= rowWon;
   }
   return finish(won);
 }
@@ -179,10 +189,13 @@ bool SurfaceBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal, const S
   bool won = false;
   for (int j = 0; j < m_n; ++j) {
     const double rowTerm = -(n.y * twoH * m_view.pixelCenter(j) + n.z);
+    bool rowWon = false;
     for (int i = m_discLo[j]; i < m_discHi[j]; ++i) {
       const double L = rowTerm - n.x * twoH * m_view.pixelCenter(i);
-      if (L > 0) won |= write(i, j, s / L, id);
+      if (L > 0) rowWon |= write(i, j, s / L, id);
     }
+    if (rowWon) cover(j, m_discLo[j], m_discHi[j]);
+    won |= rowWon;
   }
   return finish(won);
 }

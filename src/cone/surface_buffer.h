@@ -4,6 +4,7 @@
 // buffer (cone_buffer.h) plus a depth test.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -65,6 +66,10 @@ class SurfaceBuffer {
   int discBegin(int j) const { return m_discLo[j]; }
   int discEnd(int j) const { return m_discHi[j]; }
   int discPixels() const { return m_discPixels; }
+  /// A span of row j holding every pixel of the row that shows an item: [coveredBegin(j), coveredEnd(j)), empty
+  /// (begin >= end) when the row shows only the background; it may include background pixels.
+  int coveredBegin(int j) const { return m_rowLo[j]; }
+  int coveredEnd(int j) const { return m_rowHi[j]; }
   const ConeView& view() const { return m_view; }
   /// World position of what pixel (i, j) sees (apex + depth * (2hX, 2hY, 1) in cone-local coordinates).
   Vec3 pointAt(int i, int j) const {
@@ -78,6 +83,11 @@ class SurfaceBuffer {
   bool write(int i, int j, double z, uint32_t id);
   uint32_t push(const SurfaceItem& item);
   bool finish(bool won);
+  /// Row j's span [i0, i1) had a winning write: widen its covered span.
+  void cover(int j, int i0, int i1) {
+    m_rowLo[j] = std::min(m_rowLo[j], i0);
+    m_rowHi[j] = std::max(m_rowHi[j], i1);
+  }
 
   int m_n = 0, m_discPixels = 0;
   ConeView m_view;
@@ -87,6 +97,7 @@ class SurfaceBuffer {
   std::vector<uint32_t> m_ids;
   std::vector<SurfaceItem> m_items;
   std::vector<int> m_discLo, m_discHi;
+  std::vector<int> m_rowLo, m_rowHi;  ///< covered span per row
 };
 
 /// The disc pixels of an N x N view grouped by their distance to the centre, on which alone a rotationally

@@ -19,6 +19,15 @@ Vec3 toF(const Vec3d& v) { return {float(v.x), float(v.y), float(v.z)}; }
 constexpr uint64_t kBranchRegion = uint64_t(1) << 40;
 constexpr uint64_t kBranchTail = uint64_t(2) << 40;
 
+/// Row prefix sums of an N x N table: out[j (N+1) + i] = sum of w[j N + k] for k < i.
+void rowPrefixSums(const float* w, int n, double* out) {
+  for (int j = 0; j < n; ++j) {
+    double* row = out + size_t(j) * (n + 1);
+    row[0] = 0;
+    for (int i = 0; i < n; ++i) row[i + 1] = row[i] + w[size_t(j) * n + i];
+  }
+}
+
 }  // namespace
 
 double phongHalfAngle(double exponent, double mass) {
@@ -66,9 +75,11 @@ SecondaryCone makeSecondaryCone(const GlossyRegion& region, double exponent, con
 
 ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
     : buffer(resolution),
-      weights(size_t(buffer.resolution()) * buffer.resolution()),
-      lobe(weights.size()),
+      lobe(size_t(buffer.resolution()) * buffer.resolution()),
+      lobePrefix(size_t(buffer.resolution() + 1) * buffer.resolution()),
       lobeLayout(buffer.resolution()),
+      aboveLo(buffer.resolution()),
+      aboveHi(buffer.resolution()),
       entryOf(objects, -1),
       regionOf(objects, -1) {
   entries.reserve(256);
@@ -81,6 +92,7 @@ ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
 struct ConeReflectionEstimator::Gather {
   Cone cone;
   const float* lobe = nullptr;  ///< N x N lobe weights of the cone (sum = mass)
+  const double* prefix = nullptr;  ///< their row prefix sums (rowPrefixSums)
   double mass = 1;              ///< sum of the lobe weights
   Vec3 normal;                  ///< unit geometric normal of the reflecting surface (facing the viewer)
   int cells = 4;
@@ -108,6 +120,10 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
     t.secondary.resize(size_t(ns) * ns);
     t.mass = phongLobeWeights(np, t.spread, e, t.primary.data());
     phongLobeWeights(ns, t.spread, e, t.secondary.data());
+    t.primaryPrefix.resize(size_t(np + 1) * np);
+    t.secondaryPrefix.resize(size_t(ns + 1) * ns);
+    rowPrefixSums(t.primary.data(), np, t.primaryPrefix.data());
+    rowPrefixSums(t.secondary.data(), ns, t.secondaryPrefix.data());
   }
 }
 
@@ -225,39 +241,63 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   }
 
   // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
-  // n.w for w = (2hX, 2hY, 1) is affine in the image: gv = nl.x 2h X + nl.y 2h Y + nl.z.
+  // n.w for w = (2hX, 2hY, 1) is affine in the image, gv = nl.x 2h X + nl.y 2h Y + nl.z, so per row the pixels
+  // above the horizon (gv > 0) are one span [aboveLo, aboveHi) of the disc's.
   const ConeView& view = B.view();
   const Vec3d nl = view.dirToLocal(g.normal);
   const double twoH = 2 * view.spread();
   const double gx = nl.x * twoH / N, gy = nl.y * twoH / N;
   const double halfWidth = 0.5 * (std::fabs(gx) + std::fabs(gy));
-  // Pixel centres of the disc have |(X, Y)| <= 1/2, so gv >= nl.z - h |nl.xy| there: when that clears the ramp's
+  // Disc pixel centres have |(X, Y)| <= 1/2, so gv >= nl.z - h |nl.xy| there: when that clears the ramp's
   // half-width every disc pixel is wholly above the horizon and the lobe table is the weight table as it is.
-  const float* W = g.lobe;
-  if (nl.z - 0.5 * twoH * std::hypot(nl.x, nl.y) - halfWidth <= 0) {
-    // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
-    // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
-    // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from
-    // a linear ramp of the line's signed distance across the pixel: the mass is right, the content the centres'.
-    double above = 0, covered = 0;
-    for (int j = 0; j < N; ++j) {
+  const bool crosses = nl.z - 0.5 * twoH * std::hypot(nl.x, nl.y) - halfWidth <= 0;
+  // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
+  // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
+  // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from a
+  // linear ramp of the line's signed distance across the pixel: the mass is right, the content the centres'.
+  // Only pixels within the ramp's half-width of the line differ between the two sums.
+  double aboveTotal = 0, covered = 0;
+  for (int j = 0; j < N; ++j) {
+    int lo = B.discBegin(j), hi = B.discEnd(j);
+    const double* prefix = g.prefix + size_t(j) * (N + 1);
+    if (crosses && lo < hi) {
       const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
-      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
-        const size_t p = size_t(j) * N + i;
-        const double gv = nl.x * twoH * view.pixelCenter(i) + row;
-        const float w = gv > 0 ? g.lobe[p] : 0.0f;
-        L.weights[p] = w;
-        above += w;
-        covered += halfWidth > 0 ? g.lobe[p] * std::clamp(0.5 + 0.5 * gv / halfWidth, 0.0, 1.0) : w;
+      auto gvAt = [&](int i) { return nl.x * twoH * view.pixelCenter(i) + row; };
+      int bandLo = lo, bandHi = hi;
+      if (nl.x != 0) {
+        // gv = 0 at pixel index iStar; monotone in i: find the span exactly with the per-pixel expression.
+        const double iStar = (-row / (nl.x * twoH) + 0.5) * N - 0.5;
+        const double c = std::fmin(std::fmax(iStar, lo - 1.0), hi + 1.0);
+        if (nl.x > 0) {
+          int a = std::clamp(int(std::ceil(c)), lo, hi);
+          while (a > lo && gvAt(a - 1) > 0) --a;
+          while (a < hi && !(gvAt(a) > 0)) ++a;
+          lo = a;
+        } else {
+          int e = std::clamp(int(std::floor(c)) + 1, lo, hi);
+          while (e < hi && gvAt(e) > 0) ++e;
+          while (e > lo && !(gvAt(e - 1) > 0)) --e;
+          hi = e;
+        }
+        const double reach = halfWidth / std::fabs(gx) + 1;
+        bandLo = std::max(bandLo, int(std::fmax(std::floor(iStar - reach), bandLo - 1.0)));
+        bandHi = std::min(bandHi, int(std::fmin(std::ceil(iStar + reach), bandHi + 1.0)));
+      } else if (!(row > 0)) {
+        hi = lo;
       }
+      if (halfWidth > 0)
+        for (int i = bandLo; i < bandHi; ++i) {
+          const double gv = gvAt(i);
+          if (std::fabs(gv) >= halfWidth) continue;
+          covered += g.lobe[size_t(j) * N + i] * (0.5 + 0.5 * gv / halfWidth - (gv > 0 ? 1.0 : 0.0));
+        }
     }
-    if (above > 0 && covered != above) {
-      const float scale = float(covered / above);
-      for (int j = 0; j < N; ++j)
-        for (int i = B.discBegin(j); i < B.discEnd(j); ++i) L.weights[size_t(j) * N + i] *= scale;
-    }
-    W = L.weights.data();
+    L.aboveLo[j] = lo;
+    L.aboveHi[j] = hi;
+    if (lo < hi) aboveTotal += prefix[hi] - prefix[lo];
   }
+  covered += aboveTotal;
+  const double scale = aboveTotal > 0 ? covered / aboveTotal : 1.0;
 
   // What each drawn item is: its object index, or kLightItem + light index.
   constexpr uint32_t kLightItem = 0x80000000u;
@@ -267,27 +307,29 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
     L.itemObject[id] = it.kind == SurfaceItem::Kind::Light ? kLightItem + it.geom : objectOf(it);
   }
   L.lightWeight.assign(scene.lights.size(), 0.0);
-  double backgroundWeight = 0;
+  // The background takes what the visited pixels do not: the pass below visits only covered spans.
+  double backgroundWeight = aboveTotal;
 
   // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,
   // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
+  // Weights are summed unscaled; `scale` multiplies the result (every term is linear in them).
   Color sum;
   L.entries.clear();
+  const float* W = g.lobe;
   const int M = std::clamp(g.cells, 1, N);
   for (int cj = 0; cj < M; ++cj) {
     const int j0 = cj * N / M, j1 = (cj + 1) * N / M;
     for (int ci = 0; ci < M; ++ci) {
       const int i0 = ci * N / M, i1 = (ci + 1) * N / M;
       const size_t first = L.entries.size();
-      for (int j = j0; j < j1; ++j)
-        for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
-          const float w = W[size_t(j) * N + i];
-          if (w <= 0) continue;
+      for (int j = j0; j < j1; ++j) {
+        const int lo = std::max({i0, L.aboveLo[j], B.coveredBegin(j)});
+        const int hi = std::min({i1, L.aboveHi[j], B.coveredEnd(j)});
+        for (int i = lo; i < hi; ++i) {
           const uint32_t id = B.itemAt(i, j);
-          if (id == SurfaceBuffer::kBackground) {
-            backgroundWeight += w;
-            continue;
-          }
+          if (id == SurfaceBuffer::kBackground) continue;
+          const float w = W[size_t(j) * N + i];
+          backgroundWeight -= w;
           const uint32_t obj = L.itemObject[id];
           if (obj >= kLightItem) {
             L.lightWeight[obj - kLightItem] += w;
@@ -305,6 +347,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
           en.ci += w * i;
           en.cj += w * j;
         }
+      }
       // Representative pixel: the centroid's own pixel when it shows the object, else the nearest that does.
       for (size_t e = first; e < L.entries.size(); ++e) {
         ReflectionConeScratch::Entry& en = L.entries[e];
@@ -313,7 +356,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
         int bi = std::clamp(int(std::lround(fi)), i0, i1 - 1), bj = std::clamp(int(std::lround(fj)), j0, j1 - 1);
         auto shows = [&](int i, int j) {
           const uint32_t id = B.itemAt(i, j);
-          return W[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object;
+          return i >= L.aboveLo[j] && i < L.aboveHi[j] && W[size_t(j) * N + i] > 0 &&
+                 id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object;
         };
         if (!shows(bi, bj)) {
           double best = INFINITY;
@@ -334,7 +378,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
     }
   }
 
-  sum += scene.background * float(backgroundWeight);
+  sum += scene.background * float(std::max(0.0, backgroundWeight));
   for (uint32_t k = 0; k < scene.lights.size(); ++k)
     if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
 
@@ -374,7 +418,9 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       cg.exclude = obj;
       cg.renormalize = true;
       cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
+      rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
       cg.lobe = child.lobe.data();
+      cg.prefix = child.lobePrefix.data();
       const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
       L.regionIncoming.push_back(c);
       if (debug)
@@ -405,11 +451,15 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
   if (debug) {
     debug->buffer = &B;
-    debug->weights.assign(W, W + size_t(N) * N);
+    debug->weights.assign(size_t(N) * N, 0.0f);
+    for (int j = 0; j < N; ++j)
+      for (int i = L.aboveLo[j]; i < L.aboveHi[j]; ++i)
+        debug->weights[size_t(j) * N + i] = float(W[size_t(j) * N + i] * scale);
     debug->cone = g.cone;
     debug->apertureMass = g.mass;
     debug->cells = M;
   }
+  sum = sum * float(scale);
   return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
 }
 
@@ -429,6 +479,7 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   g.cone.tMin = 0.25f * spawnOffset(sp.p);  // the receiver's own surface (an offset away) stays in front
   g.cone.tMax = INFINITY;
   g.lobe = first ? t.primary.data() : t.secondary.data();
+  g.prefix = first ? t.primaryPrefix.data() : t.secondaryPrefix.data();
   g.mass = t.mass;
   g.normal = sp.ng;
   g.cells = first ? m_options.cells : m_options.secondaryCells;

@@ -56,9 +56,10 @@ double phongHalfAngle(double exponent, double mass);
 struct ReflectionConeScratch {
   explicit ReflectionConeScratch(int resolution, size_t objects);
   SurfaceBuffer buffer;
-  std::vector<float> weights;   ///< effective weight per pixel (lobe, 0 below the surface)
   std::vector<float> lobe;      ///< lobe table of a secondary cone
+  std::vector<double> lobePrefix;  ///< its row prefix sums
   PhongLobeLayout lobeLayout;   ///< fills `lobe`
+  std::vector<int> aboveLo, aboveHi;  ///< per row: the disc's pixels above the reflecting surface
   std::vector<uint32_t> itemObject;  ///< buffer item -> object index (lights: 0x80000000 + light index)
   std::vector<double> lightWeight;   ///< per light: the weight of its pixels
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
@@ -122,6 +123,7 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   struct Table {
     double spread = 0, mass = 0;
     std::vector<float> primary, secondary;  ///< N x N lobe weights at both resolutions
+    std::vector<double> primaryPrefix, secondaryPrefix;  ///< their row prefix sums
   };
   struct Gather;
   Color incomingImpl(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
