@@ -59,6 +59,8 @@ class SurfaceBuffer {
 
   /// Item index seen by pixel (i, j) (kBackground for none) and its depth (+inf for the background).
   uint32_t itemAt(int i, int j) const { return m_ids[size_t(j) * m_n + i]; }
+  /// The item indices of row j (N entries).
+  const uint32_t* itemRow(int j) const { return m_ids.data() + size_t(j) * m_n; }
   float depthAt(int i, int j) const { return m_depth[size_t(j) * m_n + i]; }
   const SurfaceItem& item(uint32_t id) const { return m_items[id]; }
   size_t itemCount() const { return m_items.size(); }

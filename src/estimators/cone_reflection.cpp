@@ -107,8 +107,6 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
   m_objects = scene.spheres.size() + scene.meshes.size() + scene.planes.size();
   // §5 The buffer weights depend only on (e, aperture, N): one table per glossy material, computed once.
   m_tables.resize(scene.materials.size());
-  const int np = std::clamp(options.resolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
-  const int ns = std::clamp(options.secondaryResolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
   for (size_t m = 0; m < scene.materials.size(); ++m) {
     const Material& mat = scene.materials[m];
     if (!mat.isGlossy()) continue;
@@ -116,15 +114,25 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
     const double e = *mat.exponent;
     const double a = std::min(phongHalfAngle(e, options.lobeMass), options.maxHalfAngle);
     t.spread = std::tan(a);
-    t.primary.resize(size_t(np) * np);
-    t.secondary.resize(size_t(ns) * ns);
-    t.mass = phongLobeWeights(np, t.spread, e, t.primary.data());
-    phongLobeWeights(ns, t.spread, e, t.secondary.data());
-    t.primaryPrefix.resize(size_t(np + 1) * np);
-    t.secondaryPrefix.resize(size_t(ns + 1) * ns);
-    rowPrefixSums(t.primary.data(), np, t.primaryPrefix.data());
-    rowPrefixSums(t.secondary.data(), ns, t.secondaryPrefix.data());
+    for (int d = 0; d < 3; ++d) {
+      const int n = resolutionAt(d);
+      t.lobe[d].resize(size_t(n) * n);
+      t.prefix[d].resize(size_t(n + 1) * n);
+      t.mass = phongLobeWeights(n, t.spread, e, t.lobe[d].data());
+      rowPrefixSums(t.lobe[d].data(), n, t.prefix[d].data());
+    }
   }
+}
+
+int ConeReflectionEstimator::resolutionAt(int depth) const {
+  const int d = depthClass(depth);
+  const int n = d == 0 ? m_options.resolution : d == 1 ? m_options.secondaryResolution : m_options.deepResolution;
+  return std::clamp(n, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
+}
+
+int ConeReflectionEstimator::cellsAt(int depth) const {
+  const int d = depthClass(depth);
+  return d == 0 ? m_options.cells : d == 1 ? m_options.secondaryCells : m_options.deepCells;
 }
 
 uint32_t ConeReflectionEstimator::objectOf(const SurfaceItem& item) const {
@@ -141,9 +149,8 @@ uint32_t ConeReflectionEstimator::objectOf(const SurfaceItem& item) const {
 ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, int depth) const {
   if (scratch.reflectionLevels.size() <= size_t(depth)) scratch.reflectionLevels.resize(depth + 1);
   auto& l = scratch.reflectionLevels[depth];
-  const int n = depth == 0 ? m_options.resolution : m_options.secondaryResolution;
-  if (!l || l->buffer.resolution() != std::clamp(n, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution) ||
-      l->entryOf.size() != m_objects)
+  const int n = resolutionAt(depth);
+  if (!l || l->buffer.resolution() != n || l->entryOf.size() != m_objects)
     l = std::make_unique<ReflectionConeScratch>(n, m_objects);
   return *l;
 }
@@ -325,10 +332,22 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       for (int j = j0; j < j1; ++j) {
         const int lo = std::max({i0, L.aboveLo[j], B.coveredBegin(j)});
         const int hi = std::min({i1, L.aboveHi[j], B.coveredEnd(j)});
-        for (int i = lo; i < hi; ++i) {
-          const uint32_t id = B.itemAt(i, j);
-          if (id == SurfaceBuffer::kBackground) continue;
-          const float w = W[size_t(j) * N + i];
+        // Runs of one item: summed in registers, one entry update per run.
+        const uint32_t* ids = B.itemRow(j);
+        const float* wRow = W + size_t(j) * N;
+        for (int i = lo; i < hi;) {
+          const uint32_t id = ids[i];
+          int k = i + 1;
+          while (k < hi && ids[k] == id) ++k;
+          if (id == SurfaceBuffer::kBackground) {
+            i = k;
+            continue;
+          }
+          double w = 0, wi = 0;
+          for (; i < k; ++i) {
+            w += wRow[i];
+            wi += double(wRow[i]) * i;
+          }
           backgroundWeight -= w;
           const uint32_t obj = L.itemObject[id];
           if (obj >= kLightItem) {
@@ -344,7 +363,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
           }
           ReflectionConeScratch::Entry& en = L.entries[e];
           en.w += w;
-          en.ci += w * i;
+          en.ci += wi;
           en.cj += w * j;
         }
       }
@@ -411,7 +430,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       Gather cg;
       cg.cone = sc.cone;
       cg.normal = sc.normal;
-      cg.cells = m_options.secondaryCells;
+      cg.cells = cellsAt(path.depth + 1);
       // A convex reflector (sphere, plane) never sees itself; a mesh might, but its own surface around the start
       // disc would block the cone, so it is excluded too (limitation: a concave mesh loses its own
       // inter-reflection from the second bounce on).
@@ -478,11 +497,11 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   g.cone.spread = static_cast<float>(t.spread);
   g.cone.tMin = 0.25f * spawnOffset(sp.p);  // the receiver's own surface (an offset away) stays in front
   g.cone.tMax = INFINITY;
-  g.lobe = first ? t.primary.data() : t.secondary.data();
-  g.prefix = first ? t.primaryPrefix.data() : t.secondaryPrefix.data();
+  g.lobe = t.lobe[depthClass(path.depth)].data();
+  g.prefix = t.prefix[depthClass(path.depth)].data();
   g.mass = t.mass;
   g.normal = sp.ng;
-  g.cells = first ? m_options.cells : m_options.secondaryCells;
+  g.cells = cellsAt(path.depth);
   // Tail rays only where the cap truncated the aperture (low exponents: a real share of the lobe is outside);
   // elsewhere the missing 1 - lobeMass is renormalised away (see the header).
   const bool capped = 1 - t.mass > 1.5 * (1 - m_options.lobeMass);

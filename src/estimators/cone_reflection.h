@@ -12,8 +12,10 @@ namespace ct {
 struct ConeReflectionOptions {
   int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: half the scene's cone_buffer)
   int cells = 4;                 ///< shading grid M x M over that buffer
-  int secondaryResolution = 16;  ///< buffer N of every deeper cone
-  int secondaryCells = 2;        ///< shading grid of every deeper cone
+  int secondaryResolution = 16;  ///< buffer N of the second bounce's cones (path depth 1)
+  int secondaryCells = 2;        ///< their shading grid
+  int deepResolution = 16;       ///< buffer N of every cone from the third bounce on (path depth >= 2)
+  int deepCells = 1;             ///< their shading grid
   double lobeMass = 0.99;        ///< share of the Phong lobe the aperture holds, when below the cap
   double maxHalfAngle = 65.0 * kPiD / 180.0;  ///< aperture cap (radians): a perspective buffer cannot reach 90 deg
   /// First bounce with a capped aperture (the cap, not lobeMass, limits it): stratified rays over the lobe outside
@@ -122,8 +124,9 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
  private:
   struct Table {
     double spread = 0, mass = 0;
-    std::vector<float> primary, secondary;  ///< N x N lobe weights at both resolutions
-    std::vector<double> primaryPrefix, secondaryPrefix;  ///< their row prefix sums
+    /// N x N lobe weights and their row prefix sums at the resolution of each depth class (0, 1, >= 2).
+    std::vector<float> lobe[3];
+    std::vector<double> prefix[3];
   };
   struct Gather;
   Color incomingImpl(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
@@ -131,6 +134,10 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   Color gather(const Gather& g, const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
                Debug* debug) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
+  /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
+  static int depthClass(int depth) { return std::min(depth, 2); }
+  int resolutionAt(int depth) const;
+  int cellsAt(int depth) const;
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
 
   SceneAccess m_access;
