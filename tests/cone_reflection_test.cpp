@@ -69,15 +69,16 @@ Errors glossyFloorErrors(float e, int n, int width, int height) {
 
 }  // namespace
 
-// Issue 5's first accuracy target: every highlight pixel within 3 % (mean) of the exact lobe integral.
+// Issue 5's first accuracy target: every highlight pixel within 3 % (mean) of the exact lobe integral. With the
+// light's outline given area shares (SurfaceBuffer::drawLight) measured: mean 0.9-1.0 %, max 2.7-3.2 % at every N.
 TEST(ConeReflection, GlossyFloorMatchesLobeIntegralOverTheLight) {
   for (int n : {32, 64, 128}) {
     const Errors e = glossyFloorErrors(40.0f, n, 48, 28);
     std::printf("glossy floor e=40, N=%d: %d highlight pixels, mean rel error %.4f, max %.4f\n", n, e.pixels,
                 e.mean, e.max);
     EXPECT_GT(e.pixels, 40);
-    EXPECT_LT(e.mean, 0.03) << "N " << n;
-    EXPECT_LT(e.max, 0.12) << "N " << n;
+    EXPECT_LT(e.mean, 0.015) << "N " << n;
+    EXPECT_LT(e.max, 0.045) << "N " << n;
   }
 }
 

@@ -206,3 +206,54 @@ TEST(SurfaceBuffer, CoveredSpansHoldEveryCoveredPixel) {
   b.reset(cone);
   for (int j = 0; j < 32; ++j) EXPECT_GE(b.coveredBegin(j), b.coveredEnd(j));
 }
+
+// A light's outline gets area shares: the covered solid angle (full pixels plus the partial shares) matches the
+// cap's 2 pi (1 - cos a) for lights from 0.6 to 4 pixels in radius at any sub-pixel position, where point sampling
+// the outline errs by up to a pixel ring. Tolerances (the ramp is exact on average, not per position: a cap of a
+// pixel or two is no straight edge across each pixel): 12 % at 0.6 px, 5 % at 1.3, 2 % at 2, 1 % at 4 (measured
+// means 3.8, 1.4, 0.7, 0.12 %; point sampling 19, 12, 6, 1.3 %, checked to be worse on average).
+TEST(SurfaceBuffer, LightOutlineSharesMatchTheCapSolidAngle) {
+  const int n = 32;
+  Cone cone;
+  cone.origin = {0, 0, 0};
+  cone.axis = {0, 0, -1};
+  cone.spread = 0.5f;
+  SurfaceBuffer b(n);
+  const double pixelAngle = 2 * 0.5 / n;  // near the axis
+  for (double radiusPx : {0.6, 1.3, 2.0, 4.0}) {
+    double sumAA = 0, sumPoint = 0;
+    int cases = 0;
+    for (int s = 0; s < 9; ++s) {
+      const float d = 10;
+      const float ox = float((s % 3) * 0.37 * pixelAngle * d), oy = float((s / 3) * 0.29 * pixelAngle * d);
+      const Vec3 c{0.1f + ox, -0.05f + oy, -d};
+      const float r = float(radiusPx * pixelAngle * length(c));
+      const double cap = 2 * kPiD * (1 - std::sqrt(1 - double(r) * r / dot(c, c)));
+      double aa = 0, point = 0;
+      b.reset(cone);
+      b.drawLight(c, r, {SurfaceItem::Kind::Light, 0, 0});
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          if (b.itemAt(i, j) != SurfaceBuffer::kBackground) aa += b.view().pixelSolidAngle(i, j);
+      for (const SurfaceBuffer::Partial& p : b.partials()) {
+        EXPECT_GT(p.share, 0.0f);
+        EXPECT_LT(p.share, 1.0f);
+        EXPECT_EQ(b.itemAt(int(p.pixel % n), int(p.pixel / n)), SurfaceBuffer::kBackground);
+        aa += p.share * b.view().pixelSolidAngle(int(p.pixel % n), int(p.pixel / n));
+      }
+      b.reset(cone);
+      b.drawSphere(c, r, {SurfaceItem::Kind::Light, 0, 0});
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          if (b.itemAt(i, j) != SurfaceBuffer::kBackground) point += b.view().pixelSolidAngle(i, j);
+      const double tol = radiusPx < 1 ? 0.12 : radiusPx < 2 ? 0.05 : radiusPx < 4 ? 0.02 : 0.01;
+      EXPECT_NEAR(aa / cap, 1.0, tol) << "radius " << radiusPx << " px, case " << s;
+      sumAA += std::fabs(aa / cap - 1);
+      sumPoint += std::fabs(point / cap - 1);
+      ++cases;
+    }
+    std::printf("light of %.1f px: mean |rel error| area shares %.4f, point sampled %.4f\n", radiusPx,
+                sumAA / cases, sumPoint / cases);
+    EXPECT_LT(sumAA, sumPoint) << "radius " << radiusPx;
+  }
+}

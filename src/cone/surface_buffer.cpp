@@ -19,6 +19,9 @@ SurfaceBuffer::SurfaceBuffer(int resolution) {
   m_discHi.assign(m_n, 0);
   m_rowLo.assign(m_n, m_n);
   m_rowHi.assign(m_n, 0);
+  m_spanLo.assign(m_n, 0);
+  m_spanHi.assign(m_n, 0);
+  m_partials.reserve(4 * size_t(m_n));
   m_items.reserve(64);
   Cone unit;
   unit.spread = 1;
@@ -47,6 +50,7 @@ void SurfaceBuffer::reset(const Cone& cone) {
   std::fill(m_rowLo.begin(), m_rowLo.end(), m_n);
   std::fill(m_rowHi.begin(), m_rowHi.end(), 0);
   m_items.clear();
+  m_partials.clear();
 }
 
 int SurfaceBuffer::coveredPixels() const {
@@ -162,15 +166,112 @@ bool SurfaceBuffer::drawSphere(const Vec3& center, float radius, const SurfaceIt
       const double sq = std::sqrt(disc);
       // Stable roots of ww z^2 - 2 wm z + k = 0 (z = depth: w.z = 1).
       const double q = wm + std::copysign(sq, wm);
-      double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
-      if (z0 > z1) std::swap(z0, z1);
-      const double z = z0 >= m_view.zNear() ? z0 : z1;
+      double z;
+      if (k > 0 && q > 0) {
+        // Apex outside, sphere ahead: k/q is the nearer root; the farther one only when it is clipped.
+        z = k / q;
+        if (!(z >= m_view.zNear())) z = q / ww;
+      } else {
+        double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
+        if (z0 > z1) std::swap(z0, z1);
+        z = z0 >= m_view.zNear() ? z0 : z1;
+      }
       rowWon |= write(i, j, z, id);
     }
     if (rowWon) cover(j, i0, i1);
     won |= rowWon;
   }
   return finish(won);
+}
+
+bool SurfaceBuffer::drawLight(const Vec3& center, float radius, const SurfaceItem& item) {
+  if (!isFinite(center) || !(radius > 0) || !std::isfinite(radius)) return false;
+  const Vec3d m = m_view.toLocal(center);
+  const double r = radius;
+  if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
+  const double k = dot(m, m) - r * r;
+  const double s = 2 * m_view.spread();
+  const double alpha = s * m.x;
+  const double A = alpha * alpha - k * s * s;
+  // The outline is the ellipse disc(X, Y) = (w.m)^2 - k (w.w) = 0; only a bounded one (apex outside, A < 0) gets
+  // the ramp, anything else is drawn point-sampled.
+  if (!(k > 0) || !(A < 0) || m.z <= 0) return drawSphere(center, radius, item);
+  // Rows: the ellipse's span widened by 2 pixels, and the union with both neighbours' (the top and bottom rows of
+  // the outline lie in rows whose centre line misses the ellipse).
+  for (int j = 0; j < m_n; ++j) {
+    const double Y = m_view.pixelCenter(j);
+    const double beta = s * Y * m.y + m.z, gamma = s * s * Y * Y + 1;
+    const double B = 2 * alpha * beta, C = beta * beta - k * gamma;
+    const double D = B * B - 4 * A * C;
+    m_spanLo[j] = m_n;
+    m_spanHi[j] = 0;
+    if (D < 0) continue;
+    const double sq = std::sqrt(D);
+    int a0, a1;
+    spanOfInterval((-B + sq) / (2 * A), (-B - sq) / (2 * A), m_n, a0, a1);
+    m_spanLo[j] = a0 - 2;
+    m_spanHi[j] = a1 + 2;
+  }
+  const double mm = dot(m, m);
+  const double side = s / m_n;  // pixel side on the plane z = 1
+  // A unit-width ramp across a circle's edge covers pi (R^2 + 1/12) pixels instead of pi R^2 (R in pixels,
+  // whatever R): the ramp uses the radius sqrt(R^2 - 1/12) so that the area is right; a light below
+  // 1/sqrt(12) pixels gets the ramp of a point, its shares scaled by the area ratio 12 R^2.
+  const double centreAngle = side / std::pow(mm / (m.z * m.z), 0.75);  // pixel angle towards the centre
+  const double rPixels = std::asin(std::min(1.0, r / std::sqrt(mm))) / centreAngle;
+  const double capAngle = centreAngle * std::sqrt(std::max(0.0, rPixels * rPixels - 1.0 / 12));
+  const double shareScale = std::min(1.0, 12 * rPixels * rPixels);
+  const uint32_t id = push(item);
+  bool won = false, partial = false;
+  int prevLo = m_n, prevHi = 0;
+  for (int j = 0; j < m_n; ++j) {
+    int lo = std::min(prevLo, m_spanLo[j]), hi = std::max(prevHi, m_spanHi[j]);
+    if (j + 1 < m_n) {
+      lo = std::min(lo, m_spanLo[j + 1]);
+      hi = std::max(hi, m_spanHi[j + 1]);
+    }
+    prevLo = m_spanLo[j];
+    prevHi = m_spanHi[j];
+    lo = std::max(lo, m_discLo[j]);
+    hi = std::min(hi, m_discHi[j]);
+    if (lo >= hi) continue;
+    const double Y = m_view.pixelCenter(j);
+    const double beta = s * Y * m.y + m.z, gamma = s * s * Y * Y + 1;
+    bool rowWon = false;
+    for (int i = lo; i < hi; ++i) {
+      const double X = m_view.pixelCenter(i);
+      const double wm = alpha * X + beta, ww = s * s * X * X + gamma;
+      const double disc = wm * wm - k * ww;
+      // Signed angular distance of the pixel's direction inside the light's cap, in units of the pixel's
+      // angular size (the square root of its solid angle): exact for any cap size, where a linearisation of
+      // disc in the image overestimates sub-pixel lights up to twofold.
+      const double cross = std::sqrt(std::max(0.0, ww * mm - wm * wm));
+      const double inside = capAngle - std::atan2(cross, wm);
+      const double pixelAngle = side / std::pow(ww, 0.75);
+      const double share = std::clamp(0.5 + inside / pixelAngle, 0.0, 1.0) * shareScale;
+      if (share <= 0) continue;
+      double z;
+      if (disc >= 0) {
+        const double q = wm + std::copysign(std::sqrt(disc), wm);
+        double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
+        if (z0 > z1) std::swap(z0, z1);
+        z = z0 >= m_view.zNear() ? z0 : z1;
+      } else {
+        z = wm / ww;  // the ray's point nearest the centre
+      }
+      if (share >= 1) {
+        rowWon |= write(i, j, z, id);
+        continue;
+      }
+      const size_t p = size_t(j) * m_n + i;
+      if (!(z >= m_view.zNear() && z <= m_view.zFar()) || !(static_cast<float>(z) < m_depth[p])) continue;
+      m_partials.push_back({uint32_t(p), static_cast<float>(share), id});
+      partial = true;
+    }
+    if (rowWon) cover(j, lo, hi);
+    won |= rowWon;
+  }
+  return finish(won || partial);
 }
 
 bool SurfaceBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal, const SurfaceItem& item) {

@@ -54,6 +54,21 @@ class SurfaceBuffer {
   /// quadratic that lies in [zNear, zFar] (the far root when the near one is in front of the near plane, e.g.
   /// the apex inside the sphere). True when it won at least one pixel.
   bool drawSphere(const Vec3& center, float radius, const SurfaceItem& item);
+  /// Emitting sphere, drawn after every surface: pixels well inside its outline as drawSphere; pixels the outline
+  /// crosses keep what is behind and record the light's share of the pixel in partials(): the area fraction from a
+  /// linear ramp of the conic's signed distance (in pixels) across the pixel, as the reflection tracer's horizon
+  /// (point-sampling the outline errs by up to half a pixel all round: the main error of small lights). Such a
+  /// pixel's depth test uses the point of the pixel's ray nearest the centre when the ray misses. Falls back to
+  /// drawSphere when the apex is inside. True when it won or partly covered a pixel.
+  bool drawLight(const Vec3& center, float radius, const SurfaceItem& item);
+  /// A pixel the outline of a light crosses: index j N + i, the light's share in (0, 1) and its item.
+  struct Partial {
+    uint32_t pixel;
+    float share;
+    uint32_t item;
+  };
+  const std::vector<Partial>& partials() const { return m_partials; }
+
   /// Infinite plane (either normal orientation): depth s / (-n.w) per pixel. True when it won a pixel.
   bool drawPlane(const Vec3& point, const Vec3& unitNormal, const SurfaceItem& item);
 
@@ -98,6 +113,8 @@ class SurfaceBuffer {
   std::vector<float> m_depth;
   std::vector<uint32_t> m_ids;
   std::vector<SurfaceItem> m_items;
+  std::vector<Partial> m_partials;
+  std::vector<int> m_spanLo, m_spanHi;  ///< drawLight's per-row spans
   std::vector<int> m_discLo, m_discHi;
   std::vector<int> m_rowLo, m_rowHi;  ///< covered span per row
 };

@@ -244,7 +244,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   for (uint32_t k = 0; k < scene.lights.size(); ++k) {
     const Light& l = scene.lights[k];
     if (l.type != Light::Type::Sphere || !coneIntersectsSphere(g.cone, l.position, l.radius)) continue;
-    B.drawSphere(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
+    B.drawLight(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
   }
 
   // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
@@ -367,10 +367,32 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
           en.cj += w * j;
         }
       }
+      // Pixels a light's outline crosses: the light's share of the pixel's weight moves from what is behind.
+      for (const SurfaceBuffer::Partial& pa : B.partials()) {
+        const int i = int(pa.pixel % uint32_t(N)), j = int(pa.pixel / uint32_t(N));
+        if (i < i0 || i >= i1 || j < j0 || j >= j1 || i < L.aboveLo[j] || i >= L.aboveHi[j]) continue;
+        const double w = double(W[pa.pixel]) * pa.share;
+        L.lightWeight[L.itemObject[pa.item] - kLightItem] += w;
+        const uint32_t id = B.itemAt(i, j);
+        if (id == SurfaceBuffer::kBackground) {
+          backgroundWeight -= w;
+          continue;
+        }
+        const uint32_t obj = L.itemObject[id];
+        if (obj >= kLightItem) {
+          L.lightWeight[obj - kLightItem] -= w;
+          continue;
+        }
+        ReflectionConeScratch::Entry& en = L.entries[L.entryOf[obj]];
+        en.w -= w;
+        en.ci -= w * i;
+        en.cj -= w * j;
+      }
       // Representative pixel: the centroid's own pixel when it shows the object, else the nearest that does.
       for (size_t e = first; e < L.entries.size(); ++e) {
         ReflectionConeScratch::Entry& en = L.entries[e];
         L.entryOf[en.object] = -1;
+        if (!(en.w > 0)) continue;  // only light-outline pixels, all but given to the light: valid stays false
         const double fi = en.ci / en.w, fj = en.cj / en.w;
         int bi = std::clamp(int(std::lround(fi)), i0, i1 - 1), bj = std::clamp(int(std::lround(fj)), j0, j1 - 1);
         auto shows = [&](int i, int j) {

@@ -12,9 +12,9 @@ namespace ct {
 struct ConeReflectionOptions {
   int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: half the scene's cone_buffer)
   int cells = 4;                 ///< shading grid M x M over that buffer
-  int secondaryResolution = 16;  ///< buffer N of the second bounce's cones (path depth 1)
+  int secondaryResolution = 12;  ///< buffer N of the second bounce's cones (path depth 1)
   int secondaryCells = 2;        ///< their shading grid
-  int deepResolution = 16;       ///< buffer N of every cone from the third bounce on (path depth >= 2)
+  int deepResolution = 8;        ///< buffer N of every cone from the third bounce on (path depth >= 2)
   int deepCells = 1;             ///< their shading grid
   double lobeMass = 0.99;        ///< share of the Phong lobe the aperture holds, when below the cap
   double maxHalfAngle = 65.0 * kPiD / 180.0;  ///< aperture cap (radians): a perspective buffer cannot reach 90 deg
