@@ -147,3 +147,113 @@ TEST(SurfaceBuffer, LobeWeightsSumToTheMassInsideTheAperture) {
       EXPECT_EQ(w[0], 0.0f);  // corner: outside the disc
     }
 }
+
+// The per-distance layout gives every disc pixel the direct formula's weight (pixel solid angle times the lobe's
+// density, scaled to the exact mass), for even and odd N and the spreads and exponents secondary cones use.
+TEST(SurfaceBuffer, LobeLayoutMatchesThePerPixelFormula) {
+  for (int n : {8, 15, 16, 32})
+    for (double e : {2.5, 37.3, 800.0}) {
+      const double h = std::tan(std::min(std::acos(std::pow(0.01, 1.0 / (e + 1))), 65.0 * kPiD / 180.0));
+      PhongLobeLayout layout(n);
+      std::vector<float> w(size_t(n) * n, -1.0f);
+      const double mass = layout.fill(h, e, w.data());
+      Cone c;
+      c.spread = float(h);
+      const ConeView v(c, n);
+      std::vector<double> raw(size_t(n) * n, 0.0);
+      double sum = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          if (!v.inDisc(i, j)) continue;
+          // Direct: (2h/N)^2 / (1 + r2)^(3/2) (the pixel's solid angle at its centre) x (e+1)/(2 pi) cos^e.
+          const double x = v.pixelCenter(i), y = v.pixelCenter(j);
+          const double r2 = 4 * h * h * (x * x + y * y);
+          const double sa = std::pow(2 * h / n, 2) / std::pow(1 + r2, 1.5);
+          raw[size_t(j) * n + i] = sa * (e + 1) / (2 * kPiD) * std::pow(1 + r2, -0.5 * e);
+          sum += raw[size_t(j) * n + i];
+        }
+      EXPECT_NEAR(mass, -std::expm1(-0.5 * (e + 1) * std::log1p(h * h)), 1e-12);
+      for (int p = 0; p < n * n; ++p) {
+        const double expect = raw[p] * mass / sum;
+        EXPECT_NEAR(w[p], expect, 2e-6 * expect + 1e-12) << "N " << n << " e " << e << " pixel " << p;
+      }
+    }
+}
+
+// Every pixel that shows an item lies in its row's covered span (the reflection tracer visits only those spans and
+// gives the rest to the background); rows that show nothing have an empty span.
+TEST(SurfaceBuffer, CoveredSpansHoldEveryCoveredPixel) {
+  SurfaceBuffer b(32);
+  Cone cone;
+  cone.origin = {0, 0, 0};
+  cone.axis = {0, 0, -1};
+  cone.spread = 0.6f;
+  b.reset(cone);
+  b.drawSphere({0.4f, 0.3f, -4}, 0.5f, {SurfaceItem::Kind::Sphere, 0, 0});
+  b.drawTriangle({-1, -1.2f, -3}, {0.2f, -1.5f, -3.5f}, {-0.5f, -0.4f, -2.5f}, {SurfaceItem::Kind::Triangle, 1, 0});
+  int covered = 0, emptyRows = 0;
+  for (int j = 0; j < 32; ++j) {
+    emptyRows += b.coveredBegin(j) >= b.coveredEnd(j);
+    for (int i = 0; i < 32; ++i) {
+      if (b.itemAt(i, j) == SurfaceBuffer::kBackground) continue;
+      ++covered;
+      EXPECT_GE(i, b.coveredBegin(j)) << i << "," << j;
+      EXPECT_LT(i, b.coveredEnd(j)) << i << "," << j;
+    }
+  }
+  EXPECT_GT(covered, 50);
+  EXPECT_GT(emptyRows, 2);
+  b.reset(cone);
+  for (int j = 0; j < 32; ++j) EXPECT_GE(b.coveredBegin(j), b.coveredEnd(j));
+}
+
+// A light's outline gets area shares: the covered solid angle (full pixels plus the partial shares) matches the
+// cap's 2 pi (1 - cos a) for lights from 0.6 to 4 pixels in radius at any sub-pixel position, where point sampling
+// the outline errs by up to a pixel ring. Tolerances (the ramp is exact on average, not per position: a cap of a
+// pixel or two is no straight edge across each pixel): 12 % at 0.6 px, 5 % at 1.3, 2 % at 2, 1 % at 4 (measured
+// means 3.8, 1.4, 0.7, 0.12 %; point sampling 19, 12, 6, 1.3 %, checked to be worse on average).
+TEST(SurfaceBuffer, LightOutlineSharesMatchTheCapSolidAngle) {
+  const int n = 32;
+  Cone cone;
+  cone.origin = {0, 0, 0};
+  cone.axis = {0, 0, -1};
+  cone.spread = 0.5f;
+  SurfaceBuffer b(n);
+  const double pixelAngle = 2 * 0.5 / n;  // near the axis
+  for (double radiusPx : {0.6, 1.3, 2.0, 4.0}) {
+    double sumAA = 0, sumPoint = 0;
+    int cases = 0;
+    for (int s = 0; s < 9; ++s) {
+      const float d = 10;
+      const float ox = float((s % 3) * 0.37 * pixelAngle * d), oy = float((s / 3) * 0.29 * pixelAngle * d);
+      const Vec3 c{0.1f + ox, -0.05f + oy, -d};
+      const float r = float(radiusPx * pixelAngle * length(c));
+      const double cap = 2 * kPiD * (1 - std::sqrt(1 - double(r) * r / dot(c, c)));
+      double aa = 0, point = 0;
+      b.reset(cone);
+      b.drawLight(c, r, {SurfaceItem::Kind::Light, 0, 0});
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          if (b.itemAt(i, j) != SurfaceBuffer::kBackground) aa += b.view().pixelSolidAngle(i, j);
+      for (const SurfaceBuffer::Partial& p : b.partials()) {
+        EXPECT_GT(p.share, 0.0f);
+        EXPECT_LT(p.share, 1.0f);
+        EXPECT_EQ(b.itemAt(int(p.pixel % n), int(p.pixel / n)), SurfaceBuffer::kBackground);
+        aa += p.share * b.view().pixelSolidAngle(int(p.pixel % n), int(p.pixel / n));
+      }
+      b.reset(cone);
+      b.drawSphere(c, r, {SurfaceItem::Kind::Light, 0, 0});
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          if (b.itemAt(i, j) != SurfaceBuffer::kBackground) point += b.view().pixelSolidAngle(i, j);
+      const double tol = radiusPx < 1 ? 0.12 : radiusPx < 2 ? 0.05 : radiusPx < 4 ? 0.02 : 0.01;
+      EXPECT_NEAR(aa / cap, 1.0, tol) << "radius " << radiusPx << " px, case " << s;
+      sumAA += std::fabs(aa / cap - 1);
+      sumPoint += std::fabs(point / cap - 1);
+      ++cases;
+    }
+    std::printf("light of %.1f px: mean |rel error| area shares %.4f, point sampled %.4f\n", radiusPx,
+                sumAA / cases, sumPoint / cases);
+    EXPECT_LT(sumAA, sumPoint) << "radius " << radiusPx;
+  }
+}

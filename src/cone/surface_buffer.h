@@ -4,6 +4,7 @@
 // buffer (cone_buffer.h) plus a depth test.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -53,11 +54,28 @@ class SurfaceBuffer {
   /// quadratic that lies in [zNear, zFar] (the far root when the near one is in front of the near plane, e.g.
   /// the apex inside the sphere). True when it won at least one pixel.
   bool drawSphere(const Vec3& center, float radius, const SurfaceItem& item);
+  /// Emitting sphere, drawn after every surface: pixels well inside its outline as drawSphere; pixels the outline
+  /// crosses keep what is behind and record the light's share of the pixel in partials(): the area fraction from a
+  /// linear ramp of the conic's signed distance (in pixels) across the pixel, as the reflection tracer's horizon
+  /// (point-sampling the outline errs by up to half a pixel all round: the main error of small lights). Such a
+  /// pixel's depth test uses the point of the pixel's ray nearest the centre when the ray misses. Falls back to
+  /// drawSphere when the apex is inside. True when it won or partly covered a pixel.
+  bool drawLight(const Vec3& center, float radius, const SurfaceItem& item);
+  /// A pixel the outline of a light crosses: index j N + i, the light's share in (0, 1) and its item.
+  struct Partial {
+    uint32_t pixel;
+    float share;
+    uint32_t item;
+  };
+  const std::vector<Partial>& partials() const { return m_partials; }
+
   /// Infinite plane (either normal orientation): depth s / (-n.w) per pixel. True when it won a pixel.
   bool drawPlane(const Vec3& point, const Vec3& unitNormal, const SurfaceItem& item);
 
   /// Item index seen by pixel (i, j) (kBackground for none) and its depth (+inf for the background).
   uint32_t itemAt(int i, int j) const { return m_ids[size_t(j) * m_n + i]; }
+  /// The item indices of row j (N entries).
+  const uint32_t* itemRow(int j) const { return m_ids.data() + size_t(j) * m_n; }
   float depthAt(int i, int j) const { return m_depth[size_t(j) * m_n + i]; }
   const SurfaceItem& item(uint32_t id) const { return m_items[id]; }
   size_t itemCount() const { return m_items.size(); }
@@ -65,6 +83,10 @@ class SurfaceBuffer {
   int discBegin(int j) const { return m_discLo[j]; }
   int discEnd(int j) const { return m_discHi[j]; }
   int discPixels() const { return m_discPixels; }
+  /// A span of row j holding every pixel of the row that shows an item: [coveredBegin(j), coveredEnd(j)), empty
+  /// (begin >= end) when the row shows only the background; it may include background pixels.
+  int coveredBegin(int j) const { return m_rowLo[j]; }
+  int coveredEnd(int j) const { return m_rowHi[j]; }
   const ConeView& view() const { return m_view; }
   /// World position of what pixel (i, j) sees (apex + depth * (2hX, 2hY, 1) in cone-local coordinates).
   Vec3 pointAt(int i, int j) const {
@@ -78,6 +100,11 @@ class SurfaceBuffer {
   bool write(int i, int j, double z, uint32_t id);
   uint32_t push(const SurfaceItem& item);
   bool finish(bool won);
+  /// Row j's span [i0, i1) had a winning write: widen its covered span.
+  void cover(int j, int i0, int i1) {
+    m_rowLo[j] = std::min(m_rowLo[j], i0);
+    m_rowHi[j] = std::max(m_rowHi[j], i1);
+  }
 
   int m_n = 0, m_discPixels = 0;
   ConeView m_view;
@@ -86,7 +113,29 @@ class SurfaceBuffer {
   std::vector<float> m_depth;
   std::vector<uint32_t> m_ids;
   std::vector<SurfaceItem> m_items;
+  std::vector<Partial> m_partials;
+  std::vector<int> m_spanLo, m_spanHi;  ///< drawLight's per-row spans
   std::vector<int> m_discLo, m_discHi;
+  std::vector<int> m_rowLo, m_rowHi;  ///< covered span per row
+};
+
+/// The disc pixels of an N x N view grouped by their distance to the centre, on which alone a rotationally
+/// symmetric lobe's weight depends: a table costs one exp per distinct distance (N = 16: 30 instead of 200 pow
+/// calls). Built once per resolution and thread (fill() uses a working array); fill() allocates nothing.
+class PhongLobeLayout {
+ public:
+  /// N in [4, 256] (clamped as SurfaceBuffer does).
+  explicit PhongLobeLayout(int resolution);
+  int resolution() const { return m_n; }
+  /// phongLobeWeights(resolution(), spread, exponent, out), the same weights up to float rounding.
+  double fill(double spread, double exponent, float* out);
+
+ private:
+  int m_n = 0;
+  std::vector<uint32_t> m_r2;       ///< per class: a^2 + b^2, (a, b) the pixel centre in half pixels from the centre
+  std::vector<uint32_t> m_count;    ///< per class: its pixels
+  std::vector<int32_t> m_classOf;   ///< per pixel (row-major): its class, -1 outside the disc
+  std::vector<double> m_w;          ///< per class weight (fill's working array)
 };
 
 /// Phong-lobe weights of the disc pixels of an N x N view of spread h about the lobe axis (= the cone axis):

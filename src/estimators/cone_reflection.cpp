@@ -19,6 +19,15 @@ Vec3 toF(const Vec3d& v) { return {float(v.x), float(v.y), float(v.z)}; }
 constexpr uint64_t kBranchRegion = uint64_t(1) << 40;
 constexpr uint64_t kBranchTail = uint64_t(2) << 40;
 
+/// Row prefix sums of an N x N table: out[j (N+1) + i] = sum of w[j N + k] for k < i.
+void rowPrefixSums(const float* w, int n, double* out) {
+  for (int j = 0; j < n; ++j) {
+    double* row = out + size_t(j) * (n + 1);
+    row[0] = 0;
+    for (int i = 0; i < n; ++i) row[i + 1] = row[i] + w[size_t(j) * n + i];
+  }
+}
+
 }  // namespace
 
 double phongHalfAngle(double exponent, double mass) {
@@ -66,8 +75,11 @@ SecondaryCone makeSecondaryCone(const GlossyRegion& region, double exponent, con
 
 ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
     : buffer(resolution),
-      weights(size_t(buffer.resolution()) * buffer.resolution()),
-      lobe(weights.size()),
+      lobe(size_t(buffer.resolution()) * buffer.resolution()),
+      lobePrefix(size_t(buffer.resolution() + 1) * buffer.resolution()),
+      lobeLayout(buffer.resolution()),
+      aboveLo(buffer.resolution()),
+      aboveHi(buffer.resolution()),
       entryOf(objects, -1),
       regionOf(objects, -1) {
   entries.reserve(256);
@@ -80,6 +92,7 @@ ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
 struct ConeReflectionEstimator::Gather {
   Cone cone;
   const float* lobe = nullptr;  ///< N x N lobe weights of the cone (sum = mass)
+  const double* prefix = nullptr;  ///< their row prefix sums (rowPrefixSums)
   double mass = 1;              ///< sum of the lobe weights
   Vec3 normal;                  ///< unit geometric normal of the reflecting surface (facing the viewer)
   int cells = 4;
@@ -94,8 +107,6 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
   m_objects = scene.spheres.size() + scene.meshes.size() + scene.planes.size();
   // §5 The buffer weights depend only on (e, aperture, N): one table per glossy material, computed once.
   m_tables.resize(scene.materials.size());
-  const int np = std::clamp(options.resolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
-  const int ns = std::clamp(options.secondaryResolution, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
   for (size_t m = 0; m < scene.materials.size(); ++m) {
     const Material& mat = scene.materials[m];
     if (!mat.isGlossy()) continue;
@@ -103,11 +114,25 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
     const double e = *mat.exponent;
     const double a = std::min(phongHalfAngle(e, options.lobeMass), options.maxHalfAngle);
     t.spread = std::tan(a);
-    t.primary.resize(size_t(np) * np);
-    t.secondary.resize(size_t(ns) * ns);
-    t.mass = phongLobeWeights(np, t.spread, e, t.primary.data());
-    phongLobeWeights(ns, t.spread, e, t.secondary.data());
+    for (int d = 0; d < 3; ++d) {
+      const int n = resolutionAt(d);
+      t.lobe[d].resize(size_t(n) * n);
+      t.prefix[d].resize(size_t(n + 1) * n);
+      t.mass = phongLobeWeights(n, t.spread, e, t.lobe[d].data());
+      rowPrefixSums(t.lobe[d].data(), n, t.prefix[d].data());
+    }
   }
+}
+
+int ConeReflectionEstimator::resolutionAt(int depth) const {
+  const int d = depthClass(depth);
+  const int n = d == 0 ? m_options.resolution : d == 1 ? m_options.secondaryResolution : m_options.deepResolution;
+  return std::clamp(n, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution);
+}
+
+int ConeReflectionEstimator::cellsAt(int depth) const {
+  const int d = depthClass(depth);
+  return d == 0 ? m_options.cells : d == 1 ? m_options.secondaryCells : m_options.deepCells;
 }
 
 uint32_t ConeReflectionEstimator::objectOf(const SurfaceItem& item) const {
@@ -124,9 +149,8 @@ uint32_t ConeReflectionEstimator::objectOf(const SurfaceItem& item) const {
 ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, int depth) const {
   if (scratch.reflectionLevels.size() <= size_t(depth)) scratch.reflectionLevels.resize(depth + 1);
   auto& l = scratch.reflectionLevels[depth];
-  const int n = depth == 0 ? m_options.resolution : m_options.secondaryResolution;
-  if (!l || l->buffer.resolution() != std::clamp(n, SurfaceBuffer::kMinResolution, SurfaceBuffer::kMaxResolution) ||
-      l->entryOf.size() != m_objects)
+  const int n = resolutionAt(depth);
+  if (!l || l->buffer.resolution() != n || l->entryOf.size() != m_objects)
     l = std::make_unique<ReflectionConeScratch>(n, m_objects);
   return *l;
 }
@@ -211,7 +235,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       if (g.exclude == int64_t(nSpheres + p.geomIndex)) return;
       B.drawTriangle(p.v0, p.v1, p.v2, {SurfaceItem::Kind::Triangle, p.geomIndex, p.primIndex});
     } else {
-      if (g.exclude == int64_t(p.geomIndex)) return;
+      // §3.1 the exact cone-sphere test first: spheres whose box merely touched the cone cost a buffer pass.
+      if (g.exclude == int64_t(p.geomIndex) || !coneIntersectsSphere(g.cone, p.v0, p.v1.x)) return;
       B.drawSphere(p.v0, p.v1.x, {SurfaceItem::Kind::Sphere, p.geomIndex, 0});
     }
     ++scratch.counters.conePrimitives;
@@ -219,63 +244,116 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   for (uint32_t k = 0; k < scene.lights.size(); ++k) {
     const Light& l = scene.lights[k];
     if (l.type != Light::Type::Sphere || !coneIntersectsSphere(g.cone, l.position, l.radius)) continue;
-    B.drawSphere(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
+    B.drawLight(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
   }
 
   // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
-  // n.w for w = (2hX, 2hY, 1) is affine in X along a row.
+  // n.w for w = (2hX, 2hY, 1) is affine in the image, gv = nl.x 2h X + nl.y 2h Y + nl.z, so per row the pixels
+  // above the horizon (gv > 0) are one span [aboveLo, aboveHi) of the disc's.
   const ConeView& view = B.view();
   const Vec3d nl = view.dirToLocal(g.normal);
-  // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
-  // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
-  // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from a
-  // linear ramp of the line's signed distance across the pixel: the mass is right, the content is the centres'.
   const double twoH = 2 * view.spread();
   const double gx = nl.x * twoH / N, gy = nl.y * twoH / N;
   const double halfWidth = 0.5 * (std::fabs(gx) + std::fabs(gy));
-  double above = 0, covered = 0;
+  // Disc pixel centres have |(X, Y)| <= 1/2, so gv >= nl.z - h |nl.xy| there: when that clears the ramp's
+  // half-width every disc pixel is wholly above the horizon and the lobe table is the weight table as it is.
+  const bool crosses = nl.z - 0.5 * twoH * std::hypot(nl.x, nl.y) - halfWidth <= 0;
+  // The horizon is a line of the image; point-sampling it at pixel centres errs by up to half a pixel row of
+  // lobe mass (5 % at N = 32 for grazing views). So the above-horizon weights are scaled by
+  // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from a
+  // linear ramp of the line's signed distance across the pixel: the mass is right, the content the centres'.
+  // Only pixels within the ramp's half-width of the line differ between the two sums.
+  double aboveTotal = 0, covered = 0;
   for (int j = 0; j < N; ++j) {
-    const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
-    for (int i = B.discBegin(j); i < B.discEnd(j); ++i) {
-      const size_t p = size_t(j) * N + i;
-      const double gv = nl.x * twoH * view.pixelCenter(i) + row;
-      const float w = gv > 0 ? g.lobe[p] : 0.0f;
-      L.weights[p] = w;
-      above += w;
-      covered += halfWidth > 0 ? g.lobe[p] * std::clamp(0.5 + 0.5 * gv / halfWidth, 0.0, 1.0) : w;
+    int lo = B.discBegin(j), hi = B.discEnd(j);
+    const double* prefix = g.prefix + size_t(j) * (N + 1);
+    if (crosses && lo < hi) {
+      const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
+      auto gvAt = [&](int i) { return nl.x * twoH * view.pixelCenter(i) + row; };
+      int bandLo = lo, bandHi = hi;
+      if (nl.x != 0) {
+        // gv = 0 at pixel index iStar; monotone in i: find the span exactly with the per-pixel expression.
+        const double iStar = (-row / (nl.x * twoH) + 0.5) * N - 0.5;
+        const double c = std::fmin(std::fmax(iStar, lo - 1.0), hi + 1.0);
+        if (nl.x > 0) {
+          int a = std::clamp(int(std::ceil(c)), lo, hi);
+          while (a > lo && gvAt(a - 1) > 0) --a;
+          while (a < hi && !(gvAt(a) > 0)) ++a;
+          lo = a;
+        } else {
+          int e = std::clamp(int(std::floor(c)) + 1, lo, hi);
+          while (e < hi && gvAt(e) > 0) ++e;
+          while (e > lo && !(gvAt(e - 1) > 0)) --e;
+          hi = e;
+        }
+        const double reach = halfWidth / std::fabs(gx) + 1;
+        bandLo = std::max(bandLo, int(std::fmax(std::floor(iStar - reach), bandLo - 1.0)));
+        bandHi = std::min(bandHi, int(std::fmin(std::ceil(iStar + reach), bandHi + 1.0)));
+      } else if (!(row > 0)) {
+        hi = lo;
+      }
+      if (halfWidth > 0)
+        for (int i = bandLo; i < bandHi; ++i) {
+          const double gv = gvAt(i);
+          if (std::fabs(gv) >= halfWidth) continue;
+          covered += g.lobe[size_t(j) * N + i] * (0.5 + 0.5 * gv / halfWidth - (gv > 0 ? 1.0 : 0.0));
+        }
     }
+    L.aboveLo[j] = lo;
+    L.aboveHi[j] = hi;
+    if (lo < hi) aboveTotal += prefix[hi] - prefix[lo];
   }
-  if (above > 0 && covered != above) {
-    const float scale = float(covered / above);
-    for (int j = 0; j < N; ++j)
-      for (int i = B.discBegin(j); i < B.discEnd(j); ++i) L.weights[size_t(j) * N + i] *= scale;
+  covered += aboveTotal;
+  const double scale = aboveTotal > 0 ? covered / aboveTotal : 1.0;
+
+  // What each drawn item is: its object index, or kLightItem + light index.
+  constexpr uint32_t kLightItem = 0x80000000u;
+  L.itemObject.resize(B.itemCount());
+  for (uint32_t id = 0; id < B.itemCount(); ++id) {
+    const SurfaceItem& it = B.item(id);
+    L.itemObject[id] = it.kind == SurfaceItem::Kind::Light ? kLightItem + it.geom : objectOf(it);
   }
+  L.lightWeight.assign(scene.lights.size(), 0.0);
+  // The background takes what the visited pixels do not: the pass below visits only covered spans.
+  double backgroundWeight = aboveTotal;
 
   // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,
   // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
+  // Weights are summed unscaled; `scale` multiplies the result (every term is linear in them).
   Color sum;
   L.entries.clear();
+  const float* W = g.lobe;
   const int M = std::clamp(g.cells, 1, N);
   for (int cj = 0; cj < M; ++cj) {
     const int j0 = cj * N / M, j1 = (cj + 1) * N / M;
     for (int ci = 0; ci < M; ++ci) {
       const int i0 = ci * N / M, i1 = (ci + 1) * N / M;
       const size_t first = L.entries.size();
-      for (int j = j0; j < j1; ++j)
-        for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
-          const float w = L.weights[size_t(j) * N + i];
-          if (w <= 0) continue;
-          const uint32_t id = B.itemAt(i, j);
+      for (int j = j0; j < j1; ++j) {
+        const int lo = std::max({i0, L.aboveLo[j], B.coveredBegin(j)});
+        const int hi = std::min({i1, L.aboveHi[j], B.coveredEnd(j)});
+        // Runs of one item: summed in registers, one entry update per run.
+        const uint32_t* ids = B.itemRow(j);
+        const float* wRow = W + size_t(j) * N;
+        for (int i = lo; i < hi;) {
+          const uint32_t id = ids[i];
+          int k = i + 1;
+          while (k < hi && ids[k] == id) ++k;
           if (id == SurfaceBuffer::kBackground) {
-            sum += scene.background * w;
+            i = k;
             continue;
           }
-          const SurfaceItem& it = B.item(id);
-          if (it.kind == SurfaceItem::Kind::Light) {
-            sum += scene.lights[it.geom].power * w;
+          double w = 0, wi = 0;
+          for (; i < k; ++i) {
+            w += wRow[i];
+            wi += double(wRow[i]) * i;
+          }
+          backgroundWeight -= w;
+          const uint32_t obj = L.itemObject[id];
+          if (obj >= kLightItem) {
+            L.lightWeight[obj - kLightItem] += w;
             continue;
           }
-          const uint32_t obj = objectOf(it);
           int& e = L.entryOf[obj];
           if (e < 0) {
             e = int(L.entries.size());
@@ -285,19 +363,42 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
           }
           ReflectionConeScratch::Entry& en = L.entries[e];
           en.w += w;
-          en.ci += w * i;
+          en.ci += wi;
           en.cj += w * j;
         }
+      }
+      // Pixels a light's outline crosses: the light's share of the pixel's weight moves from what is behind.
+      for (const SurfaceBuffer::Partial& pa : B.partials()) {
+        const int i = int(pa.pixel % uint32_t(N)), j = int(pa.pixel / uint32_t(N));
+        if (i < i0 || i >= i1 || j < j0 || j >= j1 || i < L.aboveLo[j] || i >= L.aboveHi[j]) continue;
+        const double w = double(W[pa.pixel]) * pa.share;
+        L.lightWeight[L.itemObject[pa.item] - kLightItem] += w;
+        const uint32_t id = B.itemAt(i, j);
+        if (id == SurfaceBuffer::kBackground) {
+          backgroundWeight -= w;
+          continue;
+        }
+        const uint32_t obj = L.itemObject[id];
+        if (obj >= kLightItem) {
+          L.lightWeight[obj - kLightItem] -= w;
+          continue;
+        }
+        ReflectionConeScratch::Entry& en = L.entries[L.entryOf[obj]];
+        en.w -= w;
+        en.ci -= w * i;
+        en.cj -= w * j;
+      }
       // Representative pixel: the centroid's own pixel when it shows the object, else the nearest that does.
       for (size_t e = first; e < L.entries.size(); ++e) {
         ReflectionConeScratch::Entry& en = L.entries[e];
         L.entryOf[en.object] = -1;
+        if (!(en.w > 0)) continue;  // only light-outline pixels, all but given to the light: valid stays false
         const double fi = en.ci / en.w, fj = en.cj / en.w;
         int bi = std::clamp(int(std::lround(fi)), i0, i1 - 1), bj = std::clamp(int(std::lround(fj)), j0, j1 - 1);
         auto shows = [&](int i, int j) {
           const uint32_t id = B.itemAt(i, j);
-          return L.weights[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground &&
-                 B.item(id).kind != SurfaceItem::Kind::Light && objectOf(B.item(id)) == en.object;
+          return i >= L.aboveLo[j] && i < L.aboveHi[j] && W[size_t(j) * N + i] > 0 &&
+                 id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object;
         };
         if (!shows(bi, bj)) {
           double best = INFINITY;
@@ -317,6 +418,10 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       }
     }
   }
+
+  sum += scene.background * float(std::max(0.0, backgroundWeight));
+  for (uint32_t k = 0; k < scene.lights.size(); ++k)
+    if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
 
   // §5.1 Glossy surfaces seen: one secondary cone per object over the whole buffer (from its shade points'
   // mirror directions and positions), evaluated before shading so that its result is the specular term of every
@@ -347,14 +452,16 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       Gather cg;
       cg.cone = sc.cone;
       cg.normal = sc.normal;
-      cg.cells = m_options.secondaryCells;
+      cg.cells = cellsAt(path.depth + 1);
       // A convex reflector (sphere, plane) never sees itself; a mesh might, but its own surface around the start
       // disc would block the cone, so it is excluded too (limitation: a concave mesh loses its own
       // inter-reflection from the second bounce on).
       cg.exclude = obj;
       cg.renormalize = true;
-      cg.mass = phongLobeWeights(child.buffer.resolution(), cg.cone.spread, sc.exponent, child.lobe.data());
+      cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
+      rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
       cg.lobe = child.lobe.data();
+      cg.prefix = child.lobePrefix.data();
       const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
       L.regionIncoming.push_back(c);
       if (debug)
@@ -385,11 +492,15 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
   if (debug) {
     debug->buffer = &B;
-    debug->weights.assign(L.weights.begin(), L.weights.end());
+    debug->weights.assign(size_t(N) * N, 0.0f);
+    for (int j = 0; j < N; ++j)
+      for (int i = L.aboveLo[j]; i < L.aboveHi[j]; ++i)
+        debug->weights[size_t(j) * N + i] = float(W[size_t(j) * N + i] * scale);
     debug->cone = g.cone;
     debug->apertureMass = g.mass;
     debug->cells = M;
   }
+  sum = sum * float(scale);
   return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
 }
 
@@ -408,10 +519,11 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   g.cone.spread = static_cast<float>(t.spread);
   g.cone.tMin = 0.25f * spawnOffset(sp.p);  // the receiver's own surface (an offset away) stays in front
   g.cone.tMax = INFINITY;
-  g.lobe = first ? t.primary.data() : t.secondary.data();
+  g.lobe = t.lobe[depthClass(path.depth)].data();
+  g.prefix = t.prefix[depthClass(path.depth)].data();
   g.mass = t.mass;
   g.normal = sp.ng;
-  g.cells = first ? m_options.cells : m_options.secondaryCells;
+  g.cells = cellsAt(path.depth);
   // Tail rays only where the cap truncated the aperture (low exponents: a real share of the lobe is outside);
   // elsewhere the missing 1 - lobeMass is renormalised away (see the header).
   const bool capped = 1 - t.mass > 1.5 * (1 - m_options.lobeMass);

@@ -12,8 +12,10 @@ namespace ct {
 struct ConeReflectionOptions {
   int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: half the scene's cone_buffer)
   int cells = 4;                 ///< shading grid M x M over that buffer
-  int secondaryResolution = 16;  ///< buffer N of every deeper cone
-  int secondaryCells = 2;        ///< shading grid of every deeper cone
+  int secondaryResolution = 12;  ///< buffer N of the second bounce's cones (path depth 1)
+  int secondaryCells = 2;        ///< their shading grid
+  int deepResolution = 8;        ///< buffer N of every cone from the third bounce on (path depth >= 2)
+  int deepCells = 1;             ///< their shading grid
   double lobeMass = 0.99;        ///< share of the Phong lobe the aperture holds, when below the cap
   double maxHalfAngle = 65.0 * kPiD / 180.0;  ///< aperture cap (radians): a perspective buffer cannot reach 90 deg
   /// First bounce with a capped aperture (the cap, not lobeMass, limits it): stratified rays over the lobe outside
@@ -56,8 +58,12 @@ double phongHalfAngle(double exponent, double mass);
 struct ReflectionConeScratch {
   explicit ReflectionConeScratch(int resolution, size_t objects);
   SurfaceBuffer buffer;
-  std::vector<float> weights;   ///< effective weight per pixel (lobe, 0 below the surface)
   std::vector<float> lobe;      ///< lobe table of a secondary cone
+  std::vector<double> lobePrefix;  ///< its row prefix sums
+  PhongLobeLayout lobeLayout;   ///< fills `lobe`
+  std::vector<int> aboveLo, aboveHi;  ///< per row: the disc's pixels above the reflecting surface
+  std::vector<uint32_t> itemObject;  ///< buffer item -> object index (lights: 0x80000000 + light index)
+  std::vector<double> lightWeight;   ///< per light: the weight of its pixels
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
   std::vector<int> regionOf;    ///< object -> glossy region (-1)
   /// One surface in one shading cell: the sum of its pixels' weights, their weighted centroid (pixel units) and
@@ -118,7 +124,9 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
  private:
   struct Table {
     double spread = 0, mass = 0;
-    std::vector<float> primary, secondary;  ///< N x N lobe weights at both resolutions
+    /// N x N lobe weights and their row prefix sums at the resolution of each depth class (0, 1, >= 2).
+    std::vector<float> lobe[3];
+    std::vector<double> prefix[3];
   };
   struct Gather;
   Color incomingImpl(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
@@ -126,6 +134,10 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   Color gather(const Gather& g, const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
                Debug* debug) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
+  /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
+  static int depthClass(int depth) { return std::min(depth, 2); }
+  int resolutionAt(int depth) const;
+  int cellsAt(int depth) const;
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
 
   SceneAccess m_access;
