@@ -195,13 +195,7 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
       hit.prim = rh.hit.primID;
       hit.p = a + (b - a) * u + (c - a) * v;
       hit.ng = normalize(cross(b - a, c - a));
-      if (!mesh.normals.empty()) {
-        const Vec3 ns = mesh.normals[tri[0]] * (1 - u - v) + mesh.normals[tri[1]] * u + mesh.normals[tri[2]] * v;
-        const float len = length(ns);
-        hit.ns = len > 0 ? ns / len : hit.ng;
-      } else {
-        hit.ns = hit.ng;
-      }
+      hit.ns = mesh.shadingNormal(rh.hit.primID, u, v, hit.ng);
       hit.material = mesh.material;
     }
   }

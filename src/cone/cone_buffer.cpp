@@ -377,6 +377,22 @@ const std::array<double, ConeBuffer::kTerms>& ConeBuffer::weightCoefficients() c
   return m_coef;
 }
 
+/// Calls f(i0, i1) for every run [i0, i1) of set bits of a coverage row of `words` 64-bit words (runs do not
+/// continue across words: a run that crosses a word boundary arrives in two pieces).
+template <class F>
+[[gnu::always_inline]] inline void forEachRun(const uint64_t* row, int words, F&& f) {
+  for (int w = 0; w < words; ++w) {
+    uint64_t x = row[w];
+    while (x) {
+      const int lo = std::countr_zero(x);
+      const uint64_t y = ~(x >> lo);
+      const int len = y == 0 ? 64 - lo : std::countr_zero(y);
+      f(w * 64 + lo, w * 64 + lo + len);
+      x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
+    }
+  }
+}
+
 /// S[k] += sum_m binom(k, m) Y'^(2(k - m)) q[m]: one row's S_k from its column sums q[m] of X'^(2m).
 [[gnu::always_inline]] inline void expandRow(double y2, const std::array<double, 6>& q, std::array<double, 6>& S) {
   std::array<double, 6> yp;
@@ -418,19 +434,12 @@ __attribute__((optimize("no-tree-vectorize"))) double ConeBuffer::blockedFractio
     const uint64_t* row = &m_bits[size_t(j) * m_words];
     std::array<double, kTerms> q{};
     bool any = false;
-    for (int w = 0; w < m_words; ++w) {
-      uint64_t x = row[w];
-      while (x) {
-        const int lo = std::countr_zero(x);
-        const uint64_t y = ~(x >> lo);
-        const int len = y == 0 ? 64 - lo : std::countr_zero(y);
-        const double* p0 = &m_prefix[size_t(w * 64 + lo) * kTerms];
-        const double* p1 = &m_prefix[size_t(w * 64 + lo + len) * kTerms];
-        for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
-        x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
-        any = true;
-      }
-    }
+    forEachRun(row, m_words, [&](int i0, int i1) {
+      const double* p0 = &m_prefix[size_t(i0) * kTerms];
+      const double* p1 = &m_prefix[size_t(i1) * kTerms];
+      for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
+      any = true;
+    });
     if (any) expandRow(m_rowY2[j], q, S);
   }
   double num = 0, den = 0;
@@ -462,19 +471,12 @@ double ConeBuffer::blockedFractionReference() const {
     const uint64_t* row = &m_bits[size_t(j) * m_words];
     std::array<double, kTerms> q{};
     bool any = false;
-    for (int w = 0; w < m_words; ++w) {
-      uint64_t x = row[w];
-      while (x) {
-        const int lo = std::countr_zero(x);
-        const uint64_t y = ~(x >> lo);
-        const int len = y == 0 ? 64 - lo : std::countr_zero(y);
-        const double* p0 = &m_prefix[size_t(w * 64 + lo) * kTerms];
-        const double* p1 = &m_prefix[size_t(w * 64 + lo + len) * kTerms];
-        for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
-        x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
-        any = true;
-      }
-    }
+    forEachRun(row, m_words, [&](int i0, int i1) {
+      const double* p0 = &m_prefix[size_t(i0) * kTerms];
+      const double* p1 = &m_prefix[size_t(i1) * kTerms];
+      for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
+      any = true;
+    });
     if (!any) continue;
     std::array<double, kTerms> yp;
     yp[0] = 1;
@@ -544,21 +546,14 @@ double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
     const uint64_t* row = &m_bits[size_t(j) * m_words];
     std::array<double, kTerms> qe{}, qo{};
     bool any = false;
-    for (int w = 0; w < m_words; ++w) {
-      uint64_t x = row[w];
-      while (x) {
-        const int lo = std::countr_zero(x);
-        const uint64_t inv = ~(x >> lo);
-        const int len = inv == 0 ? 64 - lo : std::countr_zero(inv);
-        const size_t i0 = size_t(w * 64 + lo) * kTerms, i1 = size_t(w * 64 + lo + len) * kTerms;
-        for (int m = 0; m < kTerms; ++m) {
-          qe[m] += m_prefix[i1 + m] - m_prefix[i0 + m];
-          qo[m] += m_prefixOdd[i1 + m] - m_prefixOdd[i0 + m];
-        }
-        x = lo + len >= 64 ? 0 : x & (~uint64_t(0) << (lo + len));
-        any = true;
+    forEachRun(row, m_words, [&](int i0, int i1) {
+      const size_t k0 = size_t(i0) * kTerms, k1 = size_t(i1) * kTerms;
+      for (int m = 0; m < kTerms; ++m) {
+        qe[m] += m_prefix[k1 + m] - m_prefix[k0 + m];
+        qo[m] += m_prefixOdd[k1 + m] - m_prefixOdd[k0 + m];
       }
-    }
+      any = true;
+    });
     if (!any) continue;
     std::array<double, kTerms> Se{}, So{};
     expandRow(m_rowY2[j], qe, Se);

@@ -198,13 +198,7 @@ bool ConeReflectionEstimator::pixelHit(const SurfaceBuffer& b, int i, int j, Sur
       u = std::clamp(u, 0.0f, 1.0f);
       v = std::clamp(v, 0.0f, 1.0f - u);
       hit.p = a + e1 * u + e2 * v;
-      if (!mesh.normals.empty()) {
-        const Vec3 ns = mesh.normals[tri[0]] * (1 - u - v) + mesh.normals[tri[1]] * u + mesh.normals[tri[2]] * v;
-        const float len = length(ns);
-        hit.ns = len > 0 ? ns / len : hit.ng;
-      } else {
-        hit.ns = hit.ng;
-      }
+      hit.ns = mesh.shadingNormal(it.prim, u, v, hit.ng);
       hit.material = mesh.material;
       return true;
     }

@@ -88,6 +88,16 @@ struct Mesh {
   uint32_t material = 0;
   int objectIndex = 0;
   std::string source;  ///< "quad", "triangles" or the mesh file path, for messages
+
+  /// Shading normal of triangle `t` at barycentrics (u, v) (weights 1-u-v, u, v of its vertices): the vertex
+  /// normals interpolated and renormalised, or `faceNormal` when the mesh has none (or they cancel out).
+  Vec3 shadingNormal(size_t t, float u, float v, const Vec3& faceNormal) const {
+    if (normals.empty()) return faceNormal;
+    const auto& tri = triangles[t];
+    const Vec3 n = normals[tri[0]] * (1 - u - v) + normals[tri[1]] * u + normals[tri[2]] * v;
+    const float len = length(n);
+    return len > 0 ? n / len : faceNormal;
+  }
 };
 
 struct Scene {
