@@ -176,7 +176,11 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
   for (const auto& t : j.at("targets")) {
     const std::string status = t.at("status");
-    EXPECT_TRUE(status == "met" || status == "missed" || status == "not measured") << status;
+    EXPECT_TRUE(status == "met" || status == "missed" || status == "lower bound below target" ||
+                status == "not measured")
+        << status;
+    // Every target that is not met says why.
+    if (status != "met" && status != "not measured") EXPECT_FALSE(t.at("why").get<std::string>().empty()) << t;
   }
 
   // A second run reuses the cached references (same scenes, same settings).

@@ -49,7 +49,7 @@ int runBenchCommand(const BenchArgs& a) {
     const BenchResults r = runBench(config);
     fmt::print("bench: {} runs in {} -> {}/report.md, {}/results.json\n", r.runs.size(),
                formatDuration(r.wallSeconds), a.out, a.out);
-    for (const TargetCheck& t : r.targets) fmt::print("  {:<7} {} ({}): {}\n", t.status, t.name, t.target, t.measured);
+    for (const TargetCheck& t : r.targets) fmt::print("  [{}] {} ({}): {}\n", t.status, t.name, t.target, t.measured);
     return kExitOk;
   } catch (const SceneError& e) {
     fmt::print(stderr, "conetrace bench: {}\n", e.what());

@@ -145,6 +145,9 @@ class Runner {
       run.repeats = 2;
     }
     m_results.threads = r.threads;
+    const double pixels = double(r.image.width) * double(r.image.height);
+    run.conesPerPixel = pixels > 0 ? double(r.counters.cones) / pixels : 0;
+    run.primitivesPerCone = r.counters.cones ? double(r.counters.conePrimitives) / double(r.counters.cones) : 0;
     run.pixels = std::move(r.image);
     return run;
   }
@@ -423,6 +426,7 @@ void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results
       run.scored = false;
       run.pixels = Image();
       (spec == &cone ? row.coneSeconds : row.raySeconds) = run.seconds;
+      if (spec == &cone) row.primitivesPerCone = run.primitivesPerCone;
       results.runs.push_back(std::move(run));
     }
     results.scaling.push_back(row);

@@ -74,6 +74,8 @@ struct BenchRun {
   bool cached = false;         ///< a reference reused from the cache (seconds are from when it was made)
   bool scored = true;          ///< rmse/ssim are meaningful (false for scaling runs: no reference)
   double rmse = 0, ssim = 1;   ///< against the reference (0 and 1 for the reference itself)
+  double conesPerPixel = 0;     ///< shadow and reflection cones traced, per pixel
+  double primitivesPerCone = 0; ///< primitives drawn into cone buffers, per cone
   std::string image;           ///< PNG of the run, relative to outDir
   Image pixels;                ///< the render (not written to JSON)
 };
@@ -107,11 +109,13 @@ struct ScalingRow {
   std::string scene;
   size_t triangles = 0;
   double coneSeconds = 0, raySeconds = 0;
+  double primitivesPerCone = 0;  ///< of the cone run
 };
 
 struct TargetCheck {
   std::string name, target, measured;
-  std::string status;  ///< "met", "missed" or "not measured"
+  std::string status;  ///< "met", "missed", "lower bound below target" or "not measured"
+  std::string why;     ///< for a target not met: the mechanism, with the measured figures behind it
 };
 
 struct BenchResults {

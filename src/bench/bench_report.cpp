@@ -55,6 +55,32 @@ std::string speedupText(const ConeFigures& f) {
                                : fmt::format("{:.1f}x", f.equalQualitySpeedup);
 }
 
+namespace {
+
+const BenchRun* findCone(const BenchResults& results, const std::string& scene, int buffer) {
+  for (const BenchRun& r : results.runs)
+    if (r.scene == scene && r.mode == "cone" && r.buffer == buffer) return &r;
+  return nullptr;
+}
+
+/// Why an equal-quality target was not reached, from what was measured.
+std::string speedupWhy(const BenchResults& results, const SceneSummary& s, const ConeFigures& f) {
+  const BenchRun* cone = findCone(results, s.scene, f.buffer);
+  if (f.speedupIsLowerBound)
+    return fmt::format("No distributed-ray run of the sweep (up to {} samples) reaches the cone's RMSE ({:.5f}), so only "
+                       "a lower bound is measured. A longer sweep would settle it, but only down to the reference's own "
+                       "noise, which a sweep run cannot beat.",
+                       results.config.sweep.empty() ? 0 : results.config.sweep.back(), f.rmse);
+  if (s.info.kind == BenchKind::Glossy && cone)
+    return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, one secondary cone per glossy object "
+                       "it sees, and a shadow cone for every shading cell of every reflection buffer); those shadow "
+                       "cones are most of the time. Distributed rays pay one shadow ray per glossy ray.",
+                       cone->conesPerPixel);
+  return cone ? fmt::format("{:.1f} primitives drawn per cone.", cone->primitivesPerCone) : std::string();
+}
+
+}  // namespace
+
 std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
   std::vector<TargetCheck> out;
   const int hb = results.config.headlineConeBuffer;
@@ -87,15 +113,24 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
             met = met && f->rmse <= r64->rmse;
           }
         }
-        t.status = met ? "met" : "missed";
+        t.status = met ? "met" : (f->speedupIsLowerBound ? "lower bound below target" : "missed");
+        if (!met) t.why = speedupWhy(results, s, *f);
       }
       out.push_back(t);
     }
     if (s.info.kind == BenchKind::Shadows && f && f->costVsHard) {
+      const BenchRun* cone = findCone(results, s.scene, f->buffer);
+      const bool met = *f->costVsHard <= 3.0;
       out.push_back({fmt::format("{}: cone soft shadows vs hard shadows (time)", s.scene), "<= 3x",
                      fmt::format("{:.2f}x ({} vs {})", *f->costVsHard, formatDuration(f->seconds),
                                  formatDuration(s.hardSeconds.value_or(0))),
-                     *f->costVsHard <= 3.0 ? "met" : "missed"});
+                     met ? "met" : "missed",
+                     met || !cone ? ""
+                                  : fmt::format("A hard shadow is one Embree ray (tens of ns). A cone sets up its view, walks "
+                                                "the cone BVH, draws what it meets into a {0}x{0} buffer ({1:.1f} "
+                                                "primitives per cone here, each clipped, projected and scan-converted) "
+                                                "and, when partly covered, sums the buffer's weights.",
+                                                f->buffer, cone->primitivesPerCone)});
     }
   }
   if (results.scaling.size() >= 2) {
@@ -105,7 +140,13 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
     out.push_back({fmt::format("scaling: cone time at {} vs {} triangles", hi.triangles, lo.triangles), "<= 3x",
                    fmt::format("{} ({} vs {})", ratio(r), formatDuration(hi.coneSeconds),
                                formatDuration(lo.coneSeconds)),
-                   hi.triangles >= 50000 && r <= 3.0 ? "met" : "missed"});
+                   hi.triangles >= 50000 && r <= 3.0 ? "met" : "missed",
+                   fmt::format("A cone draws every primitive inside it (back faces of closed meshes culled), so its cost "
+                               "grows with the triangles it covers: {:.1f} primitives per cone at {} triangles, {:.1f} "
+                               "at {}. A ray's BVH cost grows only with log n (rays: {} vs {}).",
+                               lo.primitivesPerCone, lo.triangles, hi.primitivesPerCone, hi.triangles,
+                               formatDuration(hi.raySeconds), formatDuration(lo.raySeconds))});
+    if (out.back().status == "met") out.back().why.clear();
   }
   return out;
 }
@@ -137,6 +178,8 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["seconds"] = r.seconds;
     o["rmse"] = r.scored ? Json(r.rmse) : Json(nullptr);
     o["ssim"] = r.scored ? Json(r.ssim) : Json(nullptr);
+    o["cones_per_pixel"] = r.conesPerPixel;
+    o["primitives_per_cone"] = r.primitivesPerCone;
     o["shadows"] = r.shadows;
     o["reflections"] = r.reflections;
     o["shadow_samples"] = r.shadowSamples;
@@ -196,7 +239,8 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
   j["scaling"] = scaling;
   Json targets = Json::array();
   for (const TargetCheck& t : results.targets)
-    targets.push_back({{"name", t.name}, {"target", t.target}, {"measured", t.measured}, {"status", t.status}});
+    targets.push_back(
+        {{"name", t.name}, {"target", t.target}, {"measured", t.measured}, {"status", t.status}, {"why", t.why}});
   j["targets"] = targets;
   j["skipped"] = results.skipped;
   j["plot_note"] = results.plotNote.empty() ? Json(nullptr) : Json(results.plotNote);
@@ -245,9 +289,9 @@ void writeReport(const BenchResults& results, const std::string& path) {
                       f->equalTimeExtrapolated ? " (extrapolated)" : "",
                       f->costVsHard ? ratio(*f->costVsHard) : "-");
   }
-  md << "\n## Targets (issue 6)\n\n| Target | Goal | Measured | Status |\n|---|---|---|---|\n";
+  md << "\n## Targets (issue 6)\n\n| Target | Goal | Measured | Status | Why, where not met |\n|---|---|---|---|---|\n";
   for (const TargetCheck& t : results.targets)
-    md << fmt::format("| {} | {} | {} | **{}** |\n", t.name, t.target, t.measured, t.status);
+    md << fmt::format("| {} | {} | {} | **{}** | {} |\n", t.name, t.target, t.measured, t.status, t.why);
   const long missed = std::count_if(results.targets.begin(), results.targets.end(),
                                     [](const TargetCheck& t) { return t.status != "met"; });
   md << fmt::format("\n{} of {} targets met; {} missed or not measured.\n", results.targets.size() - missed,
