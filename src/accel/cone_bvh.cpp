@@ -1,7 +1,5 @@
 #include "accel/cone_bvh.h"
 
-#include "scene/mesh_topology.h"
-
 #include <embree3/rtcore.h>
 
 #include <memory>
@@ -9,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+
+#include "scene/mesh_topology.h"
 
 namespace ct {
 

@@ -16,6 +16,7 @@
 
 #include "bench/bench_images.h"
 #include "bench/bench_math.h"
+#include "core/rng.h"
 #include "bench/bench_report.h"
 #include "io/atomic_file.h"
 #include "io/image_compare.h"
@@ -94,7 +95,7 @@ std::string readBytes(const std::string& path) {
 
 /// Everything a render depends on, as text, for the reference cache key.
 std::string settingsText(const RenderSettings& r) {
-  return fmt::format("conetrace-bench-reference-v1 w{} h{} spp{} shadows={} reflections={} ss{} gs{} cb{} depth{} seed{}",
+  return fmt::format("conetrace-bench-reference-v2 w{} h{} spp{} shadows={} reflections={} ss{} gs{} cb{} depth{} seed{}",
                      r.width, r.height, r.spp, toString(r.shadows), toString(r.reflections), r.shadowSamples,
                      r.glossySamples, r.coneBuffer, r.maxDepth, r.seed);
 }
@@ -213,6 +214,14 @@ BenchRun reference(const BenchConfig& config, Runner& runner, Scene& scene, cons
                ShadowMode::Rays, ReflectionMode::Rays, config.referenceShadowSamples, config.referenceGlossySamples, 64,
                std::nullopt, std::nullopt};
   Runner::apply(scene, spec);
+  // The reference draws from other random streams than the runs it judges: with the scene's own seed, a sweep run
+  // with the reference's sample count (1024 glossy rays) would share its noise exactly and look almost error-free.
+  struct SeedGuard {
+    Scene& s;
+    uint64_t seed;
+    ~SeedGuard() { s.render.seed = seed; }
+  } guard{scene, scene.render.seed};
+  scene.render.seed = hashWords(scene.render.seed, 0x5eed4efe7e9ce000ull);
   const std::string key = referenceKey((fs::path(config.scenesDir) / (info.name + ".json")).string(), scene);
   const std::string stem = fmt::format("reference/{}-{}x{}", info.name, scene.render.width, scene.render.height);
   const fs::path exr = fs::path(config.outDir) / (stem + ".exr"), sidecar = fs::path(config.outDir) / (stem + ".json");
