@@ -10,9 +10,10 @@
 namespace ct {
 
 /// n points in [0,1)^2, stratified, deterministic for (n, seed), written to out[0..n). n >= 0. No allocation.
-/// When n = k*k: a jittered k x k grid, point i in cell (i % k, i / k) (exactly one point per cell, row-major
-/// order). Otherwise the first n points of the Owen-scrambled Sobol (0,2)-sequence (sobolOwen2D), which for any
-/// n holds the (0,m,2)-net property of its first 2^m points (m = floor(log2 n)).
+/// When n = 4^j: the Owen-scrambled Sobol (0,2j,2)-net, which holds exactly one point in each cell of the
+/// k x k grid (k = 2^j) and in every other elementary interval of volume 1/n. When n = k*k otherwise: a jittered
+/// k x k grid, point i in cell (i % k, i / k) (row-major). Otherwise the first n points of the Owen-scrambled Sobol
+/// (0,2)-sequence (sobolOwen2D), which holds the (0,m,2)-net property of its first 2^m points (m = floor(log2 n)).
 void stratifiedPoints2D(int n, uint64_t seed, Vec2* out);
 
 /// 1-D jittered strata: out[i] uniform in [i/n, (i+1)/n), i in [0, n). Deterministic for (n, seed).
