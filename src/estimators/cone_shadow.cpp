@@ -89,7 +89,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
 }
 
 LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, bool wantVisibility,
-                                            const PathContext&, ThreadScratch& scratch) const {
+                                            const PathContext& path, ThreadScratch& scratch) const {
   const Light& light = m_access.scene.lights[lightIndex];
   LightEstimate e;
   const double unoccluded = unoccludedCosineIntegral(sp.p, sp.ns, light);
@@ -97,11 +97,14 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
     e.cosIntegral = unoccluded;
     return e;
   }
-  if (!scratch.shadowBuffer || scratch.shadowBuffer->resolution() != m_resolution)
-    scratch.shadowBuffer = std::make_unique<ConeBuffer>(m_resolution);
+  // Points seen in reflections use a quarter of the buffer resolution: the lobe averages their shadows over many
+  // points, as distributed rays spend one shadow ray there instead of shadow_samples.
+  const bool reflected = !path.primary();
+  const int resolution = reflected ? std::max(ConeBuffer::kMinResolution * 2, m_resolution / 4) : m_resolution;
+  std::unique_ptr<ConeBuffer>& buffer = reflected ? scratch.reflectedShadowBuffer : scratch.shadowBuffer;
+  if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
-  const Result r = traceInto(sp, light, *scratch.shadowBuffer, wantVisibility, nullptr,
-                             &scratch.counters.conePrimitives);
+  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &scratch.counters.conePrimitives);
   e.visibleFraction = r.visibleFraction;
   e.cosIntegral = unoccluded * r.visibleCosine;
   return e;

@@ -40,7 +40,8 @@ struct ThreadScratch {
   std::vector<Vec2> points;      ///< shadow sample points, grown once to the largest count needed
   std::vector<Vec2> lobePoints;  ///< glossy sample points of the first bounce
   std::vector<Vec2> pixelPoints; ///< pixel sample positions
-  std::unique_ptr<ConeBuffer> shadowBuffer;   ///< set up by the cone shadow estimator
+  std::unique_ptr<ConeBuffer> shadowBuffer;           ///< set up by the cone shadow estimator (primary hits)
+  std::unique_ptr<ConeBuffer> reflectedShadowBuffer;  ///< the same for points seen in reflections
   /// Reflection cone buffers, one per path depth (a cone at depth d only nests cones at depths > d).
   std::vector<std::unique_ptr<ReflectionConeScratch>> reflectionLevels;
   ThreadScratch();
