@@ -5,6 +5,7 @@
 
 #include "cone/cone_buffer.h"
 #include "core/rng.h"
+#include "scene/procedural.h"
 
 using namespace ct;
 
@@ -54,46 +55,21 @@ double exactVisible(const Vec3& x, const Vec3& c, float R, const std::vector<std
 // ---------------------------------------------------------------------------------------------------------
 // Meshes with shared vertices.
 
-struct Mesh {
+struct TriMesh {
   std::vector<Vec3> v;
   std::vector<std::array<int, 3>> tri;
 };
 
-Mesh icosphere(const Vec3& centre, float radius, int levels) {
-  const float t = (1 + std::sqrt(5.0f)) / 2;
-  std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p = normalize(p);
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back(normalize(v[a] + v[b]));
-      return mid[key] = int(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& tr : f) {
-      const int a = midpoint(tr[0], tr[1]), b = midpoint(tr[1], tr[2]), c = midpoint(tr[2], tr[0]);
-      g.push_back({tr[0], a, c});
-      g.push_back({tr[1], b, a});
-      g.push_back({tr[2], c, b});
-      g.push_back({a, b, c});
-    }
-    f = std::move(g);
-  }
-  Mesh m;
-  for (const auto& p : v) m.v.push_back(centre + p * radius);
-  m.tri = std::move(f);
+/// The library's icosphere (shared vertices, every vertex on the sphere) in the test's mesh form.
+TriMesh icosphere(const Vec3& centre, float radius, int levels) {
+  const ct::Mesh ico = makeIcosphere(centre, radius, levels);
+  TriMesh m;
+  m.v = ico.positions;
+  for (const auto& t : ico.triangles) m.tri.push_back({int(t[0]), int(t[1]), int(t[2])});
   return m;
 }
 
-void drawMesh(ConeBuffer& buf, const Mesh& m, int skip = -1) {
+void drawMesh(ConeBuffer& buf, const TriMesh& m, int skip = -1) {
   for (size_t k = 0; k < m.tri.size(); ++k)
     if (int(k) != skip) buf.drawTriangle(m.v[m.tri[k][0]], m.v[m.tri[k][1]], m.v[m.tri[k][2]]);
 }
@@ -165,7 +141,7 @@ struct ErrorStats {
 };
 
 ErrorStats sphereOccluderErrors(int resolution, const std::vector<Vec3>& pts, const std::vector<double>& exact,
-                                const Mesh* mesh = nullptr) {
+                                const TriMesh* mesh = nullptr) {
   ConeBuffer buf(resolution);
   ErrorStats e;
   for (size_t k = 0; k < pts.size(); ++k) {
@@ -244,7 +220,7 @@ TEST(ConeBuffer, ErrorFallsAsTheBufferGrows) {
 }
 
 TEST(ConeBuffer, TessellatedSphereMatchesExact) {
-  const Mesh ico = icosphere(kOcc, kOccR, 4);
+  const TriMesh ico = icosphere(kOcc, kOccR, 4);
   ASSERT_GE(ico.tri.size(), 5000u);
   const auto pts = gridPoints(7);
   const auto exact = exactGrid(pts);
@@ -260,7 +236,7 @@ TEST(ConeBuffer, TwoDisjointOccludersAddUp) {
   const std::vector<std::pair<Vec3, float>> occ = {{{-0.35f, 2, 0.05f}, 0.25f}, {{0.3f, 2.5f, -0.1f}, 0.2f}};
   const double exact = exactVisible(x, light, R, occ);
   ASSERT_LT(exact, 0.8);
-  const Mesh m0 = icosphere(occ[0].first, occ[0].second, 3), m1 = icosphere(occ[1].first, occ[1].second, 3);
+  const TriMesh m0 = icosphere(occ[0].first, occ[0].second, 3), m1 = icosphere(occ[1].first, occ[1].second, 3);
   for (int n : {64, 128}) {
     ConeBuffer buf(n);
     buf.reset(Cone::toSphere(x, light, R));
@@ -285,7 +261,7 @@ TEST(ConeBuffer, WatertightMeshCoversEveryLightPixelExactlyOnce) {
   for (int variant = 0; variant < 2; ++variant) {
     Rng rng(100 + variant);
     const int cells = 24;
-    Mesh mesh;
+    TriMesh mesh;
     for (int b = 0; b <= cells; ++b)
       for (int a = 0; a <= cells; ++a) {
         // Grid on the centres of every third pixel from -4 to 68; the interior jittered by up to half a
