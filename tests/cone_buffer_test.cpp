@@ -604,11 +604,11 @@ TEST(ConeBuffer, FastSphereAndPlanePathsMatchReferenceFraction) {
 }
 
 // The cosine-weighted visible share: the moment (polynomial) path against the exact per-pixel sum, over random
-// coverage and normals whose horizon lies outside the light; and its limits.
+// coverage and normals, many with their horizon across the light; and its limits.
 TEST(ConeBuffer, CosineWeightedShareMomentsMatchExactSum) {
   Rng rng(47);
   double worst = 0;
-  int partial = 0, polynomial = 0;
+  int partial = 0, horizonCrossing = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const Cone cone = randomCone(rng);
     ConeBuffer buf(trial % 3 == 0 ? 100 : 64);
@@ -620,19 +620,19 @@ TEST(ConeBuffer, CosineWeightedShareMomentsMatchExactSum) {
                      (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1)) * (cone.spread * t);
       buf.drawSphere(c, cone.spread * t * 0.6f * rng.nextFloat());
     }
-    // A normal within 60 degrees of the axis, local coordinates.
-    const float th = 1.05f * rng.nextFloat(), ph = 6.283f * rng.nextFloat();
+    // A normal up to 100 degrees from the axis (local coordinates): its horizon often crosses the light.
+    const float th = 1.75f * rng.nextFloat(), ph = 6.283f * rng.nextFloat();
     const Vec3d n{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
     const double exact = buf.visibleCosineFractionExact(n), fast = buf.visibleCosineFraction(n);
     if (!buf.isEmpty() && !buf.isFull()) ++partial;
-    if (cone.spread <= ConeBuffer::kPolynomialMaxSpread && n.z - std::hypot(n.x * cone.spread, n.y * cone.spread) > 0)
-      ++polynomial;
+    if (cone.spread <= ConeBuffer::kPolynomialMaxSpread && n.z - std::hypot(n.x * cone.spread, n.y * cone.spread) < 0)
+      ++horizonCrossing;
     worst = std::max(worst, std::fabs(exact - fast));
     ASSERT_GE(fast, 0.0);
     ASSERT_LE(fast, 1.0);
   }
   EXPECT_GT(partial, 100);
-  EXPECT_GT(polynomial, 100);
+  EXPECT_GT(horizonCrossing, 50);
   EXPECT_LT(worst, 2e-5);  // the degree-5 fit of (1 + h^2 u)^-2 at h <= 1
 
   // Limits: nothing covered is exactly 1, everything exactly 0; with a normal along the axis and a narrow cone the

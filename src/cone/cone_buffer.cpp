@@ -517,13 +517,12 @@ double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
   // |d|^-3 and the cosine is (n.d)/|d|, so its weight is max(0, L) g(u'), L = a X' + b Y' + c (a = h n_x,
   // b = h n_y, c = n_z), g(u') = (1 + h^2 u')^(-2), u' = X'^2 + Y'^2 in [0, 1].
   const double h = m_view.spread();
+  if (!(h <= kPolynomialMaxSpread)) return visibleCosineFractionExact(nLocal);
   const double a = nLocal.x * h, b = nLocal.y * h, c = nLocal.z;
-  // Where L > 0 over the whole disc (its minimum there is c - |(a, b)|: the light wholly above the shading
-  // normal's horizon) and the cone is narrow, the sums reduce to moments, as in blockedFraction: g is
-  // interpolated by a degree-5 polynomial per cone, sum g = sum_k c_k S_k, sum X' g = sum_k c_k R_k with the odd
-  // moments R_k from prefix tables of X'^(2m+1). A row's sum of X' u'^k is 0 when the row is wholly covered
-  // (its span is symmetric), so covered rows cost nothing; uncovered rows add their tabled moments.
-  if (!(h <= kPolynomialMaxSpread) || c - std::hypot(a, b) <= 0) return visibleCosineFractionExact(nLocal);
+  // The sums reduce to moments, as in blockedFraction: g is interpolated by a degree-5 polynomial per cone, so a
+  // run of columns [i0, i1) of row j adds sum_k c_k (L_j S_k + a R_k) with S_k, R_k the run's moments of u'^k and
+  // X' u'^k (prefix tables of X'^(2m) and X'^(2m+1), expanded binomially with Y'^2). L > 0 on one contiguous range
+  // of columns per row (L is linear in X'), so max(0, L) is exact: every run is clipped to that range.
   std::array<double, kTerms> fv, cg{};
   for (int l = 0; l < kTerms; ++l) {
     const double q = 1.0 / (1.0 + h * h * m_nodes[l]);
@@ -533,32 +532,52 @@ double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
     for (int l = 0; l < kTerms; ++l) cg[k] += m_vinv[k * kTerms + l] * fv[l];
   double total = 0, covered = 0;
   for (int j = 0; j < m_n; ++j) {
-    if (m_discLo[j] >= m_discHi[j]) continue;
-    const double y = 2 * m_view.pixelCenter(j), lin = b * y + c;
-    const double* rm = &m_rowMoments[size_t(j) * kTerms];
-    double rowG = 0;
-    for (int k = 0; k < kTerms; ++k) rowG += cg[k] * rm[k];
-    total += lin * rowG;
-    if (m_rowFull[j]) {
-      covered += lin * rowG;
+    int lo = m_discLo[j], hi = m_discHi[j];
+    if (lo >= hi) continue;
+    const double lin = b * 2 * m_view.pixelCenter(j) + c;
+    // Columns where L = a X' + lin > 0, X' = 2X: X > -lin / (2a) for a > 0, X < -lin / (2a) for a < 0.
+    if (a != 0) {
+      int p0, p1;
+      const double x0 = -lin / (2 * a);
+      if (a > 0) spanOfInterval(std::min(x0, 1.0), 1.0, m_n, p0, p1);
+      else spanOfInterval(-1.0, std::max(x0, -1.0), m_n, p0, p1);
+      lo = std::max(lo, p0), hi = std::min(hi, p1);
+    } else if (lin <= 0) {
       continue;
     }
-    const uint64_t* row = &m_bits[size_t(j) * m_words];
-    std::array<double, kTerms> qe{}, qo{};
-    bool any = false;
-    forEachRun(row, m_words, [&](int i0, int i1) {
+    if (lo >= hi) continue;
+    const auto runSum = [&](int i0, int i1, std::array<double, kTerms>& qe, std::array<double, kTerms>& qo) {
       const size_t k0 = size_t(i0) * kTerms, k1 = size_t(i1) * kTerms;
       for (int m = 0; m < kTerms; ++m) {
         qe[m] += m_prefix[k1 + m] - m_prefix[k0 + m];
         qo[m] += m_prefixOdd[k1 + m] - m_prefixOdd[k0 + m];
       }
+    };
+    const auto weightOfMoments = [&](const std::array<double, kTerms>& qe, const std::array<double, kTerms>& qo) {
+      std::array<double, kTerms> Se{}, So{};
+      expandRow(m_rowY2[j], qe, Se);
+      expandRow(m_rowY2[j], qo, So);
+      double w = 0;
+      for (int k = 0; k < kTerms; ++k) w += cg[k] * (lin * Se[k] + a * So[k]);
+      return w;
+    };
+    std::array<double, kTerms> te{}, to{};
+    runSum(lo, hi, te, to);
+    const double rowTotal = weightOfMoments(te, to);
+    total += rowTotal;
+    if (m_rowFull[j]) {
+      covered += rowTotal;
+      continue;
+    }
+    std::array<double, kTerms> qe{}, qo{};
+    bool any = false;
+    forEachRun(&m_bits[size_t(j) * m_words], m_words, [&](int i0, int i1) {
+      i0 = std::max(i0, lo), i1 = std::min(i1, hi);
+      if (i0 >= i1) return;
+      runSum(i0, i1, qe, qo);
       any = true;
     });
-    if (!any) continue;
-    std::array<double, kTerms> Se{}, So{};
-    expandRow(m_rowY2[j], qe, Se);
-    expandRow(m_rowY2[j], qo, So);
-    for (int k = 0; k < kTerms; ++k) covered += cg[k] * (lin * Se[k] + a * So[k]);
+    if (any) covered += weightOfMoments(qe, qo);
   }
   return total > 0 ? std::clamp(1.0 - covered / total, 0.0, 1.0) : 0.0;
 }

@@ -73,10 +73,10 @@ class ConeBuffer {
   /// shading normal). Times the unoccluded integral of max(0, n.w) over the cap it converges to the integral of
   /// V(w) max(0, n.w) dw itself, which a plain visible fraction does not (the cosine varies across a large light).
   /// Exactly 1 when nothing is covered, 0 when everything is or no light pixel faces n. Moments of a per-cone
-  /// polynomial (as blockedFraction) where the cosine is positive over the whole light; the exact per-pixel sum
-  /// otherwise (the horizon of n cuts the light, or the cone is wider than kPolynomialMaxSpread).
+  /// polynomial (as blockedFraction), clipped per row to the columns facing n; the exact per-pixel sum for cones
+  /// wider than kPolynomialMaxSpread.
   double visibleCosineFraction(const Vec3d& nLocal) const;
-  /// The same by the exact per-pixel sum: the reference for tests, and the path where the cosine changes sign.
+  /// The same by the exact per-pixel sum: the reference for tests, and the path for wide cones.
   double visibleCosineFractionExact(const Vec3d& nLocal) const;
   /// Unweighted fraction coveredPixels / lightPixels.
   double coveredPixelFraction() const { return double(coveredPixels()) / double(m_lightPixels); }
