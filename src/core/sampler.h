@@ -10,7 +10,7 @@
 namespace ct {
 
 /// Dimension tags keep the streams of different uses decorrelated.
-enum class SampleDim : uint32_t { Pixel = 1, Light = 2, Lobe = 3, LightInReflection = 4, Misc = 5 };
+enum class SampleDim : uint32_t { Pixel = 1, Light = 2, Lobe = 3 };
 
 class Sampler {
  public:
@@ -25,10 +25,6 @@ class Sampler {
   /// Seed of a per-sample stream for a dimension and an index (e.g. the light, the bounce).
   uint64_t streamSeed(SampleDim dim, uint64_t index = 0, uint64_t sub = 0) const {
     return hashWords(m_base, static_cast<uint64_t>(dim), index, sub);
-  }
-  /// A generator for one dimension of this sample.
-  Rng stream(SampleDim dim, uint64_t index = 0, uint64_t sub = 0) const {
-    return Rng(streamSeed(dim, index, sub), static_cast<uint64_t>(dim));
   }
 
  private:

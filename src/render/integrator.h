@@ -24,10 +24,6 @@ class Integrator {
   Color shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
               double* visibility = nullptr, const Color* presetIncoming = nullptr) const;
 
-  const SceneAccess& access() const { return m_access; }
-  const RenderSettings& settings() const { return m_settings; }
-  const ShadowEstimator& shadows() const { return *m_shadows; }
-
  private:
   SceneAccess m_access;
   RenderSettings m_settings;
