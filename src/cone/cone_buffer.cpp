@@ -442,6 +442,10 @@ __attribute__((optimize("no-tree-vectorize"))) double ConeBuffer::blockedFractio
     });
     if (any) expandRow(m_rowY2[j], q, S);
   }
+  return coveredShare(c, S);
+}
+
+double ConeBuffer::coveredShare(const std::array<double, kTerms>& c, const std::array<double, kTerms>& S) const {
   double num = 0, den = 0;
   for (int k = 0; k < kTerms; ++k) {
     num += c[k] * S[k];
@@ -487,12 +491,7 @@ double ConeBuffer::blockedFractionReference() const {
       S[k] += acc;
     }
   }
-  double num = 0, den = 0;
-  for (int k = 0; k < kTerms; ++k) {
-    num += c[k] * S[k];
-    den += c[k] * m_discMoments[k];
-  }
-  return std::clamp(num / den, 0.0, 1.0);
+  return coveredShare(c, S);
 }
 
 double ConeBuffer::blockedFractionExact() const {

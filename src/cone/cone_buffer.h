@@ -107,6 +107,8 @@ class ConeBuffer {
   void addRowMoments(int j, const std::array<double, kWeightDegree + 1>& q, std::array<double, kWeightDegree + 1>& S) const;
 
   static constexpr int kTerms = kWeightDegree + 1;
+  /// sum_k c_k S_k over sum_k c_k (disc moments): the covered share from the covered moments S, clamped to [0, 1].
+  double coveredShare(const std::array<double, kTerms>& c, const std::array<double, kTerms>& S) const;
   int m_n = 0, m_words = 1;
   ConeView m_view;
   ConeClipVolume m_clip;
