@@ -199,17 +199,23 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
       hit.material = mesh.material;
     }
   }
-  for (uint32_t i = 0; i < m_scene.planes.size(); ++i) {
-    const Plane& pl = m_scene.planes[i];
-    const double t = intersectPlane(ray.origin, ray.dir, pl.point, pl.normal, ray.tMin, tBest);
-    if (t < 0 || (found && t >= tBest)) continue;
+  // Planes and sphere lights beside Embree: a nearer analytic hit replaces the current one.
+  const auto acceptNearer = [&](double t, SurfaceHit::Kind kind, uint32_t geom) {
+    if (t < 0 || (found && t >= tBest)) return false;
     found = true;
     tBest = t;
-    hit.kind = SurfaceHit::Kind::Plane;
-    hit.geom = i;
+    hit.kind = kind;
+    hit.geom = geom;
     hit.prim = 0;
     hit.t = static_cast<float>(t);
     hit.p = ray.origin + ray.dir * hit.t;
+    return true;
+  };
+  for (uint32_t i = 0; i < m_scene.planes.size(); ++i) {
+    const Plane& pl = m_scene.planes[i];
+    if (!acceptNearer(intersectPlane(ray.origin, ray.dir, pl.point, pl.normal, ray.tMin, tBest),
+                      SurfaceHit::Kind::Plane, i))
+      continue;
     // Project onto the plane so the point is exactly as far from it as rounding allows.
     hit.p = hit.p - pl.normal * dot(hit.p - pl.point, pl.normal);
     hit.ng = hit.ns = pl.normal;
@@ -217,16 +223,10 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
   }
   for (uint32_t i = 0; i < m_scene.lights.size(); ++i) {
     const Light& l = m_scene.lights[i];
-    if (l.type != Light::Type::Sphere) continue;
-    const double t = intersectSphere(ray.origin, ray.dir, l.position, l.radius, ray.tMin, tBest);
-    if (t < 0 || (found && t >= tBest)) continue;
-    found = true;
-    tBest = t;
-    hit.kind = SurfaceHit::Kind::Light;
-    hit.geom = i;
-    hit.prim = 0;
-    hit.t = static_cast<float>(t);
-    hit.p = ray.origin + ray.dir * hit.t;
+    if (l.type != Light::Type::Sphere ||
+        !acceptNearer(intersectSphere(ray.origin, ray.dir, l.position, l.radius, ray.tMin, tBest),
+                      SurfaceHit::Kind::Light, i))
+      continue;
     hit.ng = hit.ns = normalize(hit.p - l.position);
     hit.material = 0;
   }
