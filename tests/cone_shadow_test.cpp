@@ -15,6 +15,16 @@ namespace {
 
 Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
 
+/// An empty scene seen from eye towards lookAt (y up) at width x height pixels, one sample per pixel.
+Scene smallView(const Vec3& eye, const Vec3& lookAt, float fovDeg, int width, int height) {
+  Scene s;
+  s.camera = Camera{eye, lookAt, {0, 1, 0}, fovDeg};
+  s.render.width = width;
+  s.render.height = height;
+  s.render.spp = 1;
+  return s;
+}
+
 Image render(Scene s, ShadowMode mode, Aov aov, int samples = 16) {
   s.render.shadows = mode;
   s.render.shadowSamples = samples;
@@ -80,11 +90,7 @@ TEST(ConeShadows, VisibleFractionBehindSphereMatchesExactAndConverges) {
 TEST(ConeShadows, NoSelfShadowingOnPlanesAndCurvedReceivers) {
   for (int receiver = 0; receiver < 3; ++receiver) {
     for (const Vec3 lightPos : {Vec3{1, 5, 1}, Vec3{6, 0.3f, 0}, Vec3{-2, 1.0f, 4}}) {
-      Scene s;
-      s.camera = Camera{{0, 3, 6}, {0, 0.5f, 0}, {0, 1, 0}, 45};
-      s.render.width = 40;
-      s.render.height = 30;
-      s.render.spp = 1;
+      Scene s = smallView({0, 3, 6}, {0, 0.5f, 0}, 45, 40, 30);
       const uint32_t m = addMaterial(s, "white", Color(0.8f));
       if (receiver == 0) addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
       if (receiver == 1) addSphere(s, {0, 1, 0}, 1.0f, m);
@@ -124,11 +130,7 @@ TEST(ConeShadows, NoSelfShadowingOnPlanesAndCurvedReceivers) {
 
 // Everything together (contact shadows, the sphere's shadow on the floor): cone against 1024 shadow rays.
 TEST(ConeShadows, MatchesManyRaysWhereObjectsShadowEachOther) {
-  Scene s;
-  s.camera = Camera{{0, 3, 6}, {0, 0.5f, 0}, {0, 1, 0}, 45};
-  s.render.width = 40;
-  s.render.height = 30;
-  s.render.spp = 1;
+  Scene s = smallView({0, 3, 6}, {0, 0.5f, 0}, 45, 40, 30);
   const uint32_t m = addMaterial(s, "white", Color(0.8f));
   addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
   addSphere(s, {0, 1, 0}, 1.0f, m);
@@ -145,11 +147,7 @@ TEST(ConeShadows, MatchesManyRaysWhereObjectsShadowEachOther) {
 
 // The Stanford bunny (3,674 triangles) on a ground quad: cone shadows against 4096 shadow rays.
 TEST(ConeShadows, BunnyMatchesManyShadowRays) {
-  Scene s;
-  s.camera = Camera{{0.5f, 6, 4}, {0, 0.6f, 0}, {0, 1, 0}, 40};
-  s.render.width = 48;
-  s.render.height = 36;
-  s.render.spp = 1;
+  Scene s = smallView({0.5f, 6, 4}, {0, 0.6f, 0}, 40, 48, 36);
   const uint32_t m = addMaterial(s, "white", Color(0.8f));
   addQuad(s, {-4, 0, -4}, {0, 0, 8}, {8, 0, 0}, m);
   MeshTransform t;
