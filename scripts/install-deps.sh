@@ -8,6 +8,9 @@ packages=(
   libembree-dev libtbb-dev libassimp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libstb-dev libopenexr-dev libmeshoptimizer-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  help2man
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -41,10 +41,22 @@ class RenderCli : public CliTest {
 
 }  // namespace
 
+TEST_F(RenderCli, QuietPrintsNothingButErrors) {
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult ok = run("render " + quoted(scene) + " -o " + quoted(file("a.png")) + " --quiet");
+  ASSERT_EQ(ok.exitCode, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(file("a.png")));
+  EXPECT_EQ(ok.out, "");
+  EXPECT_EQ(ok.err, "");
+  const RunResult bad = run("render " + quoted(file("missing.json")) + " -o " + quoted(file("b.png")) + " -q");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("cannot open scene file"), std::string::npos) << bad.err;
+}
+
 TEST_F(RenderCli, RendersPngAndExrAndWritesStatistics) {
   const std::string scene = writeScene("tiny.json", kTinyScene);
   const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("a.png")) + " --stats-json " +
-                          quoted(file("stats.json")) + " --threads 2 --quiet");
+                          quoted(file("stats.json")) + " --threads 2");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const Image png = readImage(file("a.png"));
   EXPECT_EQ(png.width, 24);

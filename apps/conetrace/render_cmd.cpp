@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "render/render_stats.h"
 #include "render/renderer.h"
 #include "scene/scene_json.h"
 
@@ -72,6 +73,7 @@ int runRender(const RenderArgs& a) {
   options.aov = a.aov == "visibility" ? Aov::Visibility : Aov::Color;
   options.threads = a.threads.value_or(0);
   options.progress = !a.quiet && isatty(STDERR_FILENO);
+  options.estimate = !a.quiet;
 
   RenderResult result;
   try {
@@ -83,29 +85,10 @@ int runRender(const RenderArgs& a) {
   try {
     writeImage(output, result.image);
     if (!a.statsJson.empty()) {
-      const RenderCounters& c = result.counters;
       nlohmann::ordered_json j;
       j["scene"] = a.scene;
       j["output"] = output;
-      j["render_seconds"] = result.renderSeconds;
-      j["setup_seconds"] = result.setupSeconds;
-      j["primary_rays"] = c.primaryRays;
-      j["shadow_rays"] = c.shadowRays;
-      j["reflection_rays"] = c.reflectionRays;
-      j["cones"] = c.cones;
-      j["cone_primitives"] = c.conePrimitives;
-      j["width"] = rs.width;
-      j["height"] = rs.height;
-      j["spp"] = rs.spp;
-      j["threads"] = result.threads;
-      j["shadows"] = toString(rs.shadows);
-      j["reflections"] = toString(rs.reflections);
-      j["shadow_samples"] = rs.shadowSamples;
-      j["glossy_samples"] = rs.glossySamples;
-      j["cone_buffer"] = rs.coneBuffer;
-      j["max_depth"] = rs.maxDepth;
-      j["seed"] = rs.seed;
-      j["aov"] = a.aov;
+      j.update(renderStatsJson(rs, result, options.aov));
       writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
     }
   } catch (const std::exception& e) {
@@ -113,6 +96,7 @@ int runRender(const RenderArgs& a) {
     return kExitFailure;
   }
 
+  if (a.quiet) return kExitOk;
   const RenderCounters& c = result.counters;
   fmt::print("{}x{}, {} spp, shadows {}, reflections {}: {:.2f} s render + {:.2f} s setup on {} threads; rays: "
              "{} primary, {} shadow, {} reflection; {} cones -> {}\n",
@@ -146,7 +130,7 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--aov", args->aov, "What to write: color, or visibility (of light 0)")
       ->check(CLI::IsMember({"color", "visibility"}));
   cmd->add_option("--stats-json", args->statsJson, "Write render statistics to this JSON file");
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress line");
+  cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors (no progress line, estimate or summary)");
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });
 }
 

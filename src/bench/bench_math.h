@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/duration.h"
+
 namespace ct {
 
 /// One point of a distributed-ray sweep.
@@ -46,8 +48,5 @@ int samplesAtTime(const std::vector<SweepPoint>& sweep, double at, int maxSample
 /// 64-bit FNV-1a of `bytes`, continuing from `h` (start with kFnvOffset). Order-sensitive.
 inline constexpr uint64_t kFnvOffset = 14695981039346656037ull;
 uint64_t fnv1a64(const std::string& bytes, uint64_t h = kFnvOffset);
-
-/// "0:04:59" style h:mm:ss for seconds >= 3600, "4:59" for >= 60, else "12.3 s".
-std::string formatDuration(double seconds);
 
 }  // namespace ct

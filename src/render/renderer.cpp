@@ -1,22 +1,19 @@
 #include "render/renderer.h"
 
-#include <fmt/core.h>
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <atomic>
 #include <chrono>
-#include <optional>
-#include <stdexcept>
+#include <numeric>
 
 #include "accel/cone_bvh.h"
 #include "core/point_sets.h"
 #include "render/camera.h"
 #include "render/integrator.h"
+#include "render/progress.h"
 
 namespace ct {
 namespace {
@@ -27,106 +24,149 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Rate-limited "rendering NN%" line on stderr, written by whichever worker finishes a tile.
-class Progress {
- public:
-  Progress(bool enabled, int total) : m_enabled(enabled), m_total(total), m_start(Clock::now()) {}
-  void tileDone() {
-    const int done = ++m_done;
-    if (!m_enabled) return;
-    const double t = secondsSince(m_start);
-    if (t < 1.0) return;
-    double last = m_lastPrint.load();
-    if (t - last < 0.25 && done != m_total) return;
-    if (!m_lastPrint.compare_exchange_strong(last, t)) return;
-    fmt::print(stderr, "\rrendering {:5.1f}%  {:6.1f} s", 100.0 * done / m_total, t);
-    m_printed = true;
-  }
-  ~Progress() {
-    if (m_printed) fmt::print(stderr, "\r{:40}\r", "");
-  }
-
- private:
-  bool m_enabled;
-  int m_total;
-  Clock::time_point m_start;
-  std::atomic<int> m_done{0};
-  std::atomic<double> m_lastPrint{0.0};
-  std::atomic<bool> m_printed{false};
-};
+/// A stride near n / golden ratio that is coprime with n: i -> i * stride mod n visits every tile once, each
+/// step far from the last.
+int scatterStride(int n) {
+  int s = std::max(1, static_cast<int>(n * 0.6180339887));
+  while (std::gcd(s, n) != 1) ++s;
+  return s;
+}
 
 }  // namespace
 
-RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
-  const RenderSettings& rs = scene.render;
-  if (options.aov == Aov::Visibility && scene.lights.empty())
-    throw std::invalid_argument("--aov visibility needs at least one light in the scene");
-
-  RenderResult result;
-  result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+struct TileRenderer::Impl {
+  const Scene& scene;
+  RenderOptions options;
+  int threads;
   // Allow more workers than cores when asked (e.g. --threads 3 on 2 cores), so the request is honoured.
-  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, result.threads);
-  tbb::task_arena arena(result.threads);
-
-  // Setup: acceleration structures.
-  const auto setupStart = Clock::now();
+  tbb::global_control parallelism;
+  tbb::task_arena arena;
   std::optional<RayAccel> rays;
   std::optional<ConeBvh> cones;
-  arena.execute([&] {
-    rays.emplace(scene);
-    if (rs.shadows == ShadowMode::Cone || rs.reflections == ReflectionMode::Cone) cones.emplace(scene);
-  });
-  const SceneAccess access{scene, *rays, cones ? &*cones : nullptr};
-  const Integrator integrator(access, rs);
-  result.setupSeconds = secondsSince(setupStart);
-
-  const int W = rs.width, H = rs.height, spp = rs.spp;
-  const PinholeCamera camera(scene.camera, W, H);
-  result.image = Image(W, H);
-  const int tilesX = (W + kTileSize - 1) / kTileSize, tilesY = (H + kTileSize - 1) / kTileSize;
+  std::optional<Integrator> integrator;
+  PinholeCamera camera;
+  int tilesX, tilesY, stride;
+  double setupSeconds = 0;
   tbb::enumerable_thread_specific<ThreadScratch> scratches;
-  Progress progress(options.progress, tilesX * tilesY);
 
-  const auto renderStart = Clock::now();
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
-      ThreadScratch& scratch = scratches.local();
-      if (scratch.pixelPoints.size() < static_cast<size_t>(spp)) scratch.pixelPoints.resize(spp);
-      for (int tile = r.begin(); tile != r.end(); ++tile) {
-        const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
-        for (int y = y0; y < std::min(y0 + kTileSize, H); ++y) {
-          for (int x = x0; x < std::min(x0 + kTileSize, W); ++x) {
-            // Pixel positions: the centre at spp 1, else one jittered point per stratum of the pixel.
-            const Sampler pixelSampler(rs.seed, x, y, 0);
-            Vec2* uv = scratch.pixelPoints.data();
-            if (spp == 1)
-              uv[0] = {0.5f, 0.5f};
-            else
-              stratifiedPoints2D(spp, pixelSampler.pixelSeed(SampleDim::Pixel), uv);
-            Color sum;
-            double visibilitySum = 0;
-            for (int s = 0; s < spp; ++s) {
-              const Sampler sampler(rs.seed, x, y, s);
-              const PathContext path{&sampler, 0, 0};
-              const Ray ray = camera.generateRay(x + uv[s].x, y + uv[s].y);
-              ++scratch.counters.primaryRays;
-              double visibility = 0;
-              const Color c = integrator.radiance(ray, path, scratch,
-                                                  options.aov == Aov::Visibility ? &visibility : nullptr);
-              sum += c;
-              visibilitySum += visibility;
-            }
-            result.image.at(x, y) = options.aov == Aov::Visibility
-                                        ? Color(static_cast<float>(visibilitySum / spp))
-                                        : sum / static_cast<float>(spp);
-          }
+  Impl(const Scene& s, const RenderOptions& o, int n)
+      : scene(s),
+        options(o),
+        threads(n),
+        parallelism(tbb::global_control::max_allowed_parallelism, n),
+        arena(n),
+        camera(s.camera, s.render.width, s.render.height),
+        tilesX((s.render.width + kTileSize - 1) / kTileSize),
+        tilesY((s.render.height + kTileSize - 1) / kTileSize),
+        stride(scatterStride(tilesX * tilesY)) {}
+
+  void renderPixel(int x, int y, ThreadScratch& scratch, Image& image) const;
+};
+
+TileRenderer::TileRenderer(const Scene& scene, const RenderOptions& options) {
+  if (options.aov == Aov::Visibility && scene.lights.empty())
+    throw std::invalid_argument("--aov visibility needs at least one light in the scene");
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  m_impl = std::make_unique<Impl>(scene, options, threads);
+  Impl& m = *m_impl;
+  const auto setupStart = Clock::now();
+  const RenderSettings& rs = scene.render;
+  m.arena.execute([&] {
+    m.rays.emplace(scene);
+    if (rs.shadows == ShadowMode::Cone || rs.reflections == ReflectionMode::Cone) m.cones.emplace(scene);
+  });
+  m.integrator.emplace(SceneAccess{scene, *m.rays, m.cones ? &*m.cones : nullptr}, rs);
+  m.setupSeconds = secondsSince(setupStart);
+}
+
+TileRenderer::~TileRenderer() = default;
+
+int TileRenderer::tileCount() const { return m_impl->tilesX * m_impl->tilesY; }
+int TileRenderer::threads() const { return m_impl->threads; }
+double TileRenderer::setupSeconds() const { return m_impl->setupSeconds; }
+
+TileRect TileRenderer::tileRect(int tile) const {
+  const Impl& m = *m_impl;
+  const int t = static_cast<int>(static_cast<int64_t>(tile) * m.stride % tileCount());
+  const int x0 = (t % m.tilesX) * kTileSize, y0 = (t / m.tilesX) * kTileSize;
+  return {x0, y0, std::min(x0 + kTileSize, m.scene.render.width), std::min(y0 + kTileSize, m.scene.render.height)};
+}
+
+void TileRenderer::Impl::renderPixel(int x, int y, ThreadScratch& scratch, Image& image) const {
+  const RenderSettings& rs = scene.render;
+  const int spp = rs.spp;
+  // Pixel positions: the centre at spp 1, else one jittered point per stratum of the pixel.
+  const Sampler pixelSampler(rs.seed, x, y, 0);
+  Vec2* uv = scratch.pixelPoints.data();
+  if (spp == 1)
+    uv[0] = {0.5f, 0.5f};
+  else
+    stratifiedPoints2D(spp, pixelSampler.pixelSeed(SampleDim::Pixel), uv);
+  Color sum;
+  double visibilitySum = 0;
+  for (int s = 0; s < spp; ++s) {
+    const Sampler sampler(rs.seed, x, y, s);
+    const PathContext path{&sampler, 0, 0};
+    const Ray ray = camera.generateRay(x + uv[s].x, y + uv[s].y);
+    ++scratch.counters.primaryRays;
+    double visibility = 0;
+    sum += integrator->radiance(ray, path, scratch, options.aov == Aov::Visibility ? &visibility : nullptr);
+    visibilitySum += visibility;
+  }
+  image.at(x, y) = options.aov == Aov::Visibility ? Color(static_cast<float>(visibilitySum / spp))
+                                                  : sum / static_cast<float>(spp);
+}
+
+void TileRenderer::render(const TileSource& next, Image& image, const std::function<void(int)>& done) {
+  Impl& m = *m_impl;
+  const size_t spp = static_cast<size_t>(m.scene.render.spp);
+  std::atomic<bool> cancelled{false};
+  // One long-lived task per thread, each pulling tiles until the source runs dry: dynamic load balancing.
+  m.arena.execute([&] {
+    tbb::parallel_for(0, m.threads, [&](int) {
+      ThreadScratch& scratch = m.scratches.local();
+      if (scratch.pixelPoints.size() < spp) scratch.pixelPoints.resize(spp);
+      while (!cancelled) {
+        if (m.options.cancel && m.options.cancel->load()) {
+          cancelled = true;
+          break;
         }
-        progress.tileDone();
+        const std::optional<int> tile = next();
+        if (!tile) break;
+        const TileRect r = tileRect(*tile);
+        for (int y = r.y0; y < r.y1; ++y)
+          for (int x = r.x0; x < r.x1; ++x) m.renderPixel(x, y, scratch, image);
+        done(*tile);
       }
     });
   });
+  if (cancelled) throw RenderCancelled();
+}
+
+RenderCounters TileRenderer::counters() const {
+  RenderCounters sum;
+  for (const ThreadScratch& s : m_impl->scratches) sum += s.counters;
+  return sum;
+}
+
+RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
+  TileRenderer tiles(scene, options);
+  RenderResult result;
+  result.threads = tiles.threads();
+  result.setupSeconds = tiles.setupSeconds();
+  result.image = Image(scene.render.width, scene.render.height);
+  const int n = tiles.tileCount();
+  RenderProgress progress(options.progress, options.estimate, n, tiles.threads());
+  std::atomic<int> nextTile{0};
+  const auto renderStart = Clock::now();
+  tiles.render(
+      [&]() -> std::optional<int> {
+        const int t = nextTile++;
+        return t < n ? std::optional<int>(t) : std::nullopt;
+      },
+      result.image, [&](int) { progress.tilesDone(1); });
   result.renderSeconds = secondsSince(renderStart);
-  for (const ThreadScratch& s : scratches) result.counters += s.counters;
+  result.counters = tiles.counters();
   return result;
 }
 

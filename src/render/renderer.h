@@ -1,7 +1,11 @@
 // Renders a scene: tiles over oneTBB, one deterministic sampler per pixel, a box filter over stratified samples.
 #pragma once
 
+#include <atomic>
 #include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "io/image.h"
 #include "render/stats.h"
@@ -12,7 +16,14 @@ namespace ct {
 struct RenderOptions {
   Aov aov = Aov::Color;
   int threads = 0;        ///< 0 = all cores
-  bool progress = false;  ///< print a progress line on stderr (the caller decides: terminal and not --quiet)
+  bool progress = false;  ///< print a progress line with ETA on stderr (the caller decides: terminal, not --quiet)
+  bool estimate = false;  ///< print an estimate of the total time when the render will take over a minute
+  /// When set and it turns true, the render stops after the tiles in flight and throws RenderCancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct RenderCancelled : std::runtime_error {
+  RenderCancelled() : std::runtime_error("render cancelled") {}
 };
 
 struct RenderResult {
@@ -23,11 +34,46 @@ struct RenderResult {
   int threads = 1;
 };
 
+/// Tile edge in pixels.
+inline constexpr int kTileSize = 16;
+
+/// A pixel rectangle [x0, x1) x [y0, y1).
+struct TileRect {
+  int x0, y0, x1, y1;
+};
+
+/// A render prepared for tiles: acceleration structures built, tiles rendered on this process's threads on
+/// demand. renderScene deals all tiles here; the MPI renderer (src/dist) deals them to many processes. Tiles are
+/// numbered in dealing order, a fixed scattered permutation of the image, so the first tiles finished sample the
+/// whole frame (which makes the early time estimate honest). Every pixel depends only on the scene and its
+/// position, so the image is bit-identical however the tiles are dealt.
+class TileRenderer {
+ public:
+  /// Builds the acceleration structures. Throws std::invalid_argument for a visibility AOV without lights.
+  TileRenderer(const Scene& scene, const RenderOptions& options);
+  ~TileRenderer();
+
+  int tileCount() const;
+  TileRect tileRect(int tile) const;
+  int threads() const;
+  double setupSeconds() const;
+
+  /// Hands out the next tile to render, or nullopt when there is none; called concurrently by the workers.
+  using TileSource = std::function<std::optional<int>()>;
+  /// Renders tiles from `next` on all threads into `image` (scene size), calling `done(tile)` after each.
+  /// Throws RenderCancelled when options.cancel turned true.
+  void render(const TileSource& next, Image& image, const std::function<void(int)>& done);
+
+  /// Work counters summed over every render() call so far.
+  RenderCounters counters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
 /// Renders scene.render's settings. Throws std::invalid_argument for a mode that is not implemented or a
 /// visibility AOV without lights. The image is bit-identical for any thread count.
 RenderResult renderScene(const Scene& scene, const RenderOptions& options);
-
-/// Tile edge in pixels.
-inline constexpr int kTileSize = 16;
 
 }  // namespace ct

@@ -1,0 +1,30 @@
+#include "render/render_stats.h"
+
+namespace ct {
+
+nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderResult& result, Aov aov) {
+  const RenderCounters& c = result.counters;
+  nlohmann::ordered_json j;
+  j["render_seconds"] = result.renderSeconds;
+  j["setup_seconds"] = result.setupSeconds;
+  j["primary_rays"] = c.primaryRays;
+  j["shadow_rays"] = c.shadowRays;
+  j["reflection_rays"] = c.reflectionRays;
+  j["cones"] = c.cones;
+  j["cone_primitives"] = c.conePrimitives;
+  j["width"] = rs.width;
+  j["height"] = rs.height;
+  j["spp"] = rs.spp;
+  j["threads"] = result.threads;
+  j["shadows"] = toString(rs.shadows);
+  j["reflections"] = toString(rs.reflections);
+  j["shadow_samples"] = rs.shadowSamples;
+  j["glossy_samples"] = rs.glossySamples;
+  j["cone_buffer"] = rs.coneBuffer;
+  j["max_depth"] = rs.maxDepth;
+  j["seed"] = rs.seed;
+  j["aov"] = aov == Aov::Visibility ? "visibility" : "color";
+  return j;
+}
+
+}  // namespace ct
