@@ -8,6 +8,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(CONETRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONETRACE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
@@ -43,7 +44,32 @@ file(GLOB CONETRACE_APP_SOURCES CONFIGURE_DEPENDS apps/conetrace/*.cpp)
 add_executable(conetrace ${CONETRACE_APP_SOURCES})
 target_include_directories(conetrace PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(conetrace PRIVATE conetrace_lib)
+# Where `conetrace bench` looks for its scenes after ./scenes: the installed share folder (relative to the binary),
+# then, for a binary still inside its build folder (wherever that is), this source tree.
+target_compile_definitions(conetrace PRIVATE
+  CONETRACE_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  CONETRACE_INSTALLED_SCENES="../${CMAKE_INSTALL_DATADIR}/conetrace/scenes"
+  CONETRACE_SOURCE_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 add_subdirectory(tools)
+
+# Install: the binary, the scenes with their meshes, the documentation and a man page made from --help.
+install(TARGETS conetrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/conetrace/scenes)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  set(CONETRACE_MAN_PAGE ${CMAKE_CURRENT_BINARY_DIR}/conetrace.1)
+  add_custom_command(OUTPUT ${CONETRACE_MAN_PAGE}
+    COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:conetrace> -DOUTPUT=${CONETRACE_MAN_PAGE} -DHELP2MAN=${HELP2MAN}
+            -P ${PROJECT_SOURCE_DIR}/cmake/man_page.cmake
+    DEPENDS conetrace ${PROJECT_SOURCE_DIR}/cmake/man_page.cmake
+    COMMENT "Generating the man page conetrace.1 with help2man")
+  add_custom_target(conetrace_man ALL DEPENDS ${CONETRACE_MAN_PAGE})
+  install(FILES ${CONETRACE_MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: no man page (scripts/install-deps.sh installs it)")
+endif()
 
 if(CONETRACE_BUILD_TESTS)
   enable_testing()

@@ -30,7 +30,7 @@ else
   SUDO=
 fi
 
-echo "install-deps: installing ${missing[*]}" >&2
+echo "install-deps: installing ${missing[*]} (this can take a few minutes)" >&2
 export DEBIAN_FRONTEND=noninteractive
 # Update the package lists when they are missing or older than a day, or when an install fails on them.
 lists=/var/lib/apt/lists

@@ -3,7 +3,9 @@
 # paper's soft-shadowed bunny beside it. Extra arguments go to both renders (e.g. --threads 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh >/dev/null
+# The build shows one line per step ([12/80] Building ...) so a first build of several minutes does not look hung.
+echo "render-default: installing what is missing and building (the first build takes minutes)" >&2
+bash scripts/build.sh
 mkdir -p out
 for scene in three-spheres bunny; do
   start=$(date +%s%N)

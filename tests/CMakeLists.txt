@@ -9,3 +9,10 @@ target_compile_definitions(conetrace_tests PRIVATE
 add_dependencies(conetrace_tests conetrace)
 include(GoogleTest)
 gtest_discover_tests(conetrace_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The installed tree, run from another folder (needs the man page target: help2man).
+if(HELP2MAN)
+  add_test(NAME Install.InstalledBinaryRunsFromAnotherFolder
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(Install.InstalledBinaryRunsFromAnotherFolder PROPERTIES TIMEOUT 300)
+endif()

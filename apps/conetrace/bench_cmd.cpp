@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bench/bench.h"
 #include "bench/bench_math.h"
@@ -26,22 +27,46 @@ struct BenchArgs {
   bool tiny = false;
 };
 
-/// ./scenes when it holds the suite, else the scenes/ folder of the source tree above the binary.
-std::string findScenesDir() {
-  if (fs::exists("scenes/three-spheres.json")) return "scenes";
+/// The folders searched for the suite when --scenes is not given, in order: ./scenes, the installed share folder
+/// next to the binary (bin/../share/conetrace/scenes), and for a binary still in its build folder the source tree
+/// it was built from (an installed or copied binary never reads the source tree).
+std::vector<fs::path> sceneDirCandidates() {
+  std::vector<fs::path> dirs{"scenes"};
   std::error_code ec;
-  fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return "scenes";
-  for (p = p.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
-    if (fs::exists(p / "scenes" / "three-spheres.json")) return (p / "scenes").string();
-  return "scenes";
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return dirs;
+  dirs.push_back((exe.parent_path() / CONETRACE_INSTALLED_SCENES).lexically_normal());
+  const fs::path build = fs::weakly_canonical(CONETRACE_BUILD_DIR, ec);
+  if (!ec && exe.string().rfind(build.string() + "/", 0) == 0) dirs.emplace_back(CONETRACE_SOURCE_SCENES);
+  return dirs;
+}
+
+/// The first candidate folder that holds the suite's first scene; nullopt when none does.
+std::optional<std::string> findScenesDir(const std::vector<fs::path>& candidates) {
+  for (const fs::path& d : candidates)
+    if (fs::exists(d / "three-spheres.json")) return d.string();
+  return std::nullopt;
 }
 
 int runBenchCommand(const BenchArgs& a) {
   BenchConfig config = a.tiny ? BenchConfig::tiny() : BenchConfig::paper(a.quick);
   config.suite = a.suite;
   config.outDir = a.out;
-  config.scenesDir = a.scenes.empty() ? findScenesDir() : a.scenes;
+  if (!a.scenes.empty()) {
+    config.scenesDir = a.scenes;
+  } else {
+    const std::vector<fs::path> candidates = sceneDirCandidates();
+    const std::optional<std::string> found = findScenesDir(candidates);
+    if (!found) {
+      std::string looked;
+      for (const fs::path& d : candidates) looked += (looked.empty() ? "" : ", ") + d.string();
+      fmt::print(stderr, "conetrace bench: cannot find the scene suite (three-spheres.json, bunny.json, glossy.json) "
+                 "in {}; pass --scenes DIR\n", looked);
+      return kExitBadInput;
+    }
+    config.scenesDir = *found;
+  }
+  fmt::print(stderr, "bench: scenes from {}\n", config.scenesDir);
   if (a.threads) config.threads = *a.threads;
   if (a.width) config.width = *a.width;
   config.progress = [](const std::string& line) { fmt::print(stderr, "bench {}\n", line); };
@@ -69,12 +94,12 @@ void registerBench(CLI::App& app, CommandAction& action) {
   cmd->add_option("--suite", args->suite, "Scene suite")->check(CLI::IsMember({"paper"}))->capture_default_str();
   cmd->add_flag("--quick", args->quick, "Smaller images and a shorter sweep (about 2 minutes on 2 cores)");
   cmd->add_option("--out", args->out, "Output folder (created; references are cached here)")->required();
-  cmd->add_option("--scenes", args->scenes, "Folder of the suite's scene files (default: ./scenes or the source tree's)");
+  cmd->add_option("--scenes", args->scenes, "Folder of the suite's scene files (default: ./scenes, the installed share/conetrace/scenes, or the source tree's)");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--width", args->width, "Image width (default 320, quick 160); height keeps the aspect ratio")
       ->check(CLI::Range(8, 4096));
-  // Hidden: a 32-pixel-wide smoke-test configuration.
-  cmd->add_flag("--tiny", args->tiny, "")->group("");
+  cmd->add_flag("--tiny", args->tiny,
+                "Smallest honest run: 32 pixels wide, references at 256 shadow / 64 glossy rays (a smoke test)");
   cmd->callback([&action, args] { action = [args] { return runBenchCommand(*args); }; });
 }
 
