@@ -12,6 +12,7 @@ include(GNUInstallDirs)
 
 option(CONETRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONETRACE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(CONETRACE_PYTHON "Build the Python module conetrace (pybind11) when pybind11 is found" ON)
 option(CONETRACE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 find_package(embree 3 REQUIRED)
@@ -33,6 +34,7 @@ if(CONETRACE_NATIVE)
 endif()
 
 file(GLOB_RECURSE CONETRACE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER CONETRACE_SOURCES EXCLUDE REGEX "/src/dist/")
 add_library(conetrace_lib STATIC ${CONETRACE_SOURCES})
 target_include_directories(conetrace_lib PUBLIC src)
 target_compile_definitions(conetrace_lib PUBLIC CONETRACE_VERSION="${PROJECT_VERSION}")
@@ -40,10 +42,29 @@ target_link_libraries(conetrace_lib
   PUBLIC fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE embree assimp::assimp OpenEXR::OpenEXR PkgConfig::STB meshoptimizer::meshoptimizer)
 
+# src/dist: the render command's process group, one process or the ranks of an MPI job (mpirun).
+option(CONETRACE_MPI "Build MPI rendering (mpirun -np N conetrace render ...) when MPI is found" ON)
+add_library(conetrace_dist STATIC src/dist/process_group.cpp)
+target_link_libraries(conetrace_dist PUBLIC conetrace_lib)
+if(CONETRACE_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(CONETRACE_MPI AND MPI_C_FOUND)
+  target_sources(conetrace_dist PRIVATE src/dist/mpi_group.cpp)
+  target_link_libraries(conetrace_dist PRIVATE MPI::MPI_C)
+  # The C API only: without these mpi.h also pulls in the deprecated C++ bindings, which need libmpi_cxx.
+  target_compile_definitions(conetrace_dist PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+else()
+  if(CONETRACE_MPI)
+    message(WARNING "MPI not found: conetrace renders in one process only (scripts/install-deps.sh installs OpenMPI)")
+  endif()
+  target_sources(conetrace_dist PRIVATE src/dist/mpi_unavailable.cpp)
+endif()
+
 file(GLOB CONETRACE_APP_SOURCES CONFIGURE_DEPENDS apps/conetrace/*.cpp)
 add_executable(conetrace ${CONETRACE_APP_SOURCES})
 target_include_directories(conetrace PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(conetrace PRIVATE conetrace_lib)
+target_link_libraries(conetrace PRIVATE conetrace_lib conetrace_dist)
 # Where `conetrace bench` looks for its scenes after ./scenes: the installed share folder (relative to the binary),
 # then, for a binary still inside its build folder (wherever that is), this source tree.
 target_compile_definitions(conetrace PRIVATE
@@ -74,6 +95,21 @@ endif()
 if(CONETRACE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CONETRACE_PYTHON)
+  # Debian's pybind11, numpy and pytest belong to the system interpreter, which a PATH python (pyenv, venv) may
+  # shadow; pass -DPython3_EXECUTABLE=... to choose another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set_target_properties(conetrace_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    add_subdirectory(python)
+  else()
+    message(WARNING "pybind11 or the Python headers not found: no Python module (scripts/install-deps.sh installs them)")
+  endif()
 endif()
 if(CONETRACE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

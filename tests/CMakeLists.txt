@@ -16,3 +16,13 @@ if(HELP2MAN)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(Install.InstalledBinaryRunsFromAnotherFolder PROPERTIES TIMEOUT 300)
 endif()
+
+# MPI rendering, bit-identical to one process (needs an MPI build and mpirun).
+find_program(MPIRUN mpirun)
+if(MPI_C_FOUND AND MPIRUN)
+  foreach(np 2 3)
+    add_test(NAME Mpi.BitIdenticalToOneProcess.np${np}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:conetrace> ${PROJECT_SOURCE_DIR}/scenes ${np})
+    set_tests_properties(Mpi.BitIdenticalToOneProcess.np${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  endforeach()
+endif()

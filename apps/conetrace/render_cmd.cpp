@@ -4,9 +4,13 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 #include "commands.h"
+#include "dist/process_group.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "render/render_stats.h"
@@ -33,15 +37,7 @@ std::string humanCount(uint64_t n) {
   return std::to_string(n);
 }
 
-int runRender(const RenderArgs& a) {
-  Scene scene;
-  try {
-    scene = loadSceneFile(a.scene);
-  } catch (const SceneError& e) {
-    fmt::print(stderr, "conetrace render: {}\n", e.what());
-    return kExitBadInput;
-  }
-  RenderSettings& rs = scene.render;
+void applyOverrides(const RenderArgs& a, RenderSettings& rs) {
   if (a.width) rs.width = *a.width;
   if (a.height) rs.height = *a.height;
   if (a.spp) rs.spp = *a.spp;
@@ -52,57 +48,84 @@ int runRender(const RenderArgs& a) {
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
   if (a.reflections) rs.reflections = *parseReflectionMode(*a.reflections);
+}
+
+/// Exit code and message of the output checks (rank 0 writes, so only rank 0 checks): outputs that are bound to
+/// fail are refused before rendering, so no image is written without its statistics.
+std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string& output) {
+  if (!isSupportedImageExtension(output))
+    return {kExitBadInput, fmt::format("cannot write '{}': the output must end in .png or .exr", output)};
+  for (const std::string& target : {output, a.statsJson}) {
+    if (target.empty()) continue;
+    if (std::string why = unwritableTargetReason(target); !why.empty()) return {kExitFailure, why};
+  }
+  return {kExitOk, ""};
+}
+
+void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, const RenderResult& result,
+                  Aov aov) {
+  writeImage(output, result.image);
+  if (a.statsJson.empty()) return;
+  nlohmann::ordered_json j;
+  j["scene"] = a.scene;
+  j["output"] = output;
+  j.update(renderStatsJson(scene.render, result, aov));
+  writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
+}
+
+void printSummary(const RenderSettings& rs, const RenderResult& result, const std::string& output) {
+  const RenderCounters& c = result.counters;
+  const std::string where = result.ranks > 1 ? fmt::format("{} threads on {} ranks", result.threads, result.ranks)
+                                             : fmt::format("{} threads", result.threads);
+  fmt::print("{}x{}, {} spp, shadows {}, reflections {}: {:.2f} s render + {:.2f} s setup on {}; rays: "
+             "{} primary, {} shadow, {} reflection; {} cones -> {}\n",
+             rs.width, rs.height, rs.spp, toString(rs.shadows), toString(rs.reflections), result.renderSeconds,
+             result.setupSeconds, where, humanCount(c.primaryRays), humanCount(c.shadowRays),
+             humanCount(c.reflectionRays), humanCount(c.cones), output);
+}
+
+/// Every rank of an MPI job runs this alike (a single process is a group of one); each failure before the render
+/// is agreed on by all ranks, so a bad scene exits 2 everywhere with one message.
+int runRender(const RenderArgs& a) {
+  const std::unique_ptr<ProcessGroup> group = ProcessGroup::fromEnvironment();
+  constexpr const char* kPrefix = "conetrace render: ";
+  Scene scene;
+  int code = kExitOk;
+  std::string message;
+  try {
+    scene = loadSceneFile(a.scene);
+    applyOverrides(a, scene.render);
+  } catch (const SceneError& e) {
+    code = kExitBadInput, message = e.what();
+  }
+  if (const int c = group->agree(code, kPrefix + message)) return c;
 
   const std::string output =
       a.output.empty() ? std::filesystem::path(a.scene).stem().string() + ".png" : a.output;
-  if (!isSupportedImageExtension(output)) {
-    fmt::print(stderr, "conetrace render: cannot write '{}': the output must end in .png or .exr\n", output);
-    return kExitBadInput;
-  }
-
-  // Outputs that are bound to fail are refused before rendering, so no image is written without its statistics.
-  for (const std::string& target : {output, a.statsJson}) {
-    if (target.empty()) continue;
-    if (const std::string why = unwritableTargetReason(target); !why.empty()) {
-      fmt::print(stderr, "conetrace render: {}\n", why);
-      return kExitFailure;
-    }
-  }
+  if (group->isRoot()) std::tie(code, message) = checkOutputs(a, output);
+  if (const int c = group->agree(code, kPrefix + message)) return c;
 
   RenderOptions options;
   options.aov = a.aov == "visibility" ? Aov::Visibility : Aov::Color;
   options.threads = a.threads.value_or(0);
   options.progress = !a.quiet && isatty(STDERR_FILENO);
   options.estimate = !a.quiet;
-
   RenderResult result;
   try {
-    result = renderScene(scene, options);
+    result = group->render(scene, options);
   } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "conetrace render: {}\n", e.what());
-    return kExitBadInput;
+    code = kExitBadInput, message = e.what();
   }
+  if (const int c = group->agree(code, kPrefix + message)) return c;
+  if (!group->isRoot()) return kExitOk;
+
   try {
-    writeImage(output, result.image);
-    if (!a.statsJson.empty()) {
-      nlohmann::ordered_json j;
-      j["scene"] = a.scene;
-      j["output"] = output;
-      j.update(renderStatsJson(rs, result, options.aov));
-      writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
-    }
+    writeOutputs(a, output, scene, result, options.aov);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "conetrace render: {}\n", e.what());
+    fmt::print(stderr, "{}{}\n", kPrefix, e.what());
     return kExitFailure;
   }
-
-  if (a.quiet) return kExitOk;
-  const RenderCounters& c = result.counters;
-  fmt::print("{}x{}, {} spp, shadows {}, reflections {}: {:.2f} s render + {:.2f} s setup on {} threads; rays: "
-             "{} primary, {} shadow, {} reflection; {} cones -> {}\n",
-             rs.width, rs.height, rs.spp, toString(rs.shadows), toString(rs.reflections), result.renderSeconds,
-             result.setupSeconds, result.threads, humanCount(c.primaryRays), humanCount(c.shadowRays),
-             humanCount(c.reflectionRays), humanCount(c.cones), output);
+  if (!a.quiet) printSummary(scene.render, result, output);
   return kExitOk;
 }
 

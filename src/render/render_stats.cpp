@@ -16,6 +16,11 @@ nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderRes
   j["height"] = rs.height;
   j["spp"] = rs.spp;
   j["threads"] = result.threads;
+  j["ranks"] = result.ranks;
+  if (result.ranks > 1) {
+    j["assembly_seconds"] = result.assemblySeconds;
+    j["rank_tiles"] = result.rankTiles;
+  }
   j["shadows"] = toString(rs.shadows);
   j["reflections"] = toString(rs.reflections);
   j["shadow_samples"] = rs.shadowSamples;

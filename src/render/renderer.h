@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "io/image.h"
 #include "render/stats.h"
@@ -31,7 +32,10 @@ struct RenderResult {
   RenderCounters counters;
   double setupSeconds = 0;   ///< building the ray and cone acceleration structures
   double renderSeconds = 0;  ///< tracing and shading, setup excluded
-  int threads = 1;
+  int threads = 1;            ///< worker threads, summed over every process of a distributed render
+  int ranks = 1;              ///< processes (MPI ranks) that rendered
+  double assemblySeconds = 0; ///< distributed renders: rank 0's time copying received tiles into the image
+  std::vector<int> rankTiles; ///< distributed renders: tiles each rank rendered (the load balance)
 };
 
 /// Tile edge in pixels.

@@ -1,0 +1,19 @@
+# The Python module `conetrace` (pybind11): a package of conetrace/__init__.py (scene dicts and paths,
+# overrides, SceneError with its JSON path) over the compiled _conetrace (parse, render, compare, read images).
+# The build tree's python/ folder is importable as is (PYTHONPATH=build/release/python).
+pybind11_add_module(_conetrace MODULE module.cpp)
+target_link_libraries(_conetrace PRIVATE conetrace_lib)
+set_target_properties(_conetrace PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/conetrace)
+configure_file(conetrace/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/conetrace/__init__.py COPYONLY)
+
+set(CONETRACE_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+    "Where `cmake --install` puts the conetrace Python package, relative to the prefix")
+install(TARGETS _conetrace LIBRARY DESTINATION ${CONETRACE_PYTHON_INSTALL_DIR}/conetrace)
+install(FILES conetrace/__init__.py DESTINATION ${CONETRACE_PYTHON_INSTALL_DIR}/conetrace)
+
+if(CONETRACE_BUILD_TESTS)
+  add_test(NAME Python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CONETRACE_BINARY=$<TARGET_FILE:conetrace>;CONETRACE_SCENES=${PROJECT_SOURCE_DIR}/scenes")
+endif()
