@@ -6,7 +6,7 @@ target_link_libraries(_conetrace PRIVATE conetrace_lib)
 set_target_properties(_conetrace PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/conetrace)
 configure_file(conetrace/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/conetrace/__init__.py COPYONLY)
 
-set(CONETRACE_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+set(CONETRACE_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
     "Where `cmake --install` puts the conetrace Python package, relative to the prefix")
 install(TARGETS _conetrace LIBRARY DESTINATION ${CONETRACE_PYTHON_INSTALL_DIR}/conetrace)
 install(FILES conetrace/__init__.py DESTINATION ${CONETRACE_PYTHON_INSTALL_DIR}/conetrace)

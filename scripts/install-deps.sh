@@ -8,7 +8,7 @@ packages=(
   libembree-dev libtbb-dev libassimp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libstb-dev libopenexr-dev libmeshoptimizer-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
-  help2man
+  help2man man-db
   pybind11-dev python3-dev python3-numpy python3-pytest
   libopenmpi-dev openmpi-bin
 )

@@ -23,6 +23,6 @@ if(MPI_C_FOUND AND MPIRUN)
   foreach(np 2 3)
     add_test(NAME Mpi.BitIdenticalToOneProcess.np${np}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:conetrace> ${PROJECT_SOURCE_DIR}/scenes ${np})
-    set_tests_properties(Mpi.BitIdenticalToOneProcess.np${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    set_tests_properties(Mpi.BitIdenticalToOneProcess.np${np} PROPERTIES TIMEOUT 300)
   endforeach()
 endif()

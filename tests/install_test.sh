@@ -32,6 +32,16 @@ for want in "conetrace - soft shadows" "Usage: conetrace render" "--stats-json" 
   grep -qF -- "$want" man.txt || fail "the man page lacks '$want'"
 done
 
+# The installed Python package, when the build has one.
+pkg=$prefix/lib/python3/dist-packages
+if [[ -d $pkg/conetrace ]]; then
+  PYTHONPATH=$pkg /usr/bin/python3 -c "
+import conetrace
+image, stats = conetrace.render('$share/three-spheres.json', width=32, height=18, spp=1)
+assert image.shape == (18, 32, 3) and stats['width'] == 32, (image.shape, stats)
+" || fail "the installed Python package does not render"
+fi
+
 # A copied binary has no share folder beside it and is outside the build folder: it must say how to fix that.
 mkdir lone
 cp "$bin" lone/conetrace
