@@ -11,9 +11,16 @@ set(CONETRACE_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
 install(TARGETS _conetrace LIBRARY DESTINATION ${CONETRACE_PYTHON_INSTALL_DIR}/conetrace)
 install(FILES conetrace/__init__.py DESTINATION ${CONETRACE_PYTHON_INSTALL_DIR}/conetrace)
 
+# Every pytest function is its own ctest entry (Python.<name>), so the suite's count includes them.
 if(CONETRACE_BUILD_TESTS)
-  add_test(NAME Python.pytest
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CONETRACE_BINARY=$<TARGET_FILE:conetrace>;CONETRACE_SCENES=${PROJECT_SOURCE_DIR}/scenes")
+  set(test_file ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_conetrace.py)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${test_file})
+  file(STRINGS ${test_file} test_lines REGEX "^def test_")
+  foreach(line IN LISTS test_lines)
+    string(REGEX REPLACE "^def (test_[A-Za-z0-9_]+).*" "\\1" name "${line}")
+    add_test(NAME Python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider "${test_file}::${name}")
+    set_tests_properties(Python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CONETRACE_BINARY=$<TARGET_FILE:conetrace>;CONETRACE_SCENES=${PROJECT_SOURCE_DIR}/scenes")
+  endforeach()
 endif()
