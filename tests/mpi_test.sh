@@ -8,7 +8,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "mpi_test (-np $np): $*" >&2; exit 1; }
-mpi=(mpirun --allow-run-as-root --oversubscribe -np "$np")
+# Single-copy shared memory (CMA) is refused in many containers; plain copies work everywhere.
+mpi=(mpirun --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none -np "$np")
 
 stat() { sed -n "s/^  \"$2\": \\([^,]*\\),*$/\\1/p" "$1"; }
 
