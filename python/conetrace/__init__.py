@@ -44,9 +44,10 @@ class SceneError(ValueError):
 class Scene:
     """A loaded, validated scene. Keeps where it came from so that render() can apply overrides to it."""
 
-    def __init__(self, native, origin):
+    def __init__(self, native, origin, base_dir):
         self._native = native
         self._origin = origin
+        self._base_dir = base_dir
 
     width = property(lambda self: self._native.width)
     height = property(lambda self: self._native.height)
@@ -87,15 +88,15 @@ def load_scene(scene, base_dir=None, **overrides):
     if isinstance(scene, Scene):
         if not overrides:
             return scene
-        return load_scene(scene._origin, base_dir, **overrides)
+        return load_scene(scene._origin, scene._base_dir if base_dir is None else base_dir, **overrides)
     if isinstance(scene, dict):
         source = "<dict>"
         text = json.dumps(_with_overrides(scene, overrides))
         folder = os.fspath(base_dir) if base_dir is not None else ""
-        return Scene(_parse(lambda: _conetrace.parse_text(text, source, folder), source), scene)
+        return Scene(_parse(lambda: _conetrace.parse_text(text, source, folder), source), scene, base_dir)
     path = os.fspath(scene)
     if not overrides:
-        return Scene(_parse(lambda: _conetrace.load_file(path), path), path)
+        return Scene(_parse(lambda: _conetrace.load_file(path), path), path, base_dir)
     try:
         with open(path, "rb") as f:
             doc = json.loads(f.read(), object_pairs_hook=_no_duplicates)
@@ -107,7 +108,7 @@ def load_scene(scene, base_dir=None, **overrides):
         raise
     text = json.dumps(_with_overrides(doc, overrides))
     folder = base_dir if base_dir is not None else os.path.dirname(path)
-    return Scene(_parse(lambda: _conetrace.parse_text(text, path, os.fspath(folder)), path), path)
+    return Scene(_parse(lambda: _conetrace.parse_text(text, path, os.fspath(folder)), path), path, base_dir)
 
 
 def render(scene, threads=0, aov="color", progress=False, **overrides):

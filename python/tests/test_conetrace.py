@@ -139,3 +139,14 @@ def test_ctrl_c_stops_a_render_and_the_gil_is_released():
         timer.cancel()
     image, _ = conetrace.render(SMALL)  # the module still works afterwards
     assert image.shape == (16, 24, 3)
+
+
+def test_dict_with_a_mesh_resolves_it_from_base_dir_also_after_overrides():
+    with open(os.path.join(SCENES, "bunny.json")) as f:
+        bunny = json.load(f)
+    scene = conetrace.load_scene(bunny, base_dir=SCENES)
+    from_dict, _ = conetrace.render(scene, width=32, height=18, spp=1)
+    from_path, _ = conetrace.render(os.path.join(SCENES, "bunny.json"), width=32, height=18, spp=1)
+    assert np.array_equal(from_dict, from_path)
+    with pytest.raises(conetrace.SceneError):
+        conetrace.load_scene(bunny, base_dir=os.path.join(SCENES, "no-such-folder"))
