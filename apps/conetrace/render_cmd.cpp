@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "commands.h"
+#include "dist/mpi_group.h"
 #include "dist/process_group.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
@@ -133,7 +134,9 @@ int runRender(const RenderArgs& a) {
 
 void registerRender(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene file to an image");
+  CLI::App* cmd = app.add_subcommand(
+      "render", mpiAvailable() ? "Render a scene file to an image (under mpirun: one image over all ranks)"
+                               : "Render a scene file to an image");
   cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
   cmd->add_option("-o,--output", args->output, "Output image (.png or .exr); default: the scene's name + .png");
   cmd->add_option("--width", args->width, "Image width in pixels")->check(CLI::Range(1, 16384));
