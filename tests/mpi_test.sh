@@ -17,11 +17,11 @@ run_case() {
   local name=$1 scene=$2
   shift 2
   "$bin" render "$scene" -o "one-$name.exr" --stats-json "one-$name.json" --quiet "$@"
-  "${mpi[@]}" "$bin" render "$scene" -o "mpi-$name.exr" --stats-json "mpi-$name.json" --quiet --threads 1 "$@" \
+  "${mpi[@]}" "$bin" render "$scene" -o "mpi-$name.exr" --stats-json "mpi-$name.json" --quiet --threads "${threads:-1}" "$@" \
     || fail "$name: mpirun failed"
   cmp -s "one-$name.exr" "mpi-$name.exr" || fail "$name: the MPI image differs from the single-process one"
   [[ $(stat "mpi-$name.json" ranks) == "$np" ]] || fail "$name: stats do not record ranks = $np"
-  [[ $(stat "mpi-$name.json" threads) == "$np" ]] || fail "$name: threads is not the sum over ranks"
+  [[ $(stat "mpi-$name.json" threads) == $((np * ${threads:-1})) ]] || fail "$name: threads is not the sum over ranks"
   local tiles
   tiles=$(tr -d ' \n' <"mpi-$name.json" | sed -n 's/.*"rank_tiles":\[\([0-9,]*\)\].*/\1/p')
   [[ $(tr ',' '\n' <<<"$tiles" | wc -l) -eq $np ]] || fail "$name: rank_tiles has not $np entries: '$tiles'"
@@ -39,6 +39,7 @@ run_case rays-rays "$scenes/glossy.json" "${small[@]}" --spp 2 --shadows rays --
   --shadow-samples 4
 run_case cone-cone-glossy "$scenes/glossy.json" "${small[@]}" --spp 2
 run_case bunny-visibility "$scenes/bunny.json" "${small[@]}" --aov visibility
+threads=2 run_case two-threads-per-rank "$scenes/glossy.json" "${small[@]}" --spp 2 --reflections rays --glossy-samples 4
 
 # A bad scene: exit 2 from every rank, one message.
 printf '{"camera": {"eye": [0,0,1], "look_at": [0,0,0], "fov": 40}, "image": {"width": 8, "height": 8},\n "objects": [{"type": "sphere", "center": [0,0,0], "radius": -1}]}\n' >bad.json
