@@ -20,7 +20,8 @@ struct RenderArgs {
   std::string output;
   std::optional<int> width, height, spp, shadowSamples, glossySamples, coneBuffer, maxDepth, threads;
   std::optional<uint64_t> seed;
-  std::optional<std::string> shadows, reflections;
+  std::optional<std::string> shadows, reflections, tonemap;
+  std::optional<float> exposure;
   std::string aov = "color";
   std::string statsJson;
   bool quiet = false;
@@ -30,6 +31,17 @@ std::string humanCount(uint64_t n) {
   if (n >= 10'000'000) return fmt::format("{:.1f}M", n / 1e6);
   if (n >= 10'000) return fmt::format("{:.1f}k", n / 1e3);
   return std::to_string(n);
+}
+
+/// PNG output gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a look was asked.
+void applyOutputLook(const Look& look, const std::string& output, Image& image) {
+  if (look.isIdentity()) return;
+  if (!hasPngExtension(output)) {
+    fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds linear, "
+               "unscaled radiance\n", output);
+    return;
+  }
+  for (Color& c : image.pixels) c = applyLook(look, c);
 }
 
 int runRender(const RenderArgs& a) {
@@ -51,6 +63,8 @@ int runRender(const RenderArgs& a) {
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
   if (a.reflections) rs.reflections = *parseReflectionMode(*a.reflections);
+  if (a.exposure) scene.look.exposureEv = *a.exposure;
+  if (a.tonemap) scene.look.curve = *parseToneCurve(*a.tonemap);
 
   const std::string output =
       a.output.empty() ? std::filesystem::path(a.scene).stem().string() + ".png" : a.output;
@@ -80,6 +94,7 @@ int runRender(const RenderArgs& a) {
     fmt::print(stderr, "conetrace render: {}\n", e.what());
     return kExitBadInput;
   }
+  applyOutputLook(scene.look, output, result.image);
   try {
     writeImage(output, result.image);
     if (!a.statsJson.empty()) {
@@ -106,6 +121,8 @@ int runRender(const RenderArgs& a) {
       j["max_depth"] = rs.maxDepth;
       j["seed"] = rs.seed;
       j["aov"] = a.aov;
+      j["exposure"] = scene.look.exposureEv;
+      j["tonemap"] = toString(scene.look.curve);
       writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
     }
   } catch (const std::exception& e) {
@@ -145,6 +162,10 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--aov", args->aov, "What to write: color, or visibility (of light 0)")
       ->check(CLI::IsMember({"color", "visibility"}));
+  cmd->add_option("--exposure", args->exposure, "Exposure in EV for PNG output: radiance is scaled by 2^EV")
+      ->check(CLI::Range(-kMaxExposureEv, kMaxExposureEv));
+  cmd->add_option("--tonemap", args->tonemap, "Tone curve for PNG output (default clamp)")
+      ->check(CLI::IsMember(toneCurveNames()));
   cmd->add_option("--stats-json", args->statsJson, "Write render statistics to this JSON file");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress line");
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });

@@ -168,6 +168,8 @@ float linearToSrgb(float v) {
 
 bool isSupportedImageExtension(const std::string& path) { return formatOf(path) != Format::Unknown; }
 
+bool hasPngExtension(const std::string& path) { return formatOf(path) == Format::Png; }
+
 void writeImage(const std::string& path, const Image& img) {
   const Format format = formatOf(path);
   if (format == Format::Unknown) throw std::runtime_error("cannot write image: " + unsupportedMessage(path));

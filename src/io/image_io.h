@@ -28,6 +28,9 @@ Image readImage(const std::string& path);
 /// True when `path` ends in .png or .exr (case-insensitive), the extensions writeImage/readImage accept.
 bool isSupportedImageExtension(const std::string& path);
 
+/// True when `path` ends in .png (case-insensitive): the display-referred output that gets the scene's look.
+bool hasPngExtension(const std::string& path);
+
 /// sRGB electro-optical transfer (IEC 61966-2-1): encoded value in [0, 1] -> linear value in [0, 1].
 /// c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4. Inputs outside [0, 1] follow the same formula
 /// (negative inputs use the linear segment).

@@ -10,6 +10,7 @@
 
 #include "core/color.h"
 #include "core/math.h"
+#include "core/tone_map.h"
 
 namespace ct {
 
@@ -103,6 +104,7 @@ struct Mesh {
 struct Scene {
   Camera camera;
   RenderSettings render;
+  Look look;  ///< exposure and tone curve of PNG output (scene `image` keys)
   Color background;
   Color ambient;
   std::vector<Material> materials;

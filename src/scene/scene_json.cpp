@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/mesh_import.h"
+#include "scene/smooth_normals.h"
 
 namespace ct {
 namespace {
@@ -327,11 +328,26 @@ Camera parseCamera(const Node& root) {
   return c;
 }
 
-void parseRender(const Node& root, RenderSettings& r) {
+void parseLook(const Node& image, Look& look) {
+  if (auto v = image.optional("exposure")) {
+    look.exposureEv = v->real();
+    if (std::fabs(look.exposureEv) > kMaxExposureEv)
+      v->fail(fmt::format("must be in [-{0}, {0}] (EV), got {1}", kMaxExposureEv, v->json().dump()));
+  }
+  if (auto v = image.optional("tonemap")) {
+    const std::string s = v->string();
+    const auto curve = parseToneCurve(s);
+    if (!curve) v->fail(fmt::format("unknown tone curve '{}'{}", s, hint(s, toneCurveNames(), "expected one of")));
+    look.curve = *curve;
+  }
+}
+
+void parseRender(const Node& root, RenderSettings& r, Look& look) {
   const Node image = root.child("image");
-  image.allowKeys({"width", "height"});
+  image.allowKeys({"width", "height", "exposure", "tonemap"});
   r.width = static_cast<int>(image.child("width").integer(1, 16384));
   r.height = static_cast<int>(image.child("height").integer(1, 16384));
+  parseLook(image, look);
 
   const auto n = root.optional("render");
   if (!n) return;
@@ -489,6 +505,15 @@ MeshTransform parseTransform(const Node& o) {
   return t;
 }
 
+/// `smooth_normals`: true (every edge smoothed), false (off: 0 is returned), or a crease angle in (0, 180] degrees.
+float smoothingCrease(const Node& n) {
+  if (n.json().is_boolean()) return n.json().get<bool>() ? kSmoothAllDeg : 0;
+  if (!n.json().is_number()) n.expected("true, false or a crease angle in degrees");
+  const float deg = n.real();
+  if (!(deg > 0 && deg <= kSmoothAllDeg)) n.fail(fmt::format("must be in (0, 180] degrees, got {}", n.json().dump()));
+  return deg;
+}
+
 void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
   const Node n = root.child("objects");
   const size_t count = n.arraySize();
@@ -514,7 +539,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         o.allowKeys({"type", "vertices", "indices", "material"});
         mesh = parseTriangles(o);
       } else {
-        o.allowKeys({"type", "file", "material", "transform"});
+        o.allowKeys({"type", "file", "material", "transform", "smooth_normals"});
         const Node file = o.child("file");
         const std::string name = file.string();
         if (name.empty()) file.fail("must not be empty");
@@ -525,6 +550,8 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         } catch (const std::exception& e) {
           file.fail(e.what());
         }
+        if (auto smooth = o.optional("smooth_normals"))
+          if (const float crease = smoothingCrease(*smooth); crease > 0) computeSmoothNormals(mesh, crease);
       }
       mesh.material = materialIndex(o, scene.materials);
       mesh.objectIndex = index;
@@ -558,7 +585,7 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   Scene scene;
   scene.sourcePath = sourceName;
   scene.camera = parseCamera(root);
-  parseRender(root, scene.render);
+  parseRender(root, scene.render, scene.look);
   if (auto v = root.optional("background")) scene.background = v->color();
   if (auto v = root.optional("ambient")) scene.ambient = v->color();
   scene.materials = parseMaterials(root);
