@@ -52,6 +52,7 @@ int runRender(const RenderArgs& a) {
     fmt::print(stderr, "conetrace render: {}\n", e.what());
     return kExitBadInput;
   }
+  for (const std::string& w : scene.warnings) fmt::print(stderr, "conetrace render: warning: {}\n", w);
   RenderSettings& rs = scene.render;
   if (a.width) rs.width = *a.width;
   if (a.height) rs.height = *a.height;

@@ -28,7 +28,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
                         double* visibility, const Color* presetIncoming) const {
   const Scene& scene = m_access.scene;
   const Material& mat = *sp.material;
-  Color L = mat.diffuse * scene.ambient;
+  Color L = mat.emission + mat.diffuse * scene.ambient;
 
   // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0.
   const bool diffuse = !mat.diffuse.isBlack();

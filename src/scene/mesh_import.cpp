@@ -15,6 +15,8 @@
 
 #include <fmt/format.h>
 
+#include "scene/file_materials.h"
+
 namespace ct {
 namespace {
 
@@ -157,7 +159,7 @@ bool transformMirrors(const MeshTransform& t) {
   return (t.scale.x < 0) != ((t.scale.y < 0) != (t.scale.z < 0));
 }
 
-Mesh importMesh(const std::string& path, const MeshTransform& t) {
+Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents) {
   // Step 1: read with assimp. Node transforms are baked in, polygons triangulated, points and lines split off
   // (and skipped below).
   if (const std::string problem = readableProblem(path); !problem.empty())
@@ -182,6 +184,7 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
   // Step 2: merge all meshes into one vertex list (file order) and one triangle list.
   std::vector<Vec3> rawPositions, rawNormals;
   std::vector<std::array<uint32_t, 3>> rawTriangles;
+  std::vector<uint32_t> rawMaterials;
   bool normalsUsable = hasNormals;
   for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
     const aiMesh* am = ai->mMeshes[m];
@@ -207,6 +210,7 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
           throw std::runtime_error(fmt::format("cannot read '{}': face {} has vertex index {} out of range ({} vertices)",
                                                path, f, face.mIndices[k], am->mNumVertices));
       rawTriangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      rawMaterials.push_back(am->mMaterialIndex);
     }
   }
 
@@ -228,12 +232,18 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
     }
     remap[v] = it->second;
   }
-  for (const auto& raw : rawTriangles) {
+  for (size_t r = 0; r < rawTriangles.size(); ++r) {
+    const auto& raw = rawTriangles[r];
     const std::array<uint32_t, 3> tri{remap[raw[0]], remap[raw[1]], remap[raw[2]]};
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
     mesh.triangles.push_back(tri);
+    if (contents) contents->triangleMaterial.push_back(rawMaterials[r]);
   }
   if (mesh.triangles.empty()) throw std::runtime_error(fmt::format("'{}' contains no triangles", path));
+
+  if (contents)
+    for (unsigned m = 0; m < ai->mNumMaterials; ++m)
+      contents->materials.push_back(mapFileMaterial(*ai->mMaterials[m], contents->materialPrefix, contents->ignored));
 
   // Step 4: transform into world space; mirrored transforms flip the winding to keep face orientation.
   const TransformMatrices tm(t);

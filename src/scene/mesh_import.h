@@ -1,7 +1,9 @@
 // Triangle-mesh import through assimp (OBJ, PLY, glTF, GLB, ...), with the scene format's object transform.
 #pragma once
 
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/math.h"
 #include "scene/scene.h"
@@ -28,14 +30,23 @@ Vec3 applyNormalTransform(const MeshTransform& t, const Vec3& n);
 /// on import so that face normals keep their orientation relative to the surface.
 bool transformMirrors(const MeshTransform& t);
 
+/// What a file holds besides its merged mesh, for objects that use the file's own materials.
+struct MeshFileContents {
+  std::string materialPrefix;              ///< in: prepended to every material name
+  std::vector<uint32_t> triangleMaterial;  ///< file material index of each kept triangle, parallel to Mesh::triangles
+  std::vector<Material> materials;         ///< the file's materials (mapFileMaterial), by file index
+  std::set<std::string> ignored;           ///< what those materials hold that is not used
+};
+
 /// Loads every mesh of a file with assimp (node transforms baked in, all meshes merged into one), applies
 /// `t`, keeps per-vertex normals when every mesh in the file has them (all unit after transform; if any
 /// normal is zero or non-finite, all are dropped and renderers fall back to face normals), and joins
 /// identical vertices exactly (same position and normal), so adjacent triangles share vertex indices and
 /// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
 /// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
+/// `contents`, when given, receives the file's materials and each kept triangle's material.
 /// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing or unreadable file,
 /// "'<path>' contains no triangles", "'<path>': vertex <i> is not finite (x, y, z)".
-Mesh importMesh(const std::string& path, const MeshTransform& t);
+Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr);
 
 }  // namespace ct

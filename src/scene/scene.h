@@ -53,6 +53,7 @@ struct Material {
   Color diffuse;                  ///< kd
   Color specular;                 ///< ks
   std::optional<float> exponent;  ///< Phong exponent e; none = perfect mirror
+  Color emission;                 ///< radiance the surface emits (file materials); seen, but lights nothing
   bool isSpecular() const { return !specular.isBlack(); }
   bool isGlossy() const { return isSpecular() && exponent.has_value(); }
 };
@@ -113,6 +114,7 @@ struct Scene {
   std::vector<Plane> planes;
   std::vector<Mesh> meshes;
   std::string sourcePath;  ///< the scene file, for messages
+  std::vector<std::string> warnings;  ///< one line per kind of content a file holds that is ignored
 
   size_t triangleCount() const;
 };

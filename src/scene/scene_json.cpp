@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "scene/file_materials.h"
 #include "scene/mesh_import.h"
 #include "scene/smooth_normals.h"
 
@@ -545,13 +546,21 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         if (name.empty()) file.fail("must not be empty");
         const MeshTransform t = parseTransform(o);
         const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
+        MeshFileContents contents;
+        contents.materialPrefix = name + ":";
         try {
-          mesh = importMesh(resolved, t);
+          mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents);
         } catch (const std::exception& e) {
           file.fail(e.what());
         }
         if (auto smooth = o.optional("smooth_normals"))
           if (const float crease = smoothingCrease(*smooth); crease > 0) computeSmoothNormals(mesh, crease);
+        if (!o.has("material")) {
+          addMeshWithFileMaterials(scene, mesh, contents.triangleMaterial, contents.materials, index);
+          if (std::string w = ignoredWarning(resolved, contents.ignored); !w.empty())
+            scene.warnings.push_back(fmt::format("{}: {}", file.path(), w));
+          continue;
+        }
       }
       mesh.material = materialIndex(o, scene.materials);
       mesh.objectIndex = index;

@@ -1,0 +1,40 @@
+// The materials that model files carry (OBJ/MTL, glTF, ...), mapped onto the scene's diffuse + Phong model, and
+// the split of a file's mesh into one object per material. The mapping is documented in docs/scene-format.md.
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+struct aiMaterial;
+
+namespace ct {
+
+/// Phong exponent for a glTF roughness r in [0, 1] (B. Walter et al., "Microfacet models for refraction through
+/// rough surfaces", 2007: e = 2 / alpha^2 - 2 matches a Beckmann lobe of width alpha; alpha = r^2 as in glTF),
+/// at least 1; nullopt (a perfect mirror) for r = 0.
+std::optional<float> phongExponentFromRoughness(float r);
+
+/// One material of a file, named `prefix` + its name in the file. glTF metallic-roughness (recognised by a metallic
+/// factor): kd = (1 - m) base, ks = m base, exponent from the roughness. Otherwise (MTL and other classic
+/// formats): kd = Kd, ks = Ks, exponent = max(Ns, 1). Emissive colour (times its strength) becomes the emission.
+/// What the material holds that is not used is added to `ignored` as a short phrase ("textures", "opacity", ...).
+Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored);
+
+/// A merged mesh split by the file material of each triangle (`triangleMaterial`, parallel to merged.triangles):
+/// one mesh per material that is used, in material order, holding only its vertices (positions and normals copied
+/// exactly, so the parts still meet without gaps). Returns (material index in the file, mesh) pairs.
+std::vector<std::pair<uint32_t, Mesh>> splitByMaterial(const Mesh& merged, const std::vector<uint32_t>& triangleMaterial);
+
+/// Adds the parts of `merged` to scene.meshes with the file's own materials appended to scene.materials
+/// (`fileMaterials`, by file index); each part gets `objectIndex`. Only the materials some triangle uses are added.
+void addMeshWithFileMaterials(Scene& scene, const Mesh& merged, const std::vector<uint32_t>& triangleMaterial,
+                              const std::vector<Material>& fileMaterials, int objectIndex);
+
+/// "'<file>': ignored <phrases joined by ', '>" for the scene's warnings, or empty when nothing was ignored.
+std::string ignoredWarning(const std::string& file, const std::set<std::string>& ignored);
+
+}  // namespace ct

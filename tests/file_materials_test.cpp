@@ -1,0 +1,94 @@
+// Materials from model files: the roughness mapping, an OBJ with an MTL rendered with its per-group colours.
+#include "scene/file_materials.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "render/renderer.h"
+#include "scene/scene_json.h"
+
+using namespace ct;
+namespace fs = std::filesystem;
+
+TEST(FileMaterials, RoughnessToPhongExponentFollowsWalter2007) {
+  EXPECT_FALSE(phongExponentFromRoughness(0).has_value());  // a mirror
+  EXPECT_FLOAT_EQ(*phongExponentFromRoughness(0.5f), 2 / 0.0625f - 2);  // alpha = r^2 = 0.25: 30
+  EXPECT_NEAR(*phongExponentFromRoughness(0.3f), 2 / (0.09 * 0.09) - 2, 1e-2);
+  EXPECT_FLOAT_EQ(*phongExponentFromRoughness(1), 1);  // 2/1 - 2 = 0, raised to the smallest exponent, 1
+  EXPECT_FLOAT_EQ(*phongExponentFromRoughness(7), 1);  // clamped to [0, 1]
+}
+
+namespace {
+
+class ObjWithMtl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    m_dir = fs::temp_directory_path() / ("conetrace_mtl_" + std::to_string(::getpid()));
+    fs::create_directories(m_dir);
+    // Two unit squares in z = 0, side by side: x in [-1, 0] uses 'red', x in [0, 1] 'blue'.
+    std::ofstream(m_dir / "two.mtl") << "newmtl red\nKd 0.8 0.1 0.1\nKs 0 0 0\n"
+                                        "newmtl blue\nKd 0.1 0.2 0.7\nKs 0.3 0.3 0.3\nNs 50\n";
+    std::ofstream(m_dir / "two.obj") << "mtllib two.mtl\n"
+                                        "v -1 -0.5 0\nv 0 -0.5 0\nv 0 0.5 0\nv -1 0.5 0\nv 1 -0.5 0\nv 1 0.5 0\n"
+                                        "g left\nusemtl red\nf 1 2 3\nf 1 3 4\n"
+                                        "g right\nusemtl blue\nf 2 5 6\nf 2 6 3\n";
+  }
+  void TearDown() override { fs::remove_all(m_dir); }
+
+  /// Lit by ambient light only, against a black background: a pixel is exactly kd (reflections see black).
+  Scene scene(const std::string& materialKey) const {
+    return parseSceneText(R"({"camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30},
+      "image": {"width": 16, "height": 8}, "render": {"spp": 1}, "ambient": [1, 1, 1],
+      "materials": {"grey": {"diffuse": [0.5, 0.5, 0.5]}},
+      "objects": [{"type": "mesh", "file": "two.obj")" + materialKey + "}]}",
+                          "s.json", m_dir.string());
+  }
+  fs::path m_dir;
+};
+
+}  // namespace
+
+TEST_F(ObjWithMtl, PerGroupMaterialsAreMapped) {
+  const Scene s = scene("");
+  ASSERT_EQ(s.meshes.size(), 2u);  // one object per material used
+  ASSERT_EQ(s.materials.size(), 3u);  // grey, then the file's two
+  const Material& red = s.materials[s.meshes[0].material];
+  const Material& blue = s.materials[s.meshes[1].material];
+  EXPECT_EQ(red.name, "two.obj:red");
+  EXPECT_EQ(red.diffuse, Color(0.8f, 0.1f, 0.1f));
+  EXPECT_FALSE(red.isSpecular());
+  EXPECT_EQ(blue.diffuse, Color(0.1f, 0.2f, 0.7f));
+  EXPECT_EQ(blue.specular, Color(0.3f, 0.3f, 0.3f));
+  EXPECT_EQ(blue.exponent, 50.0f);
+  EXPECT_EQ(s.meshes[0].objectIndex, 0);
+  EXPECT_EQ(s.meshes[1].objectIndex, 0);
+  EXPECT_EQ(s.meshes[0].triangles.size() + s.meshes[1].triangles.size(), 4u);
+  // Parts keep bit-identical copies of their shared edge's vertices, so they meet without a gap.
+  EXPECT_EQ(s.meshes[0].positions[1], s.meshes[1].positions[0]);
+
+  // A `material` key still overrides the file's materials: one merged object.
+  const Scene merged = scene(R"(, "material": "grey")");
+  ASSERT_EQ(merged.meshes.size(), 1u);
+  EXPECT_EQ(merged.materials.size(), 1u);
+}
+
+TEST_F(ObjWithMtl, RendersEachGroupInItsColourInEveryMode) {
+  for (ShadowMode shadows : {ShadowMode::Hard, ShadowMode::Rays, ShadowMode::Cone})
+    for (ReflectionMode reflections : {ReflectionMode::Mirror, ReflectionMode::Rays, ReflectionMode::Cone}) {
+      Scene s = scene("");
+      s.render.shadows = shadows;
+      s.render.reflections = reflections;
+      const Image img = renderScene(s, RenderOptions{}).image;
+      const Color left = img.at(5, 4), right = img.at(10, 4);
+      const std::string mode = std::string(toString(shadows)) + "/" + toString(reflections);
+      EXPECT_NEAR(left.r, 0.8f, 1e-6) << mode;
+      EXPECT_NEAR(left.g, 0.1f, 1e-6) << mode;
+      EXPECT_NEAR(left.b, 0.1f, 1e-6) << mode;
+      EXPECT_NEAR(right.r, 0.1f, 1e-6) << mode;
+      EXPECT_NEAR(right.g, 0.2f, 1e-6) << mode;
+      EXPECT_NEAR(right.b, 0.7f, 1e-6) << mode;
+    }
+}
