@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
+#include "scene/gltf_scene.h"
 #include "scene/scene_json.h"
 
 namespace ct::app {
@@ -47,7 +48,7 @@ void applyOutputLook(const Look& look, const std::string& output, Image& image) 
 int runRender(const RenderArgs& a) {
   Scene scene;
   try {
-    scene = loadSceneFile(a.scene);
+    scene = isGltfPath(a.scene) ? loadGltfScene(a.scene, {a.width, a.height}) : loadSceneFile(a.scene);
   } catch (const SceneError& e) {
     fmt::print(stderr, "conetrace render: {}\n", e.what());
     return kExitBadInput;
@@ -145,7 +146,7 @@ int runRender(const RenderArgs& a) {
 void registerRender(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render a scene file to an image");
-  cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  cmd->add_option("scene", args->scene, "Scene file (JSON), or a glTF file (.gltf, .glb)")->required();
   cmd->add_option("-o,--output", args->output, "Output image (.png or .exr); default: the scene's name + .png");
   cmd->add_option("--width", args->width, "Image width in pixels")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", args->height, "Image height in pixels")->check(CLI::Range(1, 16384));

@@ -1,0 +1,180 @@
+#include "scene/gltf_scene.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "scene/file_materials.h"
+#include "scene/mesh_import.h"
+#include "scene/scene_json.h"
+
+namespace ct {
+namespace {
+
+Vec3 toVec3(const aiVector3D& v) { return {v.x, v.y, v.z}; }
+
+/// The node's transform to world space: its own, then each parent's.
+aiMatrix4x4 worldTransform(const aiNode* node) {
+  aiMatrix4x4 m;
+  for (; node != nullptr; node = node->mParent) m = node->mTransformation * m;
+  return m;
+}
+
+aiMatrix4x4 transformOf(const aiScene& ai, const aiString& name) {
+  return worldTransform(ai.mRootNode ? ai.mRootNode->FindNode(name) : nullptr);
+}
+
+struct Bounds {
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  Vec3 centre() const { return (lo + hi) * 0.5f; }
+  float diagonal() const { return length(hi - lo); }
+};
+
+Bounds boundsOf(const Scene& scene) {
+  Bounds b;
+  for (const Mesh& m : scene.meshes)
+    for (const Vec3& p : m.positions)
+      for (int i = 0; i < 3; ++i) b.lo[i] = std::min(b.lo[i], p[i]), b.hi[i] = std::max(b.hi[i], p[i]);
+  return b;
+}
+
+/// Width and height from what was asked, the missing side (or both) filled in from `aspect` (width / height).
+void chooseImageSize(const GltfImageSize& size, double aspect, RenderSettings& r) {
+  auto side = [](double v) { return static_cast<int>(std::clamp(std::lround(v), 1L, 16384L)); };
+  if (size.width && size.height) r.width = *size.width, r.height = *size.height;
+  else if (size.width) r.width = *size.width, r.height = side(*size.width / aspect);
+  else if (size.height) r.height = *size.height, r.width = side(*size.height * aspect);
+  else r.height = side(r.width / aspect);
+}
+
+/// A camera at +z of the bounds' centre (slightly above), far enough that the bounding sphere fits the view.
+Camera framingCamera(const Bounds& b, double aspect) {
+  Camera c;
+  const double halfV = c.fovDeg * kPiD / 360;
+  const double half = std::min(halfV, std::atan(std::tan(halfV) * aspect));
+  const float radius = std::max(0.5f * b.diagonal(), 1e-3f);
+  c.lookAt = b.centre();
+  c.eye = c.lookAt + normalize(Vec3{0, 0.25f, 1}) * static_cast<float>(radius / std::sin(half));
+  return c;
+}
+
+/// Camera 0 of the file (node transform applied) and the image size; framing the bounds without one.
+void chooseCamera(const aiScene& ai, const Bounds& bounds, const GltfImageSize& size, Scene& scene,
+                  std::set<std::string>& ignored) {
+  const aiCamera* cam = ai.mNumCameras > 0 ? ai.mCameras[0] : nullptr;
+  for (unsigned i = 1; i < ai.mNumCameras; ++i) ignored.insert(fmt::format("camera '{}'", ai.mCameras[i]->mName.C_Str()));
+  if (cam && cam->mOrthographicWidth > 0) {
+    ignored.insert(fmt::format("the orthographic camera '{}' (the view frames the bounds instead)", cam->mName.C_Str()));
+    cam = nullptr;
+  }
+  const double aspect = cam && cam->mAspect > 0 ? cam->mAspect : 16.0 / 9.0;
+  chooseImageSize(size, aspect, scene.render);
+  if (!cam) {
+    scene.camera = framingCamera(bounds, double(scene.render.width) / scene.render.height);
+    return;
+  }
+  // glTF's camera sits at its node's origin looking down -z with +y up. assimp 5.2.5 also copies the node's
+  // translation into aiCamera::mPosition (while keeping it in the node), so its camera fields are not used.
+  const aiMatrix4x4 m = transformOf(ai, cam->mName);
+  const aiMatrix3x3 rot(m);
+  scene.camera.eye = toVec3(m * aiVector3D(0, 0, 0));
+  scene.camera.lookAt = scene.camera.eye + normalize(toVec3(rot * aiVector3D(0, 0, -1)));
+  scene.camera.up = normalize(toVec3(rot * aiVector3D(0, 1, 0)));
+  // assimp 5.2.5 stores glTF's yfov times the aspect ratio as the horizontal field of view: undo that.
+  const double vfov = cam->mAspect > 0 ? cam->mHorizontalFOV / cam->mAspect : cam->mHorizontalFOV;
+  scene.camera.fovDeg = static_cast<float>(std::clamp(vfov * 180 / kPiD, 1e-3, 179.0));
+}
+
+const char* lightKind(aiLightSourceType t) {
+  switch (t) {
+    case aiLightSource_DIRECTIONAL: return "directional";
+    case aiLightSource_SPOT: return "spot";
+    case aiLightSource_AMBIENT: return "ambient";
+    case aiLightSource_AREA: return "area";
+    default: return "unknown";
+  }
+}
+
+/// Point lights become sphere lights of the same intensity I = colour * intensity (candela): L = I / (pi r^2).
+void addPointLights(const aiScene& ai, float radius, Scene& scene, std::set<std::string>& ignored) {
+  std::map<std::string, std::vector<std::string>> skipped;  // kind -> names
+  for (unsigned i = 0; i < ai.mNumLights; ++i) {
+    const aiLight& l = *ai.mLights[i];
+    if (l.mType != aiLightSource_POINT) {
+      skipped[lightKind(l.mType)].push_back(fmt::format("'{}'", l.mName.C_Str()));
+      continue;
+    }
+    auto sane = [](float v) { return std::isfinite(v) && v > 0 ? v : 0.0f; };
+    const Color intensity{sane(l.mColorDiffuse.r), sane(l.mColorDiffuse.g), sane(l.mColorDiffuse.b)};
+    Light light;
+    light.type = Light::Type::Sphere;
+    light.position = toVec3(transformOf(ai, l.mName) * aiVector3D(0, 0, 0));  // glTF: at its node's origin
+    light.radius = radius;
+    light.power = intensity / (kPi * radius * radius);
+    light.objectIndex = static_cast<int>(i);
+    scene.lights.push_back(light);
+  }
+  if (skipped.empty()) return;
+  std::string list;
+  for (const auto& [kind, names] : skipped) {
+    std::string quoted;
+    for (const std::string& n : names) quoted += (quoted.empty() ? "" : ", ") + n;
+    list += fmt::format("{}{} {} ({})", list.empty() ? "" : ", ", names.size(), kind, quoted);
+  }
+  ignored.insert(fmt::format("lights other than point lights: {}", list));
+}
+
+void noteIgnoredContent(const aiScene& ai, std::set<std::string>& ignored) {
+  if (ai.mNumAnimations > 0) ignored.insert(fmt::format("{} animation(s)", ai.mNumAnimations));
+  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
+    const aiMesh& mesh = *ai.mMeshes[m];
+    if (mesh.mNumBones > 0) ignored.insert("skins");
+    if (mesh.mNumAnimMeshes > 0) ignored.insert("morph targets");
+    if (mesh.mPrimitiveTypes & (aiPrimitiveType_POINT | aiPrimitiveType_LINE)) ignored.insert("points and lines");
+  }
+}
+
+}  // namespace
+
+bool isGltfPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".gltf" || ext == ".glb";
+}
+
+Scene loadGltfScene(const std::string& path, const GltfImageSize& size) {
+  Scene scene;
+  scene.sourcePath = path;
+  MeshFileContents contents;
+  contents.materialPrefix = std::filesystem::path(path).filename().string() + ":";
+  try {
+    const Mesh merged = importMesh(path, MeshTransform{}, &contents);
+    addMeshWithFileMaterials(scene, merged, contents.triangleMaterial, contents.materials, 0);
+  } catch (const std::exception& e) {
+    throw SceneError(fmt::format("{}: {}", path, e.what()));
+  }
+  // Cameras and lights keep their nodes only before the meshes are flattened: the file is read a second time.
+  Assimp::Importer importer;
+  const aiScene* ai = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (ai == nullptr) throw SceneError(fmt::format("{}: {}", path, importer.GetErrorString()));
+
+  std::set<std::string> ignored = contents.ignored;
+  const Bounds bounds = boundsOf(scene);
+  chooseCamera(*ai, bounds, size, scene, ignored);
+  addPointLights(*ai, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
+  noteIgnoredContent(*ai, ignored);
+  if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
+  if (scene.lights.empty())
+    scene.warnings.push_back(fmt::format("'{}' has no point lights: only emissive surfaces will show", path));
+  return scene;
+}
+
+}  // namespace ct

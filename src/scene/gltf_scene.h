@@ -1,0 +1,31 @@
+// Whole scenes from glTF files (`conetrace render model.glb`): meshes with their materials and node transforms,
+// the file's camera (or one framing the bounds), and its point lights. docs/scene-format.md, "glTF scenes".
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "scene/scene.h"
+
+namespace ct {
+
+/// Radius of the sphere light a glTF point light becomes, as a fraction of the scene's bounding-box diagonal.
+inline constexpr float kGltfLightRadiusFraction = 0.01f;
+
+/// True when `path` ends in .gltf or .glb (case-insensitive).
+bool isGltfPath(const std::string& path);
+
+/// The image size asked for on the command line; the camera's aspect ratio fills in a missing side.
+struct GltfImageSize {
+  std::optional<int> width, height;
+};
+
+/// Loads a glTF file as a scene with default render settings: every mesh (node transforms applied) with the
+/// file's materials (file_materials.h), camera 0 (vertical field of view and aspect ratio kept) or, without a
+/// camera, one looking at the bounding box from +z (glTF's front) that shows all of it, and every
+/// KHR_lights_punctual point light as a sphere light of the same intensity (radius kGltfLightRadiusFraction of
+/// the bounds' diagonal, radiance I / (pi r^2)). What the file holds that is ignored goes to Scene::warnings,
+/// one line per kind. Throws SceneError ("<file>: <problem>").
+Scene loadGltfScene(const std::string& path, const GltfImageSize& size);
+
+}  // namespace ct

@@ -1,0 +1,219 @@
+// glTF scenes: a file made here (camera and lights in a node hierarchy, three materials) renders with the file's
+// camera, light and colours.
+#include "scene/gltf_scene.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "cli_support.h"
+#include "io/image_io.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "scene/scene_json.h"
+
+using namespace ct;
+using namespace ct::test;
+using Json = nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = kPiD / 180;
+
+/// Quads and a triangle in one binary buffer; accessors for positions (VEC3 float) and indices (SCALAR u16).
+struct BufferBuilder {
+  std::string bytes;
+  Json bufferViews = Json::array(), accessors = Json::array();
+  int add(const std::vector<float>& v, bool vec3) {
+    const size_t offset = bytes.size();
+    if (vec3) {
+      bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
+    } else {
+      for (float f : v) {
+        const auto i = static_cast<uint16_t>(f);
+        bytes.append(reinterpret_cast<const char*>(&i), 2);
+      }
+      while (bytes.size() % 4) bytes.push_back('\0');
+    }
+    bufferViews.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes.size() - offset}});
+    Json a = {{"bufferView", bufferViews.size() - 1}, {"count", vec3 ? v.size() / 3 : v.size()},
+              {"componentType", vec3 ? 5126 : 5123}, {"type", vec3 ? "VEC3" : "SCALAR"}};
+    if (vec3) {
+      std::vector<float> lo(3, INFINITY), hi(3, -INFINITY);
+      for (size_t i = 0; i < v.size(); ++i) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
+      a["min"] = lo;
+      a["max"] = hi;
+    }
+    accessors.push_back(a);
+    return int(accessors.size() - 1);
+  }
+};
+
+Json quatX(double deg) { return {std::sin(deg * kDeg / 2), 0, 0, std::cos(deg * kDeg / 2)}; }
+
+/// The test file: floor (y = 0, red), wall (z = -3 via a parent node, green, emissive), a gold chip out of view;
+/// camera at (0, 2, 6) pitched down 15 degrees (a child of a node at (0, 1, 0)); a point light at (0, 3, -1)
+/// (same parent); a directional and a spot light that are not supported.
+void writeTestGltf(const fs::path& dir, bool withCamera) {
+  BufferBuilder b;
+  Json meshes = Json::array();
+  auto addMesh = [&](const std::vector<float>& p, const std::vector<float>& idx, int material) {
+    const int pos = b.add(p, true), ind = b.add(idx, false);
+    meshes.push_back({{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", ind}, {"material", material}}}}});
+  };
+  addMesh({-4, 0, -4, 4, 0, -4, 4, 0, 4, -4, 0, 4}, {0, 3, 2, 0, 2, 1}, 0);  // floor
+  addMesh({-4, 0, -2, 4, 0, -2, 4, 4, -2, -4, 4, -2}, {0, 1, 2, 0, 2, 3}, 1);  // wall, moved to z = -3 by its parent
+  addMesh({0, 0, 20, 0.1f, 0, 20, 0, 0.1f, 20}, {0, 1, 2}, 2);               // chip behind the camera
+  std::ofstream(dir / "scene.bin", std::ios::binary) << b.bytes;
+
+  Json nodes = Json::array();
+  nodes.push_back({{"name", "rig"}, {"translation", {0, 1, 0}}, {"children", {1, 2}}});
+  nodes.push_back({{"name", "cam"}, {"translation", {0, 1, 6}}, {"rotation", quatX(-15)}});
+  nodes.push_back({{"name", "lamp"}, {"translation", {0, 2, -1}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  nodes.push_back({{"name", "sunNode"}, {"rotation", quatX(-60)}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+  nodes.push_back({{"name", "spotNode"}, {"translation", {1, 3, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}});
+  nodes.push_back({{"name", "floorNode"}, {"mesh", 0}});
+  nodes.push_back({{"name", "wallParent"}, {"translation", {0, 0, -1}}, {"children", {7}}});
+  nodes.push_back({{"name", "wallNode"}, {"mesh", 1}});
+  nodes.push_back({{"name", "chipNode"}, {"mesh", 2}});
+  if (withCamera) nodes[1]["camera"] = 0;
+
+  Json gltf = {
+      {"asset", {{"version", "2.0"}}},
+      {"extensionsUsed", {"KHR_lights_punctual"}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0, 3, 4, 5, 6, 8}}}}},
+      {"nodes", nodes},
+      {"meshes", meshes},
+      {"buffers", {{{"uri", "scene.bin"}, {"byteLength", b.bytes.size()}}}},
+      {"bufferViews", b.bufferViews},
+      {"accessors", b.accessors},
+      {"materials",
+       {{{"name", "floorRed"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.2, 0.1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 1}}}},
+        {{"name", "wallGreen"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.6, 0.3, 1}}, {"metallicFactor", 0}}},
+         {"emissiveFactor", {0.5, 0.25, 0}}},
+        {{"name", "gold"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.8, 0.5, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 0.5}}}}}},
+      {"extensions",
+       {{"KHR_lights_punctual",
+         {{"lights",
+           {{{"name", "lamp"}, {"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 20}},
+            {{"name", "sun"}, {"type", "directional"}, {"intensity", 3}},
+            {{"name", "spot"}, {"type", "spot"}, {"intensity", 5}, {"spot", {{"outerConeAngle", 0.6}}}}}}}}}}};
+  if (withCamera)
+    gltf["cameras"] = {{{"name", "cam"}, {"type", "perspective"},
+                        {"perspective", {{"yfov", 0.7}, {"aspectRatio", 1.5}, {"znear", 0.1}}}}};
+  std::ofstream(dir / "scene.gltf") << gltf.dump(1);
+}
+
+class GltfScene : public CliTest {};
+
+/// Unoccluded radiance of a diffuse point p (normal n) under the test's light: kd/pi * I cos / d^2, plus L_e.
+Color expectedRadiance(const Vec3& p, const Vec3& n, const Color& kd, const Color& emission) {
+  const Vec3 toLight = Vec3{0, 3, -1} - p;
+  const float d2 = lengthSquared(toLight);
+  const float cosine = dot(n, toLight) / std::sqrt(d2);
+  return emission + kd * Color(20, 10, 5) * (kInvPi * cosine / d2);
+}
+
+void expectNear(const Color& got, const Color& want, double rel, const std::string& what) {
+  EXPECT_NEAR(got.r, want.r, rel * want.maxComponent()) << what;
+  EXPECT_NEAR(got.g, want.g, rel * want.maxComponent()) << what;
+  EXPECT_NEAR(got.b, want.b, rel * want.maxComponent()) << what;
+}
+
+}  // namespace
+
+TEST_F(GltfScene, TakesTheFilesCameraLightsAndMaterials) {
+  writeTestGltf(m_dir, true);
+  const Scene s = loadGltfScene(file("scene.gltf"), {});
+  // Camera: the child node's translation after its parent's, looking down -z pitched by -15 degrees.
+  EXPECT_NEAR(s.camera.eye.x, 0, 1e-5);
+  EXPECT_NEAR(s.camera.eye.y, 2, 1e-5);
+  EXPECT_NEAR(s.camera.eye.z, 6, 1e-5);
+  const Vec3 forward = normalize(s.camera.lookAt - s.camera.eye);
+  EXPECT_NEAR(forward.y, -std::sin(15 * kDeg), 1e-5);
+  EXPECT_NEAR(forward.z, -std::cos(15 * kDeg), 1e-5);
+  EXPECT_NEAR(s.camera.fovDeg, 0.7 / kDeg, 1e-3);
+  EXPECT_EQ(s.render.width, 640);
+  EXPECT_EQ(s.render.height, 427);  // 640 / 1.5
+
+  // The point light, as a small sphere light of the same intensity; the others are named in one warning (assimp
+  // names lights after their nodes).
+  ASSERT_EQ(s.lights.size(), 1u);
+  const Light& l = s.lights[0];
+  EXPECT_EQ(l.type, Light::Type::Sphere);
+  EXPECT_NEAR(l.position.y, 3, 1e-5);
+  EXPECT_NEAR(l.position.z, -1, 1e-5);
+  EXPECT_NEAR(l.power.r * kPi * l.radius * l.radius, 20, 1e-3);
+  EXPECT_NEAR(l.power.b * kPi * l.radius * l.radius, 5, 1e-3);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("lights other than point lights: 1 directional ('sunNode'), 1 spot ('spotNode')"), std::string::npos) << s.warnings[0];
+
+  // Materials, one object per material; the wall is moved by its parent node.
+  ASSERT_EQ(s.meshes.size(), 3u);
+  const Material& floor = s.materials[s.meshes[0].material];
+  const Material& wall = s.materials[s.meshes[1].material];
+  const Material& gold = s.materials[s.meshes[2].material];
+  EXPECT_EQ(floor.name, "scene.gltf:floorRed");
+  EXPECT_EQ(floor.diffuse, Color(0.8f, 0.2f, 0.1f));
+  EXPECT_FALSE(floor.isSpecular());
+  EXPECT_EQ(wall.emission, Color(0.5f, 0.25f, 0));
+  EXPECT_EQ(gold.diffuse, Color(0));
+  EXPECT_EQ(gold.specular, Color(0.9f, 0.8f, 0.5f));
+  EXPECT_FLOAT_EQ(*gold.exponent, 30);  // 2 / 0.5^4 - 2
+  for (const Vec3& p : s.meshes[1].positions) EXPECT_EQ(p.z, -3.0f);
+}
+
+TEST_F(GltfScene, RendersWithTheFilesCameraLightAndColours) {
+  writeTestGltf(m_dir, true);
+  Scene s = loadGltfScene(file("scene.gltf"), {99, std::nullopt});
+  ASSERT_EQ(s.render.height, 66);
+  s.render.spp = 4;
+  const PinholeCamera cam(s.camera, s.render.width, s.render.height);
+  // The centre pixel's ray meets the floor; a pixel higher up meets the wall (z = -3).
+  const Ray toFloor = cam.generateRay(49.5f, 33.5f);
+  const Vec3 floorHit = toFloor.origin + toFloor.dir * (-toFloor.origin.y / toFloor.dir.y);
+  const Ray toWall = cam.generateRay(49.5f, 6.5f);
+  const Vec3 wallHit = toWall.origin + toWall.dir * ((-3 - toWall.origin.z) / toWall.dir.z);
+  ASSERT_GT(wallHit.y, 0.5f);
+  const Color wantFloor = expectedRadiance(floorHit, {0, 1, 0}, {0.8f, 0.2f, 0.1f}, {});
+  const Color wantWall = expectedRadiance(wallHit, {0, 0, 1}, {0.2f, 0.6f, 0.3f}, {0.5f, 0.25f, 0});
+  for (ShadowMode mode : {ShadowMode::Hard, ShadowMode::Cone, ShadowMode::Rays}) {
+    s.render.shadows = mode;
+    const Image img = renderScene(s, RenderOptions{}).image;
+    // Nothing blocks the light: hard and cone are exact (up to the pixel's footprint), rays converge.
+    const double tolerance = mode == ShadowMode::Rays ? 0.02 : 0.005;
+    expectNear(img.at(49, 33), wantFloor, tolerance, std::string("floor, ") + toString(mode));
+    expectNear(img.at(49, 6), wantWall, tolerance, std::string("wall, ") + toString(mode));
+  }
+}
+
+TEST_F(GltfScene, WithoutACameraTheViewFramesTheBounds) {
+  writeTestGltf(m_dir, false);
+  const Scene s = loadGltfScene(file("scene.gltf"), {200, 100});
+  // Bounds: x in [-4, 4], y in [0, 4], z in [-4, 20]; centre (0, 2, 8).
+  EXPECT_NEAR(s.camera.lookAt.y, 2, 1e-5);
+  EXPECT_NEAR(s.camera.lookAt.z, 8, 1e-5);
+  const float radius = 0.5f * length(Vec3{8, 4, 24});
+  const float distance = length(s.camera.eye - s.camera.lookAt);
+  EXPECT_NEAR(distance, radius / std::sin(20 * kDeg), 1e-3 * distance);  // vertical half-angle 20 deg is the limit
+  EXPECT_GT(s.camera.eye.z, s.camera.lookAt.z);  // from glTF's front, +z
+}
+
+TEST_F(GltfScene, RenderCommandTakesGltfAndWarnsOnce) {
+  writeTestGltf(m_dir, true);
+  const RunResult r = run("render " + quoted(file("scene.gltf")) + " --width 60 -q --spp 1 -o " + quoted(file("out.png")));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Image img = readImage(file("out.png"));
+  EXPECT_EQ(img.width, 60);
+  EXPECT_EQ(img.height, 40);  // the camera's aspect ratio 1.5
+  EXPECT_NE(r.err.find("warning: '"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 directional ('sunNode')"), std::string::npos) << r.err;
+
+  std::ofstream(file("broken.gltf")) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": 3}";
+  const RunResult bad = run("render " + quoted(file("broken.gltf")) + " -q -o " + quoted(file("bad.png")));
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
+  EXPECT_NE(bad.err.find("broken.gltf"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(file("bad.png")));
+}
