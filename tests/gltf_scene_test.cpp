@@ -217,3 +217,47 @@ TEST_F(GltfScene, RenderCommandTakesGltfAndWarnsOnce) {
   EXPECT_NE(bad.err.find("broken.gltf"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(file("bad.png")));
 }
+
+TEST_F(GltfScene, JsonImportStartsFromTheFilesSceneAndAddsItsOwnKeys) {
+  writeTestGltf(m_dir, true);
+  // Only the import: the file's camera, size from its aspect ratio, its meshes and light.
+  const Scene only = parseSceneText(R"({"import": "scene.gltf"})", "s.json", m_dir.string());
+  EXPECT_NEAR(only.camera.eye.y, 2, 1e-5);
+  EXPECT_EQ(only.render.height, 427);
+  EXPECT_EQ(only.meshes.size(), 3u);
+  ASSERT_EQ(only.lights.size(), 1u);
+  ASSERT_EQ(only.warnings.size(), 1u);
+  EXPECT_EQ(only.warnings[0].rfind("import: ", 0), 0u) << only.warnings[0];
+
+  // JSON keys add objects, materials and lights after the file's, and replace camera and image.
+  const Scene both = parseSceneText(R"({"import": "scene.gltf",
+      "camera": {"eye": [0, 1, 9], "look_at": [0, 1, 0], "fov": 30}, "image": {"width": 32, "height": 32},
+      "materials": {"white": {"diffuse": [1, 1, 1]}},
+      "lights": [{"type": "point", "position": [0, 5, 0], "intensity": [1, 1, 1]}],
+      "objects": [{"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white"}]})",
+                                    "s.json", m_dir.string());
+  EXPECT_EQ(both.camera.eye.z, 9);
+  EXPECT_EQ(both.render.width, 32);
+  EXPECT_EQ(both.meshes.size(), 3u);
+  ASSERT_EQ(both.spheres.size(), 1u);
+  EXPECT_EQ(both.materials[both.spheres[0].material].name, "white");
+  ASSERT_EQ(both.lights.size(), 2u);
+  EXPECT_EQ(both.lights[0].type, Light::Type::Sphere);  // the file's light is light 0
+  EXPECT_EQ(both.lights[1].type, Light::Type::Point);
+
+  try {
+    parseSceneText(R"({"import": "scene.obj"})", "s.json", m_dir.string());
+    FAIL() << "imported a non-glTF file";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "s.json: import: 'scene.obj' is not a glTF file (.gltf or .glb)");
+  }
+  try {
+    parseSceneText(R"({"import": "missing.glb"})", "s.json", m_dir.string());
+    FAIL() << "imported a missing file";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.json: import: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+  }
+  // Without import, camera, image and objects stay required.
+  EXPECT_THROW(parseSceneText(R"({"objects": []})", "s.json", m_dir.string()), SceneError);
+}

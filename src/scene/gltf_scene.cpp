@@ -173,7 +173,7 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size) {
   noteIgnoredContent(*ai, ignored);
   if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
   if (scene.lights.empty())
-    scene.warnings.push_back(fmt::format("'{}' has no point lights: only emissive surfaces will show", path));
+    scene.warnings.push_back(fmt::format("'{}' holds no point lights", path));
   return scene;
 }
 

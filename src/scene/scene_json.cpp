@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/file_materials.h"
+#include "scene/gltf_scene.h"
 #include "scene/mesh_import.h"
 #include "scene/smooth_normals.h"
 
@@ -343,12 +344,14 @@ void parseLook(const Node& image, Look& look) {
   }
 }
 
-void parseRender(const Node& root, RenderSettings& r, Look& look) {
-  const Node image = root.child("image");
-  image.allowKeys({"width", "height", "exposure", "tonemap"});
-  r.width = static_cast<int>(image.child("width").integer(1, 16384));
-  r.height = static_cast<int>(image.child("height").integer(1, 16384));
-  parseLook(image, look);
+void parseRender(const Node& root, RenderSettings& r, Look& look, bool imageOptional) {
+  if (!imageOptional || root.has("image")) {
+    const Node image = root.child("image");
+    image.allowKeys({"width", "height", "exposure", "tonemap"});
+    r.width = static_cast<int>(image.child("width").integer(1, 16384));
+    r.height = static_cast<int>(image.child("height").integer(1, 16384));
+    parseLook(image, look);
+  }
 
   const auto n = root.optional("render");
   if (!n) return;
@@ -569,6 +572,21 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
   }
 }
 
+/// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to.
+Scene importGltf(const Node& n, const std::string& baseDir) {
+  const std::string name = n.string();
+  if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
+  const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
+  Scene scene;
+  try {
+    scene = loadGltfScene(resolved, {});
+  } catch (const SceneError& e) {
+    n.fail(e.what());
+  }
+  for (std::string& w : scene.warnings) w = n.path() + ": " + w;
+  return scene;
+}
+
 }  // namespace
 
 size_t editDistance(const std::string& a, const std::string& b) {
@@ -589,17 +607,19 @@ size_t editDistance(const std::string& a, const std::string& b) {
 Scene parseSceneText(const std::string& text, const std::string& sourceName, const std::string& baseDir) {
   const Json doc = parseDocument(text, sourceName);
   const Node root(doc, "", sourceName);
-  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects"});
+  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects", "import"});
 
-  Scene scene;
+  // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
+  const bool imported = root.has("import");
+  Scene scene = imported ? importGltf(root.child("import"), baseDir) : Scene{};
   scene.sourcePath = sourceName;
-  scene.camera = parseCamera(root);
-  parseRender(root, scene.render, scene.look);
+  if (!imported || root.has("camera")) scene.camera = parseCamera(root);
+  parseRender(root, scene.render, scene.look, imported);
   if (auto v = root.optional("background")) scene.background = v->color();
   if (auto v = root.optional("ambient")) scene.ambient = v->color();
-  scene.materials = parseMaterials(root);
-  scene.lights = parseLights(root);
-  parseObjects(root, baseDir, scene);
+  for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
+  for (const Light& l : parseLights(root)) scene.lights.push_back(l);
+  if (!imported || root.has("objects")) parseObjects(root, baseDir, scene);
   return scene;
 }
 
