@@ -92,3 +92,35 @@ TEST_F(ObjWithMtl, RendersEachGroupInItsColourInEveryMode) {
       EXPECT_NEAR(right.b, 0.7f, 1e-6) << mode;
     }
 }
+
+TEST_F(ObjWithMtl, GlossyFileMaterialReflectsTheOtherPartAlikeInConeAndRayModes) {
+  // A glossy floor part reflecting an orange wall part of the same file, under ambient light and a grey sky.
+  std::ofstream(m_dir / "room.mtl") << "newmtl shiny\nKd 0.1 0.1 0.1\nKs 0.6 0.6 0.6\nNs 40\n"
+                                       "newmtl orange\nKd 0.7 0.4 0.1\n";
+  std::ofstream(m_dir / "room.obj") << "mtllib room.mtl\n"
+                                       "v -3 0 -3\nv 3 0 -3\nv 3 0 3\nv -3 0 3\nv -3 3 -3\nv 3 3 -3\n"
+                                       "g floor\nusemtl shiny\nf 1 4 3\nf 1 3 2\n"
+                                       "g wall\nusemtl orange\nf 1 2 6\nf 1 6 5\n";
+  auto render = [&](ReflectionMode mode) {
+    Scene s = parseSceneText(R"({"camera": {"eye": [0, 1.5, 4], "look_at": [0, 0.5, -1], "fov": 45},
+      "image": {"width": 24, "height": 16}, "render": {"spp": 4, "glossy_samples": 256},
+      "background": [0.2, 0.2, 0.2], "ambient": [1, 1, 1],
+      "objects": [{"type": "mesh", "file": "room.obj"}]})", "s.json", m_dir.string());
+    s.render.reflections = mode;
+    return renderScene(s, RenderOptions{}).image;
+  };
+  const Image rays = render(ReflectionMode::Rays), cone = render(ReflectionMode::Cone);
+  // Floor pixels (bottom rows): kd * ambient = 0.1 plus ks times the reflected wall (orange) and sky (grey).
+  double sumRays = 0, sumCone = 0, worst = 0;
+  int n = 0;
+  for (int y = 12; y < 16; ++y)
+    for (int x = 4; x < 20; ++x) {
+      const Color r = rays.at(x, y), c = cone.at(x, y);
+      EXPECT_GT(r.r, r.b + 0.05f) << "the orange wall is not seen in the floor at " << x << "," << y;
+      sumRays += r.r, sumCone += c.r, ++n;
+      worst = std::max(worst, double(std::fabs(r.r - c.r)));
+    }
+  // Measured: red means 0.4166 (rays, 256 glossy samples) and 0.4177 (cone), worst pixel difference 0.0043.
+  EXPECT_NEAR(sumCone / n, sumRays / n, 0.01 * sumRays / n);
+  EXPECT_LT(worst, 0.02);
+}
