@@ -182,8 +182,9 @@ TEST_F(GltfScene, RendersWithTheFilesCameraLightAndColours) {
   for (ShadowMode mode : {ShadowMode::Hard, ShadowMode::Cone, ShadowMode::Rays}) {
     s.render.shadows = mode;
     const Image img = renderScene(s, RenderOptions{}).image;
-    // Nothing blocks the light: hard and cone are exact (up to the pixel's footprint), rays converge.
-    const double tolerance = mode == ShadowMode::Rays ? 0.02 : 0.005;
+    // Nothing blocks the light: hard and cone are exact up to the pixel's footprint, rays converge. Measured
+    // relative errors: floor -0.065 % (hard, cone), -0.074 % (rays); wall below 0.015 %.
+    const double tolerance = mode == ShadowMode::Rays ? 0.005 : 0.002;
     expectNear(img.at(49, 33), wantFloor, tolerance, std::string("floor, ") + toString(mode));
     expectNear(img.at(49, 6), wantWall, tolerance, std::string("wall, ") + toString(mode));
   }
