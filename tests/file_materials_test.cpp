@@ -124,3 +124,14 @@ TEST_F(ObjWithMtl, GlossyFileMaterialReflectsTheOtherPartAlikeInConeAndRayModes)
   EXPECT_NEAR(sumCone / n, sumRays / n, 0.01 * sumRays / n);
   EXPECT_LT(worst, 0.02);
 }
+
+TEST_F(ObjWithMtl, FilesWithoutMaterialsAreGreyDiffuse) {
+  // PLY has no materials; assimp's stand-in for it is white diffuse and white specular, replaced by grey 0.6.
+  fs::copy_file(fs::path(CONETRACE_TEST_DATA) / "square_normals.ply", m_dir / "square.ply");
+  const Scene s = parseSceneText(R"({"camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30},
+      "image": {"width": 4, "height": 4}, "objects": [{"type": "mesh", "file": "square.ply"}]})", "s.json", m_dir.string());
+  ASSERT_EQ(s.meshes.size(), 1u);
+  const Material& m = s.materials[s.meshes[0].material];
+  EXPECT_EQ(m.diffuse, Color(kFileDefaultDiffuse));
+  EXPECT_FALSE(m.isSpecular());
+}

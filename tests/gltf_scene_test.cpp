@@ -52,7 +52,8 @@ struct BufferBuilder {
 
 Json quatX(double deg) { return {std::sin(deg * kDeg / 2), 0, 0, std::cos(deg * kDeg / 2)}; }
 
-/// The test file: floor (y = 0, red), wall (z = -3 via a parent node, green, emissive), a gold chip out of view;
+/// The test file: floor (y = 0, red), wall (z = -3 via a parent node, green, emissive), a gold chip out of view
+/// (an unnamed material: assimp gives it no name property);
 /// camera at (0, 2, 6) pitched down 15 degrees (a child of a node at (0, 1, 0)); a point light at (0, 3, -1)
 /// (same parent); a directional and a spot light that are not supported.
 void writeTestGltf(const fs::path& dir, bool withCamera) {
@@ -93,7 +94,7 @@ void writeTestGltf(const fs::path& dir, bool withCamera) {
        {{{"name", "floorRed"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.2, 0.1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 1}}}},
         {{"name", "wallGreen"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.6, 0.3, 1}}, {"metallicFactor", 0}}},
          {"emissiveFactor", {0.5, 0.25, 0}}},
-        {{"name", "gold"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.8, 0.5, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 0.5}}}}}},
+        {{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.8, 0.5, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 0.5}}}}}},
       {"extensions",
        {{"KHR_lights_punctual",
          {{"lights",

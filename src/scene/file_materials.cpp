@@ -44,7 +44,8 @@ std::optional<float> phongExponentFromRoughness(float r) {
 Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored) {
   Material out;
   aiString name;
-  out.name = prefix + (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? name.C_Str() : "");
+  const bool named = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS;
+  out.name = prefix + (named ? name.C_Str() : "");
   if (auto metallic = readFloat(m, AI_MATKEY_METALLIC_FACTOR)) {
     Color base{1, 1, 1};
     if (!readColor(m, AI_MATKEY_BASE_COLOR, base)) readColor(m, AI_MATKEY_COLOR_DIFFUSE, base);
@@ -52,6 +53,10 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
     out.diffuse = base * (1 - k);
     out.specular = base * k;
     out.exponent = phongExponentFromRoughness(readFloat(m, AI_MATKEY_ROUGHNESS_FACTOR).value_or(1.0f));
+  } else if (!named || std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME) {
+    // assimp's stand-in for a file without materials: unnamed (PLY, STL) or AI_DEFAULT_MATERIAL_NAME (OBJ).
+    out.diffuse = Color(kFileDefaultDiffuse);
+    return out;
   } else {
     readColor(m, AI_MATKEY_COLOR_DIFFUSE, out.diffuse);
     readColor(m, AI_MATKEY_COLOR_SPECULAR, out.specular);

@@ -18,6 +18,9 @@ namespace ct {
 /// at least 1; nullopt (a perfect mirror) for r = 0.
 std::optional<float> phongExponentFromRoughness(float r);
 
+/// Diffuse reflectance of the material given to files that have none (assimp's AI_DEFAULT_MATERIAL_NAME).
+inline constexpr float kFileDefaultDiffuse = 0.6f;
+
 /// One material of a file, named `prefix` + its name in the file. glTF metallic-roughness (recognised by a metallic
 /// factor): kd = (1 - m) base, ks = m base, exponent from the roughness. Otherwise (MTL and other classic
 /// formats): kd = Kd, ks = Ks, exponent = max(Ns, 1). Emissive colour (times its strength) becomes the emission.
