@@ -115,5 +115,7 @@ TEST_F(ToneMapCli, PngGetsExposureAndCurveExrStaysLinear) {
   EXPECT_NEAR(readImage(file("lin.exr")).at(3, 2).r, 0.3f, 1e-6);
 
   EXPECT_EQ(run("render " + quoted(scene) + " -q --tonemap reinhard -o " + quoted(file("x.png"))).exitCode, 2);
+  EXPECT_EQ(run("render " + quoted(scene) + " -q --exposure nan -o " + quoted(file("x.png"))).exitCode, 2);
+  EXPECT_EQ(run("render " + quoted(scene) + " -q --exposure 65 -o " + quoted(file("x.png"))).exitCode, 2);
   EXPECT_FALSE(fs::exists(file("x.png")));
 }

@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -165,7 +167,12 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--aov", args->aov, "What to write: color, or visibility (of light 0)")
       ->check(CLI::IsMember({"color", "visibility"}));
   cmd->add_option("--exposure", args->exposure, "Exposure in EV for PNG output: radiance is scaled by 2^EV")
-      ->check(CLI::Range(-kMaxExposureEv, kMaxExposureEv));
+      ->check(CLI::Range(-kMaxExposureEv, kMaxExposureEv))
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            return std::isnan(std::strtod(s.c_str(), nullptr)) ? std::string("must be a number, got ") + s : std::string();
+          },
+          "EV"));
   cmd->add_option("--tonemap", args->tonemap, "Tone curve for PNG output (default clamp)")
       ->check(CLI::IsMember(toneCurveNames()));
   cmd->add_option("--stats-json", args->statsJson, "Write render statistics to this JSON file");
