@@ -263,3 +263,25 @@ TEST_F(GltfScene, JsonImportStartsFromTheFilesSceneAndAddsItsOwnKeys) {
   // Without import, camera, image and objects stay required.
   EXPECT_THROW(parseSceneText(R"({"objects": []})", "s.json", m_dir.string()), SceneError);
 }
+
+TEST_F(GltfScene, DegenerateCameraOrLightTransformsAreBadInput) {
+  writeTestGltf(m_dir, true);
+  std::ifstream in(file("scene.gltf"));
+  const Json good = Json::parse(in);
+  auto expectError = [&](const Json& g, const std::string& what) {
+    std::ofstream(file("bad.gltf")) << g.dump();
+    try {
+      loadGltfScene(file("bad.gltf"), {});
+      FAIL() << "accepted: " << what;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  Json g = good;
+  g["nodes"][1]["scale"] = {0, 0, 0};
+  expectError(g, "camera 'cam': its node transform is not finite or is degenerate");
+  g = good;
+  g["nodes"][0]["translation"] = {0, 1e38, 0};
+  g["nodes"][2]["translation"] = {0, 3e38, 0};
+  expectError(g, "light 'lamp': its node transform is not finite");
+}

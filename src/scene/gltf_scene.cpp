@@ -85,12 +85,20 @@ void chooseCamera(const aiScene& ai, const Bounds& bounds, const GltfImageSize& 
   // translation into aiCamera::mPosition (while keeping it in the node), so its camera fields are not used.
   const aiMatrix4x4 m = transformOf(ai, cam->mName);
   const aiMatrix3x3 rot(m);
-  scene.camera.eye = toVec3(m * aiVector3D(0, 0, 0));
-  scene.camera.lookAt = scene.camera.eye + normalize(toVec3(rot * aiVector3D(0, 0, -1)));
-  scene.camera.up = normalize(toVec3(rot * aiVector3D(0, 1, 0)));
+  const Vec3 eye = toVec3(m * aiVector3D(0, 0, 0));
+  const Vec3 forward = toVec3(rot * aiVector3D(0, 0, -1)), up = toVec3(rot * aiVector3D(0, 1, 0));
+  const auto fail = [&](const std::string& why) {
+    throw SceneError(fmt::format("{}: camera '{}': {}", scene.sourcePath, cam->mName.C_Str(), why));
+  };
+  if (!isFinite(eye) || !isFinite(forward) || !isFinite(up) || !(length(cross(forward, up)) > 0))
+    fail("its node transform is not finite or is degenerate");
+  scene.camera.eye = eye;
+  scene.camera.lookAt = eye + normalize(forward);
+  scene.camera.up = normalize(up);
   // assimp 5.2.5 stores glTF's yfov times the aspect ratio as the horizontal field of view: undo that.
-  const double vfov = cam->mAspect > 0 ? cam->mHorizontalFOV / cam->mAspect : cam->mHorizontalFOV;
-  scene.camera.fovDeg = static_cast<float>(std::clamp(vfov * 180 / kPiD, 1e-3, 179.0));
+  const double vfovDeg = (cam->mAspect > 0 ? cam->mHorizontalFOV / cam->mAspect : cam->mHorizontalFOV) * 180 / kPiD;
+  if (!(vfovDeg > 0 && vfovDeg < 180)) fail(fmt::format("yfov must be in (0, 180) degrees, got {}", vfovDeg));
+  scene.camera.fovDeg = static_cast<float>(vfovDeg);
 }
 
 const char* lightKind(aiLightSourceType t) {
@@ -117,6 +125,8 @@ void addPointLights(const aiScene& ai, float radius, Scene& scene, std::set<std:
     Light light;
     light.type = Light::Type::Sphere;
     light.position = toVec3(transformOf(ai, l.mName) * aiVector3D(0, 0, 0));  // glTF: at its node's origin
+    if (!isFinite(light.position + Vec3{radius, radius, radius}))
+      throw SceneError(fmt::format("{}: light '{}': its node transform is not finite", scene.sourcePath, l.mName.C_Str()));
     light.radius = radius;
     light.power = intensity / (kPi * radius * radius);
     light.objectIndex = static_cast<int>(i);
