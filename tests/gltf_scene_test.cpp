@@ -285,3 +285,45 @@ TEST_F(GltfScene, DegenerateCameraOrLightTransformsAreBadInput) {
   g["nodes"][2]["translation"] = {0, 3e38, 0};
   expectError(g, "light 'lamp': its node transform is not finite");
 }
+
+TEST_F(GltfScene, UnsupportedExtensionsAreNamed) {
+  writeTestGltf(m_dir, true);
+  std::ifstream in(file("scene.gltf"));
+  Json g = Json::parse(in);
+  g["extensionsUsed"].push_back("KHR_materials_emissive_strength");
+  g["materials"][1]["extensions"] = {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}};
+  std::ofstream(file("ext.gltf")) << g.dump();
+  const Scene s = loadGltfScene(file("ext.gltf"), {});
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("extensions KHR_materials_emissive_strength"), std::string::npos) << s.warnings[0];
+  EXPECT_EQ(s.warnings[0].find("KHR_lights_punctual"), std::string::npos) << s.warnings[0];
+}
+
+TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {
+  // The same scene packed as .glb: header, JSON chunk (padded with spaces), BIN chunk (padded with zeros).
+  writeTestGltf(m_dir, true);
+  std::ifstream in(file("scene.gltf"));
+  Json g = Json::parse(in);
+  g["buffers"][0].erase("uri");
+  g["extensionsUsed"].push_back("KHR_texture_transform");
+  std::ifstream binIn(file("scene.bin"), std::ios::binary);
+  std::string bin((std::istreambuf_iterator<char>(binIn)), std::istreambuf_iterator<char>());
+  std::string json = g.dump();
+  while (json.size() % 4) json += ' ';
+  while (bin.size() % 4) bin += '\0';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const uint32_t total = uint32_t(12 + 8 + json.size() + 8 + bin.size());
+  std::ofstream(file("scene.glb"), std::ios::binary)
+      << "glTF" << u32(2) << u32(total) << u32(uint32_t(json.size())) << "JSON" << json << u32(uint32_t(bin.size()))
+      << std::string("BIN\0", 4) << bin;
+  const Scene text = loadGltfScene(file("scene.gltf"), {});
+  const Scene glb = loadGltfScene(file("scene.glb"), {});
+  EXPECT_EQ(glb.camera.eye, text.camera.eye);
+  EXPECT_EQ(glb.camera.fovDeg, text.camera.fovDeg);
+  ASSERT_EQ(glb.lights.size(), 1u);
+  EXPECT_EQ(glb.lights[0].position, text.lights[0].position);
+  ASSERT_EQ(glb.meshes.size(), 3u);
+  EXPECT_EQ(glb.meshes[1].positions, text.meshes[1].positions);
+  ASSERT_EQ(glb.warnings.size(), 1u);
+  EXPECT_NE(glb.warnings[0].find("extensions KHR_texture_transform"), std::string::npos) << glb.warnings[0];
+}

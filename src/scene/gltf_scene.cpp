@@ -7,10 +7,14 @@
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "scene/file_materials.h"
 #include "scene/mesh_import.h"
@@ -152,6 +156,30 @@ void noteIgnoredContent(const aiScene& ai, std::set<std::string>& ignored) {
   }
 }
 
+/// The JSON part of a .gltf file or of a .glb's first chunk (little-endian header: magic, version, length, then
+/// chunk length and type "JSON"); null when it cannot be read (assimp then reports the problem).
+nlohmann::json gltfJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0 && text.compare(16, 4, "JSON") == 0) {
+    uint32_t length = 0;
+    std::memcpy(&length, text.data() + 12, 4);
+    text = text.substr(20, std::min<size_t>(length, text.size() - 20));
+  }
+  return nlohmann::json::parse(text, nullptr, false);
+}
+
+/// glTF extensions the file uses that assimp 5.2.5 reads and we map: only the punctual lights.
+void noteIgnoredExtensions(const std::string& path, std::set<std::string>& ignored) {
+  const nlohmann::json j = gltfJson(path);
+  if (!j.is_object() || !j.contains("extensionsUsed") || !j["extensionsUsed"].is_array()) return;
+  std::string list;
+  for (const auto& e : j["extensionsUsed"])
+    if (e.is_string() && e.get<std::string>() != "KHR_lights_punctual")
+      list += (list.empty() ? "" : ", ") + e.get<std::string>();
+  if (!list.empty()) ignored.insert("extensions " + list);
+}
+
 }  // namespace
 
 bool isGltfPath(const std::string& path) {
@@ -181,6 +209,7 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size) {
   chooseCamera(*ai, bounds, size, scene, ignored);
   addPointLights(*ai, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
   noteIgnoredContent(*ai, ignored);
+  noteIgnoredExtensions(path, ignored);
   if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
   if (scene.lights.empty())
     scene.warnings.push_back(fmt::format("'{}' holds no point lights", path));
