@@ -1,10 +1,8 @@
 #include "scene/gltf_scene.h"
 
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -34,6 +32,49 @@ aiMatrix4x4 worldTransform(const aiNode* node) {
 
 aiMatrix4x4 transformOf(const aiScene& ai, const aiString& name) {
   return worldTransform(ai.mRootNode ? ai.mRootNode->FindNode(name) : nullptr);
+}
+
+/// What the scene needs from the file's node hierarchy, copied before assimp flattens it.
+struct FileCamera {
+  std::string name;
+  aiMatrix4x4 world;
+  float horizontalFov = 0, aspect = 0;
+  bool orthographic = false;
+};
+struct FileLight {
+  std::string name;
+  aiLightSourceType type = aiLightSource_UNDEFINED;
+  aiMatrix4x4 world;
+  aiColor3D color;
+};
+struct FileNodes {
+  std::vector<FileCamera> cameras;
+  std::vector<FileLight> lights;
+  std::set<std::string> ignored;  // animations, skins, ...
+};
+
+void noteIgnoredContent(const aiScene& ai, std::set<std::string>& ignored) {
+  if (ai.mNumAnimations > 0) ignored.insert(fmt::format("{} animation(s)", ai.mNumAnimations));
+  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
+    const aiMesh& mesh = *ai.mMeshes[m];
+    if (mesh.mNumBones > 0) ignored.insert("skins");
+    if (mesh.mNumAnimMeshes > 0) ignored.insert("morph targets");
+    if (mesh.mPrimitiveTypes & (aiPrimitiveType_POINT | aiPrimitiveType_LINE)) ignored.insert("points and lines");
+  }
+}
+
+FileNodes readNodes(const aiScene& ai) {
+  FileNodes f;
+  for (unsigned i = 0; i < ai.mNumCameras; ++i) {
+    const aiCamera& c = *ai.mCameras[i];
+    f.cameras.push_back({c.mName.C_Str(), transformOf(ai, c.mName), c.mHorizontalFOV, c.mAspect, c.mOrthographicWidth > 0});
+  }
+  for (unsigned i = 0; i < ai.mNumLights; ++i) {
+    const aiLight& l = *ai.mLights[i];
+    f.lights.push_back({l.mName.C_Str(), l.mType, transformOf(ai, l.mName), l.mColorDiffuse});
+  }
+  noteIgnoredContent(ai, f.ignored);
+  return f;
 }
 
 struct Bounds {
@@ -71,15 +112,15 @@ Camera framingCamera(const Bounds& b, double aspect) {
 }
 
 /// Camera 0 of the file (node transform applied) and the image size; framing the bounds without one.
-void chooseCamera(const aiScene& ai, const Bounds& bounds, const GltfImageSize& size, Scene& scene,
-                  std::set<std::string>& ignored) {
-  const aiCamera* cam = ai.mNumCameras > 0 ? ai.mCameras[0] : nullptr;
-  for (unsigned i = 1; i < ai.mNumCameras; ++i) ignored.insert(fmt::format("camera '{}'", ai.mCameras[i]->mName.C_Str()));
-  if (cam && cam->mOrthographicWidth > 0) {
-    ignored.insert(fmt::format("the orthographic camera '{}' (the view frames the bounds instead)", cam->mName.C_Str()));
+void chooseCamera(const std::vector<FileCamera>& cameras, const Bounds& bounds, const GltfImageSize& size,
+                  Scene& scene, std::set<std::string>& ignored) {
+  const FileCamera* cam = cameras.empty() ? nullptr : &cameras[0];
+  for (size_t i = 1; i < cameras.size(); ++i) ignored.insert(fmt::format("camera '{}'", cameras[i].name));
+  if (cam && cam->orthographic) {
+    ignored.insert(fmt::format("the orthographic camera '{}' (the view frames the bounds instead)", cam->name));
     cam = nullptr;
   }
-  const double aspect = cam && cam->mAspect > 0 ? cam->mAspect : 16.0 / 9.0;
+  const double aspect = cam && cam->aspect > 0 ? cam->aspect : 16.0 / 9.0;
   chooseImageSize(size, aspect, scene.render);
   if (!cam) {
     scene.camera = framingCamera(bounds, double(scene.render.width) / scene.render.height);
@@ -87,12 +128,11 @@ void chooseCamera(const aiScene& ai, const Bounds& bounds, const GltfImageSize& 
   }
   // glTF's camera sits at its node's origin looking down -z with +y up. assimp 5.2.5 also copies the node's
   // translation into aiCamera::mPosition (while keeping it in the node), so its camera fields are not used.
-  const aiMatrix4x4 m = transformOf(ai, cam->mName);
-  const aiMatrix3x3 rot(m);
-  const Vec3 eye = toVec3(m * aiVector3D(0, 0, 0));
+  const aiMatrix3x3 rot(cam->world);
+  const Vec3 eye = toVec3(cam->world * aiVector3D(0, 0, 0));
   const Vec3 forward = toVec3(rot * aiVector3D(0, 0, -1)), up = toVec3(rot * aiVector3D(0, 1, 0));
   const auto fail = [&](const std::string& why) {
-    throw SceneError(fmt::format("{}: camera '{}': {}", scene.sourcePath, cam->mName.C_Str(), why));
+    throw SceneError(fmt::format("{}: camera '{}': {}", scene.sourcePath, cam->name, why));
   };
   if (!isFinite(eye) || !isFinite(forward) || !isFinite(up) || !(length(cross(forward, up)) > 0))
     fail("its node transform is not finite or is degenerate");
@@ -100,7 +140,7 @@ void chooseCamera(const aiScene& ai, const Bounds& bounds, const GltfImageSize& 
   scene.camera.lookAt = eye + normalize(forward);
   scene.camera.up = normalize(up);
   // assimp 5.2.5 stores glTF's yfov times the aspect ratio as the horizontal field of view: undo that.
-  const double vfovDeg = (cam->mAspect > 0 ? cam->mHorizontalFOV / cam->mAspect : cam->mHorizontalFOV) * 180 / kPiD;
+  const double vfovDeg = (cam->aspect > 0 ? cam->horizontalFov / cam->aspect : cam->horizontalFov) * 180 / kPiD;
   if (!(vfovDeg > 0 && vfovDeg < 180)) fail(fmt::format("yfov must be in (0, 180) degrees, got {}", vfovDeg));
   scene.camera.fovDeg = static_cast<float>(vfovDeg);
 }
@@ -116,21 +156,21 @@ const char* lightKind(aiLightSourceType t) {
 }
 
 /// Point lights become sphere lights of the same intensity I = colour * intensity (candela): L = I / (pi r^2).
-void addPointLights(const aiScene& ai, float radius, Scene& scene, std::set<std::string>& ignored) {
+void addPointLights(const std::vector<FileLight>& lights, float radius, Scene& scene, std::set<std::string>& ignored) {
   std::map<std::string, std::vector<std::string>> skipped;  // kind -> names
-  for (unsigned i = 0; i < ai.mNumLights; ++i) {
-    const aiLight& l = *ai.mLights[i];
-    if (l.mType != aiLightSource_POINT) {
-      skipped[lightKind(l.mType)].push_back(fmt::format("'{}'", l.mName.C_Str()));
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const FileLight& l = lights[i];
+    if (l.type != aiLightSource_POINT) {
+      skipped[lightKind(l.type)].push_back(fmt::format("'{}'", l.name));
       continue;
     }
     auto sane = [](float v) { return std::isfinite(v) && v > 0 ? v : 0.0f; };
-    const Color intensity{sane(l.mColorDiffuse.r), sane(l.mColorDiffuse.g), sane(l.mColorDiffuse.b)};
+    const Color intensity{sane(l.color.r), sane(l.color.g), sane(l.color.b)};
     Light light;
     light.type = Light::Type::Sphere;
-    light.position = toVec3(transformOf(ai, l.mName) * aiVector3D(0, 0, 0));  // glTF: at its node's origin
+    light.position = toVec3(l.world * aiVector3D(0, 0, 0));  // glTF: at its node's origin
     if (!isFinite(light.position + Vec3{radius, radius, radius}))
-      throw SceneError(fmt::format("{}: light '{}': its node transform is not finite", scene.sourcePath, l.mName.C_Str()));
+      throw SceneError(fmt::format("{}: light '{}': its node transform is not finite", scene.sourcePath, l.name));
     light.radius = radius;
     light.power = intensity / (kPi * radius * radius);
     light.objectIndex = static_cast<int>(i);
@@ -146,15 +186,6 @@ void addPointLights(const aiScene& ai, float radius, Scene& scene, std::set<std:
   ignored.insert(fmt::format("lights other than point lights: {}", list));
 }
 
-void noteIgnoredContent(const aiScene& ai, std::set<std::string>& ignored) {
-  if (ai.mNumAnimations > 0) ignored.insert(fmt::format("{} animation(s)", ai.mNumAnimations));
-  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
-    const aiMesh& mesh = *ai.mMeshes[m];
-    if (mesh.mNumBones > 0) ignored.insert("skins");
-    if (mesh.mNumAnimMeshes > 0) ignored.insert("morph targets");
-    if (mesh.mPrimitiveTypes & (aiPrimitiveType_POINT | aiPrimitiveType_LINE)) ignored.insert("points and lines");
-  }
-}
 
 /// The JSON part of a .gltf file or of a .glb's first chunk (little-endian header: magic, version, length, then
 /// chunk length and type "JSON"); null when it cannot be read (assimp then reports the problem).
@@ -193,22 +224,19 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size) {
   scene.sourcePath = path;
   MeshFileContents contents;
   contents.materialPrefix = std::filesystem::path(path).filename().string() + ":";
+  FileNodes nodes;
+  contents.inspect = [&nodes](const aiScene& ai) { nodes = readNodes(ai); };
   try {
     const Mesh merged = importMesh(path, MeshTransform{}, &contents);
     addMeshWithFileMaterials(scene, merged, contents.triangleMaterial, contents.materials, 0);
   } catch (const std::exception& e) {
     throw SceneError(fmt::format("{}: {}", path, e.what()));
   }
-  // Cameras and lights keep their nodes only before the meshes are flattened: the file is read a second time.
-  Assimp::Importer importer;
-  const aiScene* ai = importer.ReadFile(path, aiProcess_ValidateDataStructure);
-  if (ai == nullptr) throw SceneError(fmt::format("{}: {}", path, importer.GetErrorString()));
-
   std::set<std::string> ignored = contents.ignored;
+  ignored.insert(nodes.ignored.begin(), nodes.ignored.end());
   const Bounds bounds = boundsOf(scene);
-  chooseCamera(*ai, bounds, size, scene, ignored);
-  addPointLights(*ai, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
-  noteIgnoredContent(*ai, ignored);
+  chooseCamera(nodes.cameras, bounds, size, scene, ignored);
+  addPointLights(nodes.lights, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
   noteIgnoredExtensions(path, ignored);
   if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
   if (scene.lights.empty())

@@ -173,6 +173,7 @@ Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContent
   for (unsigned m = 0; m < ai->mNumMeshes; ++m)
     if (ai->mMeshes[m]->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) faces += ai->mMeshes[m]->mNumFaces;
   if (faces == 0) throw std::runtime_error(fmt::format("'{}' contains no triangles", path));
+  if (contents && contents->inspect) contents->inspect(*ai);
   ai = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
   if (ai == nullptr) throw std::runtime_error(fmt::format("cannot read '{}': {}", path, importer.GetErrorString()));
 

@@ -1,12 +1,15 @@
 // Triangle-mesh import through assimp (OBJ, PLY, glTF, GLB, ...), with the scene format's object transform.
 #pragma once
 
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "core/math.h"
 #include "scene/scene.h"
+
+struct aiScene;
 
 namespace ct {
 
@@ -33,6 +36,7 @@ bool transformMirrors(const MeshTransform& t);
 /// What a file holds besides its merged mesh, for objects that use the file's own materials.
 struct MeshFileContents {
   std::string materialPrefix;              ///< in: prepended to every material name
+  std::function<void(const aiScene&)> inspect;  ///< in, optional: sees the file as read, node hierarchy intact
   std::vector<uint32_t> triangleMaterial;  ///< file material index of each kept triangle, parallel to Mesh::triangles
   std::vector<Material> materials;         ///< the file's materials (mapFileMaterial), by file index
   std::set<std::string> ignored;           ///< what those materials hold that is not used
