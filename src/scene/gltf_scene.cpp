@@ -191,12 +191,21 @@ void addPointLights(const std::vector<FileLight>& lights, float radius, Scene& s
 /// chunk length and type "JSON"); null when it cannot be read (assimp then reports the problem).
 nlohmann::json gltfJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0 && text.compare(16, 4, "JSON") == 0) {
+  std::string head(20, '\0');
+  in.read(head.data(), 20);
+  head.resize(static_cast<size_t>(in.gcount()));
+  if (head.size() == 20 && head.compare(0, 4, "glTF") == 0 && head.compare(16, 4, "JSON") == 0) {
     uint32_t length = 0;
-    std::memcpy(&length, text.data() + 12, 4);
-    text = text.substr(20, std::min<size_t>(length, text.size() - 20));
+    std::memcpy(&length, head.data() + 12, 4);
+    std::error_code ec;
+    const uintmax_t fileSize = std::filesystem::file_size(path, ec);
+    if (ec || length > fileSize) return nullptr;  // a lying header: assimp reports the file
+    std::string json(length, '\0');
+    in.read(json.data(), length);
+    json.resize(static_cast<size_t>(in.gcount()));
+    return nlohmann::json::parse(json, nullptr, false);
   }
+  std::string text = head + std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return nlohmann::json::parse(text, nullptr, false);
 }
 
