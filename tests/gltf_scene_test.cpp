@@ -327,3 +327,14 @@ TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {
   ASSERT_EQ(glb.warnings.size(), 1u);
   EXPECT_NE(glb.warnings[0].find("extensions KHR_texture_transform"), std::string::npos) << glb.warnings[0];
 }
+
+TEST_F(GltfScene, AsAMeshObjectItsCamerasAndLightsAreNamedAsIgnored) {
+  writeTestGltf(m_dir, true);
+  const Scene s = parseSceneText(R"({"camera": {"eye": [0, 1, 9], "look_at": [0, 1, 0], "fov": 30},
+      "image": {"width": 8, "height": 8}, "objects": [{"type": "mesh", "file": "scene.gltf"}]})", "s.json", m_dir.string());
+  EXPECT_EQ(s.meshes.size(), 3u);
+  EXPECT_TRUE(s.lights.empty());
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("objects[0].file: "), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("ignored 1 camera(s), 3 light(s)"), std::string::npos) << s.warnings[0];
+}

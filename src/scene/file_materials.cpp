@@ -1,6 +1,7 @@
 #include "scene/file_materials.h"
 
 #include <assimp/material.h>
+#include <assimp/scene.h>
 
 #include <algorithm>
 #include <cmath>
@@ -66,6 +67,22 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
     out.emission *= std::max(readFloat(m, AI_MATKEY_EMISSIVE_INTENSITY).value_or(1.0f), 0.0f);
   noteIgnored(m, ignored);
   return out;
+}
+
+void noteIgnoredGeometry(const aiScene& ai, std::set<std::string>& ignored) {
+  if (ai.mNumAnimations > 0) ignored.insert(fmt::format("{} animation(s)", ai.mNumAnimations));
+  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
+    const aiMesh& mesh = *ai.mMeshes[m];
+    if (mesh.mNumBones > 0) ignored.insert("skins");
+    if (mesh.mNumAnimMeshes > 0) ignored.insert("morph targets");
+    if (mesh.mPrimitiveTypes & (aiPrimitiveType_POINT | aiPrimitiveType_LINE)) ignored.insert("points and lines");
+  }
+}
+
+void noteIgnoredSceneContent(const aiScene& ai, std::set<std::string>& ignored) {
+  if (ai.mNumCameras > 0) ignored.insert(fmt::format("{} camera(s)", ai.mNumCameras));
+  if (ai.mNumLights > 0) ignored.insert(fmt::format("{} light(s)", ai.mNumLights));
+  noteIgnoredGeometry(ai, ignored);
 }
 
 std::vector<std::pair<uint32_t, Mesh>> splitByMaterial(const Mesh& merged,

@@ -10,6 +10,7 @@
 #include "scene/scene.h"
 
 struct aiMaterial;
+struct aiScene;
 
 namespace ct {
 
@@ -26,6 +27,12 @@ inline constexpr float kFileDefaultDiffuse = 0.6f;
 /// formats): kd = Kd, ks = Ks, exponent = max(Ns, 1). Emissive colour (times its strength) becomes the emission.
 /// What the material holds that is not used is added to `ignored` as a short phrase ("textures", "opacity", ...).
 Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored);
+
+/// Adds to `ignored` what a file's meshes hold that is not rendered: animations, skins, morph targets, points and lines.
+void noteIgnoredGeometry(const aiScene& ai, std::set<std::string>& ignored);
+
+/// noteIgnoredGeometry, and the file's cameras and lights (which a mesh object does not use).
+void noteIgnoredSceneContent(const aiScene& ai, std::set<std::string>& ignored);
 
 /// A merged mesh split by the file material of each triangle (`triangleMaterial`, parallel to merged.triangles):
 /// one mesh per material that is used, in material order, holding only its vertices (positions and normals copied

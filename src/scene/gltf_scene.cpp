@@ -53,16 +53,6 @@ struct FileNodes {
   std::set<std::string> ignored;  // animations, skins, ...
 };
 
-void noteIgnoredContent(const aiScene& ai, std::set<std::string>& ignored) {
-  if (ai.mNumAnimations > 0) ignored.insert(fmt::format("{} animation(s)", ai.mNumAnimations));
-  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
-    const aiMesh& mesh = *ai.mMeshes[m];
-    if (mesh.mNumBones > 0) ignored.insert("skins");
-    if (mesh.mNumAnimMeshes > 0) ignored.insert("morph targets");
-    if (mesh.mPrimitiveTypes & (aiPrimitiveType_POINT | aiPrimitiveType_LINE)) ignored.insert("points and lines");
-  }
-}
-
 FileNodes readNodes(const aiScene& ai) {
   FileNodes f;
   for (unsigned i = 0; i < ai.mNumCameras; ++i) {
@@ -73,7 +63,7 @@ FileNodes readNodes(const aiScene& ai) {
     const aiLight& l = *ai.mLights[i];
     f.lights.push_back({l.mName.C_Str(), l.mType, transformOf(ai, l.mName), l.mColorDiffuse});
   }
-  noteIgnoredContent(ai, f.ignored);
+  noteIgnoredGeometry(ai, f.ignored);
   return f;
 }
 

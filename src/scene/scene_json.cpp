@@ -551,6 +551,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
         MeshFileContents contents;
         contents.materialPrefix = name + ":";
+        contents.inspect = [&contents](const aiScene& ai) { noteIgnoredSceneContent(ai, contents.ignored); };
         try {
           mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents);
         } catch (const std::exception& e) {
