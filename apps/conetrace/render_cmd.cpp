@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "io/image_io.h"
 #include "render/render_stats.h"
 #include "render/renderer.h"
+#include "scene/gltf_scene.h"
 #include "scene/scene_json.h"
 
 namespace ct::app {
@@ -26,7 +29,8 @@ struct RenderArgs {
   std::string output;
   std::optional<int> width, height, spp, shadowSamples, glossySamples, coneBuffer, maxDepth, threads;
   std::optional<uint64_t> seed;
-  std::optional<std::string> shadows, reflections;
+  std::optional<std::string> shadows, reflections, tonemap;
+  std::optional<float> exposure;
   std::string aov = "color";
   std::string statsJson;
   bool quiet = false;
@@ -38,7 +42,19 @@ std::string humanCount(uint64_t n) {
   return std::to_string(n);
 }
 
-void applyOverrides(const RenderArgs& a, RenderSettings& rs) {
+/// PNG output gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a look was asked.
+void applyOutputLook(const Look& look, const std::string& output, Image& image) {
+  if (look.isIdentity()) return;
+  if (!hasPngExtension(output)) {
+    fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds linear, "
+               "unscaled radiance\n", output);
+    return;
+  }
+  for (Color& c : image.pixels) c = applyLook(look, c);
+}
+
+void applyOverrides(const RenderArgs& a, Scene& scene) {
+  RenderSettings& rs = scene.render;
   if (a.width) rs.width = *a.width;
   if (a.height) rs.height = *a.height;
   if (a.spp) rs.spp = *a.spp;
@@ -49,6 +65,8 @@ void applyOverrides(const RenderArgs& a, RenderSettings& rs) {
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
   if (a.reflections) rs.reflections = *parseReflectionMode(*a.reflections);
+  if (a.exposure) scene.look.exposureEv = *a.exposure;
+  if (a.tonemap) scene.look.curve = *parseToneCurve(*a.tonemap);
 }
 
 /// Exit code and message of the output checks (rank 0 writes, so only rank 0 checks): outputs that are bound to
@@ -63,14 +81,17 @@ std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string&
   return {kExitOk, ""};
 }
 
-void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, const RenderResult& result,
+void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, RenderResult& result,
                   Aov aov) {
+  applyOutputLook(scene.look, output, result.image);
   writeImage(output, result.image);
   if (a.statsJson.empty()) return;
   nlohmann::ordered_json j;
   j["scene"] = a.scene;
   j["output"] = output;
   j.update(renderStatsJson(scene.render, result, aov));
+  j["exposure"] = scene.look.exposureEv;
+  j["tonemap"] = toString(scene.look.curve);
   writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
 }
 
@@ -94,12 +115,14 @@ int runRender(const RenderArgs& a) {
   int code = kExitOk;
   std::string message;
   try {
-    scene = loadSceneFile(a.scene);
-    applyOverrides(a, scene.render);
+    scene = isGltfPath(a.scene) ? loadGltfScene(a.scene, {a.width, a.height}) : loadSceneFile(a.scene);
+    applyOverrides(a, scene);
   } catch (const SceneError& e) {
     code = kExitBadInput, message = e.what();
   }
   if (const int c = group->agree(code, kPrefix + message)) return c;
+  if (group->isRoot() && !a.quiet)
+    for (const std::string& w : scene.warnings) fmt::print(stderr, "{}warning: {}\n", kPrefix, w);
 
   const std::string output =
       a.output.empty() ? std::filesystem::path(a.scene).stem().string() + ".png" : a.output;
@@ -137,7 +160,7 @@ void registerRender(CLI::App& app, CommandAction& action) {
   CLI::App* cmd = app.add_subcommand(
       "render", mpiAvailable() ? "Render a scene file to an image (under mpirun: one image over all ranks)"
                                : "Render a scene file to an image");
-  cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  cmd->add_option("scene", args->scene, "Scene file (JSON), or a glTF file (.gltf, .glb)")->required();
   cmd->add_option("-o,--output", args->output, "Output image (.png or .exr); default: the scene's name + .png");
   cmd->add_option("--width", args->width, "Image width in pixels")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", args->height, "Image height in pixels")->check(CLI::Range(1, 16384));
@@ -155,6 +178,15 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--aov", args->aov, "What to write: color, or visibility (of light 0)")
       ->check(CLI::IsMember({"color", "visibility"}));
+  cmd->add_option("--exposure", args->exposure, "Exposure in EV for PNG output: radiance is scaled by 2^EV")
+      ->check(CLI::Range(-kMaxExposureEv, kMaxExposureEv))
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            return std::isnan(std::strtod(s.c_str(), nullptr)) ? std::string("must be a number, got ") + s : std::string();
+          },
+          "EV"));
+  cmd->add_option("--tonemap", args->tonemap, "Tone curve for PNG output (default clamp)")
+      ->check(CLI::IsMember(toneCurveNames()));
   cmd->add_option("--stats-json", args->statsJson, "Write render statistics to this JSON file");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors (no progress line, estimate or summary)");
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });

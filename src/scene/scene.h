@@ -10,6 +10,7 @@
 
 #include "core/color.h"
 #include "core/math.h"
+#include "core/tone_map.h"
 
 namespace ct {
 
@@ -52,6 +53,7 @@ struct Material {
   Color diffuse;                  ///< kd
   Color specular;                 ///< ks
   std::optional<float> exponent;  ///< Phong exponent e; none = perfect mirror
+  Color emission;                 ///< radiance the surface emits (file materials); seen, but lights nothing
   bool isSpecular() const { return !specular.isBlack(); }
   bool isGlossy() const { return isSpecular() && exponent.has_value(); }
 };
@@ -103,6 +105,7 @@ struct Mesh {
 struct Scene {
   Camera camera;
   RenderSettings render;
+  Look look;  ///< exposure and tone curve of PNG output (scene `image` keys)
   Color background;
   Color ambient;
   std::vector<Material> materials;
@@ -111,6 +114,7 @@ struct Scene {
   std::vector<Plane> planes;
   std::vector<Mesh> meshes;
   std::string sourcePath;  ///< the scene file, for messages
+  std::vector<std::string> warnings;  ///< one line per kind of content a file holds that is ignored
 
   size_t triangleCount() const;
 };

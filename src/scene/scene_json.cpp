@@ -14,7 +14,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "scene/file_materials.h"
+#include "scene/gltf_scene.h"
 #include "scene/mesh_import.h"
+#include "scene/smooth_normals.h"
 
 namespace ct {
 namespace {
@@ -327,11 +330,28 @@ Camera parseCamera(const Node& root) {
   return c;
 }
 
-void parseRender(const Node& root, RenderSettings& r) {
-  const Node image = root.child("image");
-  image.allowKeys({"width", "height"});
-  r.width = static_cast<int>(image.child("width").integer(1, 16384));
-  r.height = static_cast<int>(image.child("height").integer(1, 16384));
+void parseLook(const Node& image, Look& look) {
+  if (auto v = image.optional("exposure")) {
+    look.exposureEv = v->real();
+    if (std::fabs(look.exposureEv) > kMaxExposureEv)
+      v->fail(fmt::format("must be in [-{0}, {0}] (EV), got {1}", kMaxExposureEv, v->json().dump()));
+  }
+  if (auto v = image.optional("tonemap")) {
+    const std::string s = v->string();
+    const auto curve = parseToneCurve(s);
+    if (!curve) v->fail(fmt::format("unknown tone curve '{}'{}", s, hint(s, toneCurveNames(), "expected one of")));
+    look.curve = *curve;
+  }
+}
+
+void parseRender(const Node& root, RenderSettings& r, Look& look, bool imageOptional) {
+  if (!imageOptional || root.has("image")) {
+    const Node image = root.child("image");
+    image.allowKeys({"width", "height", "exposure", "tonemap"});
+    r.width = static_cast<int>(image.child("width").integer(1, 16384));
+    r.height = static_cast<int>(image.child("height").integer(1, 16384));
+    parseLook(image, look);
+  }
 
   const auto n = root.optional("render");
   if (!n) return;
@@ -489,6 +509,15 @@ MeshTransform parseTransform(const Node& o) {
   return t;
 }
 
+/// `smooth_normals`: true (every edge smoothed), false (off: 0 is returned), or a crease angle in (0, 180] degrees.
+float smoothingCrease(const Node& n) {
+  if (n.json().is_boolean()) return n.json().get<bool>() ? kSmoothAllDeg : 0;
+  if (!n.json().is_number()) n.expected("true, false or a crease angle in degrees");
+  const float deg = n.real();
+  if (!(deg > 0 && deg <= kSmoothAllDeg)) n.fail(fmt::format("must be in (0, 180] degrees, got {}", n.json().dump()));
+  return deg;
+}
+
 void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
   const Node n = root.child("objects");
   const size_t count = n.arraySize();
@@ -514,16 +543,27 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         o.allowKeys({"type", "vertices", "indices", "material"});
         mesh = parseTriangles(o);
       } else {
-        o.allowKeys({"type", "file", "material", "transform"});
+        o.allowKeys({"type", "file", "material", "transform", "smooth_normals"});
         const Node file = o.child("file");
         const std::string name = file.string();
         if (name.empty()) file.fail("must not be empty");
         const MeshTransform t = parseTransform(o);
         const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
+        MeshFileContents contents;
+        contents.materialPrefix = name + ":";
+        contents.inspect = [&contents](const aiScene& ai) { noteIgnoredSceneContent(ai, contents.ignored); };
         try {
-          mesh = importMesh(resolved, t);
+          mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents);
         } catch (const std::exception& e) {
           file.fail(e.what());
+        }
+        if (auto smooth = o.optional("smooth_normals"))
+          if (const float crease = smoothingCrease(*smooth); crease > 0) computeSmoothNormals(mesh, crease);
+        if (!o.has("material")) {
+          addMeshWithFileMaterials(scene, mesh, contents.triangleMaterial, contents.materials, index);
+          if (std::string w = ignoredWarning(resolved, contents.ignored); !w.empty())
+            scene.warnings.push_back(fmt::format("{}: {}", file.path(), w));
+          continue;
         }
       }
       mesh.material = materialIndex(o, scene.materials);
@@ -531,6 +571,21 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
       scene.meshes.push_back(std::move(mesh));
     }
   }
+}
+
+/// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to.
+Scene importGltf(const Node& n, const std::string& baseDir) {
+  const std::string name = n.string();
+  if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
+  const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
+  Scene scene;
+  try {
+    scene = loadGltfScene(resolved, {});
+  } catch (const SceneError& e) {
+    n.fail(e.what());
+  }
+  for (std::string& w : scene.warnings) w = n.path() + ": " + w;
+  return scene;
 }
 
 }  // namespace
@@ -553,17 +608,19 @@ size_t editDistance(const std::string& a, const std::string& b) {
 Scene parseSceneText(const std::string& text, const std::string& sourceName, const std::string& baseDir) {
   const Json doc = parseDocument(text, sourceName);
   const Node root(doc, "", sourceName);
-  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects"});
+  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects", "import"});
 
-  Scene scene;
+  // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
+  const bool imported = root.has("import");
+  Scene scene = imported ? importGltf(root.child("import"), baseDir) : Scene{};
   scene.sourcePath = sourceName;
-  scene.camera = parseCamera(root);
-  parseRender(root, scene.render);
+  if (!imported || root.has("camera")) scene.camera = parseCamera(root);
+  parseRender(root, scene.render, scene.look, imported);
   if (auto v = root.optional("background")) scene.background = v->color();
   if (auto v = root.optional("ambient")) scene.ambient = v->color();
-  scene.materials = parseMaterials(root);
-  scene.lights = parseLights(root);
-  parseObjects(root, baseDir, scene);
+  for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
+  for (const Light& l : parseLights(root)) scene.lights.push_back(l);
+  if (!imported || root.has("objects")) parseObjects(root, baseDir, scene);
   return scene;
 }
 
