@@ -215,7 +215,7 @@ BenchRun reference(const BenchConfig& config, Runner& runner, Scene& scene, cons
                std::nullopt, std::nullopt};
   Runner::apply(scene, spec);
   // The reference draws from other random streams than the runs it judges: with the scene's own seed, a sweep run
-  // with the reference's sample count (1024 glossy rays) would share its noise exactly and look almost error-free.
+  // with the reference's sample count (4096 glossy rays) would share its noise exactly and look almost error-free.
   struct SeedGuard {
     Scene& s;
     uint64_t seed;

@@ -34,7 +34,7 @@ struct BenchConfig {
   int width = 320;                   ///< image width; height keeps each scene's aspect ratio
   int threads = 0;                   ///< 0 = all cores
   int referenceShadowSamples = 4096;
-  int referenceGlossySamples = 1024;
+  int referenceGlossySamples = 4096;
   std::vector<int> sweep = {4, 8, 16, 32, 64, 128, 256, 512, 1024};  ///< ray counts of the distributed sweep
   std::vector<int> coneBuffers = {16, 32, 64};
   int headlineConeBuffer = 64;       ///< the cone run the targets and the pictures use

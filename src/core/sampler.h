@@ -10,7 +10,7 @@
 namespace ct {
 
 /// Dimension tags keep the streams of different uses decorrelated.
-enum class SampleDim : uint32_t { Pixel = 1, Light = 2, Lobe = 3 };
+enum class SampleDim : uint32_t { Pixel = 1, Light = 2, Lobe = 3, GlossyLight = 4 };
 
 class Sampler {
  public:

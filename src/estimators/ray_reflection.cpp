@@ -5,14 +5,49 @@
 #include "render/integrator.h"
 
 namespace ct {
+namespace {
+
+/// Power heuristic weight of a strategy with pdf `a` against one with pdf `b` (equal sample counts).
+float powerWeight(float a, float b) {
+  const float a2 = a * a, b2 = b * b;
+  return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
+}
+
+/// Cone of sphere light `light` seen from p: the cosine of its half-angle and 1 - that cosine (precise for tiny
+/// caps). False when p is inside the light.
+bool lightCap(const Vec3& p, const Light& light, float& cosMax, float& oneMinusCos) {
+  const float d2 = lengthSquared(light.position - p);
+  const float r2 = light.radius * light.radius;
+  if (!(d2 > r2)) return false;
+  const float sin2 = r2 / d2;
+  cosMax = std::sqrt(1.0f - sin2);
+  oneMinusCos = sin2 / (1.0f + cosMax);
+  return true;
+}
+
+}  // namespace
+
+float sphereLightCapPdf(const Vec3& p, const Light& light) {
+  float cosMax, oneMinusCos;
+  if (light.type != Light::Type::Sphere || !lightCap(p, light, cosMax, oneMinusCos)) return 0.0f;
+  return 1.0f / (kTwoPi * oneMinusCos);
+}
 
 Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                                        ThreadScratch& scratch) const {
   if (!sp.material->exponent) return mirrorIncoming(sp, integrator, path, scratch);
   const float e = *sp.material->exponent;
-  const Frame lobe = Frame::fromZ(mirrorDirection(sp));
   const int m = path.primary() ? m_glossySamples : 1;
+  Color sum = lobeSamples(sp, e, m, integrator, path, scratch);
+  const auto& lights = m_access.scene.lights;
+  for (uint32_t k = 0; k < lights.size(); ++k)
+    if (lights[k].type == Light::Type::Sphere) sum += lightSamples(sp, e, k, m, path, scratch);
+  return sum / static_cast<float>(m);
+}
 
+Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m, const Integrator& integrator,
+                                          const PathContext& path, ThreadScratch& scratch) const {
+  const Frame lobe = Frame::fromZ(mirrorDirection(sp));
   // m > 1 only at the first bounce; deeper bounces (m == 1) use a local point, so the recursion never
   // overwrites the set this loop reads.
   Vec2 single;
@@ -24,12 +59,52 @@ Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator&
   stratifiedPoints2D(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), u);
   Color sum;
   for (int i = 0; i < m; ++i) {
-    const Vec3 w = lobe.toWorld(samplePhongLobe(e, u[i]));
+    const Vec3 local = samplePhongLobe(e, u[i]);
+    const Vec3 w = lobe.toWorld(local);
     if (dot(w, sp.ng) <= 0) continue;  // below the surface: brings 0
     ++scratch.counters.reflectionRays;
-    sum += integrator.radiance(Ray{sp.spawn, w, 0.0f, INFINITY}, path.child(i), scratch);
+    SurfaceHit hit;
+    const bool found = m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit);
+    if (found && hit.kind == SurfaceHit::Kind::Light) {
+      const Light& light = m_access.scene.lights[hit.geom];
+      sum += light.power * powerWeight(phongLobePdf(e, local), sphereLightCapPdf(sp.spawn, light));
+      continue;
+    }
+    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch);
   }
-  return sum / static_cast<float>(m);
+  return sum;
+}
+
+Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint32_t k, int m,
+                                           const PathContext& path, ThreadScratch& scratch) const {
+  const Light& light = m_access.scene.lights[k];
+  float cosMax, oneMinusCos;
+  if (!lightCap(sp.spawn, light, cosMax, oneMinusCos)) return {};
+  const float pdfLight = 1.0f / (kTwoPi * oneMinusCos);
+  const Frame cap = Frame::fromZ(normalize(light.position - sp.spawn));
+  const Frame lobe = Frame::fromZ(mirrorDirection(sp));
+  // Only intersection rays below (no recursion), so the shared point array is safe to use.
+  Vec2 single;
+  Vec2* u = &single;
+  if (m > 1) {
+    if (scratch.points.size() < static_cast<size_t>(m)) scratch.points.resize(m);
+    u = scratch.points.data();
+  }
+  stratifiedPoints2D(m, path.sampler->streamSeed(SampleDim::GlossyLight, k, path.key), u);
+  double weight = 0;
+  for (int i = 0; i < m; ++i) {
+    const Vec3 w = cap.toWorld(sampleUniformCap(cosMax, u[i]));
+    if (dot(w, sp.ng) <= 0) continue;
+    const float pdfLobe = phongLobePdf(e, lobe.toLocal(w));
+    if (!(pdfLobe > 0)) continue;
+    ++scratch.counters.reflectionRays;
+    SurfaceHit hit;
+    if (!m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit)) continue;
+    if (hit.kind != SurfaceHit::Kind::Light || hit.geom != k) continue;  // what blocks the light is the lobe's
+    // f / p_light * w_light = p_lobe L_e / p_light * p_light^2 / (p_lobe^2 + p_light^2)
+    weight += double(pdfLobe) / pdfLight * powerWeight(pdfLight, pdfLobe);
+  }
+  return light.power * static_cast<float>(weight);
 }
 
 }  // namespace ct

@@ -4,17 +4,33 @@
 
 namespace ct {
 
-/// Distributed ray tracing of glossy reflections (issue 3): M rays at the first specular bounce, one per incoming
-/// ray deeper, importance-sampled from the normalized Phong lobe and stratified. Each sample carries weight 1/M
-/// (the lobe's pdf cancels the lobe), and directions below the surface bring 0.
+/// Distributed ray tracing of glossy reflections with multiple importance sampling (Veach & Guibas 1995): at
+/// every glossy bounce M directions from the normalized Phong lobe and, per sphere light, M directions uniform in
+/// the light's cap (M = glossy_samples at the first bounce, 1 deeper), both stratified. The integrand
+/// p_lobe(w) L(w) splits into one term per light (L = L_e where light k is the first hit) and the rest; the rest
+/// is sampled by the lobe alone, light k's term by both strategies with the power heuristic
+/// w_s = p_s^2 / (p_lobe^2 + p_k^2). Directions below the geometric surface bring 0.
 class RayReflectionEstimator final : public ReflectionEstimator {
  public:
-  explicit RayReflectionEstimator(int glossySamples) : m_glossySamples(glossySamples) {}
+  RayReflectionEstimator(const SceneAccess& access, int glossySamples)
+      : m_access(access), m_glossySamples(glossySamples) {}
   Color incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                  ThreadScratch& scratch) const override;
 
  private:
+  /// The lobe strategy: M lobe rays; hits on a sphere light carry its power-heuristic weight.
+  Color lobeSamples(const ShadingPoint& sp, float exponent, int m, const Integrator& integrator,
+                    const PathContext& path, ThreadScratch& scratch) const;
+  /// The light strategy for light k: M rays into its cap, counted where light k is the first hit.
+  Color lightSamples(const ShadingPoint& sp, float exponent, uint32_t k, int m, const PathContext& path,
+                     ThreadScratch& scratch) const;
+
+  SceneAccess m_access;
   int m_glossySamples;
 };
+
+/// Solid angle pdf of sampling sphere light `light` uniformly in its cap from p: 1 / (2 pi (1 - cos a)), or 0 when
+/// p is inside the light (no cap; the lobe strategy alone covers it).
+float sphereLightCapPdf(const Vec3& p, const Light& light);
 
 }  // namespace ct

@@ -13,7 +13,7 @@ std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode
                                                              const RenderSettings& settings) {
   switch (mode) {
     case ReflectionMode::Mirror: return std::make_unique<MirrorReflectionEstimator>();
-    case ReflectionMode::Rays: return std::make_unique<RayReflectionEstimator>(settings.glossySamples);
+    case ReflectionMode::Rays: return std::make_unique<RayReflectionEstimator>(access, settings.glossySamples);
     case ReflectionMode::Cone: {
       if (!access.cones) break;
       ConeReflectionOptions options;

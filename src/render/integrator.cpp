@@ -13,15 +13,22 @@ Integrator::~Integrator() = default;
 Color Integrator::radiance(const Ray& ray, const PathContext& path, ThreadScratch& scratch,
                            double* visibility) const {
   SurfaceHit hit;
-  if (!m_access.rays.intersect(ray, hit)) {
+  const bool found = m_access.rays.intersect(ray, hit);
+  return radianceOfHit(ray.dir, found ? &hit : nullptr, path, scratch, visibility);
+}
+
+Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const PathContext& path,
+                                ThreadScratch& scratch, double* visibility) const {
+  if (!found) {
     if (visibility) *visibility = 0;
     return m_access.scene.background;
   }
+  const SurfaceHit& hit = *found;
   if (hit.kind == SurfaceHit::Kind::Light) {
     if (visibility) *visibility = 1;
     return m_access.scene.lights[hit.geom].power;
   }
-  return shade(makeShadingPoint(hit, ray.dir, m_access.scene), path, scratch, visibility);
+  return shade(makeShadingPoint(hit, dir, m_access.scene), path, scratch, visibility);
 }
 
 Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,

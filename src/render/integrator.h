@@ -17,6 +17,9 @@ class Integrator {
   /// shaded hit (L = kd*ambient + L_direct + L_spec). `visibility`, when given, receives the visible fraction of
   /// light 0 at the hit (0 on a miss, 1 on an emitter).
   Color radiance(const Ray& ray, const PathContext& path, ThreadScratch& scratch, double* visibility = nullptr) const;
+  /// radiance() for a ray already traced along `dir`: `hit` is its first hit, or null for a miss.
+  Color radianceOfHit(const Vec3& dir, const SurfaceHit* hit, const PathContext& path, ThreadScratch& scratch,
+                      double* visibility = nullptr) const;
 
   /// L at a surface point (not on a light). `presetIncoming`, when given, replaces the reflection estimator's
   /// incoming radiance of the specular term (the reflection cone tracer's secondary cones, paper §5.1); the
