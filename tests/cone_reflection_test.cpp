@@ -256,3 +256,44 @@ TEST(ConeReflection, SecondaryConeSpread) {
   EXPECT_NEAR(sf.cone.tMin * sf.cone.spread, std::sqrt(2.0) * rms, 1e-4 * rms);
   EXPECT_GT(rms, 0.05);
 }
+
+// Issue 12: camera and a glossy floor inside a closed glossy sphere, the light outside. Nothing inside is lit, so
+// every mode must render black; a secondary cone that leaves out the sphere it starts from (valid only for a
+// convex object seen from outside) looked through the wall and found the light.
+TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
+  Scene s;
+  s.camera = Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60};
+  s.render.width = 32;
+  s.render.height = 24;
+  s.render.spp = 1;
+  s.render.shadows = ShadowMode::Cone;
+  s.render.reflections = ReflectionMode::Cone;
+  addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.6f), 20));
+  addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
+  addSphereLight(s, {0, 8, 0}, 1.5f, Color(50));
+  const Image img = renderScene(s, RenderOptions{}).image;
+  double mean = 0, peak = 0;
+  for (int j = 0; j < s.render.height; ++j)
+    for (int i = 0; i < s.render.width; ++i) {
+      mean += img.at(i, j).luminance();
+      peak = std::max(peak, double(img.at(i, j).luminance()));
+    }
+  mean /= s.render.width * s.render.height;
+  std::printf("inside a closed sphere, light outside: mean %.5f, peak %.5f\n", mean, peak);
+  EXPECT_EQ(peak, 0.0);
+  // The wall still reflects what is inside: with the light inside too, the cone's image has the mean of rays'.
+  s.lights[0].position = {0, 3, 0};
+  s.lights[0].radius = 0.5f;
+  const Image cone = renderScene(s, RenderOptions{}).image;
+  s.render.reflections = ReflectionMode::Rays;
+  s.render.glossySamples = 64;
+  const Image rays = renderScene(s, RenderOptions{}).image;
+  double meanCone = 0, meanRays = 0;
+  for (int j = 0; j < s.render.height; ++j)
+    for (int i = 0; i < s.render.width; ++i) {
+      meanCone += cone.at(i, j).luminance();
+      meanRays += rays.at(i, j).luminance();
+    }
+  std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", meanCone, meanRays);
+  EXPECT_NEAR(meanCone, meanRays, 0.05 * meanRays);
+}

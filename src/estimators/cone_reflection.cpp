@@ -28,6 +28,21 @@ void rowPrefixSums(const float* w, int n, double* out) {
   }
 }
 
+/// A secondary cone of a sphere seen from inside, its start disc shrunk to lie inside the sphere: the disc is
+/// perpendicular to the mean mirror direction, so for grazing reflections it would poke through the wall and its
+/// outer rays see what is outside. Disc centre c, d = c - centre (d_a along the axis, d_p across it): the disc's
+/// farthest point is at distance sqrt(d_a^2 + (d_p + r0)^2), so r0 <= sqrt(R^2 - d_a^2) - d_p keeps it inside.
+Cone discInsideSphere(const Cone& cone, const Sphere& sphere) {
+  const Vec3 c = cone.origin + cone.axis * cone.tMin;
+  const Vec3 d = c - sphere.center;
+  const float da = dot(d, cone.axis);
+  const float dp = length(d - cone.axis * da);
+  const float room = std::sqrt(std::max(0.0f, sphere.radius * sphere.radius - da * da)) - dp;
+  const float r0 = cone.tMin * cone.spread;
+  const float fit = std::max(0.999f * room, 0.25f * spawnOffset(c));
+  return r0 <= fit ? cone : Cone::fromDisc(c, cone.axis, cone.spread, fit, INFINITY);
+}
+
 }  // namespace
 
 double phongHalfAngle(double exponent, double mass) {
@@ -153,6 +168,14 @@ ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, in
   if (!l || l->buffer.resolution() != n || l->entryOf.size() != m_objects)
     l = std::make_unique<ReflectionConeScratch>(n, m_objects);
   return *l;
+}
+
+bool ConeReflectionEstimator::excludedFromOwnCone(uint32_t obj, const Vec3& viewer) const {
+  const Scene& scene = m_access.scene;
+  // A sphere seen from inside (the viewer within it) is concave there and sees itself: it must stay in.
+  if (obj < scene.spheres.size())
+    return lengthSquared(viewer - scene.spheres[obj].center) >= scene.spheres[obj].radius * scene.spheres[obj].radius;
+  return true;
 }
 
 bool ConeReflectionEstimator::pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const {
@@ -447,10 +470,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       cg.cone = sc.cone;
       cg.normal = sc.normal;
       cg.cells = cellsAt(path.depth + 1);
-      // A convex reflector (sphere, plane) never sees itself; a mesh might, but its own surface around the start
-      // disc would block the cone, so it is excluded too (limitation: a concave mesh loses its own
-      // inter-reflection from the second bounce on).
-      cg.exclude = obj;
+      cg.exclude = excludedFromOwnCone(obj, g.cone.origin) ? int64_t(obj) : -1;
+      if (cg.exclude < 0 && obj < nSpheres) cg.cone = discInsideSphere(cg.cone, scene.spheres[obj]);
       cg.renormalize = true;
       cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
       rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());

@@ -139,6 +139,11 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   int resolutionAt(int depth) const;
   int cellsAt(int depth) const;
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
+  /// Whether object `obj`, seen from `viewer`, is left out of its own secondary cone: exactly when it cannot
+  /// see itself there (a plane; a sphere seen from outside). A mesh is left out too, as its own surface around
+  /// the start disc would block the cone (limitation: a concave mesh loses its own inter-reflection from the
+  /// second bounce on).
+  bool excludedFromOwnCone(uint32_t obj, const Vec3& viewer) const;
 
   SceneAccess m_access;
   RenderSettings m_settings;
