@@ -256,6 +256,10 @@ void score(BenchRun& run, const Image& ref) {
   const ImageMetrics m = compareImages(run.pixels, ref);
   run.rmse = m.rmse;
   run.ssim = m.ssim;
+  const StructuredError se = structuredError(run.pixels, ref);
+  run.blurredRmse = se.blurredRmse;
+  run.blockP99 = se.blockP99;
+  run.blockMax = se.blockMax;
 }
 
 RunSpec sweepSpec(const BenchConfig& config, BenchKind kind, int n, const std::string& mode) {

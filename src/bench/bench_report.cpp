@@ -178,6 +178,9 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["seconds"] = r.seconds;
     o["rmse"] = r.scored ? Json(r.rmse) : Json(nullptr);
     o["ssim"] = r.scored ? Json(r.ssim) : Json(nullptr);
+    o["blurred_rmse"] = r.scored ? Json(r.blurredRmse) : Json(nullptr);
+    o["block_p99"] = r.scored ? Json(r.blockP99) : Json(nullptr);
+    o["block_max"] = r.scored ? Json(r.blockMax) : Json(nullptr);
     o["cones_per_pixel"] = r.conesPerPixel;
     o["primitives_per_cone"] = r.primitivesPerCone;
     o["shadows"] = r.shadows;
@@ -319,13 +322,15 @@ void writeReport(const BenchResults& results, const std::string& path) {
       md << fmt::format("![{} RMSE against time]({})\n\n*RMSE against render time, log-log: the distributed-ray "
                         "sweep (line), cone runs and the hard-shadow run (points). Lower-left is better.*\n\n",
                         s.scene, s.plotImage);
-    md << "| Run | Samples / buffer | Seconds | RMSE | SSIM | Timed renders |\n|---|---|---|---|---|---|\n";
+    md << "| Run | Samples / buffer | Seconds | RMSE | RMSE after 2-px blur | 8x8 blocks p99 / worst | SSIM | "
+          "Timed renders |\n|---|---|---|---|---|---|---|---|\n";
     for (const BenchRun& r : results.runs) {
       if (r.scene != s.scene || r.group != "paper") continue;
       const std::string sb = r.buffer ? fmt::format("buffer {}", *r.buffer)
                                       : (r.samples ? std::to_string(*r.samples) : std::string("-"));
-      md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.4f} | {} |\n", r.label, sb, r.seconds,
-                        r.cached ? " (cached)" : "", r.rmse, r.ssim, r.repeats);
+      md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.5f} | {:.1f} % / {:.1f} % | {:.4f} | {} |\n", r.label, sb,
+                        r.seconds, r.cached ? " (cached)" : "", r.rmse, r.blurredRmse, 100 * r.blockP99,
+                        100 * r.blockMax, r.ssim, r.repeats);
     }
     if (!s.cones.empty()) {
       md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n"
