@@ -297,3 +297,27 @@ TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
   std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", meanCone, meanRays);
   EXPECT_NEAR(meanCone, meanRays, 0.05 * meanRays);
 }
+
+// glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
+// half of cone_buffer (today's behaviour).
+TEST(ConeReflection, OptionsFromSettings) {
+  RenderSettings rs;
+  ConeReflectionOptions o = ConeReflectionOptions::fromSettings(rs);
+  EXPECT_EQ(o.resolution, 32);
+  EXPECT_EQ(o.cells, 4);
+  EXPECT_EQ(o.secondaryResolution, 12);
+  EXPECT_EQ(o.secondaryCells, 2);
+  EXPECT_EQ(o.deepResolution, 8);
+  EXPECT_EQ(o.deepCells, 1);
+  rs.coneBuffer = 8;
+  EXPECT_EQ(ConeReflectionOptions::fromSettings(rs).resolution, 8);
+  rs.glossyBuffer = 128;
+  rs.glossyGrid = 16;
+  o = ConeReflectionOptions::fromSettings(rs);
+  EXPECT_EQ(o.resolution, 128);
+  EXPECT_EQ(o.cells, 16);
+  EXPECT_EQ(o.secondaryResolution, 48);
+  EXPECT_EQ(o.secondaryCells, 8);
+  EXPECT_EQ(o.deepResolution, 32);
+  EXPECT_EQ(o.deepCells, 4);
+}

@@ -62,6 +62,17 @@ TEST_F(RenderCli, RendersPngAndExrAndWritesStatistics) {
   EXPECT_EQ(j["threads"], 2);
   EXPECT_EQ(j["primary_rays"], 24 * 16 * 2);
   EXPECT_GT(j["shadow_rays"].get<int>(), 0);
+  EXPECT_EQ(j["glossy_buffer"], 32);  // without the key: half of cone_buffer (64)
+  EXPECT_EQ(j["glossy_grid"], 4);
+
+  // --glossy-buffer and --glossy-grid reach the renderer.
+  const RunResult g = run("render " + quoted(scene) + " -o " + quoted(file("g.png")) + " --stats-json " +
+                          quoted(file("g.json")) + " --glossy-buffer 48 --glossy-grid 6 -q");
+  ASSERT_EQ(g.exitCode, 0) << g.err;
+  std::ifstream gin(file("g.json"));
+  const auto gj = nlohmann::json::parse(gin);
+  EXPECT_EQ(gj["glossy_buffer"], 48);
+  EXPECT_EQ(gj["glossy_grid"], 6);
 
   // Flags override the scene; EXR keeps linear floats.
   const RunResult e = run("render " + quoted(scene) + " -o " + quoted(file("b.exr")) +
@@ -121,7 +132,7 @@ TEST_F(RenderCli, SemanticErrorNamesTheJsonPathAndWritesNothing) {
 TEST_F(RenderCli, BadFlagsAreRefused) {
   const std::string scene = writeScene("tiny.json", kTinyScene);
   for (const std::string flags : {"--no-such-flag", "--spp 0", "--shadows soft", "--aov depth", "--cone-buffer 2",
-                                  "--width abc", "--threads 0"}) {
+                                  "--glossy-buffer 4", "--glossy-grid 0", "--width abc", "--threads 0"}) {
     const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("out.png")) + " " + flags);
     EXPECT_EQ(r.exitCode, 2) << flags << ": " << r.err;
     EXPECT_FALSE(r.err.empty()) << flags;

@@ -140,7 +140,8 @@ TEST(SceneJson, DefaultsApplied) {
 TEST(SceneJson, RenderSettingsParsed) {
   Json j = baseScene();
   j["render"] = Json::parse(R"({"spp": 2.0, "shadows": "cone", "reflections": "rays", "shadow_samples": 7,
-      "glossy_samples": 9, "cone_buffer": 32, "max_depth": 0, "seed": 18446744073709551615})");
+      "glossy_samples": 9, "cone_buffer": 32, "glossy_buffer": 48, "glossy_grid": 6, "max_depth": 0,
+      "seed": 18446744073709551615})");
   j["background"] = {0.1, 0.2, 0.3};
   j["ambient"] = {0.5, 0, 0};
   const Scene s = parse(j);
@@ -150,6 +151,8 @@ TEST(SceneJson, RenderSettingsParsed) {
   EXPECT_EQ(s.render.shadowSamples, 7);
   EXPECT_EQ(s.render.glossySamples, 9);
   EXPECT_EQ(s.render.coneBuffer, 32);
+  EXPECT_EQ(s.render.glossyBuffer, 48);
+  EXPECT_EQ(s.render.glossyGrid, 6);
   EXPECT_EQ(s.render.maxDepth, 0);
   EXPECT_EQ(s.render.seed, 18446744073709551615ull);
   EXPECT_EQ(s.background, (Color{0.1f, 0.2f, 0.3f}));
@@ -420,6 +423,8 @@ TEST(SceneJsonErrors, RangeChecks) {
       {"/render/glossy_samples", 70000, "render.glossy_samples", "must be in [1, 65536], got 70000"},
       {"/render/cone_buffer", 3, "render.cone_buffer", "must be in [4, 256], got 3"},
       {"/render/cone_buffer", 257, "render.cone_buffer", "must be in [4, 256], got 257"},
+      {"/render/glossy_buffer", 7, "render.glossy_buffer", "must be in [8, 256], got 7"},
+      {"/render/glossy_grid", 0, "render.glossy_grid", "must be in [1, 256], got 0"},
       {"/render/max_depth", -1, "render.max_depth", "must be in [0, 64], got -1"},
       {"/render/max_depth", 65, "render.max_depth", "must be in [0, 64], got 65"},
       {"/camera/fov", 0, "camera.fov", "must be in (0, 180), got 0"},

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "estimators/cone_reflection.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
@@ -18,7 +19,8 @@ namespace {
 struct RenderArgs {
   std::string scene;
   std::string output;
-  std::optional<int> width, height, spp, shadowSamples, glossySamples, coneBuffer, maxDepth, threads;
+  std::optional<int> width, height, spp, shadowSamples, glossySamples, coneBuffer, glossyBuffer, glossyGrid, maxDepth,
+      threads;
   std::optional<uint64_t> seed;
   std::optional<std::string> shadows, reflections;
   std::string aov = "color";
@@ -47,6 +49,8 @@ int runRender(const RenderArgs& a) {
   if (a.shadowSamples) rs.shadowSamples = *a.shadowSamples;
   if (a.glossySamples) rs.glossySamples = *a.glossySamples;
   if (a.coneBuffer) rs.coneBuffer = *a.coneBuffer;
+  if (a.glossyBuffer) rs.glossyBuffer = *a.glossyBuffer;
+  if (a.glossyGrid) rs.glossyGrid = *a.glossyGrid;
   if (a.maxDepth) rs.maxDepth = *a.maxDepth;
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
@@ -103,6 +107,8 @@ int runRender(const RenderArgs& a) {
       j["shadow_samples"] = rs.shadowSamples;
       j["glossy_samples"] = rs.glossySamples;
       j["cone_buffer"] = rs.coneBuffer;
+      j["glossy_buffer"] = ConeReflectionOptions::fromSettings(rs).resolution;
+      j["glossy_grid"] = rs.glossyGrid;
       j["max_depth"] = rs.maxDepth;
       j["seed"] = rs.seed;
       j["aov"] = a.aov;
@@ -140,6 +146,12 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--glossy-samples", args->glossySamples, "Glossy rays at the first bounce (rays mode)")
       ->check(CLI::Range(1, 65536));
   cmd->add_option("--cone-buffer", args->coneBuffer, "Cone buffer resolution N (N x N)")->check(CLI::Range(4, 256));
+  cmd->add_option("--glossy-buffer", args->glossyBuffer,
+                  "Reflection cone buffer N at the first glossy bounce (cone reflections; default cone buffer / 2)")
+      ->check(CLI::Range(8, 256));
+  cmd->add_option("--glossy-grid", args->glossyGrid,
+                  "Shading grid M x M of the reflection cone buffer (cone reflections; default 4)")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--max-depth", args->maxDepth, "Maximum specular bounces")->check(CLI::Range(0, 64));
   cmd->add_option("--seed", args->seed, "Random seed");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));

@@ -45,6 +45,17 @@ Cone discInsideSphere(const Cone& cone, const Sphere& sphere) {
 
 }  // namespace
 
+ConeReflectionOptions ConeReflectionOptions::fromSettings(const RenderSettings& settings) {
+  ConeReflectionOptions o;
+  o.resolution = settings.glossyBuffer.value_or(std::max(8, settings.coneBuffer / 2));
+  o.cells = settings.glossyGrid;
+  o.secondaryResolution = std::max(8, (o.resolution * 3 + 4) / 8);
+  o.secondaryCells = std::max(1, o.cells / 2);
+  o.deepResolution = std::max(8, o.resolution / 4);
+  o.deepCells = std::max(1, o.cells / 4);
+  return o;
+}
+
 double phongHalfAngle(double exponent, double mass) {
   if (mass <= 0) return 0;
   if (mass >= 1) return 0.5 * kPiD;

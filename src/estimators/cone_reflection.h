@@ -21,6 +21,12 @@ struct ConeReflectionOptions {
   /// First bounce with a capped aperture (the cap, not lobeMass, limits it): stratified rays over the lobe outside
   /// it. Uncapped apertures, deeper cones and tailRays = 0 renormalise by the aperture's mass instead.
   int tailRays = 4;
+
+  /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
+  /// M / 2 at the second bounce, N / 4 and M / 4 from the third (N at least 8, M at least 1; 32 / 4 -> 12 / 2,
+  /// 8 / 1). Without glossy_buffer, half the shadow buffer's N (default 64 -> 32): the lobe weighting smooths the
+  /// reflection buffer's discretisation, where the shadow buffer's coverage fraction is the answer itself.
+  static ConeReflectionOptions fromSettings(const RenderSettings& settings);
 };
 
 /// Statistics of a glossy region seen in a cone buffer: the basis of its secondary cone (paper §5.1).

@@ -36,6 +36,8 @@ struct RenderSettings {
   int shadowSamples = 16;
   int glossySamples = 16;
   int coneBuffer = 64;
+  std::optional<int> glossyBuffer;  ///< reflection cone buffer N at the first bounce; none = coneBuffer / 2 (>= 8)
+  int glossyGrid = 4;               ///< shading grid M x M of that buffer (clamped to N)
   int maxDepth = 3;
   uint64_t seed = 0;
 };

@@ -335,7 +335,8 @@ void parseRender(const Node& root, RenderSettings& r) {
 
   const auto n = root.optional("render");
   if (!n) return;
-  n->allowKeys({"spp", "shadows", "reflections", "shadow_samples", "glossy_samples", "cone_buffer", "max_depth", "seed"});
+  n->allowKeys({"spp", "shadows", "reflections", "shadow_samples", "glossy_samples", "cone_buffer", "glossy_buffer",
+                "glossy_grid", "max_depth", "seed"});
   // Same bound as `render --spp`: beyond it the per-thread sample scratch alone would need gigabytes.
   if (auto v = n->optional("spp")) r.spp = static_cast<int>(v->integer(1, 65536));
   if (auto v = n->optional("shadows")) {
@@ -354,6 +355,8 @@ void parseRender(const Node& root, RenderSettings& r) {
   if (auto v = n->optional("shadow_samples")) r.shadowSamples = static_cast<int>(v->integer(1, 65536));
   if (auto v = n->optional("glossy_samples")) r.glossySamples = static_cast<int>(v->integer(1, 65536));
   if (auto v = n->optional("cone_buffer")) r.coneBuffer = static_cast<int>(v->integer(4, 256));
+  if (auto v = n->optional("glossy_buffer")) r.glossyBuffer = static_cast<int>(v->integer(8, 256));
+  if (auto v = n->optional("glossy_grid")) r.glossyGrid = static_cast<int>(v->integer(1, 256));
   if (auto v = n->optional("max_depth")) r.maxDepth = static_cast<int>(v->integer(0, 64));
   if (auto v = n->optional("seed")) r.seed = v->unsignedInteger();
 }
