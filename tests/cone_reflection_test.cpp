@@ -321,3 +321,65 @@ TEST(ConeReflection, OptionsFromSettings) {
   EXPECT_EQ(o.deepResolution, 32);
   EXPECT_EQ(o.deepCells, 4);
 }
+
+namespace {
+
+/// A reflection scratch whose buffer looks down the -z axis at a light and, below the axis, a floor plane; its
+/// lobe table (e = 40) and row prefix sums.
+struct StageSetup {
+  static constexpr int kN = 32;
+  ReflectionConeScratch L{kN, 1};
+  std::vector<float> lobe = std::vector<float>(size_t(kN) * kN);
+  std::vector<double> prefix = std::vector<double>(size_t(kN + 1) * kN);
+  double mass = 0;
+  StageSetup() {
+    const float spread = std::tan(0.45f);
+    mass = phongLobeWeights(kN, spread, 40, lobe.data());
+    for (int j = 0; j < kN; ++j)
+      for (int i = 0; i < kN; ++i) prefix[size_t(j) * (kN + 1) + i + 1] = prefix[size_t(j) * (kN + 1) + i] + lobe[j * kN + i];
+    L.buffer.reset(Cone{{0, 0, 0}, {0, 0, -1}, spread, 0.01f, INFINITY});
+    L.buffer.drawPlane({0, -1, 0}, {0, 1, 0}, {SurfaceItem::Kind::Plane, 0, 0});
+    L.buffer.drawLight({0.3f, 0.2f, -4}, 0.4f, {SurfaceItem::Kind::Light, 0, 0});
+    L.itemObject = {0, ReflectionConeScratch::kLightItem};
+    L.lightWeight = {0};
+  }
+};
+
+}  // namespace
+
+// The horizon stage: a surface facing the cone's axis leaves all the lobe; one whose horizon passes through the
+// axis keeps half of it (the lobe is symmetric), by area and not by pixel centres.
+TEST(ConeReflectionStages, HorizonKeepsTheMassAboveTheSurface) {
+  StageSetup s;
+  const auto all = s.L.findHorizon(s.lobe.data(), s.prefix.data(), {0, 0, -1});
+  EXPECT_NEAR(all.aboveTotal, s.mass, 1e-6);
+  EXPECT_DOUBLE_EQ(all.scale, 1.0);
+  const auto half = s.L.findHorizon(s.lobe.data(), s.prefix.data(), normalize(Vec3{0.3f, 1, 0}));
+  EXPECT_NEAR(half.aboveTotal * half.scale, 0.5 * s.mass, 2e-3 * s.mass);
+  EXPECT_LT(half.aboveTotal, 0.9 * s.mass);
+}
+
+// The per-cell sums: the floor's entries, the light and the background share exactly the mass above the
+// horizon; the light keeps its area shares; every entry's shade pixel shows the floor inside its own cell.
+TEST(ConeReflectionStages, CellSumsShareTheMassAndShadePixelsShowTheirObject) {
+  for (int M : {1, 4, 8}) {
+    StageSetup s;
+    const auto h = s.L.findHorizon(s.lobe.data(), s.prefix.data(), {0, 0, -1});
+    s.L.sumCells(s.lobe.data(), M, h.aboveTotal);
+    double entries = 0;
+    for (const auto& en : s.L.entries) {
+      entries += en.w;
+      ASSERT_GE(en.pi, 0);
+      EXPECT_EQ(s.L.buffer.itemAt(en.pi, en.pj), 0u) << "shade pixel on the floor";
+      const int N = StageSetup::kN;
+      EXPECT_EQ(int(en.cell), (en.pj * M / N) * M + en.pi * M / N) << "inside its cell";
+    }
+    EXPECT_NEAR(entries + s.L.lightWeight[0] + s.L.backgroundWeight, h.aboveTotal, 1e-6);
+    EXPECT_GT(entries, 0.1 * s.mass);
+    EXPECT_GT(s.L.lightWeight[0], 0.0);
+    EXPECT_GT(s.L.backgroundWeight, 0.0);
+    // The floor fills the lower half's cells (less the corners outside the disc), one entry each.
+    EXPECT_LE(s.L.entries.size(), size_t(std::max(1, M * M / 2)));
+    EXPECT_GE(s.L.entries.size(), size_t(std::max(1, M * M / 2 - 4)));
+  }
+}

@@ -241,15 +241,8 @@ bool ConeReflectionEstimator::pixelHit(const SurfaceBuffer& b, int i, int j, Sur
   return false;
 }
 
-Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integrator, const PathContext& path,
-                                      ThreadScratch& scratch, Debug* debug) const {
+void ConeReflectionEstimator::draw(const Gather& g, SurfaceBuffer& B, ThreadScratch& scratch) const {
   const Scene& scene = m_access.scene;
-  ReflectionConeScratch& L = level(scratch, path.depth);
-  SurfaceBuffer& B = L.buffer;
-  const int N = B.resolution();
-  ++scratch.counters.cones;
-
-  // §5 Draw everything the cone sees with the depth test: the cone BVH (no early exit), planes and lights beside.
   B.reset(g.cone);
   const uint32_t nSpheres = uint32_t(scene.spheres.size()), nMeshes = uint32_t(scene.meshes.size());
   for (uint32_t k = 0; k < scene.planes.size(); ++k) {
@@ -274,12 +267,16 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
     if (l.type != Light::Type::Sphere || !coneIntersectsSphere(g.cone, l.position, l.radius)) continue;
     B.drawLight(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
   }
+}
 
-  // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
+ReflectionConeScratch::Horizon ReflectionConeScratch::findHorizon(const float* lobe, const double* prefix,
+                                                                  const Vec3& normal) {
+  const SurfaceBuffer& B = buffer;
+  const int N = B.resolution();
   // n.w for w = (2hX, 2hY, 1) is affine in the image, gv = nl.x 2h X + nl.y 2h Y + nl.z, so per row the pixels
   // above the horizon (gv > 0) are one span [aboveLo, aboveHi) of the disc's.
   const ConeView& view = B.view();
-  const Vec3d nl = view.dirToLocal(g.normal);
+  const Vec3d nl = view.dirToLocal(normal);
   const double twoH = 2 * view.spread();
   const double gx = nl.x * twoH / N, gy = nl.y * twoH / N;
   const double halfWidth = 0.5 * (std::fabs(gx) + std::fabs(gy));
@@ -291,10 +288,10 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // (sum of lobe x pixel area above the line) / (sum of lobe over pixels whose centre is above), the area from a
   // linear ramp of the line's signed distance across the pixel: the mass is right, the content the centres'.
   // Only pixels within the ramp's half-width of the line differ between the two sums.
-  double aboveTotal = 0, covered = 0;
+  Horizon h;
+  double covered = 0;
   for (int j = 0; j < N; ++j) {
     int lo = B.discBegin(j), hi = B.discEnd(j);
-    const double* prefix = g.prefix + size_t(j) * (N + 1);
     if (crosses && lo < hi) {
       const double row = nl.y * twoH * view.pixelCenter(j) + nl.z;
       auto gvAt = [&](int i) { return nl.x * twoH * view.pixelCenter(i) + row; };
@@ -324,184 +321,214 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
         for (int i = bandLo; i < bandHi; ++i) {
           const double gv = gvAt(i);
           if (std::fabs(gv) >= halfWidth) continue;
-          covered += g.lobe[size_t(j) * N + i] * (0.5 + 0.5 * gv / halfWidth - (gv > 0 ? 1.0 : 0.0));
+          covered += lobe[size_t(j) * N + i] * (0.5 + 0.5 * gv / halfWidth - (gv > 0 ? 1.0 : 0.0));
         }
     }
-    L.aboveLo[j] = lo;
-    L.aboveHi[j] = hi;
-    if (lo < hi) aboveTotal += prefix[hi] - prefix[lo];
+    aboveLo[j] = lo;
+    aboveHi[j] = hi;
+    if (lo < hi) h.aboveTotal += prefix[size_t(j) * (N + 1) + hi] - prefix[size_t(j) * (N + 1) + lo];
   }
-  covered += aboveTotal;
-  const double scale = aboveTotal > 0 ? covered / aboveTotal : 1.0;
+  covered += h.aboveTotal;
+  h.scale = h.aboveTotal > 0 ? covered / h.aboveTotal : 1.0;
+  return h;
+}
 
-  // What each drawn item is: its object index, or kLightItem + light index.
-  constexpr uint32_t kLightItem = 0x80000000u;
+void ReflectionConeScratch::sumRuns(const float* W, const Cell& c) {
+  const SurfaceBuffer& B = buffer;
+  const int N = B.resolution();
+  for (int j = c.j0; j < c.j1; ++j) {
+    const int lo = std::max({c.i0, aboveLo[j], B.coveredBegin(j)});
+    const int hi = std::min({c.i1, aboveHi[j], B.coveredEnd(j)});
+    // Runs of one item: summed in registers, one entry update per run.
+    const uint32_t* ids = B.itemRow(j);
+    const float* wRow = W + size_t(j) * N;
+    for (int i = lo; i < hi;) {
+      const uint32_t id = ids[i];
+      int k = i + 1;
+      while (k < hi && ids[k] == id) ++k;
+      if (id == SurfaceBuffer::kBackground) {
+        i = k;
+        continue;
+      }
+      double w = 0, wi = 0;
+      for (; i < k; ++i) {
+        w += wRow[i];
+        wi += double(wRow[i]) * i;
+      }
+      backgroundWeight -= w;
+      const uint32_t obj = itemObject[id];
+      if (obj >= kLightItem) {
+        lightWeight[obj - kLightItem] += w;
+        continue;
+      }
+      int& e = entryOf[obj];
+      if (e < 0) {
+        e = int(entries.size());
+        entries.push_back({});
+        entries.back().object = obj;
+        entries.back().cell = c.index;
+      }
+      Entry& en = entries[e];
+      en.w += w;
+      en.ci += wi;
+      en.cj += w * j;
+    }
+  }
+}
+
+void ReflectionConeScratch::moveOutlineShares(const float* W, const Cell& c) {
+  const SurfaceBuffer& B = buffer;
+  const int N = B.resolution();
+  for (const SurfaceBuffer::Partial& pa : B.partials()) {
+    const int i = int(pa.pixel % uint32_t(N)), j = int(pa.pixel / uint32_t(N));
+    if (i < c.i0 || i >= c.i1 || j < c.j0 || j >= c.j1 || i < aboveLo[j] || i >= aboveHi[j]) continue;
+    const double w = double(W[pa.pixel]) * pa.share;
+    lightWeight[itemObject[pa.item] - kLightItem] += w;
+    const uint32_t id = B.itemAt(i, j);
+    if (id == SurfaceBuffer::kBackground) {
+      backgroundWeight -= w;
+      continue;
+    }
+    const uint32_t obj = itemObject[id];
+    if (obj >= kLightItem) {
+      lightWeight[obj - kLightItem] -= w;
+      continue;
+    }
+    Entry& en = entries[entryOf[obj]];
+    en.w -= w;
+    en.ci -= w * i;
+    en.cj -= w * j;
+  }
+}
+
+void ReflectionConeScratch::choosePixels(const float* W, const Cell& c, size_t first) {
+  const SurfaceBuffer& B = buffer;
+  const int N = B.resolution();
+  for (size_t e = first; e < entries.size(); ++e) {
+    Entry& en = entries[e];
+    entryOf[en.object] = -1;
+    en.pi = -1;
+    if (!(en.w > 0)) continue;  // only light-outline pixels, all but given to the light: no shade point
+    const double fi = en.ci / en.w, fj = en.cj / en.w;
+    int bi = std::clamp(int(std::lround(fi)), c.i0, c.i1 - 1), bj = std::clamp(int(std::lround(fj)), c.j0, c.j1 - 1);
+    auto shows = [&](int i, int j) {
+      const uint32_t id = B.itemAt(i, j);
+      return i >= aboveLo[j] && i < aboveHi[j] && W[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground &&
+             itemObject[id] == en.object;
+    };
+    if (!shows(bi, bj)) {
+      double best = INFINITY;
+      bi = -1;
+      for (int j = c.j0; j < c.j1; ++j)
+        for (int i = std::max(c.i0, B.discBegin(j)); i < std::min(c.i1, B.discEnd(j)); ++i) {
+          const double d = (i - fi) * (i - fi) + (j - fj) * (j - fj);
+          if (d < best && shows(i, j)) {
+            best = d;
+            bi = i;
+            bj = j;
+          }
+        }
+    }
+    en.pi = bi;
+    en.pj = bj;
+  }
+}
+
+void ReflectionConeScratch::sumCells(const float* W, int M, double aboveTotal) {
+  const int N = buffer.resolution();
+  entries.clear();
+  // The background takes what the visited pixels do not: the passes visit only covered spans.
+  backgroundWeight = aboveTotal;
+  for (int cj = 0; cj < M; ++cj)
+    for (int ci = 0; ci < M; ++ci) {
+      const Cell c{ci * N / M, (ci + 1) * N / M, cj * N / M, (cj + 1) * N / M, uint32_t(cj * M + ci)};
+      const size_t first = entries.size();
+      sumRuns(W, c);
+      moveOutlineShares(W, c);
+      choosePixels(W, c, first);
+    }
+}
+
+void ConeReflectionEstimator::mapItems(ReflectionConeScratch& L) const {
+  const SurfaceBuffer& B = L.buffer;
   L.itemObject.resize(B.itemCount());
   for (uint32_t id = 0; id < B.itemCount(); ++id) {
     const SurfaceItem& it = B.item(id);
-    L.itemObject[id] = it.kind == SurfaceItem::Kind::Light ? kLightItem + it.geom : objectOf(it);
+    L.itemObject[id] =
+        it.kind == SurfaceItem::Kind::Light ? ReflectionConeScratch::kLightItem + it.geom : objectOf(it);
   }
-  L.lightWeight.assign(scene.lights.size(), 0.0);
-  // The background takes what the visited pixels do not: the pass below visits only covered spans.
-  double backgroundWeight = aboveTotal;
+  L.lightWeight.assign(m_access.scene.lights.size(), 0.0);
+}
 
-  // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,
-  // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
-  // Weights are summed unscaled; `scale` multiplies the result (every term is linear in them).
-  Color sum;
-  L.entries.clear();
-  const float* W = g.lobe;
-  const int M = std::clamp(g.cells, 1, N);
-  for (int cj = 0; cj < M; ++cj) {
-    const int j0 = cj * N / M, j1 = (cj + 1) * N / M;
-    for (int ci = 0; ci < M; ++ci) {
-      const int i0 = ci * N / M, i1 = (ci + 1) * N / M;
-      const size_t first = L.entries.size();
-      for (int j = j0; j < j1; ++j) {
-        const int lo = std::max({i0, L.aboveLo[j], B.coveredBegin(j)});
-        const int hi = std::min({i1, L.aboveHi[j], B.coveredEnd(j)});
-        // Runs of one item: summed in registers, one entry update per run.
-        const uint32_t* ids = B.itemRow(j);
-        const float* wRow = W + size_t(j) * N;
-        for (int i = lo; i < hi;) {
-          const uint32_t id = ids[i];
-          int k = i + 1;
-          while (k < hi && ids[k] == id) ++k;
-          if (id == SurfaceBuffer::kBackground) {
-            i = k;
-            continue;
-          }
-          double w = 0, wi = 0;
-          for (; i < k; ++i) {
-            w += wRow[i];
-            wi += double(wRow[i]) * i;
-          }
-          backgroundWeight -= w;
-          const uint32_t obj = L.itemObject[id];
-          if (obj >= kLightItem) {
-            L.lightWeight[obj - kLightItem] += w;
-            continue;
-          }
-          int& e = L.entryOf[obj];
-          if (e < 0) {
-            e = int(L.entries.size());
-            L.entries.push_back({});
-            L.entries.back().object = obj;
-            L.entries.back().cell = uint32_t(cj * M + ci);
-          }
-          ReflectionConeScratch::Entry& en = L.entries[e];
-          en.w += w;
-          en.ci += wi;
-          en.cj += w * j;
-        }
-      }
-      // Pixels a light's outline crosses: the light's share of the pixel's weight moves from what is behind.
-      for (const SurfaceBuffer::Partial& pa : B.partials()) {
-        const int i = int(pa.pixel % uint32_t(N)), j = int(pa.pixel / uint32_t(N));
-        if (i < i0 || i >= i1 || j < j0 || j >= j1 || i < L.aboveLo[j] || i >= L.aboveHi[j]) continue;
-        const double w = double(W[pa.pixel]) * pa.share;
-        L.lightWeight[L.itemObject[pa.item] - kLightItem] += w;
-        const uint32_t id = B.itemAt(i, j);
-        if (id == SurfaceBuffer::kBackground) {
-          backgroundWeight -= w;
-          continue;
-        }
-        const uint32_t obj = L.itemObject[id];
-        if (obj >= kLightItem) {
-          L.lightWeight[obj - kLightItem] -= w;
-          continue;
-        }
-        ReflectionConeScratch::Entry& en = L.entries[L.entryOf[obj]];
-        en.w -= w;
-        en.ci -= w * i;
-        en.cj -= w * j;
-      }
-      // Representative pixel: the centroid's own pixel when it shows the object, else the nearest that does.
-      for (size_t e = first; e < L.entries.size(); ++e) {
-        ReflectionConeScratch::Entry& en = L.entries[e];
-        L.entryOf[en.object] = -1;
-        if (!(en.w > 0)) continue;  // only light-outline pixels, all but given to the light: valid stays false
-        const double fi = en.ci / en.w, fj = en.cj / en.w;
-        int bi = std::clamp(int(std::lround(fi)), i0, i1 - 1), bj = std::clamp(int(std::lround(fj)), j0, j1 - 1);
-        auto shows = [&](int i, int j) {
-          const uint32_t id = B.itemAt(i, j);
-          return i >= L.aboveLo[j] && i < L.aboveHi[j] && W[size_t(j) * N + i] > 0 &&
-                 id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object;
-        };
-        if (!shows(bi, bj)) {
-          double best = INFINITY;
-          for (int j = j0; j < j1; ++j)
-            for (int i = std::max(i0, B.discBegin(j)); i < std::min(i1, B.discEnd(j)); ++i) {
-              const double d = (i - fi) * (i - fi) + (j - fj) * (j - fj);
-              if (d < best && shows(i, j)) {
-                best = d;
-                bi = i;
-                bj = j;
-              }
-            }
-        }
-        SurfaceHit hit;
-        en.valid = pixelHit(B, bi, bj, hit);
-        if (en.valid) en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(bi, bj), scene);
-      }
-    }
+void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
+  const ConeView& view = L.buffer.view();
+  for (ReflectionConeScratch::Entry& en : L.entries) {
+    SurfaceHit hit;
+    en.valid = en.pi >= 0 && pixelHit(L.buffer, en.pi, en.pj, hit);
+    if (en.valid) en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), m_access.scene);
   }
+}
 
-  sum += scene.background * float(std::max(0.0, backgroundWeight));
-  for (uint32_t k = 0; k < scene.lights.size(); ++k)
-    if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
+uint32_t ConeReflectionEstimator::materialOf(uint32_t obj) const {
+  const Scene& scene = m_access.scene;
+  const size_t nSpheres = scene.spheres.size(), nMeshes = scene.meshes.size();
+  if (obj < nSpheres) return scene.spheres[obj].material;
+  if (obj < nSpheres + nMeshes) return scene.meshes[obj - nSpheres].material;
+  return scene.planes[obj - nSpheres - nMeshes].material;
+}
 
+void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
+                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
   // §5.1 Glossy surfaces seen: one secondary cone per object over the whole buffer (from its shade points'
   // mirror directions and positions), evaluated before shading so that its result is the specular term of every
   // shade point of the object. Not per shade point: that would grow as M^(2 depth).
-  const bool deeper = path.depth + 1 < m_settings.maxDepth;
+  const Scene& scene = m_access.scene;
   L.regions.clear();
   L.regionIncoming.clear();
   L.regionObject.clear();
-  if (deeper) {
-    for (const ReflectionConeScratch::Entry& en : L.entries) {
-      if (!en.valid || !en.sp.material->isGlossy()) continue;
-      int& r = L.regionOf[en.object];
-      if (r < 0) {
-        r = int(L.regions.size());
-        L.regions.emplace_back();
-        L.regionObject.push_back(en.object);
-      }
-      L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
+  for (const ReflectionConeScratch::Entry& en : L.entries) {
+    if (!en.valid || !en.sp.material->isGlossy()) continue;
+    int& r = L.regionOf[en.object];
+    if (r < 0) {
+      r = int(L.regions.size());
+      L.regions.emplace_back();
+      L.regionObject.push_back(en.object);
     }
-    for (size_t r = 0; r < L.regions.size(); ++r) {
-      const uint32_t obj = L.regionObject[r];
-      uint32_t material;
-      if (obj < nSpheres) material = scene.spheres[obj].material;
-      else if (obj < nSpheres + nMeshes) material = scene.meshes[obj - nSpheres].material;
-      else material = scene.planes[obj - nSpheres - nMeshes].material;
-      const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
-      ReflectionConeScratch& child = level(scratch, path.depth + 1);
-      Gather cg;
-      cg.cone = sc.cone;
-      cg.normal = sc.normal;
-      cg.cells = cellsAt(path.depth + 1);
-      cg.exclude = excludedFromOwnCone(obj, g.cone.origin) ? int64_t(obj) : -1;
-      if (cg.exclude < 0 && obj < nSpheres) cg.cone = discInsideSphere(cg.cone, scene.spheres[obj]);
-      cg.renormalize = true;
-      cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
-      rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
-      cg.lobe = child.lobe.data();
-      cg.prefix = child.lobePrefix.data();
-      const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
-      L.regionIncoming.push_back(c);
-      if (debug)
-        debug->secondaries.push_back(fmt::format(
-            "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
-            "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, incoming ({:.4f}, "
-            "{:.4f}, {:.4f})",
-            obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
-            sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
-            L.regions[r].weight, c.r, c.g, c.b));
-    }
+    L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
   }
+  for (size_t r = 0; r < L.regions.size(); ++r) {
+    const uint32_t obj = L.regionObject[r];
+    const uint32_t material = materialOf(obj);
+    const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
+    ReflectionConeScratch& child = level(scratch, path.depth + 1);
+    Gather cg;
+    cg.cone = sc.cone;
+    cg.normal = sc.normal;
+    cg.cells = cellsAt(path.depth + 1);
+    cg.exclude = excludedFromOwnCone(obj, g.cone.origin) ? int64_t(obj) : -1;
+    if (cg.exclude < 0 && obj < scene.spheres.size()) cg.cone = discInsideSphere(cg.cone, scene.spheres[obj]);
+    cg.renormalize = true;
+    cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
+    rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
+    cg.lobe = child.lobe.data();
+    cg.prefix = child.lobePrefix.data();
+    const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
+    L.regionIncoming.push_back(c);
+    if (debug)
+      debug->secondaries.push_back(fmt::format(
+          "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
+          "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, incoming ({:.4f}, "
+          "{:.4f}, {:.4f})",
+          obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
+          sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
+          L.regions[r].weight, c.r, c.g, c.b));
+  }
+}
 
-  // Shade: surfaces seen in a reflection use the scene's shadow mode (shadow cones inside reflections).
+Color ConeReflectionEstimator::shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
+                                            const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
+  // Surfaces seen in a reflection use the scene's shadow mode (shadow cones inside reflections).
+  Color sum;
   for (const ReflectionConeScratch::Entry& en : L.entries) {
     if (!en.valid) continue;
     const Color* preset = nullptr;
@@ -515,18 +542,47 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       debug->shaded.push_back({en.cell, en.object, Lo});
     }
   }
+  return sum;
+}
+
+Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integrator, const PathContext& path,
+                                      ThreadScratch& scratch, Debug* debug) const {
+  const Scene& scene = m_access.scene;
+  ReflectionConeScratch& L = level(scratch, path.depth);
+  const int N = L.buffer.resolution();
+  ++scratch.counters.cones;
+  // §5 Draw everything the cone sees with the depth test: the cone BVH (no early exit), planes and lights beside.
+  draw(g, L.buffer, scratch);
+  // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
+  const ReflectionConeScratch::Horizon h = L.findHorizon(g.lobe, g.prefix, g.normal);
+  mapItems(L);
+  // §5 Shading cells (an M x M grid): emitters and the background exactly per pixel; each surface once per cell,
+  // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
+  // Weights are summed unscaled; the horizon's scale multiplies the result (every term is linear in them).
+  const int M = std::clamp(g.cells, 1, N);
+  L.sumCells(g.lobe, M, h.aboveTotal);
+  makeShadePoints(L);
+  Color sum = scene.background * float(std::max(0.0, L.backgroundWeight));
+  for (uint32_t k = 0; k < scene.lights.size(); ++k)
+    if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
+
+  const bool deeper = path.depth + 1 < m_settings.maxDepth;
+  L.regions.clear();
+  if (deeper) secondaryCones(g, L, integrator, path, scratch, debug);
+  sum += shadeEntries(L, deeper, integrator, path, scratch, debug);
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
+  L.regionObject.clear();
   if (debug) {
-    debug->buffer = &B;
+    debug->buffer = &L.buffer;
     debug->weights.assign(size_t(N) * N, 0.0f);
     for (int j = 0; j < N; ++j)
       for (int i = L.aboveLo[j]; i < L.aboveHi[j]; ++i)
-        debug->weights[size_t(j) * N + i] = float(W[size_t(j) * N + i] * scale);
+        debug->weights[size_t(j) * N + i] = float(g.lobe[size_t(j) * N + i] * h.scale);
     debug->cone = g.cone;
     debug->apertureMass = g.mass;
     debug->cells = M;
   }
-  sum = sum * float(scale);
+  sum = sum * float(h.scale);
   return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
 }
 

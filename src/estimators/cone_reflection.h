@@ -60,9 +60,39 @@ SecondaryCone makeSecondaryCone(const GlossyRegion& region, double exponent, con
 /// Half-angle (radians) holding `mass` of the normalized Phong lobe of exponent e (double precision).
 double phongHalfAngle(double exponent, double mass);
 
-/// Per thread and recursion level: the buffer and working arrays of one reflection cone.
+/// Per thread and recursion level: the buffer and working arrays of one reflection cone, and the gather's stages
+/// that work on them alone (each testable on a hand-drawn buffer).
 struct ReflectionConeScratch {
   explicit ReflectionConeScratch(int resolution, size_t objects);
+
+  /// The horizon of the reflecting surface (unit geometric normal `normal`) in the buffer, for the lobe table
+  /// `lobe` with row prefix sums `prefix`: per row the span [aboveLo, aboveHi) of disc pixels whose centre is above
+  /// it; their lobe mass `aboveTotal`; `scale` = (lobe x pixel area above the line) / aboveTotal, the area from a
+  /// linear ramp of the line's signed distance across each pixel.
+  struct Horizon {
+    double aboveTotal = 0, scale = 1;
+  };
+  Horizon findHorizon(const float* lobe, const double* prefix, const Vec3& normal);
+
+  /// One shading cell: pixels [i0, i1) x [j0, j1).
+  struct Cell {
+    int i0, i1, j0, j1;
+    uint32_t index;
+  };
+  /// The per-cell sums over the M x M grid for lobe weights W (itemObject and lightWeight set up, findHorizon
+  /// run): `entries` (one per object and cell, with its weight, centroid and chosen pixel), `lightWeight`, and
+  /// `backgroundWeight` = aboveTotal less what the covered pixels took.
+  void sumCells(const float* W, int M, double aboveTotal);
+  /// Stages of sumCells for one cell: runs of one item summed per row; the light's area share of the pixels its
+  /// outline crosses moved from what is behind; the shade pixel of each entry (the centroid's own pixel when it
+  /// shows the object, else the nearest that does: the midpoint rule).
+  void sumRuns(const float* W, const Cell& c);
+  void moveOutlineShares(const float* W, const Cell& c);
+  void choosePixels(const float* W, const Cell& c, size_t first);
+
+  /// itemObject value of lights: kLightItem + light index.
+  static constexpr uint32_t kLightItem = 0x80000000u;
+
   SurfaceBuffer buffer;
   std::vector<float> lobe;      ///< lobe table of a secondary cone
   std::vector<double> lobePrefix;  ///< its row prefix sums
@@ -70,6 +100,7 @@ struct ReflectionConeScratch {
   std::vector<int> aboveLo, aboveHi;  ///< per row: the disc's pixels above the reflecting surface
   std::vector<uint32_t> itemObject;  ///< buffer item -> object index (lights: 0x80000000 + light index)
   std::vector<double> lightWeight;   ///< per light: the weight of its pixels
+  double backgroundWeight = 0;       ///< the weight of the background's pixels
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
   std::vector<int> regionOf;    ///< object -> glossy region (-1)
   /// One surface in one shading cell: the sum of its pixels' weights, their weighted centroid (pixel units) and
@@ -77,6 +108,7 @@ struct ReflectionConeScratch {
   struct Entry {
     uint32_t object = 0, cell = 0;
     double w = 0, ci = 0, cj = 0;
+    int pi = -1, pj = -1;  ///< the shade pixel (choosePixels; -1: none)
     bool valid = false;
     ShadingPoint sp;
   };
@@ -137,8 +169,23 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   struct Gather;
   Color incomingImpl(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                      ThreadScratch& scratch, Debug* debug) const;
+  /// One cone's result: draw, findHorizon, mapItems, sumCells, makeShadePoints, emitters and background,
+  /// secondaryCones, shadeEntries; scaled by the horizon and, when asked, renormalised by the aperture's mass.
   Color gather(const Gather& g, const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
                Debug* debug) const;
+  /// Draws everything the cone sees (depth test): planes, the cone BVH's triangles and spheres, sphere lights.
+  void draw(const Gather& g, SurfaceBuffer& B, ThreadScratch& scratch) const;
+  /// The buffer's items -> object index, or kLightItem + light index; zeroes the lights' weights.
+  void mapItems(ReflectionConeScratch& L) const;
+  /// The shading point of each entry's chosen pixel (valid = false where it has none).
+  void makeShadePoints(ReflectionConeScratch& L) const;
+  /// §5.1 One secondary cone per glossy object seen: regionIncoming / regionOf for shadeEntries.
+  void secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
+                      const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
+  /// Sum of the entries' radiance times their weights (glossy ones with their secondary cone's preset).
+  Color shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
+                     const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
+  uint32_t materialOf(uint32_t object) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
   /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
   static int depthClass(int depth) { return std::min(depth, 2); }
