@@ -126,7 +126,8 @@ double sphereLightCosineIntegral(double sinA, double cosTheta) {
   return clampd(v, 0.0, kPi64 * sin2);
 }
 
-double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3]) {
+double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3],
+                        double relTol) {
   const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]});
   const Vec3d L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
   const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
@@ -140,14 +141,15 @@ double phongLobeOverCap(const double r[3], double e, const double toLight[3], do
   const double delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
 
   // Integrand over the lobe's polar angle theta: pdf(theta) sin(theta) times the azimuth measure where the
-  // direction is both inside the cap and above the horizon (found in closed form).
+  // direction is both inside the cap and above the horizon (found in closed form). A cap wholly above the
+  // horizon needs no horizon arc.
+  const bool capAbove = angleBetween(L, N) + a < kHalfPi64;
   auto f = [&](double theta) {
     const double ct = std::cos(theta), st = std::sin(theta);
     if (ct <= 0.0) return 0.0;
     const double hl = arcHalfWidth(ct * cgl, st * sgl, cosA);
     if (hl <= 0.0) return 0.0;
-    const double hn = arcHalfWidth(ct * cgn, st * sgn, 0.0);
-    const double phiMeasure = arcOverlap(hl, hn, delta);
+    const double phiMeasure = capAbove ? 2.0 * hl : arcOverlap(hl, arcHalfWidth(ct * cgn, st * sgn, 0.0), delta);
     return (e + 1.0) * std::pow(ct, e) * st * phiMeasure / (2.0 * kPi64);
   };
 
@@ -186,13 +188,15 @@ double phongLobeOverCap(const double r[3], double e, const double toLight[3], do
       return f(lo + w * s * s * (3.0 - 2.0 * s)) * w * 6.0 * s * (1.0 - s);
     };
   };
-  double estimate = 0;
+  double estimate = 0, estimateErr = 0;
   for (int i = 0; i + 1 < nb; ++i) {
     if (bp[i + 1] <= bp[i]) continue;
     double err = 0;
     estimate += gk15(piece(bp[i], bp[i + 1]), 0.0, 1.0, &err);
+    estimateErr += err;
   }
-  const double tol = std::max(1e-10 * std::fabs(estimate), 1e-16);
+  const double tol = std::max(relTol * std::fabs(estimate), 1e-16);
+  if (estimateErr <= tol) return clampd(estimate, 0.0, 1.0);
   double total = 0;
   for (int i = 0; i + 1 < nb; ++i) {
     if (bp[i + 1] <= bp[i]) continue;

@@ -48,8 +48,9 @@ double sphereLightCosineIntegral(double sinA, double cosTheta);
 /// directions within half-angle `a` (radians, (0, pi]) of the unit axis `toLight`, restricted to the hemisphere
 /// w.n > 0 of the unit geometric normal n. Dimensionless, in [0, 1]. Computed by integrating over the lobe's
 /// polar angle with the azimuthal extent of (cap and hemisphere) found in closed form per polar angle, with
-/// adaptive Gauss-Kronrod (7-15) quadrature between the analytic breakpoints; about 1e-9 relative accuracy
-/// (absolute floor 1e-15). Inputs are normalized internally.
-double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3]);
+/// adaptive Gauss-Kronrod (7-15) quadrature between the analytic breakpoints to the relative tolerance `relTol`
+/// (the default: about 1e-9 relative accuracy, absolute floor 1e-15). Inputs are normalized internally.
+double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3],
+                        double relTol = 1e-10);
 
 }  // namespace ct

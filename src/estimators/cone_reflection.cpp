@@ -124,6 +124,7 @@ struct ConeReflectionEstimator::Gather {
   int cells = 4;
   int64_t exclude = -1;         ///< object not drawn (the convex reflector of a secondary cone)
   bool renormalize = false;
+  bool lightsApart = false;     ///< the sphere lights' weights are not summed (secondary cones)
 };
 
 ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, const RenderSettings& settings,
@@ -469,6 +470,43 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
   }
 }
 
+GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L,
+                                               const ReflectionConeScratch::Entry& en, const float* W, int M,
+                                               double* lightMass) const {
+  const Scene& scene = m_access.scene;
+  const double e = *en.sp.material->exponent;
+  const SurfaceBuffer& B = L.buffer;
+  const int N = B.resolution();
+  const int ci = int(en.cell) % M, cj = int(en.cell) / M;
+  const int i0 = ci * N / M, i1 = (ci + 1) * N / M, j0 = cj * N / M, j1 = (cj + 1) * N / M;
+  GlossyRegion region;
+  for (int j = j0; j < j1; ++j)
+    for (int i = std::max(i0, L.aboveLo[j]); i < std::min(i1, L.aboveHi[j]); ++i) {
+      const uint32_t id = B.itemAt(i, j);
+      SurfaceHit hit;
+      if (id == SurfaceBuffer::kBackground || L.itemObject[id] != en.object || !(W[size_t(j) * N + i] > 0) ||
+          !pixelHit(B, i, j, hit))
+        continue;
+      const Vec3 d = B.view().pixelDirectionWorld(i, j);
+      const Vec3 ng = dot(hit.ng, d) > 0 ? -hit.ng : hit.ng, ns = dot(hit.ns, d) > 0 ? -hit.ns : hit.ns;
+      const Vec3 r = reflect(d, ns);
+      const double w = W[size_t(j) * N + i];
+      region.add(w, hit.p, r, ng);
+      for (size_t k = 0; k < scene.lights.size(); ++k)
+        if (scene.lights[k].type == Light::Type::Sphere)
+          lightMass[k] += w * lobeOverSphereLight(hit.p, r, ng, e, scene.lights[k]);
+    }
+  if (!(region.weight > 0)) {
+    region.add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
+    for (size_t k = 0; k < scene.lights.size(); ++k)
+      if (scene.lights[k].type == Light::Type::Sphere)
+        lightMass[k] = lobeOverSphereLight(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e, scene.lights[k]);
+    return region;
+  }
+  for (size_t k = 0; k < scene.lights.size(); ++k) lightMass[k] /= region.weight;
+  return region;
+}
+
 uint32_t ConeReflectionEstimator::materialOf(uint32_t obj) const {
   const Scene& scene = m_access.scene;
   const size_t nSpheres = scene.spheres.size(), nMeshes = scene.meshes.size();
@@ -479,21 +517,37 @@ uint32_t ConeReflectionEstimator::materialOf(uint32_t obj) const {
 
 void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
                                              const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
-  // §5.1 Glossy surfaces seen: one secondary cone per object over the whole buffer (from its shade points'
-  // mirror directions and positions), evaluated before shading so that its result is the specular term of every
-  // shade point of the object. Not per shade point: that would grow as M^(2 depth).
+  // §5.1 Glossy surfaces seen: one secondary cone per shading cell and object (from the mirror directions and
+  // positions of the entry's pixels), or per object over the whole buffer (from its shade points), evaluated
+  // before shading so that its result is the specular term of the entry's (the object's) shade points.
   const Scene& scene = m_access.scene;
   L.regions.clear();
   L.regionIncoming.clear();
   L.regionObject.clear();
-  for (const ReflectionConeScratch::Entry& en : L.entries) {
+  L.regionOfEntry.assign(L.entries.size(), -1);
+  const size_t nLights = scene.lights.size();
+  L.entryLightMass.assign(L.entries.size() * nLights, 0.0);
+  for (size_t e = 0; e < L.entries.size(); ++e) {
+    const ReflectionConeScratch::Entry& en = L.entries[e];
     if (!en.valid || !en.sp.material->isGlossy()) continue;
+    double* mass = L.entryLightMass.data() + e * nLights;
+    if (m_options.conePerCell && path.depth == 0) {
+      L.regionOfEntry[e] = int(L.regions.size());
+      L.regions.push_back(entryRegion(L, en, g.lobe, std::clamp(g.cells, 1, L.buffer.resolution()), mass));
+      L.regionObject.push_back(en.object);
+      continue;
+    }
+    for (size_t k = 0; k < nLights; ++k)
+      if (scene.lights[k].type == Light::Type::Sphere)
+        mass[k] = lobeOverSphereLight(en.sp.p, mirrorDirection(en.sp), en.sp.ng, *en.sp.material->exponent,
+                                      scene.lights[k]);
     int& r = L.regionOf[en.object];
     if (r < 0) {
       r = int(L.regions.size());
       L.regions.emplace_back();
       L.regionObject.push_back(en.object);
     }
+    L.regionOfEntry[e] = r;
     L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
   }
   for (size_t r = 0; r < L.regions.size(); ++r) {
@@ -508,6 +562,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
     cg.exclude = excludedFromOwnCone(obj, g.cone.origin) ? int64_t(obj) : -1;
     if (cg.exclude < 0 && obj < scene.spheres.size()) cg.cone = discInsideSphere(cg.cone, scene.spheres[obj]);
     cg.renormalize = true;
+    cg.lightsApart = true;
     cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
     rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
     cg.lobe = child.lobe.data();
@@ -529,11 +584,15 @@ Color ConeReflectionEstimator::shadeEntries(const ReflectionConeScratch& L, bool
                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
   // Surfaces seen in a reflection use the scene's shadow mode (shadow cones inside reflections).
   Color sum;
-  for (const ReflectionConeScratch::Entry& en : L.entries) {
+  for (size_t e = 0; e < L.entries.size(); ++e) {
+    const ReflectionConeScratch::Entry& en = L.entries[e];
     if (!en.valid) continue;
-    const Color* preset = nullptr;
-    if (deeper && en.sp.material->isGlossy() && L.regionOf[en.object] >= 0)
-      preset = &L.regionIncoming[L.regionOf[en.object]];
+    SpecularPreset presetValue;
+    const SpecularPreset* preset = nullptr;
+    if (deeper && en.sp.material->isGlossy() && L.regionOfEntry[e] >= 0) {
+      presetValue = {L.regionIncoming[L.regionOfEntry[e]], L.entryLightMass.data() + e * m_access.scene.lights.size()};
+      preset = &presetValue;
+    }
     const PathContext child = path.child((uint64_t(en.cell) << 20) + en.object);
     const Color Lo = integrator.shade(en.sp, child, scratch, nullptr, preset);
     sum += Lo * float(en.w);
@@ -563,8 +622,11 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   L.sumCells(g.lobe, M, h.aboveTotal);
   makeShadePoints(L);
   Color sum = scene.background * float(std::max(0.0, L.backgroundWeight));
-  for (uint32_t k = 0; k < scene.lights.size(); ++k)
-    if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
+  // A secondary cone's lights are left out (drawn: they hide what is behind them): Integrator::shade adds each
+  // light's exact highlight at every shade point its result is preset for.
+  if (!g.lightsApart)
+    for (uint32_t k = 0; k < scene.lights.size(); ++k)
+      if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
 
   const bool deeper = path.depth + 1 < m_settings.maxDepth;
   L.regions.clear();

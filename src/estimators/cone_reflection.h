@@ -21,6 +21,10 @@ struct ConeReflectionOptions {
   /// First bounce with a capped aperture (the cap, not lobeMass, limits it): stratified rays over the lobe outside
   /// it. Uncapped apertures, deeper cones and tailRays = 0 renormalise by the aperture's mass instead.
   int tailRays = 4;
+  /// At the first bounce, secondary cones per shading cell and object (from the cell's pixels, with each light's
+  /// highlight averaged over them) instead of one per object (with the highlight at its shade points); deeper
+  /// cones always take one per object (per cell they would grow as M^(2 depth)).
+  bool conePerCell = true;
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
   /// M / 2 at the second bounce, N / 4 and M / 4 from the third (N at least 8, M at least 1; 32 / 4 -> 12 / 2,
@@ -116,6 +120,8 @@ struct ReflectionConeScratch {
   std::vector<GlossyRegion> regions;
   std::vector<Color> regionIncoming;
   std::vector<uint32_t> regionObject;
+  std::vector<int> regionOfEntry;  ///< entry -> its secondary cone's region (-1)
+  std::vector<double> entryLightMass;  ///< entry x light: the lobe's mass over the light's cap, averaged
 };
 
 /// reflections: "cone" (paper §5): one reflection cone about the mirror direction whose aperture holds the Phong
@@ -186,6 +192,9 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   Color shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
                      const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
   uint32_t materialOf(uint32_t object) const;
+  /// The glossy region of one entry: the lobe-weighted points, mirror directions and normals of its pixels.
+  GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
+                           int M, double* lightMass) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
   /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
   static int depthClass(int depth) { return std::min(depth, 2); }

@@ -2,6 +2,7 @@
 
 namespace ct {
 
+
 Integrator::Integrator(const SceneAccess& access, const RenderSettings& settings)
     : m_access(access),
       m_settings(settings),
@@ -32,18 +33,23 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
 }
 
 Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
-                        double* visibility, const Color* presetIncoming) const {
+                        double* visibility, const SpecularPreset* preset) const {
   const Scene& scene = m_access.scene;
   const Material& mat = *sp.material;
   Color L = mat.diffuse * scene.ambient;
 
-  // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0.
+  // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0 or a
+  // preset specular term asks for the lights' highlights.
   const bool diffuse = !mat.diffuse.isBlack();
+  const bool highlights = preset && mat.isSpecular() && path.depth < m_settings.maxDepth;
+  Color highlight;
   for (uint32_t i = 0; i < scene.lights.size(); ++i) {
     const bool wantVisibility = visibility && i == 0;
-    if (!diffuse && !wantVisibility) continue;
     const Light& light = scene.lights[i];
+    const double lobeMass = highlights && light.type == Light::Type::Sphere ? preset->lightMass[i] : 0.0;
+    if (!diffuse && !wantVisibility && !(lobeMass > 0)) continue;
     if (light.type == Light::Type::Point) {
+      if (!diffuse && !wantVisibility) continue;
       // Geometry from the surface point itself; only the occlusion ray starts from the offset origin.
       const Vec3 v = light.position - sp.p;
       const float d2 = lengthSquared(v);
@@ -60,16 +66,19 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
       continue;
     }
     // Sphere light: skip the estimator where the whole cap is below the horizon (the term is exactly 0).
-    if (!wantVisibility && unoccludedCosineIntegral(sp.p, sp.ns, light) <= 0) continue;
+    if (!wantVisibility && !(lobeMass > 0) && unoccludedCosineIntegral(sp.p, sp.ns, light) <= 0) continue;
     const int samples = path.primary() ? m_settings.shadowSamples : 1;
-    const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility, path, scratch);
+    const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility || lobeMass > 0, path, scratch);
     if (wantVisibility) *visibility = e.visibleFraction;
-    L += mat.diffuse * light.power * static_cast<float>(kInvPi * e.cosIntegral);
+    if (diffuse) L += mat.diffuse * light.power * static_cast<float>(kInvPi * e.cosIntegral);
+    // The light's highlight: the lobe over its cap, exact, times the visible fraction the shadow mode measured.
+    highlight += light.power * static_cast<float>(lobeMass * e.visibleFraction);
   }
 
   // L_spec, at most max_depth specular bounces.
   if (mat.isSpecular() && path.depth < m_settings.maxDepth)
-    L += mat.specular * (presetIncoming ? *presetIncoming : m_reflections->incoming(sp, *this, path, scratch));
+    L += mat.specular *
+         (preset ? preset->incoming + highlight : m_reflections->incoming(sp, *this, path, scratch));
   return L;
 }
 

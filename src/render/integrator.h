@@ -8,6 +8,14 @@
 
 namespace ct {
 
+/// A specular term given from outside (the reflection cone tracer's secondary cones, paper §5.1): the incoming
+/// radiance without the sphere lights, and per light the normalized Phong lobe's mass over its cap (above the
+/// surface), averaged over the surface the shade point stands for.
+struct SpecularPreset {
+  Color incoming;
+  const double* lightMass = nullptr;  ///< one per light of the scene (0 for point lights)
+};
+
 class Integrator {
  public:
   Integrator(const SceneAccess& access, const RenderSettings& settings);
@@ -21,11 +29,12 @@ class Integrator {
   Color radianceOfHit(const Vec3& dir, const SurfaceHit* hit, const PathContext& path, ThreadScratch& scratch,
                       double* visibility = nullptr) const;
 
-  /// L at a surface point (not on a light). `presetIncoming`, when given, replaces the reflection estimator's
-  /// incoming radiance of the specular term (the reflection cone tracer's secondary cones, paper §5.1); the
-  /// max_depth check still applies.
+  /// L at a surface point (not on a light). `preset`, when given, replaces the reflection estimator's incoming
+  /// radiance of the specular term: preset->incoming plus, per sphere light, L_e times preset->lightMass times
+  /// the light's visible fraction from the scene's shadow mode (an analytic light times a visibility ratio, as
+  /// Heitz, Hill & McGuire 2018). The max_depth check still applies.
   Color shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
-              double* visibility = nullptr, const Color* presetIncoming = nullptr) const;
+              double* visibility = nullptr, const SpecularPreset* preset = nullptr) const;
 
  private:
   SceneAccess m_access;
