@@ -102,6 +102,18 @@ TEST(BenchMath, StructuredErrorSeesBiasNotNoise) {
   EXPECT_THROW(structuredError(Image(4, 4), ref), std::invalid_argument);
 }
 
+TEST(BenchImages, CropIsClampedToTheImage) {
+  Image img(4, 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) img.at(x, y) = Color(float(x), float(y), 0);
+  const Image c = cropImage(img, 1, 1, 10, 10);
+  EXPECT_EQ(c.width, 3);
+  EXPECT_EQ(c.height, 2);
+  EXPECT_EQ(c.at(0, 0), Color(1, 1, 0));
+  EXPECT_EQ(c.at(2, 1), Color(3, 2, 0));
+  EXPECT_EQ(cropImage(img, 5, 0, 2, 2).width, 0);
+}
+
 TEST(BenchImages, SideBySideAndUpscale) {
   Image a(2, 1, Color(1, 0, 0)), b(1, 2, Color(0, 0, 1));
   const Image s = sideBySide({&a, &b}, 1, Color(0.5f));
@@ -188,6 +200,11 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
     EXPECT_EQ(sum.at("cones").size(), config.coneBuffers.size());
   }
   EXPECT_EQ(j.at("summary").at("glossy").at("sweep_varies"), "glossy_samples");
+  EXPECT_TRUE(fs::exists(out / j.at("summary").at("glossy").at("crop_image").get<std::string>()));
+  EXPECT_EQ(j.at("summary").at("bunny").at("crop_image"), "");
+  for (const auto& run : j.at("runs"))
+    if (run.at("mode") != "reference" && run.at("group") == "paper")
+      for (const char* k : {"blurred_rmse", "block_p99", "block_max"}) EXPECT_TRUE(run.at(k).is_number()) << k;
   EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
   ASSERT_EQ(j.at("scaling").size(), 3u);
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);

@@ -361,6 +361,16 @@ void scenePictures(const BenchConfig& config, const BenchRun& cone, const BenchR
   const Image hb = upscaleNearest(errorHeatmap(equalTime.pixels, ref.pixels, scale), factor);
   summary.heatmapImage = fmt::format("{}-heatmaps.png", summary.scene);
   writeImage((fs::path(config.outDir) / summary.heatmapImage).string(), sideBySide({&ha, &hb}, 4, gap));
+  if (summary.info.kind != BenchKind::Glossy) return;
+  // The floor under the spheres, where their reflections (and the highlights in them) are: the middle 60 % of the
+  // width, from 55 % to 95 % of the height, at twice the pictures' scale.
+  const int w = cone.pixels.width, h = cone.pixels.height;
+  auto zoom = [&](const Image& img) {
+    return upscaleNearest(cropImage(img, w / 5, h * 55 / 100, w * 3 / 5, h * 2 / 5), 2 * factor);
+  };
+  const Image za = zoom(cone.pixels), zb = zoom(equalTime.pixels), zc = zoom(ref.pixels);
+  summary.cropImage = fmt::format("{}-floor-crop.png", summary.scene);
+  writeImage((fs::path(config.outDir) / summary.cropImage).string(), sideBySide({&za, &zb, &zc}, 4, gap));
 }
 
 void benchScene(const BenchConfig& config, Runner& runner, const BenchScene& info, BenchResults& results) {

@@ -104,6 +104,7 @@ struct SceneSummary {
   std::optional<double> hardSeconds;
   std::string coneNote;          ///< why cone runs are a stand-in, or empty
   std::string compareImage, heatmapImage, plotImage;  ///< relative to outDir; plot empty when skipped
+  std::string cropImage;  ///< glossy scenes: the floor's reflections zoomed (cone | rays at equal time | reference)
   std::optional<int> equalTimeSamples;  ///< ray count of the equal-time picture
 };
 

@@ -32,6 +32,17 @@ Image sideBySide(const std::vector<const Image*>& images, int gap, Color gapColo
   return out;
 }
 
+Image cropImage(const Image& img, int x0, int y0, int w, int h) {
+  x0 = std::clamp(x0, 0, img.width);
+  y0 = std::clamp(y0, 0, img.height);
+  w = std::clamp(w, 0, img.width - x0);
+  h = std::clamp(h, 0, img.height - y0);
+  Image out(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.at(x, y) = img.at(x0 + x, y0 + y);
+  return out;
+}
+
 double luminanceErrorQuantile(const Image& a, const Image& ref, double q) {
   if (a.width != ref.width || a.height != ref.height)
     throw std::invalid_argument("luminanceErrorQuantile: sizes differ");

@@ -227,6 +227,7 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["cones"] = cones;
     o["compare_image"] = s.compareImage;
     o["heatmap_image"] = s.heatmapImage;
+    o["crop_image"] = s.cropImage;
     o["plot_image"] = s.plotImage.empty() ? Json(nullptr) : Json(s.plotImage);
     summary[s.scene] = o;
   }
@@ -317,6 +318,10 @@ void writeReport(const BenchResults& results, const std::string& path) {
                         "both (black = none, red = the larger of the two 99th percentiles). Left: cone; right: rays "
                         "at equal time.*\n\n",
                         s.scene, s.heatmapImage);
+      if (!s.cropImage.empty())
+        md << fmt::format("![{} floor reflections]({})\n\n*The floor's reflections zoomed: cone, rays at equal time, "
+                          "reference.*\n\n",
+                          s.scene, s.cropImage);
     }
     if (!s.plotImage.empty())
       md << fmt::format("![{} RMSE against time]({})\n\n*RMSE against render time, log-log: the distributed-ray "
