@@ -308,25 +308,20 @@ TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
 // glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
 // half of cone_buffer (today's behaviour).
 TEST(ConeReflection, OptionsFromSettings) {
+  // N, M at the first, second and deeper bounces.
+  auto expect = [](const RenderSettings& rs, std::array<int, 6> want) {
+    const ConeReflectionOptions o = ConeReflectionOptions::fromSettings(rs);
+    const std::array<int, 6> got{o.resolution,          o.cells,         o.secondaryResolution,
+                                 o.secondaryCells,      o.deepResolution, o.deepCells};
+    EXPECT_EQ(got, want);
+  };
   RenderSettings rs;
-  ConeReflectionOptions o = ConeReflectionOptions::fromSettings(rs);
-  EXPECT_EQ(o.resolution, 32);
-  EXPECT_EQ(o.cells, 4);
-  EXPECT_EQ(o.secondaryResolution, 12);
-  EXPECT_EQ(o.secondaryCells, 2);
-  EXPECT_EQ(o.deepResolution, 8);
-  EXPECT_EQ(o.deepCells, 1);
+  expect(rs, {32, 4, 12, 2, 8, 1});
   rs.coneBuffer = 8;
-  EXPECT_EQ(ConeReflectionOptions::fromSettings(rs).resolution, 8);
+  expect(rs, {8, 4, 8, 2, 8, 1});
   rs.glossyBuffer = 128;
   rs.glossyGrid = 16;
-  o = ConeReflectionOptions::fromSettings(rs);
-  EXPECT_EQ(o.resolution, 128);
-  EXPECT_EQ(o.cells, 16);
-  EXPECT_EQ(o.secondaryResolution, 48);
-  EXPECT_EQ(o.secondaryCells, 8);
-  EXPECT_EQ(o.deepResolution, 32);
-  EXPECT_EQ(o.deepCells, 4);
+  expect(rs, {128, 16, 48, 8, 32, 4});
 }
 
 namespace {

@@ -1,5 +1,7 @@
 #include "estimators/ray_reflection.h"
 
+#include <vector>
+
 #include "core/point_sets.h"
 #include "core/sampling.h"
 #include "render/integrator.h"
@@ -25,6 +27,18 @@ bool lightCap(const Vec3& p, const Light& light, float& cosMax, float& oneMinusC
   return true;
 }
 
+/// m stratified points from `seed`: in `pool` (grown as needed) when m > 1, else in `single`, so a deeper bounce
+/// (m == 1) never overwrites the set of the bounce above it.
+const Vec2* stratifiedSet(int m, uint64_t seed, std::vector<Vec2>& pool, Vec2& single) {
+  Vec2* u = &single;
+  if (m > 1) {
+    if (pool.size() < static_cast<size_t>(m)) pool.resize(m);
+    u = pool.data();
+  }
+  stratifiedPoints2D(m, seed, u);
+  return u;
+}
+
 }  // namespace
 
 float sphereLightCapPdf(const Vec3& p, const Light& light) {
@@ -48,15 +62,8 @@ Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator&
 Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m, const Integrator& integrator,
                                           const PathContext& path, ThreadScratch& scratch) const {
   const Frame lobe = Frame::fromZ(mirrorDirection(sp));
-  // m > 1 only at the first bounce; deeper bounces (m == 1) use a local point, so the recursion never
-  // overwrites the set this loop reads.
   Vec2 single;
-  Vec2* u = &single;
-  if (m > 1) {
-    if (scratch.lobePoints.size() < static_cast<size_t>(m)) scratch.lobePoints.resize(m);
-    u = scratch.lobePoints.data();
-  }
-  stratifiedPoints2D(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), u);
+  const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
   Color sum;
   for (int i = 0; i < m; ++i) {
     const Vec3 local = samplePhongLobe(e, u[i]);
@@ -85,12 +92,8 @@ Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint
   const Frame lobe = Frame::fromZ(mirrorDirection(sp));
   // Only intersection rays below (no recursion), so the shared point array is safe to use.
   Vec2 single;
-  Vec2* u = &single;
-  if (m > 1) {
-    if (scratch.points.size() < static_cast<size_t>(m)) scratch.points.resize(m);
-    u = scratch.points.data();
-  }
-  stratifiedPoints2D(m, path.sampler->streamSeed(SampleDim::GlossyLight, k, path.key), u);
+  const Vec2* u =
+      stratifiedSet(m, path.sampler->streamSeed(SampleDim::GlossyLight, k, path.key), scratch.points, single);
   double weight = 0;
   for (int i = 0; i < m; ++i) {
     const Vec3 w = cap.toWorld(sampleUniformCap(cosMax, u[i]));
