@@ -72,9 +72,11 @@ std::string speedupWhy(const BenchResults& results, const SceneSummary& s, const
                        "noise, which a sweep run cannot beat.",
                        results.config.sweep.empty() ? 0 : results.config.sweep.back(), f.rmse);
   if (s.info.kind == BenchKind::Glossy && cone)
-    return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, one secondary cone per glossy object "
-                       "it sees, and a shadow cone for every shading cell of every reflection buffer); those shadow "
-                       "cones are most of the time. Distributed rays pay one shadow ray per glossy ray.",
+    return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, a secondary cone per shading cell "
+                       "and glossy object it sees, and a shadow cone for every shading cell of every reflection "
+                       "buffer), and the exact highlight of the light integrates the lobe over the light's cap at "
+                       "every pixel of a secondary cone's cell (about 60 % of the time, measured with perf); "
+                       "distributed rays with MIS find the light by light sampling at two rays per glossy sample.",
                        cone->conesPerPixel);
   return cone ? fmt::format("{:.1f} primitives drawn per cone.", cone->primitivesPerCone) : std::string();
 }
