@@ -256,3 +256,132 @@ TEST(ConeReflection, SecondaryConeSpread) {
   EXPECT_NEAR(sf.cone.tMin * sf.cone.spread, std::sqrt(2.0) * rms, 1e-4 * rms);
   EXPECT_GT(rms, 0.05);
 }
+
+// Issue 12: camera and a glossy floor inside a closed glossy sphere, the light outside. Nothing inside is lit, so
+// every mode must render black; a secondary cone that leaves out the sphere it starts from (valid only for a
+// convex object seen from outside) looked through the wall and found the light.
+TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
+  Scene s;
+  s.camera = Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60};
+  s.render.width = 24;
+  s.render.height = 16;
+  s.render.spp = 1;
+  // Ray shadows: the highlights' visibility is then exact (cone shadows of a point inside a sphere are issue 12's
+  // other row).
+  s.render.shadows = ShadowMode::Rays;
+  s.render.shadowSamples = 4;
+  s.render.maxDepth = 2;  // the leak needs a secondary cone, no more
+  s.render.reflections = ReflectionMode::Cone;
+  addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.6f), 20));
+  addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
+  addSphereLight(s, {0, 8, 0}, 1.5f, Color(50));
+  const Image img = renderScene(s, RenderOptions{}).image;
+  double mean = 0, peak = 0;
+  for (int j = 0; j < s.render.height; ++j)
+    for (int i = 0; i < s.render.width; ++i) {
+      mean += img.at(i, j).luminance();
+      peak = std::max(peak, double(img.at(i, j).luminance()));
+    }
+  mean /= s.render.width * s.render.height;
+  std::printf("inside a closed sphere, light outside: mean %.5f, peak %.5f\n", mean, peak);
+  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4) is the highlights' visibility rays where
+  // the light's cap grazes the horizon.
+  EXPECT_LT(peak, 1e-3);
+  EXPECT_LT(mean, 1e-5);
+  // The wall still reflects what is inside: with the light inside too, the cone's image has the mean of rays'.
+  s.lights[0].position = {0, 3, 0};
+  s.lights[0].radius = 0.5f;
+  const Image cone = renderScene(s, RenderOptions{}).image;
+  s.render.reflections = ReflectionMode::Rays;
+  s.render.glossySamples = 32;
+  const Image rays = renderScene(s, RenderOptions{}).image;
+  double meanCone = 0, meanRays = 0;
+  for (int j = 0; j < s.render.height; ++j)
+    for (int i = 0; i < s.render.width; ++i) {
+      meanCone += cone.at(i, j).luminance();
+      meanRays += rays.at(i, j).luminance();
+    }
+  std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", meanCone, meanRays);
+  EXPECT_NEAR(meanCone, meanRays, 0.05 * meanRays);
+}
+
+// glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
+// half of cone_buffer (today's behaviour).
+TEST(ConeReflection, OptionsFromSettings) {
+  // N, M at the first, second and deeper bounces.
+  auto expect = [](const RenderSettings& rs, std::array<int, 6> want) {
+    const ConeReflectionOptions o = ConeReflectionOptions::fromSettings(rs);
+    const std::array<int, 6> got{o.resolution,          o.cells,         o.secondaryResolution,
+                                 o.secondaryCells,      o.deepResolution, o.deepCells};
+    EXPECT_EQ(got, want);
+  };
+  RenderSettings rs;
+  expect(rs, {32, 4, 12, 2, 8, 1});
+  rs.coneBuffer = 8;
+  expect(rs, {8, 4, 8, 2, 8, 1});
+  rs.glossyBuffer = 128;
+  rs.glossyGrid = 16;
+  expect(rs, {128, 16, 48, 8, 32, 4});
+}
+
+namespace {
+
+/// A reflection scratch whose buffer looks down the -z axis at a light and, below the axis, a floor plane; its
+/// lobe table (e = 40) and row prefix sums.
+struct StageSetup {
+  static constexpr int kN = 32;
+  ReflectionConeScratch L{kN, 1};
+  std::vector<float> lobe = std::vector<float>(size_t(kN) * kN);
+  std::vector<double> prefix = std::vector<double>(size_t(kN + 1) * kN);
+  double mass = 0;
+  StageSetup() {
+    const float spread = std::tan(0.45f);
+    mass = phongLobeWeights(kN, spread, 40, lobe.data());
+    for (int j = 0; j < kN; ++j)
+      for (int i = 0; i < kN; ++i) prefix[size_t(j) * (kN + 1) + i + 1] = prefix[size_t(j) * (kN + 1) + i] + lobe[j * kN + i];
+    L.buffer.reset(Cone{{0, 0, 0}, {0, 0, -1}, spread, 0.01f, INFINITY});
+    L.buffer.drawPlane({0, -1, 0}, {0, 1, 0}, {SurfaceItem::Kind::Plane, 0, 0});
+    L.buffer.drawLight({0.3f, 0.2f, -4}, 0.4f, {SurfaceItem::Kind::Light, 0, 0});
+    L.itemObject = {0, ReflectionConeScratch::kLightItem};
+    L.lightWeight = {0};
+  }
+};
+
+}  // namespace
+
+// The horizon stage: a surface facing the cone's axis leaves all the lobe; one whose horizon passes through the
+// axis keeps half of it (the lobe is symmetric), by area and not by pixel centres.
+TEST(ConeReflectionStages, HorizonKeepsTheMassAboveTheSurface) {
+  StageSetup s;
+  const auto all = s.L.findHorizon(s.lobe.data(), s.prefix.data(), {0, 0, -1});
+  EXPECT_NEAR(all.aboveTotal, s.mass, 1e-6);
+  EXPECT_DOUBLE_EQ(all.scale, 1.0);
+  const auto half = s.L.findHorizon(s.lobe.data(), s.prefix.data(), normalize(Vec3{0.3f, 1, 0}));
+  EXPECT_NEAR(half.aboveTotal * half.scale, 0.5 * s.mass, 2e-3 * s.mass);
+  EXPECT_LT(half.aboveTotal, 0.9 * s.mass);
+}
+
+// The per-cell sums: the floor's entries, the light and the background share exactly the mass above the
+// horizon; the light keeps its area shares; every entry's shade pixel shows the floor inside its own cell.
+TEST(ConeReflectionStages, CellSumsShareTheMassAndShadePixelsShowTheirObject) {
+  for (int M : {1, 4, 8}) {
+    StageSetup s;
+    const auto h = s.L.findHorizon(s.lobe.data(), s.prefix.data(), {0, 0, -1});
+    s.L.sumCells(s.lobe.data(), M, h.aboveTotal);
+    double entries = 0;
+    for (const auto& en : s.L.entries) {
+      entries += en.w;
+      ASSERT_GE(en.pi, 0);
+      EXPECT_EQ(s.L.buffer.itemAt(en.pi, en.pj), 0u) << "shade pixel on the floor";
+      const int N = StageSetup::kN;
+      EXPECT_EQ(int(en.cell), (en.pj * M / N) * M + en.pi * M / N) << "inside its cell";
+    }
+    EXPECT_NEAR(entries + s.L.lightWeight[0] + s.L.backgroundWeight, h.aboveTotal, 1e-6);
+    EXPECT_GT(entries, 0.1 * s.mass);
+    EXPECT_GT(s.L.lightWeight[0], 0.0);
+    EXPECT_GT(s.L.backgroundWeight, 0.0);
+    // The floor fills the lower half's cells (less the corners outside the disc), one entry each.
+    EXPECT_LE(s.L.entries.size(), size_t(std::max(1, M * M / 2)));
+    EXPECT_GE(s.L.entries.size(), size_t(std::max(1, M * M / 2 - 4)));
+  }
+}

@@ -215,7 +215,7 @@ BenchRun reference(const BenchConfig& config, Runner& runner, Scene& scene, cons
                std::nullopt, std::nullopt};
   Runner::apply(scene, spec);
   // The reference draws from other random streams than the runs it judges: with the scene's own seed, a sweep run
-  // with the reference's sample count (1024 glossy rays) would share its noise exactly and look almost error-free.
+  // with the reference's sample count (4096 glossy rays) would share its noise exactly and look almost error-free.
   struct SeedGuard {
     Scene& s;
     uint64_t seed;
@@ -256,6 +256,10 @@ void score(BenchRun& run, const Image& ref) {
   const ImageMetrics m = compareImages(run.pixels, ref);
   run.rmse = m.rmse;
   run.ssim = m.ssim;
+  const StructuredError se = structuredError(run.pixels, ref);
+  run.blurredRmse = se.blurredRmse;
+  run.blockP99 = se.blockP99;
+  run.blockMax = se.blockMax;
 }
 
 RunSpec sweepSpec(const BenchConfig& config, BenchKind kind, int n, const std::string& mode) {
@@ -357,6 +361,16 @@ void scenePictures(const BenchConfig& config, const BenchRun& cone, const BenchR
   const Image hb = upscaleNearest(errorHeatmap(equalTime.pixels, ref.pixels, scale), factor);
   summary.heatmapImage = fmt::format("{}-heatmaps.png", summary.scene);
   writeImage((fs::path(config.outDir) / summary.heatmapImage).string(), sideBySide({&ha, &hb}, 4, gap));
+  if (summary.info.kind != BenchKind::Glossy) return;
+  // The floor under the spheres, where their reflections (and the highlights in them) are: the middle 60 % of the
+  // width, from 55 % to 95 % of the height, at twice the pictures' scale.
+  const int w = cone.pixels.width, h = cone.pixels.height;
+  auto zoom = [&](const Image& img) {
+    return upscaleNearest(cropImage(img, w / 5, h * 55 / 100, w * 3 / 5, h * 2 / 5), 2 * factor);
+  };
+  const Image za = zoom(cone.pixels), zb = zoom(equalTime.pixels), zc = zoom(ref.pixels);
+  summary.cropImage = fmt::format("{}-floor-crop.png", summary.scene);
+  writeImage((fs::path(config.outDir) / summary.cropImage).string(), sideBySide({&za, &zb, &zc}, 4, gap));
 }
 
 void benchScene(const BenchConfig& config, Runner& runner, const BenchScene& info, BenchResults& results) {

@@ -34,7 +34,7 @@ struct BenchConfig {
   int width = 320;                   ///< image width; height keeps each scene's aspect ratio
   int threads = 0;                   ///< 0 = all cores
   int referenceShadowSamples = 4096;
-  int referenceGlossySamples = 1024;
+  int referenceGlossySamples = 4096;
   std::vector<int> sweep = {4, 8, 16, 32, 64, 128, 256, 512, 1024};  ///< ray counts of the distributed sweep
   std::vector<int> coneBuffers = {16, 32, 64};
   int headlineConeBuffer = 64;       ///< the cone run the targets and the pictures use
@@ -74,6 +74,8 @@ struct BenchRun {
   bool cached = false;         ///< a reference reused from the cache (seconds are from when it was made)
   bool scored = true;          ///< rmse/ssim are meaningful (false for scaling runs: no reference)
   double rmse = 0, ssim = 1;   ///< against the reference (0 and 1 for the reference itself)
+  /// Blurred RMSE and 8x8-block relative errors against the reference (bench_math's structuredError).
+  double blurredRmse = 0, blockP99 = 0, blockMax = 0;
   double conesPerPixel = 0;     ///< shadow and reflection cones traced, per pixel
   double primitivesPerCone = 0; ///< primitives drawn into cone buffers, per cone
   std::string image;           ///< PNG of the run, relative to outDir
@@ -102,6 +104,7 @@ struct SceneSummary {
   std::optional<double> hardSeconds;
   std::string coneNote;          ///< why cone runs are a stand-in, or empty
   std::string compareImage, heatmapImage, plotImage;  ///< relative to outDir; plot empty when skipped
+  std::string cropImage;  ///< glossy scenes: the floor's reflections zoomed (cone | rays at equal time | reference)
   std::optional<int> equalTimeSamples;  ///< ray count of the equal-time picture
 };
 

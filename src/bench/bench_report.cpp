@@ -72,9 +72,11 @@ std::string speedupWhy(const BenchResults& results, const SceneSummary& s, const
                        "noise, which a sweep run cannot beat.",
                        results.config.sweep.empty() ? 0 : results.config.sweep.back(), f.rmse);
   if (s.info.kind == BenchKind::Glossy && cone)
-    return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, one secondary cone per glossy object "
-                       "it sees, and a shadow cone for every shading cell of every reflection buffer); those shadow "
-                       "cones are most of the time. Distributed rays pay one shadow ray per glossy ray.",
+    return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, a secondary cone per shading cell "
+                       "and glossy object it sees, and a shadow cone for every shading cell of every reflection "
+                       "buffer), and the exact highlight of the light integrates the lobe over the light's cap at "
+                       "every pixel of a secondary cone's cell (about 60 % of the time, measured with perf); "
+                       "distributed rays with MIS find the light by light sampling at two rays per glossy sample.",
                        cone->conesPerPixel);
   return cone ? fmt::format("{:.1f} primitives drawn per cone.", cone->primitivesPerCone) : std::string();
 }
@@ -178,6 +180,9 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["seconds"] = r.seconds;
     o["rmse"] = r.scored ? Json(r.rmse) : Json(nullptr);
     o["ssim"] = r.scored ? Json(r.ssim) : Json(nullptr);
+    o["blurred_rmse"] = r.scored ? Json(r.blurredRmse) : Json(nullptr);
+    o["block_p99"] = r.scored ? Json(r.blockP99) : Json(nullptr);
+    o["block_max"] = r.scored ? Json(r.blockMax) : Json(nullptr);
     o["cones_per_pixel"] = r.conesPerPixel;
     o["primitives_per_cone"] = r.primitivesPerCone;
     o["shadows"] = r.shadows;
@@ -224,6 +229,7 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["cones"] = cones;
     o["compare_image"] = s.compareImage;
     o["heatmap_image"] = s.heatmapImage;
+    o["crop_image"] = s.cropImage;
     o["plot_image"] = s.plotImage.empty() ? Json(nullptr) : Json(s.plotImage);
     summary[s.scene] = o;
   }
@@ -314,18 +320,24 @@ void writeReport(const BenchResults& results, const std::string& path) {
                         "both (black = none, red = the larger of the two 99th percentiles). Left: cone; right: rays "
                         "at equal time.*\n\n",
                         s.scene, s.heatmapImage);
+      if (!s.cropImage.empty())
+        md << fmt::format("![{} floor reflections]({})\n\n*The floor's reflections zoomed: cone, rays at equal time, "
+                          "reference.*\n\n",
+                          s.scene, s.cropImage);
     }
     if (!s.plotImage.empty())
       md << fmt::format("![{} RMSE against time]({})\n\n*RMSE against render time, log-log: the distributed-ray "
                         "sweep (line), cone runs and the hard-shadow run (points). Lower-left is better.*\n\n",
                         s.scene, s.plotImage);
-    md << "| Run | Samples / buffer | Seconds | RMSE | SSIM | Timed renders |\n|---|---|---|---|---|---|\n";
+    md << "| Run | Samples / buffer | Seconds | RMSE | RMSE after 2-px blur | 8x8 blocks p99 / worst | SSIM | "
+          "Timed renders |\n|---|---|---|---|---|---|---|---|\n";
     for (const BenchRun& r : results.runs) {
       if (r.scene != s.scene || r.group != "paper") continue;
       const std::string sb = r.buffer ? fmt::format("buffer {}", *r.buffer)
                                       : (r.samples ? std::to_string(*r.samples) : std::string("-"));
-      md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.4f} | {} |\n", r.label, sb, r.seconds,
-                        r.cached ? " (cached)" : "", r.rmse, r.ssim, r.repeats);
+      md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.5f} | {:.1f} % / {:.1f} % | {:.4f} | {} |\n", r.label, sb,
+                        r.seconds, r.cached ? " (cached)" : "", r.rmse, r.blurredRmse, 100 * r.blockP99,
+                        100 * r.blockMax, r.ssim, r.repeats);
     }
     if (!s.cones.empty()) {
       md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n"

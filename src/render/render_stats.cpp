@@ -1,5 +1,7 @@
 #include "render/render_stats.h"
 
+#include "estimators/cone_reflection.h"
+
 namespace ct {
 
 nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderResult& result, Aov aov) {
@@ -26,6 +28,8 @@ nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderRes
   j["shadow_samples"] = rs.shadowSamples;
   j["glossy_samples"] = rs.glossySamples;
   j["cone_buffer"] = rs.coneBuffer;
+  j["glossy_buffer"] = ConeReflectionOptions::fromSettings(rs).resolution;
+  j["glossy_grid"] = rs.glossyGrid;
   j["max_depth"] = rs.maxDepth;
   j["seed"] = rs.seed;
   j["aov"] = aov == Aov::Visibility ? "visibility" : "color";
