@@ -5,51 +5,15 @@
 #include "cone/cone_buffer.h"
 #include "core/rng.h"
 #include "scene/procedural.h"
+#include "cap_reference.h"
 
 using namespace ct;
+using namespace ct::test;
 
 namespace {
 
 // ---------------------------------------------------------------------------------------------------------
 // Exact references.
-
-/// Solid angle of the overlap of two spherical caps (half-angles alpha, beta, axes gamma apart), by a
-/// 1D integral over the polar angle theta of the first cap whose azimuthal extent inside the second cap is
-/// closed-form: cos(angle to b) = cos(theta) cos(gamma) + sin(theta) sin(gamma) cos(phi) >= cos(beta).
-double capOverlapReference(double alpha, double beta, double gamma) {
-  const int steps = 20000;
-  double sum = 0;
-  for (int k = 0; k < steps; ++k) {
-    const double th = alpha * (k + 0.5) / steps;
-    double arc;
-    if (std::sin(gamma) < 1e-12) {
-      arc = th <= beta ? 2 * kPiD : 0;
-    } else {
-      const double c = (std::cos(beta) - std::cos(th) * std::cos(gamma)) / (std::sin(th) * std::sin(gamma));
-      arc = c <= -1 ? 2 * kPiD : (c >= 1 ? 0 : 2 * std::acos(c));
-    }
-    sum += std::sin(th) * arc;
-  }
-  return sum * alpha / steps;
-}
-
-double capSolidAngle(double alpha) { return 2 * kPiD * (1 - std::cos(alpha)); }
-
-/// Exact visible fraction of the sphere light (c, R) from x behind the spherical occluders (o_k, r_k), whose
-/// caps are assumed pairwise disjoint and nearer than the light.
-double exactVisible(const Vec3& x, const Vec3& c, float R, const std::vector<std::pair<Vec3, float>>& occ) {
-  const Vec3 vl = c - x;
-  const double dl = length(vl), alpha = std::asin(R / dl);
-  double blocked = 0;
-  for (const auto& [o, r] : occ) {
-    const Vec3 vo = o - x;
-    const double dOcc = length(vo);
-    const double beta = std::asin(r / dOcc);
-    const double cg = std::clamp(double(dot(vl, vo)) / (dl * dOcc), -1.0, 1.0);
-    blocked += capOverlapReference(alpha, beta, std::acos(cg));
-  }
-  return 1 - blocked / capSolidAngle(alpha);
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // Meshes with shared vertices.
@@ -428,6 +392,41 @@ TEST(ConeBuffer, RandomSpheresMatchPerPixelRayCasting) {
   }
   EXPECT_GT(wide, 20);
   EXPECT_GT(covered, 50000);
+  EXPECT_LE(mismatches, 2);
+}
+
+// Issue 12: a sphere round the apex blocks only the directions whose exit from it lies before the cone's end
+// (a sky dome round the receiver and the light blocks nothing; before the fix the whole light was covered).
+TEST(ConeBuffer, EnclosingSpheresBlockOnlyWallsBeforeTheLight) {
+  Rng rng(37);
+  int mismatches = 0, covered = 0, partial = 0, empty = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Cone cone = randomCone(rng);
+    cone.tMax = 0.5f + 4 * rng.nextFloat();
+    ConeBuffer buf(64);
+    buf.reset(cone);
+    const Frame f = Frame::fromZ(cone.axis);
+    // Centres around the apex; radii from just enclosing it to far beyond the cone's end.
+    const Vec3 c = cone.origin + (f.s * (2 * rng.nextFloat() - 1) + f.t * (2 * rng.nextFloat() - 1) +
+                                  cone.axis * (2 * rng.nextFloat() - 1)) * cone.tMax;
+    const float dist = length(c - cone.origin);
+    const float r = dist * 1.001f + (0.05f + 2 * rng.nextFloat()) * cone.tMax;
+    buf.drawSphere(c, r);
+    const ConeView& v = buf.view();
+    const Vec3d m = v.toLocal(c);
+    mismatches += countMismatches(buf, [&](const Vec3d& w) {
+      const double b = dot(w, m), ww = dot(w, w), k = dot(m, m) - double(r) * r;
+      const double exitDepth = (b + std::sqrt(b * b - k * ww)) / ww;  // w.z = 1: the ray parameter is the depth
+      return exitDepth >= v.zNear() && exitDepth <= v.zFar();
+    });
+    const int n = buf.coveredPixels();
+    covered += n;
+    partial += n > 0 && !buf.isFull();
+    empty += n == 0;
+  }
+  EXPECT_GT(partial, 20);
+  EXPECT_GT(empty, 20);
+  EXPECT_GT(covered, 20000);
   EXPECT_LE(mismatches, 2);
 }
 

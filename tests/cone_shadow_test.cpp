@@ -145,6 +145,26 @@ TEST(ConeShadows, MatchesManyRaysWhereObjectsShadowEachOther) {
   EXPECT_LT(sum / cone.pixels.size(), 2e-3);
 }
 
+// Issue 12: a sky dome (a sphere round the receiver and the light) shadows nothing of the light; before the fix
+// cone mode rendered the floor black while rays were right.
+TEST(ConeShadows, SkyDomeRoundReceiverAndLightMatchesRays) {
+  Scene s = smallView({0, 3, 6}, {0, 0.5f, 0}, 45, 24, 18);
+  const uint32_t m = addMaterial(s, "white", Color(0.8f));
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
+  addSphere(s, {0, 1, 0}, 1.0f, m);
+  addSphere(s, {0, 0, 0}, 40.0f, m);
+  addSphereLight(s, {2, 3, 1}, 0.7f, Color(5));
+  const Image cone = render(s, ShadowMode::Cone, Aov::Color);
+  const Image rays = render(s, ShadowMode::Rays, Aov::Color, 1024);
+  double sum = 0, lit = 0;
+  for (size_t k = 0; k < cone.pixels.size(); ++k) {
+    sum += std::fabs(cone.pixels[k].r - rays.pixels[k].r);
+    lit += rays.pixels[k].r;
+  }
+  EXPECT_GT(lit / cone.pixels.size(), 0.1);
+  EXPECT_LT(sum / cone.pixels.size(), 3e-3);
+}
+
 // The Stanford bunny (3,674 triangles) on a ground quad: cone shadows against 4096 shadow rays.
 TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   Scene s = smallView({0.5f, 6, 4}, {0, 0.6f, 0}, 40, 48, 36);

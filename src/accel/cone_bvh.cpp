@@ -190,7 +190,7 @@ struct ConeBvhBuilder {
   }
 };
 
-ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options)
+ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options, const std::vector<bool>& skipMeshes)
     : m_planes(scene.planes), m_cullPrimitives(options.cullPrimitives) {
   if (options.maxLeafSize < 1 || options.maxLeafSize > RTC_BUILD_MAX_PRIMITIVES_PER_LEAF)
     throw std::invalid_argument("ConeBvh: maxLeafSize must be in [1, 32]");
@@ -199,6 +199,7 @@ ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options)
   std::vector<ConePrimitive> source;
   source.reserve(scene.triangleCount() + scene.spheres.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    if (m < skipMeshes.size() && skipMeshes[m]) continue;
     const Mesh& mesh = scene.meshes[m];
     const bool closed = isClosedOriented(mesh);
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {

@@ -112,7 +112,8 @@ class ConeBvh {
   /// without split callbacks is Embree's binned SAH, so no primitive is duplicated), flattens the tree into
   /// m_nodes / m_prims and releases all Embree objects before returning. Degenerate triangles are kept.
   /// Throws std::runtime_error if Embree fails.
-  explicit ConeBvh(const Scene& scene, const ConeBvhOptions& options = {});
+  /// Meshes m with skipMeshes[m] set are left out (shadow cones draw those by their silhouette edges).
+  explicit ConeBvh(const Scene& scene, const ConeBvhOptions& options = {}, const std::vector<bool>& skipMeshes = {});
   ~ConeBvh();
   ConeBvh(ConeBvh&&) noexcept;
   ConeBvh& operator=(ConeBvh&&) noexcept;

@@ -23,10 +23,7 @@ int clipAgainstPlane(ClipPolygon& poly, const ClipPlane& plane) {
       // Canonical order: always from the inside endpoint to the outside one.
       const Vec3d& pin = inI ? poly.v[i] : poly.v[k];
       const Vec3d& pout = inI ? poly.v[k] : poly.v[i];
-      const double din = inI ? dist[i] : dist[k];
-      const double dout = inI ? dist[k] : dist[i];
-      const double t = din / (din - dout);  // din >= 0 > dout, so t in [0, 1)
-      out[m++] = {pin.x + t * (pout.x - pin.x), pin.y + t * (pout.y - pin.y), pin.z + t * (pout.z - pin.z)};
+      out[m++] = clipPoint(pin, pout, inI ? dist[i] : dist[k], inI ? dist[k] : dist[i]);
     }
   }
   for (int i = 0; i < m; ++i) poly.v[i] = out[i];

@@ -22,6 +22,14 @@ struct ClipPolygon {
   int count = 0;
 };
 
+/// The point where the edge from `pin` (distance din >= 0 to the plane) to `pout` (dout < 0) leaves the half-space,
+/// computed from the inside endpoint whatever the edge's direction, so the polygon clipper and the silhouette edges
+/// of the cone buffer cut a shared edge at bit-identical points.
+inline Vec3d clipPoint(const Vec3d& pin, const Vec3d& pout, double din, double dout) {
+  const double t = din / (din - dout);  // din >= 0 > dout, so t in [0, 1)
+  return {pin.x + t * (pout.x - pin.x), pin.y + t * (pout.y - pin.y), pin.z + t * (pout.z - pin.z)};
+}
+
 /// Clips `poly` in place against one plane. The intersection point of an edge is computed from its inside
 /// endpoint towards its outside endpoint, whatever the edge's direction, so an edge shared by two polygons
 /// is cut at bit-identical points in both (shared edges stay shared: no cracks after clipping).

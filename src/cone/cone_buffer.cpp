@@ -48,6 +48,7 @@ ConeBuffer::ConeBuffer(int resolution) {
   m_discLo.assign(m_n, 0);
   m_discHi.assign(m_n, 0);
   m_rowFull.assign(m_n, 0);
+  m_winding.resize(m_n);
   Cone unit;  // any valid cone: the tables below depend on N only
   unit.spread = 1;
   m_view.set(unit, m_n);
@@ -139,6 +140,45 @@ void ConeBuffer::reset(const Cone& cone) {
   m_fullRows = 0;
   m_any = false;
   m_coefValid = false;
+  m_winding.clear();
+}
+
+void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity) {
+  if (multiplicity == 0 || !isFinite(a) || !isFinite(b)) return;
+  Vec3d p[2] = {m_view.toLocal(a), m_view.toLocal(b)};
+  const uint32_t o0 = m_clip.outcode(p[0]), o1 = m_clip.outcode(p[1]);
+  using CV = ConeClipVolume;
+  if ((o0 | o1) & (CV::kNear | CV::kFar)) return;  // outside the precondition
+  // Wholly left of, above or below the guard band: it crosses no row to the right of a pixel centre.
+  if (o0 & o1 & (CV::kLeft | CV::kTop | CV::kBottom)) return;
+  if (o0 & o1 & CV::kRight) {
+    m_winding.addRightOfBuffer(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity);
+    return;
+  }
+  // The side planes in the triangle clipper's order (bits 2..5), each cutting from the inside endpoint.
+  const uint32_t mask = o0 | o1;
+  for (int i = 2; i < CV::kPlanes; ++i) {
+    if (!(mask & (1u << i))) continue;
+    const ClipPlane& plane = m_clip.plane(i);
+    const double d0 = plane.eval(p[0]), d1 = plane.eval(p[1]);
+    if (d0 >= 0 && d1 >= 0) continue;
+    if (d0 < 0 && d1 < 0) return;  // the rest lies left of, above or below the band
+    const int out = d0 < 0 ? 0 : 1;
+    const Vec3d c = clipPoint(p[1 - out], p[out], out ? d0 : d1, out ? d1 : d0);
+    if ((1u << i) == CV::kRight) {  // the cut-off part, projected onto the right guard
+      if (out) m_winding.addRightOfBuffer(clampedHeight(c), clampedHeight(p[1]), multiplicity);
+      else m_winding.addRightOfBuffer(clampedHeight(p[0]), clampedHeight(c), multiplicity);
+    }
+    p[out] = c;
+  }
+  m_winding.addSegment(project(p[0]), project(p[1]), multiplicity);
+}
+
+bool ConeBuffer::fillEdges() {
+  bool changed = false;
+  m_winding.forEachCoveredRun([&](int j, int i0, int i1) { changed |= orSpan(j, i0, i1); });
+  m_winding.clear();
+  return changed;
 }
 
 bool ConeBuffer::orSpan(int j, int i0, int i1) {
@@ -174,15 +214,6 @@ bool ConeBuffer::orSpan(int j, int i0, int i1) {
     m_rowFull[j] = 1;
     ++m_fullRows;
   }
-  return true;
-}
-
-bool ConeBuffer::fillAll() {
-  if (isFull()) return false;
-  m_bits = m_discBits;  // same size: no allocation
-  std::fill(m_rowFull.begin(), m_rowFull.end(), 1);
-  m_fullRows = m_n;
-  m_any = true;
   return true;
 }
 
@@ -248,11 +279,6 @@ bool ConeBuffer::drawTriangleImpl(const Vec3& a, const Vec3& b, const Vec3& c, b
   if (c0 & c1 & c2) return false;
 
   // Project to pixel units and snap: u = (X + 0.5) N with X = x / (2 h z).
-  const double half = 0.5 * m_n;
-  const auto project = [&](const Vec3d& q) __attribute__((always_inline)) {
-    const double s = m_pixelScale / q.z;
-    return snapToFixed(half + q.x * s, half + q.y * s);
-  };
   const auto drawFixed = [&](const FixedPoint& u, const FixedPoint& v, const FixedPoint& w) {
     return reference ? drawFixedTriangleReference(u, v, w) : drawFixedTriangle(u, v, w);
   };
@@ -279,7 +305,7 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
   const double r = radius;
   if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
   const double k = dot(m, m) - r * r;
-  if (k <= 0) return fillAll();  // apex inside the sphere: every direction is blocked
+  if (k <= 0) return drawEnclosingSphere(m, r);
 
   const double s = 2 * m_view.spread();
   int j0 = 0, j1 = m_n;
@@ -354,6 +380,41 @@ bool ConeBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal) {
     int i0, i1;
     spanOfInterval(xlo, xhi, m_n, i0, i1);
     changed |= orSpan(j, i0, i1);
+  }
+  return changed;
+}
+
+bool ConeBuffer::drawEnclosingSphere(const Vec3d& m, double r) {
+  // From inside, direction w = (s X, s Y, 1) leaves the sphere once, at the depth where |z w - m| = r. That exit
+  // lies in [zNear, zFar] iff the point at depth zNear is inside (or on) the sphere and the point at depth zFar
+  // outside (or on) it: a sphere round both the receiver and the light (a sky dome) blocks nothing of it.
+  // |z w - m|^2 - r^2 = A X^2 + B X + C per row, with A = z^2 s^2, B = -2 z s m.x.
+  const double s = 2 * m_view.spread(), k = dot(m, m) - r * r;
+  const double zn = m_view.zNear(), zf = m_view.zFar();
+  const bool farBound = std::isfinite(zf);
+  bool changed = false;
+  for (int j = 0; j < m_n; ++j) {
+    if (m_rowFull[j]) continue;
+    const double Y = m_view.pixelCenter(j);
+    const auto coeffs = [&](double z, double& A, double& B, double& C) {
+      A = z * z * s * s;
+      B = -2 * z * s * m.x;
+      C = z * z * (s * s * Y * Y + 1) - 2 * z * (s * Y * m.y + m.z) + k;
+    };
+    double A, B, C, nlo[2], nhi[2], flo[2] = {-INFINITY}, fhi[2] = {INFINITY};
+    coeffs(zn, A, B, C);
+    const int nearCount = quadraticNonNegative(-A, -B, -C, nlo, nhi);  // near point inside or on
+    int farCount = 1;
+    if (farBound) {
+      coeffs(zf, A, B, C);
+      farCount = quadraticNonNegative(A, B, C, flo, fhi);  // far point outside or on
+    }
+    for (int a = 0; a < nearCount; ++a)
+      for (int b = 0; b < farCount; ++b) {
+        int i0, i1;
+        spanOfInterval(std::max(nlo[a], flo[b]), std::min(nhi[a], fhi[b]), m_n, i0, i1);
+        changed |= orSpan(j, i0, i1);
+      }
   }
   return changed;
 }

@@ -9,6 +9,7 @@
 #include "cone/clip.h"
 #include "cone/cone.h"
 #include "cone/cone_view.h"
+#include "cone/edge_winding.h"
 #include "cone/raster.h"
 #include "core/math.h"
 
@@ -45,13 +46,26 @@ class ConeBuffer {
   /// Returns true when it covered at least one new light pixel.
   bool drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c);
   /// Draws a sphere by its exact projected outline (a conic, solved per row). If the apex lies inside
-  /// the sphere the whole light is covered. Spheres wholly nearer than zNear or farther than tMax draw
+  /// the sphere, the directions whose exit from it lies within [zNear, tMax] are covered. Spheres wholly nearer than zNear or farther than tMax draw
   /// nothing; a sphere straddling the far plane is drawn whole (conservative). Returns true on new coverage.
   bool drawSphere(const Vec3& center, float radius);
   /// Draws the infinite plane through `point` with unit normal `unitNormal` (either orientation): the
   /// directions whose hit depth lies in [zNear, tMax], a strip between two parallel lines of the view.
   /// A plane through the apex covers nothing (it projects to a line). Returns true on new coverage.
   bool drawPlane(const Vec3& point, const Vec3& unitNormal);
+
+  /// Silhouette edges (issue 9): adds the edge a -> b, counted `multiplicity` times, to the pending winding
+  /// numbers (EdgeWinding). The caller guarantees that both endpoints lie within the depth range [zNear, tMax]
+  /// (edges of triangles wholly inside it; others are ignored). The edge is clipped against the guard band's side
+  /// planes exactly as drawTriangle clips the triangles sharing it, and a part beyond the right guard is
+  /// projected onto it, so adding the three edges of such a triangle and filling covers exactly the pixels
+  /// drawTriangle covers, and an edge added in both directions cancels.
+  void addEdge(const Vec3& a, const Vec3& b, int multiplicity);
+  /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
+  /// edges. Returns true on new coverage.
+  bool fillEdges();
+  /// Side planes, near and far plane of the triangle clipper (for the silhouette search's box tests).
+  const ConeClipVolume& clipVolume() const { return m_clip; }
 
   /// Reference paths for tests: the straightforward per-row versions (every row of the triangle's extent,
   /// one floorDiv per edge per row; blockedFraction without the per-row tables). They cover exactly the same
@@ -95,10 +109,21 @@ class ConeBuffer {
  private:
   /// ORs the span [i0, i1) of row j (clamped to the light's disc); true when a bit changed.
   bool orSpan(int j, int i0, int i1);
-  bool fillAll();
+  /// drawSphere for an apex inside the sphere (centre m in the cone's frame, radius r).
+  bool drawEnclosingSphere(const Vec3d& m, double r);
   bool drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
   bool drawFixedTriangleReference(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
   bool drawTriangleImpl(const Vec3& a, const Vec3& b, const Vec3& c, bool reference);
+  /// Cone-local point (z > 0) -> snapped pixel units, as every triangle vertex is snapped.
+  FixedPoint project(const Vec3d& q) const {
+    const double s = m_pixelScale / q.z, half = 0.5 * m_n;
+    return snapToFixed(half + q.x * s, half + q.y * s);
+  }
+  /// Snapped height of q clamped to two pixels beyond the buffer (for the parts of edges outside the guard band).
+  int64_t clampedHeight(const Vec3d& q) const {
+    const double v = std::clamp(0.5 * m_n + q.y * (m_pixelScale / q.z), -2.0, m_n + 2.0);
+    return snapToFixed(0, v).y;
+  }
   /// True when row j has a light pixel in [i0, i1) (0 <= i0 < i1 <= N) that is not covered yet.
   bool rowNeeds(int j, int i0, int i1) const;
   /// Per-cone polynomial coefficients of the weight (see blockedFraction), computed on first use per cone.
@@ -112,6 +137,7 @@ class ConeBuffer {
   int m_n = 0, m_words = 1;
   ConeView m_view;
   ConeClipVolume m_clip;
+  EdgeWinding m_winding;  ///< pending silhouette edges
   std::vector<uint64_t> m_bits;      ///< coverage, m_words per row
   std::vector<uint64_t> m_discBits;  ///< light pixels, m_words per row
   std::vector<int> m_discLo, m_discHi;

@@ -49,6 +49,8 @@ class ConeView {
     const Vec3d d{v.x, v.y, v.z};
     return {dot(d, m_s), dot(d, m_t), dot(d, m_a)};
   }
+  /// Cone-local direction -> world direction.
+  Vec3d dirToWorld(const Vec3d& v) const { return m_s * v.x + m_t * v.y + m_a * v.z; }
   /// Cone-local point -> world point.
   Vec3 toWorld(const Vec3d& q) const {
     return {float(m_origin.x + q.x * m_s.x + q.y * m_t.x + q.z * m_a.x),

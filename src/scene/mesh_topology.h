@@ -1,6 +1,9 @@
 // Topology facts about meshes that the cone tracer can exploit.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "scene/scene.h"
 
 namespace ct {
@@ -10,5 +13,29 @@ namespace ct {
 /// or outside) crosses exactly one triangle facing away from the ray's origin per entry/exit pair, so occlusion can
 /// be decided from the triangles of one facing alone (back-face culling for shadow cones).
 bool isClosedOriented(const Mesh& mesh);
+
+/// The undirected edges of a mesh with their adjacent faces (for silhouette extraction).
+struct MeshEdges {
+  /// A reference to a face adjacent to an edge: bits 2.. the triangle index; bit 0 set when the triangle runs
+  /// along the edge from b to a (against the edge's own direction); bit 1 set when this edge is the triangle's
+  /// owner (its first edge with two distinct vertices), so a walk over edges can visit each triangle once.
+  static constexpr uint32_t kReversed = 1, kOwner = 2;
+  static uint32_t triangleOf(uint32_t ref) { return ref >> 2; }
+
+  struct Edge {
+    uint32_t a = 0, b = 0;        ///< vertex indices, a < b
+    uint32_t firstFace = 0;       ///< into faceRefs
+    uint32_t faceCount = 0;
+    /// Not an edge shared by exactly two triangles running along it in opposite directions: a boundary,
+    /// non-manifold or inconsistently oriented edge. Its faces never cancel, so it is always a candidate.
+    bool special = false;
+  };
+  std::vector<Edge> edges;
+  std::vector<uint32_t> faceRefs;
+};
+
+/// Every undirected edge of `mesh` with its adjacent faces. Edges of a triangle with a repeated vertex that join a
+/// vertex to itself are left out (they have no length).
+MeshEdges buildMeshEdges(const Mesh& mesh);
 
 }  // namespace ct

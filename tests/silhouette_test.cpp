@@ -1,0 +1,278 @@
+// The silhouette-edge cone buffer (issue 9) against the triangle path it replaces.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "accel/silhouette.h"
+#include "cap_reference.h"
+#include "cone/clip.h"
+#include "cone/cone_buffer.h"
+#include "core/rng.h"
+#include "scene/mesh_topology.h"
+#include "scene/procedural.h"
+
+using namespace ct;
+using namespace ct::test;
+
+namespace {
+
+/// An icosphere with every vertex moved radially by up to `bump` of the radius (a smooth random bumpy surface:
+/// concave, several layers deep from most viewpoints, still closed and consistently oriented).
+Mesh bumpySphere(const Vec3& centre, float radius, int levels, float bump, uint64_t seed) {
+  Mesh m = makeIcosphere(centre, radius, levels);
+  Rng rng(seed);
+  Vec3 k[3];
+  for (auto& v : k) v = Vec3{rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f} * 9.0f;
+  for (Vec3& p : m.positions) {
+    const Vec3 u = (p - centre) / radius;
+    const float f = std::sin(dot(u, k[0])) * std::cos(dot(u, k[1])) + 0.5f * std::sin(dot(u, k[2]));
+    p = centre + u * (radius * (1 + bump * f));
+  }
+  return m;
+}
+
+/// The triangle path of the shadow cones: every triangle, less those facing the apex in closed, oriented meshes.
+void drawTriangles(ConeBuffer& buf, const Mesh& m, const Vec3& apex) {
+  const bool closed = isClosedOriented(m);
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    if (closed && facesPoint(a, b, c, apex)) continue;
+    buf.drawTriangle(a, b, c);
+  }
+}
+
+struct Comparison {
+  int mismatches = 0, covered = 0, partial = 0;
+  uint64_t edges = 0, fallbacks = 0;
+};
+
+/// Draws `meshes` into one buffer by triangles and into another by silhouettes, for `cone`; adds the differing
+/// light pixels, covered pixels and counts to `out`.
+void compare(const std::vector<const SilhouetteMesh*>& meshes, const Cone& cone, int n, Comparison& out,
+             bool bruteForce = false) {
+  ConeBuffer tri(n), sil(n);
+  tri.reset(cone);
+  sil.reset(cone);
+  SilhouetteMesh::Counts counts;
+  for (const SilhouetteMesh* m : meshes) {
+    drawTriangles(tri, m->mesh(), cone.origin);
+    m->draw(sil, cone.origin, counts, bruteForce);
+  }
+  sil.fillEdges();
+  for (int j = 0; j < n; ++j)
+    for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) out.mismatches += tri.isCovered(i, j) != sil.isCovered(i, j);
+  out.covered += tri.coveredPixels();
+  out.partial += !tri.isEmpty() && !tri.isFull();
+  out.edges += counts.edges;
+  out.fallbacks += counts.fallbacks;
+}
+
+Vec3 randomDirection(Rng& rng) {
+  for (;;) {
+    const Vec3 v{2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1};
+    const float l = length(v);
+    if (l > 0.1f && l <= 1) return v / l;
+  }
+}
+
+/// Light placement for coneTowards, in units of the mesh radius r.
+struct LightPlacement {
+  float beyondMin = 3, beyondMax = 6;  ///< distance of the light's centre beyond the apex's distance to the mesh
+  float radiusMin = 0.2f, radiusMax = 1.2f;
+};
+
+/// A shadow cone from a random apex at distance [dMin, dMax] * r from the mesh centre towards a light whose
+/// direction is near the mesh's outline as seen from the apex, so the mesh covers the light in part, fully or
+/// not at all.
+Cone coneTowards(Rng& rng, const Vec3& centre, float r, float dMin, float dMax, const LightPlacement& lp = {}) {
+  const float d = r * (dMin + (dMax - dMin) * rng.nextFloat());
+  const Vec3 apex = centre + randomDirection(rng) * d;
+  const Vec3 toC = d > 0 ? (centre - apex) / d : randomDirection(rng);
+  const Vec3 perp = normalize(cross(toC, randomDirection(rng)));
+  const float outline = d > r ? std::asin(r / d) : 0.5f * kPi;
+  const float angle = outline * (0.5f + rng.nextFloat());
+  const Vec3 dir = toC * std::cos(angle) + perp * std::sin(angle);
+  const float D = d + r * (lp.beyondMin + (lp.beyondMax - lp.beyondMin) * rng.nextFloat());
+  const float R = r * (lp.radiusMin + (lp.radiusMax - lp.radiusMin) * rng.nextFloat());
+  if (D <= R * 1.01f) return coneTowards(rng, centre, r, dMin, dMax, lp);
+  Cone k = Cone::toSphere(apex, apex + dir * D, R);
+  k.tMin = 1e-4f;
+  return k;
+}
+
+/// The points of the polygon (or segment) `pts` reach the region that silhouette edges can matter in: the depth
+/// range, right of the left guard plane, between the top and bottom ones (exact clipping in the cone's frame).
+bool reachesRegion(const ConeBuffer& buf, const std::vector<Vec3>& pts) {
+  ClipPolygon poly;
+  for (const Vec3& p : pts) poly.v[poly.count++] = buf.view().toLocal(p);
+  for (const int i : {0, 1, 3, 4, 5}) clipAgainstPlane(poly, buf.clipVolume().plane(i));
+  return poly.count > 0;
+}
+
+}  // namespace
+
+TEST(MeshEdges, PairsFacesAndFlagsBoundaryAndNonManifoldEdges) {
+  const Mesh ico = makeIcosphere({0, 0, 0}, 1, 1);
+  const MeshEdges e = buildMeshEdges(ico);
+  EXPECT_EQ(e.edges.size(), ico.triangles.size() * 3 / 2);
+  for (const auto& ed : e.edges) {
+    EXPECT_EQ(ed.faceCount, 2u);
+    EXPECT_FALSE(ed.special);
+  }
+  Mesh fin = ico;  // a third face on edge (t0[0], t0[1]), and an open quad
+  const auto t0 = fin.triangles[0];
+  fin.positions.push_back({3, 3, 3});
+  fin.triangles.push_back({t0[0], t0[1], uint32_t(fin.positions.size() - 1)});
+  const MeshEdges f = buildMeshEdges(fin);
+  int special = 0, owners = 0;
+  for (const auto& ed : f.edges) {
+    special += ed.special;
+    for (uint32_t k = 0; k < ed.faceCount; ++k) owners += (f.faceRefs[ed.firstFace + k] & MeshEdges::kOwner) != 0;
+  }
+  EXPECT_EQ(special, 3);  // the shared edge (3 faces) and the fin's two boundary edges
+  EXPECT_EQ(owners, int(fin.triangles.size()));
+}
+
+TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
+  Rng rng(91);
+  for (int level = 0; level <= 6; ++level) {
+    const Mesh m = level < 2 ? makeIcosphere({0.3f, -0.2f, 0.1f}, 1.2f, level)
+                             : bumpySphere({0.3f, -0.2f, 0.1f}, 1.2f, level, 0.25f, 7 + level);
+    const SilhouetteMesh sm(m);
+    Comparison c;
+    const int cones = level >= 5 ? 12 : 40;
+    for (int k = 0; k < cones; ++k) compare({&sm}, coneTowards(rng, {0.3f, -0.2f, 0.1f}, 1.2f, 1.3f, 5), k % 3 ? 64 : 100, c);
+    std::printf("closed mesh %zu triangles: %d covered pixels, %.1f silhouette edges per cone, %d mismatches\n",
+                m.triangles.size(), c.covered, double(c.edges) / cones, c.mismatches);
+    EXPECT_EQ(c.mismatches, 0) << m.triangles.size() << " triangles";
+    EXPECT_GT(c.partial, cones / 3) << m.triangles.size() << " triangles";
+    EXPECT_GT(c.edges, 0u);
+  }
+}
+
+TEST(Silhouettes, OverlappingOpenAndNonManifoldMeshesMatchTheTrianglePath) {
+  Rng rng(92);
+  const Mesh a = bumpySphere({0, 0, 0}, 1, 4, 0.3f, 1), b = bumpySphere({0.8f, 0.3f, 0}, 0.7f, 3, 0.3f, 2);
+  Mesh hemi = bumpySphere({0.2f, -0.5f, 0.4f}, 0.9f, 4, 0.1f, 3);  // open: the lower half removed
+  std::erase_if(hemi.triangles, [&](const auto& t) { return hemi.positions[t[0]].y + hemi.positions[t[1]].y + hemi.positions[t[2]].y < -1.5f; });
+  Mesh fins = b;  // non-manifold: a fin on every 7th triangle's first edge
+  for (size_t t = 0; t < b.triangles.size(); t += 7) {
+    fins.positions.push_back(b.positions[b.triangles[t][2]] * 1.3f);
+    fins.triangles.push_back({b.triangles[t][1], b.triangles[t][0], uint32_t(fins.positions.size() - 1)});
+  }
+  ASSERT_FALSE(isClosedOriented(hemi));
+  ASSERT_FALSE(isClosedOriented(fins));
+  const SilhouetteMesh sa(a), sb(b), sh(hemi), sf(fins);
+  Comparison overlap, open, nonManifold;
+  for (int k = 0; k < 40; ++k) {
+    compare({&sa, &sb}, coneTowards(rng, {0, 0, 0}, 1.2f, 1.4f, 5), 64, overlap);
+    compare({&sh}, coneTowards(rng, {0, 0, 0}, 1.2f, 1.4f, 5), 64, open);
+    compare({&sf, &sa}, coneTowards(rng, {0, 0, 0}, 1.2f, 1.5f, 5), 64, nonManifold);
+  }
+  for (const auto& [name, c] : {std::pair{"overlapping", overlap}, {"open", open}, {"non-manifold", nonManifold}}) {
+    EXPECT_EQ(c.mismatches, 0) << name;
+    EXPECT_GT(c.partial, 10) << name;
+    EXPECT_GT(c.covered, 10000) << name;
+  }
+}
+
+// Meshes cut by the near plane (the apex inside or on the mesh: a receiver shadowing itself) or by the far plane
+// (the light inside the mesh's extent): the cut triangles are drawn as triangles, the rest by silhouettes.
+TEST(Silhouettes, MeshesStraddlingNearOrFarPlaneAndReceiversOnTheMeshMatch) {
+  Rng rng(93);
+  const Mesh m = bumpySphere({0, 0, 0}, 1, 5, 0.3f, 4);
+  const SilhouetteMesh sm(m);
+  Comparison inside, farCut, receiver;
+  for (int k = 0; k < 30; ++k) {
+    compare({&sm}, coneTowards(rng, {0, 0, 0}, 1, 0.0f, 0.6f), 64, inside);
+    compare({&sm}, coneTowards(rng, {0, 0, 0}, 1, 1.5f, 4, {-0.2f, 0.2f, 0.3f, 0.9f}), 64, farCut);
+    // A receiver on the mesh: a triangle's centroid lifted by a small offset along its normal, as the renderer
+    // spawns shadow cones (tMin a quarter of the offset), towards a light on the outer side.
+    const auto& t = m.triangles[rng.nextU32() % m.triangles.size()];
+    const Vec3 p = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0f;
+    const Vec3 n = normalize(cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+    const Vec3 apex = p + n * 1e-4f;
+    Vec3 dir = randomDirection(rng);
+    if (dot(dir, n) < 0.2f) dir = normalize(dir + n * 1.5f);
+    Cone cone = Cone::toSphere(apex, apex + dir * 4.0f, 0.3f + rng.nextFloat());
+    cone.tMin = 0.25e-4f;
+    compare({&sm}, cone, 64, receiver);
+  }
+  for (const auto& [name, c] : {std::pair{"apex inside", inside}, {"far plane cut", farCut}, {"receiver on mesh", receiver}}) {
+    EXPECT_EQ(c.mismatches, 0) << name;
+    EXPECT_GT(c.fallbacks, 0u) << name;
+    EXPECT_GT(c.covered, 2000) << name;
+  }
+}
+
+// The hierarchy finds every edge (and fallback triangle) the scan of all edges finds, over random meshes and apexes.
+TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
+  Rng rng(94);
+  int found = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Mesh m = bumpySphere({0, 0, 0}, 1, 2 + trial % 4, 0.4f * rng.nextFloat(), 100 + trial);
+    const SilhouetteMesh sm(m);
+    for (int k = 0; k < 10; ++k) {
+      const Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,
+                                     k % 2 ? LightPlacement{-0.2f, 0.2f, 0.3f, 0.9f} : LightPlacement{});
+      std::set<uint32_t> edges[2], tris[2];
+      for (int brute = 0; brute < 2; ++brute) {
+        ConeBuffer buf(64);
+        buf.reset(cone);
+        SilhouetteMesh::Counts counts;
+        // The scan of all edges keeps what can matter: edges and fallback triangles reaching the region.
+        const auto& pos = m.positions;
+        sm.draw(
+            buf, cone.origin, counts, brute == 1,
+            [&](uint32_t e) {
+              const auto& ed = sm.edges().edges[e];
+              if (!brute || reachesRegion(buf, {pos[ed.a], pos[ed.b]})) edges[brute].insert(e);
+            },
+            [&](uint32_t t) {
+              const auto& tri = m.triangles[t];
+              if (!brute || reachesRegion(buf, {pos[tri[0]], pos[tri[1]], pos[tri[2]]})) tris[brute].insert(t);
+            });
+      }
+      // Every edge the scan keeps is found by the search (which may return more: its tests are conservative).
+      for (int kind = 0; kind < 2; ++kind) {
+        const auto& search = kind ? tris[0] : edges[0];
+        const auto& scan = kind ? tris[1] : edges[1];
+        const bool covered = std::includes(search.begin(), search.end(), scan.begin(), scan.end());
+        EXPECT_TRUE(covered) << (kind ? "triangles" : "edges") << " trial " << trial << " cone " << k;
+      }
+      found += int(edges[1].size());
+    }
+  }
+  EXPECT_GT(found, 3000);
+}
+
+// Visible fractions behind tessellated spheres against the exact two-cap overlap, as for the triangle path.
+TEST(Silhouettes, TessellatedSpheresMatchExactCapOverlap) {
+  const Vec3 light{0, 4, 0}, occ{0, 1.6f, 0};
+  const float R = 1, r = 0.65f;
+  for (int level = 3; level <= 6; ++level) {
+    const Mesh m = makeIcosphere(occ, r, level);
+    const SilhouetteMesh sm(m);
+    ConeBuffer buf(64);
+    double mean = 0, worst = 0;
+    int count = 0;
+    for (int a = 0; a < 7; ++a)
+      for (int b = 0; b < 7; ++b) {
+        const Vec3 x{-2.0f + 4.0f * a / 6, 0, -2.0f + 4.0f * b / 6};
+        buf.reset(Cone::toSphere(x, light, R));
+        SilhouetteMesh::Counts counts;
+        sm.draw(buf, x, counts);
+        buf.fillEdges();
+        const double err = std::fabs(buf.visibleFraction() - exactVisible(x, light, R, {{occ, r}}));
+        mean += err;
+        worst = std::max(worst, err);
+        ++count;
+      }
+    mean /= count;
+    std::printf("silhouettes, icosphere %zu triangles N=64: |visible - exact| mean %.5f max %.5f\n", m.triangles.size(),
+                mean, worst);
+    EXPECT_LT(mean, 0.0015) << m.triangles.size();
+    EXPECT_LT(worst, 0.006) << m.triangles.size();
+  }
+}
