@@ -101,12 +101,13 @@ Cone coneTowards(Rng& rng, const Vec3& centre, float r, float dMin, float dMax, 
   return k;
 }
 
-/// The points of the polygon (or segment) `pts` reach the region that silhouette edges can matter in: the depth
-/// range, right of the left guard plane, between the top and bottom ones (exact clipping in the cone's frame).
-bool reachesRegion(const ConeBuffer& buf, const std::vector<Vec3>& pts) {
+/// The points of the polygon (or segment) `pts` reach the region that silhouette edges counted towards `side` can
+/// matter in: the depth range, between the top and bottom guard planes, on the counted side of the other side
+/// plane (exact clipping in the cone's frame).
+bool reachesRegion(const ConeBuffer& buf, SilhouetteMesh::Side side, const std::vector<Vec3>& pts) {
   ClipPolygon poly;
   for (const Vec3& p : pts) poly.v[poly.count++] = buf.view().toLocal(p);
-  for (const int i : {0, 1, 3, 4, 5}) clipAgainstPlane(poly, buf.clipVolume().plane(i));
+  for (const int i : {0, 1, side == SilhouetteMesh::Side::Left ? 2 : 3, 4, 5}) clipAgainstPlane(poly, buf.clipVolume().plane(i));
   return poly.count > 0;
 }
 
@@ -227,11 +228,12 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
             buf, cone.origin, counts, brute == 1,
             [&](uint32_t e) {
               const auto& ed = sm.edges().edges[e];
-              if (!brute || reachesRegion(buf, {pos[ed.a], pos[ed.b]})) edges[brute].insert(e);
+              if (!brute || reachesRegion(buf, sm.side(buf), {pos[ed.a], pos[ed.b]})) edges[brute].insert(e);
             },
             [&](uint32_t t) {
               const auto& tri = m.triangles[t];
-              if (!brute || reachesRegion(buf, {pos[tri[0]], pos[tri[1]], pos[tri[2]]})) tris[brute].insert(t);
+              if (!brute || reachesRegion(buf, sm.side(buf), {pos[tri[0]], pos[tri[1]], pos[tri[2]]}))
+                tris[brute].insert(t);
             });
       }
       // Every edge the scan keeps is found by the search (which may return more: its tests are conservative).
@@ -244,7 +246,7 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
       found += int(edges[1].size());
     }
   }
-  EXPECT_GT(found, 3000);
+  EXPECT_GT(found, 2000);
 }
 
 // Visible fractions behind tessellated spheres against the exact two-cap overlap, as for the triangle path.

@@ -20,7 +20,7 @@ struct RenderArgs {
   std::string output;
   std::optional<int> width, height, spp, shadowSamples, glossySamples, coneBuffer, maxDepth, threads;
   std::optional<uint64_t> seed;
-  std::optional<std::string> shadows, reflections;
+  std::optional<std::string> shadows, reflections, coneSilhouettes;
   std::string aov = "color";
   std::string statsJson;
   bool quiet = false;
@@ -51,6 +51,7 @@ int runRender(const RenderArgs& a) {
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
   if (a.reflections) rs.reflections = *parseReflectionMode(*a.reflections);
+  if (a.coneSilhouettes) rs.coneSilhouettes = *parseConeSilhouettes(*a.coneSilhouettes);
 
   const std::string output =
       a.output.empty() ? std::filesystem::path(a.scene).stem().string() + ".png" : a.output;
@@ -94,6 +95,8 @@ int runRender(const RenderArgs& a) {
       j["reflection_rays"] = c.reflectionRays;
       j["cones"] = c.cones;
       j["cone_primitives"] = c.conePrimitives;
+      j["cone_edges"] = c.coneEdges;
+      j["cone_fallbacks"] = c.coneFallbacks;
       j["width"] = rs.width;
       j["height"] = rs.height;
       j["spp"] = rs.spp;
@@ -103,6 +106,7 @@ int runRender(const RenderArgs& a) {
       j["shadow_samples"] = rs.shadowSamples;
       j["glossy_samples"] = rs.glossySamples;
       j["cone_buffer"] = rs.coneBuffer;
+      j["cone_silhouettes"] = toString(rs.coneSilhouettes);
       j["max_depth"] = rs.maxDepth;
       j["seed"] = rs.seed;
       j["aov"] = a.aov;
@@ -140,6 +144,10 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--glossy-samples", args->glossySamples, "Glossy rays at the first bounce (rays mode)")
       ->check(CLI::Range(1, 65536));
   cmd->add_option("--cone-buffer", args->coneBuffer, "Cone buffer resolution N (N x N)")->check(CLI::Range(4, 256));
+  cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
+                  "Shadow cones draw meshes by silhouette edges (on), by triangles (off, the reference), or by "
+                  "silhouettes from 20000 triangles up (auto, the default)")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   cmd->add_option("--max-depth", args->maxDepth, "Maximum specular bounces")->check(CLI::Range(0, 64));
   cmd->add_option("--seed", args->seed, "Random seed");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));

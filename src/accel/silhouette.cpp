@@ -76,7 +76,12 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
       for (uint32_t f = 0; f < ed.faceCount; ++f)
         cosHalf = std::min(cosHalf, dot(node.axis, m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])]));
     }
-    node.cosHalf = cosHalf;
+    // The margin widens the cone; a cone wider than 90 degrees proves nothing.
+    const double theta = std::acos(std::clamp(double(cosHalf), -1.0, 1.0)) + kAngleMargin;
+    if (theta < kPiD / 2) {
+      node.cosHalf = float(std::cos(theta));
+      node.sinHalf = float(std::sin(theta));
+    }
   }
   if (count <= kLeafSize || depth >= kMaxDepth) {
     node.first = first;
@@ -99,19 +104,22 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
 bool SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
   if (node.cosHalf < -1) return false;
   // Every face normal n lies within theta of the axis a, every face point p in the box's bounding ball (centre C,
-  // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most theta + phi + beta
-  // and at least phi - beta - theta, beta = asin(R / |d|): below 90 degrees all faces face the apex, above none.
+  // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most phi + gamma and at
+  // least phi - gamma, gamma = theta + beta, sin(beta) = R / |d|: below 90 degrees all faces face the apex, above
+  // none does. In cosines: cos(phi +- gamma) = cos(phi) cos(gamma) -+ sin(phi) sin(gamma).
   const Vec3d d{-c.x, -c.y, -c.z};
-  const double L = length(d), R = length(half);
-  if (!(L > R * (1 + 1e-6))) return false;
-  const Vec3d a = toD(node.axis);
-  const double phi = std::acos(std::clamp(dot(a, d) / L, -1.0, 1.0));
-  const double beta = std::asin(std::min(1.0, R / L));
-  const double theta = std::acos(std::clamp(double(node.cosHalf), -1.0, 1.0));
-  return phi + beta + theta < kPiD / 2 - kAngleMargin || phi - beta - theta > kPiD / 2 + kAngleMargin;
+  const double L2 = dot(d, d), R2 = dot(half, half);
+  if (!(L2 > R2 * (1 + 1e-5))) return false;
+  const double invL = 1 / std::sqrt(L2);
+  const double sinB = std::sqrt(R2) * invL, cosB = std::sqrt(1 - sinB * sinB);
+  const double cosG = node.cosHalf * cosB - node.sinHalf * sinB, sinG = node.sinHalf * cosB + node.cosHalf * sinB;
+  if (!(cosG > 0)) return false;  // gamma >= 90 degrees
+  const double cosPhi = std::clamp(dot(toD(node.axis), d) * invL, -1.0, 1.0), sinPhi = std::sqrt(1 - cosPhi * cosPhi);
+  return cosPhi * cosG - sinPhi * sinG > 0 || cosPhi * cosG + sinPhi * sinG < 0;
 }
 
-void SilhouetteMesh::visitEdge(uint32_t e, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
+void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
+                               Counts& counts,
                                const std::function<void(uint32_t)>& onEdge,
                                const std::function<void(uint32_t)>& onFallback) const {
   const MeshEdges::Edge& ed = m_edges.edges[e];
@@ -126,8 +134,8 @@ void SilhouetteMesh::visitEdge(uint32_t e, ConeBuffer& buffer, const Vec3& apex,
     const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
     const bool facing = facesPoint(v0, v1, v2, apex);
     if (m_closed && facing) continue;  // the triangle path culls it too
-    const uint32_t c0 = clip.outcode(view.toLocal(v0)), c1 = clip.outcode(view.toLocal(v1)),
-                   c2 = clip.outcode(view.toLocal(v2));
+    const uint32_t c0 = inDepth ? 0 : clip.outcode(view.toLocal(v0)), c1 = inDepth ? 0 : clip.outcode(view.toLocal(v1)),
+                   c2 = inDepth ? 0 : clip.outcode(view.toLocal(v2));
     if ((c0 | c1 | c2) & kDepth) {
       // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
       if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
@@ -143,36 +151,63 @@ void SilhouetteMesh::visitEdge(uint32_t e, ConeBuffer& buffer, const Vec3& apex,
     multiplicity += facing ? -sign : sign;
   }
   if (multiplicity == 0) return;
-  buffer.addEdge(m_mesh->positions[ed.a], m_mesh->positions[ed.b], multiplicity);
+  buffer.addEdge(m_mesh->positions[ed.a], m_mesh->positions[ed.b], multiplicity, leftward);
   ++counts.edges;
   if (onEdge) onEdge(e);
+}
+
+namespace {
+
+/// A clip plane of the cone buffer in world space: local a x + b y + c z + d = dot(n, p - apex) + d.
+struct WorldPlane {
+  Vec3d n, absN;
+  double d;
+  /// False when the box (centre c relative to the apex, half extent `half`) lies wholly outside, with a relative
+  /// tolerance that keeps the test conservative.
+  bool reaches(const Vec3d& c, const Vec3d& half) const {
+    const double reach = dot(absN, half), centre = dot(n, c);
+    return centre + reach + d >= -1e-7 * (dot(absN, absD(c)) + reach + std::fabs(d));
+  }
+  /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
+  double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
+};
+
+WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
+  const ClipPlane& p = buffer.clipVolume().plane(i);
+  const Vec3d n = buffer.view().dirToWorld({p.a, p.b, p.c});
+  return {n, absD(n), p.d};
+}
+
+}  // namespace
+
+SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
+  if (m_nodes.empty()) return Side::None;
+  const Node& root = m_nodes[0];
+  const Vec3d lo = toD(root.lo), hi = toD(root.hi);
+  const Vec3d c = (lo + hi) * 0.5 - buffer.view().origin(), half = (hi - lo) * 0.5;
+  const bool finiteFar = std::isfinite(buffer.view().zFar());
+  for (int i = 0; i < ConeClipVolume::kPlanes; ++i)
+    if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return Side::None;
+  return worldPlane(buffer, 2).beyond(c, half) <= worldPlane(buffer, 3).beyond(c, half) ? Side::Right : Side::Left;
 }
 
 void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, bool bruteForce,
                           const std::function<void(uint32_t)>& onEdge,
                           const std::function<void(uint32_t)>& onFallback) const {
-  if (m_nodes.empty()) return;
+  const Side s = side(buffer);
+  if (s == Side::None) return;
+  const bool leftward = s == Side::Left;
   if (bruteForce) {
-    for (uint32_t e = 0; e < m_edges.edges.size(); ++e) visitEdge(e, buffer, apex, counts, onEdge, onFallback);
+    for (uint32_t e = 0; e < m_edges.edges.size(); ++e)
+      visitEdge(e, false, leftward, buffer, apex, counts, onEdge, onFallback);
     return;
   }
-  // The region that matters: the depth range, right of the left guard plane, between the top and bottom guard
-  // planes (edges beyond the right guard still cross rows to the right of pixel centres). Planes in world space:
-  // local eval a x + b y + c z + d = dot(n_world, p - apex) + d.
+  // The region that matters (see side()): planes near, far, top, bottom and the uncounted side's.
   const ConeView& view = buffer.view();
-  const ConeClipVolume& clip = buffer.clipVolume();
-  struct WorldPlane {
-    Vec3d n, absN;
-    double d;
-  };
   WorldPlane planes[5];
   int planeCount = 0;
-  for (const int i : {0, 1, 3, 4, 5}) {
-    const ClipPlane& p = clip.plane(i);
-    if (i == 1 && !std::isfinite(view.zFar())) continue;
-    const Vec3d n = view.dirToWorld({p.a, p.b, p.c});
-    planes[planeCount++] = {n, absD(n), p.d};
-  }
+  for (const int i : {0, 1, leftward ? 2 : 3, 4, 5})
+    if (i != 1 || std::isfinite(view.zFar())) planes[planeCount++] = worldPlane(buffer, i);
   const Vec3d axis = view.dirToWorld({0, 0, 1}), absAxis = absD(axis);
   const Vec3d ad = toD(apex);
   uint32_t stack[2 * kMaxDepth + 4];
@@ -183,21 +218,14 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     const Vec3d lo = toD(node.lo), hi = toD(node.hi);
     const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
     bool outside = false;
-    for (int k = 0; k < planeCount && !outside; ++k) {
-      const WorldPlane& pl = planes[k];
-      const double reach = dot(pl.absN, half), centre = dot(pl.n, c);
-      const double tol = 1e-7 * (dot(pl.absN, absD(c)) + reach + std::fabs(pl.d));
-      outside = centre + reach + pl.d < -tol;
-    }
+    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
     if (outside) continue;
-    if (node.skippable) {
-      const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
-      const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
-      if (inDepth && uniformFacing(node, c, half)) continue;
-    }
+    const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
+    const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
+    if (inDepth && node.skippable && uniformFacing(node, c, half)) continue;
     if (node.count > 0) {
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
-        visitEdge(m_order[k], buffer, apex, counts, onEdge, onFallback);
+        visitEdge(m_order[k], inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
     } else {
       stack[sp++] = node.right;
       stack[sp++] = node.first;

@@ -51,6 +51,13 @@ class SilhouetteMesh {
             const std::function<void(uint32_t)>& onEdge = {},
             const std::function<void(uint32_t)>& onFallback = {}) const;
 
+  /// Which way draw() counts winding numbers for this cone: None when the mesh's box misses the buffer's guard
+  /// frustum (it covers nothing), else along +x (Right) or -x (Left), whichever side less of the box reaches
+  /// beyond. Edges matter in the region of the depth range between the top and bottom guard planes and on the
+  /// counted side of the other side plane.
+  enum class Side { None, Right, Left };
+  Side side(const ConeBuffer& buffer) const;
+
   const MeshEdges& edges() const { return m_edges; }
   const Mesh& mesh() const { return *m_mesh; }
   size_t nodeCount() const { return m_nodes.size(); }
@@ -59,7 +66,9 @@ class SilhouetteMesh {
   struct Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
     Vec3 axis;            ///< unit mean of their normals
-    float cosHalf = -2;   ///< cosine of the normal cone's half-angle; below -1 when no cone is known
+    /// Cosine and sine of the normal cone's half-angle plus the safety margin; cosHalf below -1 when no cone is
+    /// known (or it is wider than 90 degrees).
+    float cosHalf = -2, sinHalf = 0;
     uint32_t first = 0;   ///< leaf: first index into m_order; inner: index of the left child
     uint32_t right = 0;   ///< inner: index of the right child
     uint32_t count = 0;   ///< leaf: number of edges; 0 for inner nodes
@@ -70,7 +79,8 @@ class SilhouetteMesh {
   bool uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
-  void visitEdge(uint32_t e, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
+  /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
+  void visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
 
   const Mesh* m_mesh;

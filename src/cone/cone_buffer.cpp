@@ -143,16 +143,18 @@ void ConeBuffer::reset(const Cone& cone) {
   m_winding.clear();
 }
 
-void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity) {
+void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward) {
   if (multiplicity == 0 || !isFinite(a) || !isFinite(b)) return;
   Vec3d p[2] = {m_view.toLocal(a), m_view.toLocal(b)};
   const uint32_t o0 = m_clip.outcode(p[0]), o1 = m_clip.outcode(p[1]);
   using CV = ConeClipVolume;
   if ((o0 | o1) & (CV::kNear | CV::kFar)) return;  // outside the precondition
-  // Wholly left of, above or below the guard band: it crosses no row to the right of a pixel centre.
-  if (o0 & o1 & (CV::kLeft | CV::kTop | CV::kBottom)) return;
-  if (o0 & o1 & CV::kRight) {
-    m_winding.addRightOfBuffer(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity);
+  // The counted side's guard plane: parts beyond it are projected onto it; parts beyond the other side planes cross
+  // no row on the counted side of a pixel centre.
+  const uint32_t counted = leftward ? CV::kLeft : CV::kRight;
+  if (o0 & o1 & (CV::kLeft | CV::kRight | CV::kTop | CV::kBottom) & ~counted) return;
+  if (o0 & o1 & counted) {
+    m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity, leftward);
     return;
   }
   // The side planes in the triangle clipper's order (bits 2..5), each cutting from the inside endpoint.
@@ -162,16 +164,20 @@ void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity) {
     const ClipPlane& plane = m_clip.plane(i);
     const double d0 = plane.eval(p[0]), d1 = plane.eval(p[1]);
     if (d0 >= 0 && d1 >= 0) continue;
-    if (d0 < 0 && d1 < 0) return;  // the rest lies left of, above or below the band
+    const bool countedPlane = (1u << i) == counted;
+    if (d0 < 0 && d1 < 0) {  // the rest lies beyond this plane (reachable only after an earlier cut)
+      if (countedPlane) m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity, leftward);
+      return;
+    }
     const int out = d0 < 0 ? 0 : 1;
     const Vec3d c = clipPoint(p[1 - out], p[out], out ? d0 : d1, out ? d1 : d0);
-    if ((1u << i) == CV::kRight) {  // the cut-off part, projected onto the right guard
-      if (out) m_winding.addRightOfBuffer(clampedHeight(c), clampedHeight(p[1]), multiplicity);
-      else m_winding.addRightOfBuffer(clampedHeight(p[0]), clampedHeight(c), multiplicity);
+    if (countedPlane) {  // the cut-off part, projected onto the guard
+      if (out) m_winding.addBeyondGuard(clampedHeight(c), clampedHeight(p[1]), multiplicity, leftward);
+      else m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(c), multiplicity, leftward);
     }
     p[out] = c;
   }
-  m_winding.addSegment(project(p[0]), project(p[1]), multiplicity);
+  m_winding.addSegment(project(p[0]), project(p[1]), multiplicity, leftward);
 }
 
 bool ConeBuffer::fillEdges() {

@@ -59,8 +59,9 @@ class ConeBuffer {
   /// (edges of triangles wholly inside it; others are ignored). The edge is clipped against the guard band's side
   /// planes exactly as drawTriangle clips the triangles sharing it, and a part beyond the right guard is
   /// projected onto it, so adding the three edges of such a triangle and filling covers exactly the pixels
-  /// drawTriangle covers, and an edge added in both directions cancels.
-  void addEdge(const Vec3& a, const Vec3& b, int multiplicity);
+  /// drawTriangle covers, and an edge added in both directions cancels. With `leftward` the winding is counted
+  /// along -x (see EdgeWinding): the parts beyond the left guard count, those beyond the right one do not.
+  void addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false);
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
   bool fillEdges();

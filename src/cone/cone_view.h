@@ -33,6 +33,8 @@ class ConeView {
   void set(const Cone& cone, int resolution);
 
   int resolution() const { return m_n; }
+  /// The apex (world, double).
+  const Vec3d& origin() const { return m_origin; }
   double spread() const { return m_h; }
   /// Depth (along the axis) of the near clipping plane: max(tMin, kNearRelative * scale), > 0.
   double zNear() const { return m_zNear; }

@@ -33,18 +33,31 @@ void EdgeWinding::rowsCrossed(int64_t y0, int64_t y1, int& j0, int& j1) const {
   j1 = static_cast<int>(std::clamp<int64_t>((hi >> kSubpixelBits) + 1, 0, m_n));
 }
 
-void EdgeWinding::addRightOfBuffer(int64_t y0, int64_t y1, int multiplicity) {
+void EdgeWinding::addCrossing(int j, int64_t k, int sign, bool leftward) {
+  // Along +x the crossing adds s to the columns i < k: s to the start, -s from column k on. Along -x it adds -s to
+  // the columns i >= k: -s to the start when k <= 0, else -s from column k on. Events subtract their sign.
+  if (leftward) {
+    if (k >= m_n) return;  // counts for no column
+    touch(j);
+    if (k <= 0) m_start[j] -= sign;
+    else m_events[j].push_back({static_cast<int>(k), sign});
+    return;
+  }
+  if (k <= 0) return;
+  touch(j);
+  m_start[j] += sign;
+  if (k < m_n) m_events[j].push_back({static_cast<int>(k), sign});
+}
+
+void EdgeWinding::addBeyondGuard(int64_t y0, int64_t y1, int multiplicity, bool leftward) {
   if (y0 == y1 || multiplicity == 0) return;
   int j0, j1;
   rowsCrossed(y0, y1, j0, j1);
   const int sign = y1 > y0 ? multiplicity : -multiplicity;
-  for (int j = j0; j < j1; ++j) {
-    touch(j);
-    m_start[j] += sign;
-  }
+  for (int j = j0; j < j1; ++j) addCrossing(j, leftward ? 0 : m_n, sign, leftward);
 }
 
-void EdgeWinding::addSegment(const FixedPoint& a, const FixedPoint& b, int multiplicity) {
+void EdgeWinding::addSegment(const FixedPoint& a, const FixedPoint& b, int multiplicity, bool leftward) {
   if (a.y == b.y || multiplicity == 0) return;
   int j0, j1;
   rowsCrossed(a.y, b.y, j0, j1);
@@ -57,13 +70,7 @@ void EdgeWinding::addSegment(const FixedPoint& a, const FixedPoint& b, int multi
   const int64_t D = ady * kSubpixelOne;
   int64_t C = ady * (a.x - kSubpixelHalf) + sdx * (int64_t(j0) * kSubpixelOne + kSubpixelHalf - a.y);
   const int64_t step = sdx * kSubpixelOne;
-  for (int j = j0; j < j1; ++j, C += step) {
-    const int64_t k = ceilDiv(C, D);
-    if (k <= 0) continue;  // left of every centre: counts for none
-    touch(j);
-    m_start[j] += sign;
-    if (k < m_n) m_events[j].push_back({static_cast<int>(k), sign});
-  }
+  for (int j = j0; j < j1; ++j, C += step) addCrossing(j, ceilDiv(C, D), sign, leftward);
 }
 
 }  // namespace ct

@@ -19,6 +19,10 @@ namespace ct {
 ///
 /// Per row, a crossing adds its sign to the row's start value (the winding at the far left, counted along +x) and an
 /// event at the first column it no longer counts for; rows are resolved by sorting their few events.
+///
+/// The same winding is counted along -x (negated: the crossings of a row by a set of closed outlines sum to 0), so
+/// an edge may instead be added `leftward`: then the parts of the outlines right of the buffer may be left out, and
+/// parts left of it count (addBeyondGuard). Each mesh picks the side where less of it lies outside the buffer.
 class EdgeWinding {
  public:
   /// Prepares for an n x n buffer (allocates once per n).
@@ -27,11 +31,11 @@ class EdgeWinding {
   void clear();
   bool empty() const { return m_touched.empty(); }
 
-  /// The edge a -> b, counted `multiplicity` times (negative: the other direction).
-  void addSegment(const FixedPoint& a, const FixedPoint& b, int multiplicity);
-  /// An edge from height y0 to height y1 lying to the right of every pixel centre (a part of a silhouette beyond
-  /// the buffer's right guard band, projected onto it).
-  void addRightOfBuffer(int64_t y0, int64_t y1, int multiplicity);
+  /// The edge a -> b, counted `multiplicity` times (negative: the other direction), along -x when `leftward`.
+  void addSegment(const FixedPoint& a, const FixedPoint& b, int multiplicity, bool leftward);
+  /// An edge from height y0 to height y1 lying to the right of every pixel centre (or to the left, when `leftward`):
+  /// a part of an outline beyond the buffer's guard band on that side, projected onto it.
+  void addBeyondGuard(int64_t y0, int64_t y1, int multiplicity, bool leftward);
 
   /// Calls visit(j, i0, i1) for the maximal runs [i0, i1) of row j whose winding is not zero.
   template <class Visit>
@@ -45,6 +49,8 @@ class EdgeWinding {
   /// Rows j whose centre height lies in (min(y0, y1), max(y0, y1)]: the rows [j0, j1) an edge crosses.
   void rowsCrossed(int64_t y0, int64_t y1, int& j0, int& j1) const;
   void touch(int j);
+  /// One crossing of row j, counting for the columns i < k (sign s along +x; along -x: -s for i >= k).
+  void addCrossing(int j, int64_t k, int sign, bool leftward);
 
   int m_n = 0;
   std::vector<int> m_start;                 ///< winding at the far left of each row

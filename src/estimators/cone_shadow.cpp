@@ -3,29 +3,75 @@
 #include <fmt/core.h>
 
 #include "accel/cone_bvh.h"
+#include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
 #include "cone/cone_hit.h"
 
 namespace ct {
 
-namespace {
-
-/// The apex lies on the side of the triangle's winding normal (computed in double: the sign matters).
-bool facesPoint(const ConePrimitive& p, const Vec3& x) {
-  const Vec3d a{p.v0.x, p.v0.y, p.v0.z};
-  const Vec3d n = cross(Vec3d{p.v1.x, p.v1.y, p.v1.z} - a, Vec3d{p.v2.x, p.v2.y, p.v2.z} - a);
-  return dot(n, Vec3d{x.x, x.y, x.z} - a) > 0;
+ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resolution, ConeSilhouettes silhouettes)
+    : m_access(access), m_resolution(resolution), m_bvh(access.cones) {
+  const Scene& scene = access.scene;
+  std::vector<bool> skip(scene.meshes.size(), false);
+  bool any = false;
+  m_silhouettes.resize(scene.meshes.size());
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const size_t triangles = scene.meshes[m].triangles.size();
+    const bool use = silhouettes == ConeSilhouettes::On ||
+                     (silhouettes == ConeSilhouettes::Auto && triangles >= kSilhouetteAutoTriangles);
+    if (!use || triangles == 0) continue;
+    m_silhouettes[m] = std::make_unique<SilhouetteMesh>(scene.meshes[m]);
+    skip[m] = any = true;
+  }
+  if (any) {
+    m_rest = std::make_unique<ConeBvh>(scene, ConeBvhOptions{}, skip);
+    m_bvh = m_rest.get();
+  }
 }
 
-}  // namespace
+ConeShadowEstimator::~ConeShadowEstimator() = default;
 
-ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resolution)
-    : m_access(access), m_resolution(resolution) {}
+bool ConeShadowEstimator::drawsSilhouettes(size_t mesh) const {
+  return mesh < m_silhouettes.size() && m_silhouettes[mesh] != nullptr;
+}
+
+void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
+                                          Counts* counts) const {
+  SilhouetteMesh::Counts c;
+  std::vector<size_t> edgeEntries;  // the entries of `drawn` that are edges
+  for (size_t m = 0; m < m_silhouettes.size(); ++m) {
+    const SilhouetteMesh* sil = m_silhouettes[m].get();
+    if (!sil) continue;
+    const Mesh& mesh = m_access.scene.meshes[m];
+    std::function<void(uint32_t)> onEdge, onFallback;
+    if (drawn) {
+      onEdge = [&](uint32_t e) {
+        const MeshEdges::Edge& ed = sil->edges().edges[e];
+        edgeEntries.push_back(drawn->size());
+        drawn->push_back({fmt::format("objects[{}] {} silhouette edge {}-{}", mesh.objectIndex, mesh.source, ed.a, ed.b),
+                          false});
+      };
+      onFallback = [&](uint32_t t) {
+        drawn->push_back({fmt::format("objects[{}] {} triangle {} (fallback: cut by the near or far plane)",
+                                      mesh.objectIndex, mesh.source, t),
+                          true});
+      };
+    }
+    sil->draw(buffer, cone.origin, c, false, onEdge, onFallback);
+  }
+  const bool filled = buffer.fillEdges();
+  for (const size_t k : edgeEntries) (*drawn)[k].covered = filled;  // known only for the edges' sum
+  if (counts) {
+    counts->edges += c.edges;
+    counts->fallbacks += c.fallbacks;
+    counts->primitives += c.fallbacks;
+  }
+}
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light,
                                                            ConeBuffer& buffer, bool wantVisibility,
                                                            std::vector<DrawnPrimitive>* drawn,
-                                                           uint64_t* primitivesDrawn) const {
+                                                           Counts* counts) const {
   Result result;
   const Scene& scene = m_access.scene;
   Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
@@ -34,24 +80,24 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
   // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
-  for (const Plane& pl : m_access.cones->planes()) {
+  for (const Plane& pl : m_bvh->planes()) {
     // §3.3 first: a plane that misses the cone solid (the receiving floor under a light above it) costs ~10 ns
     // instead of a strip scan.
     if (!coneIntersectsPlane(cone, pl.point, pl.normal)) continue;
     const bool covered = buffer.drawPlane(pl.point, pl.normal);
-    if (primitivesDrawn) ++*primitivesDrawn;
+    if (counts) ++counts->primitives;
     if (drawn) drawn->push_back({fmt::format("objects[{}] plane", pl.objectIndex), covered});
     if (buffer.isFull()) break;
   }
   if (!buffer.isFull()) {
-    m_access.cones->query(
+    m_bvh->query(
         cone,
         [&](const ConePrimitive& p) {
           bool covered;
           if (p.kind == ConePrimitive::Kind::Triangle) {
             // Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those
             // alone give the same coverage (back-face culling halves the work on dense meshes).
-            if (p.closedMesh && facesPoint(p, cone.origin)) return true;
+            if (p.closedMesh && facesPoint(p.v0, p.v1, p.v2, cone.origin)) return true;
             covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
             if (drawn)
               drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
@@ -65,10 +111,11 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
               drawn->push_back(
                   {fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
           }
-          if (primitivesDrawn) ++*primitivesDrawn;
+          if (counts) ++counts->primitives;
           return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
         });
   }
+  if (!buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (wantVisibility) result.visibleFraction = buffer.visibleFraction();
 
@@ -104,7 +151,11 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   std::unique_ptr<ConeBuffer>& buffer = reflected ? scratch.reflectedShadowBuffer : scratch.shadowBuffer;
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
-  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &scratch.counters.conePrimitives);
+  Counts counts;
+  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts);
+  scratch.counters.conePrimitives += counts.primitives;
+  scratch.counters.coneEdges += counts.edges;
+  scratch.counters.coneFallbacks += counts.fallbacks;
   e.visibleFraction = r.visibleFraction;
   e.cosIntegral = unoccluded * r.visibleCosine;
   return e;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,22 +10,32 @@
 namespace ct {
 
 class ConeBuffer;
+class ConeBvh;
+class SilhouetteMesh;
 struct Cone;
 
 /// The shadow-occlusion cone tracer (paper §4, Figure 1): one cone from the shading point tangent to the sphere
 /// light; every occluder the cone BVH finds is drawn into the thread's cone buffer; the solid-angle-weighted
 /// uncovered share is the visible fraction. The light's term is the unoccluded integral times the cosine-weighted
 /// uncovered share (which equals the visible fraction when the cosine is constant over the light).
+/// Meshes chosen by `silhouettes` (see ConeSilhouettes) are drawn by their silhouette edges (SilhouetteMesh) with
+/// the same coverage; they are left out of a cone BVH of the estimator's own, which holds the rest.
 class ConeShadowEstimator final : public ShadowEstimator {
  public:
-  ConeShadowEstimator(const SceneAccess& access, int resolution);
+  ConeShadowEstimator(const SceneAccess& access, int resolution,
+                      ConeSilhouettes silhouettes = ConeSilhouettes::Auto);
+  ~ConeShadowEstimator() override;
   LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
                          const PathContext& path, ThreadScratch& scratch) const override;
 
   /// What one cone drew, for the debug view.
   struct DrawnPrimitive {
     std::string what;  ///< e.g. "objects[2] sphere", "objects[4] triangle 17"
-    bool covered;      ///< it covered at least one new pixel
+    bool covered;      ///< it covered at least one new pixel (silhouette edges: their filled sum did)
+  };
+  /// What one cone drew: primitives (as conePrimitives counts them), silhouette edges, fallback triangles.
+  struct Counts {
+    uint64_t primitives = 0, edges = 0, fallbacks = 0;
   };
   struct Result {
     double visibleFraction = 1;  ///< unblocked share of the cap's solid angle (the visibility AOV), if asked for
@@ -34,11 +45,19 @@ class ConeShadowEstimator final : public ShadowEstimator {
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
   /// estimate() and `conetrace cone-view`.
   Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer, bool wantVisibility,
-                   std::vector<DrawnPrimitive>* drawn, uint64_t* primitivesDrawn) const;
+                   std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
+  /// True when Scene::meshes[mesh] is drawn by its silhouette edges.
+  bool drawsSilhouettes(size_t mesh) const;
 
  private:
+  /// Adds the silhouette meshes' edges and fallback triangles to `buffer` and fills them.
+  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
+
   SceneAccess m_access;
   int m_resolution;
+  std::vector<std::unique_ptr<SilhouetteMesh>> m_silhouettes;  ///< per scene mesh, null for the triangle path
+  std::unique_ptr<ConeBvh> m_rest;  ///< the cone BVH without the silhouette meshes, when there are any
+  const ConeBvh* m_bvh = nullptr;   ///< m_rest or the shared one
 };
 
 }  // namespace ct

@@ -16,13 +16,14 @@ double unoccludedCosineIntegral(const Vec3& p, const Vec3& n, const Light& light
   return sphereLightCosineIntegral(light.radius / d, dot(n, v) / d);
 }
 
-std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution) {
+std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution,
+                                                     ConeSilhouettes silhouettes) {
   switch (mode) {
     case ShadowMode::Hard: return std::make_unique<HardShadowEstimator>(access);
     case ShadowMode::Rays: return std::make_unique<RayShadowEstimator>(access);
     case ShadowMode::Cone:
       if (!access.cones) break;
-      return std::make_unique<ConeShadowEstimator>(access, resolution);
+      return std::make_unique<ConeShadowEstimator>(access, resolution, silhouettes);
   }
   throw std::invalid_argument(std::string("shadow mode '") + toString(mode) + "' needs the cone BVH");
 }

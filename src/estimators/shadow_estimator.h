@@ -35,8 +35,10 @@ class ShadowEstimator {
                                  const PathContext& path, ThreadScratch& scratch) const = 0;
 };
 
-/// Name -> constructor table of the shadow modes; `resolution` is the cone buffer's N (cone mode only).
-std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution);
+/// Name -> constructor table of the shadow modes; `resolution` is the cone buffer's N and `silhouettes` how it
+/// draws meshes (cone mode only).
+std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution,
+                                                     ConeSilhouettes silhouettes = ConeSilhouettes::Auto);
 
 /// Unoccluded integral of max(0, n.w) over the cap of a sphere light, exact also where the horizon cuts the cap.
 double unoccludedCosineIntegral(const Vec3& p, const Vec3& n, const Light& light);

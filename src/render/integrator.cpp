@@ -5,7 +5,7 @@ namespace ct {
 Integrator::Integrator(const SceneAccess& access, const RenderSettings& settings)
     : m_access(access),
       m_settings(settings),
-      m_shadows(makeShadowEstimator(settings.shadows, access, settings.coneBuffer)),
+      m_shadows(makeShadowEstimator(settings.shadows, access, settings.coneBuffer, settings.coneSilhouettes)),
       m_reflections(makeReflectionEstimator(settings.reflections, access, settings)) {}
 
 Integrator::~Integrator() = default;

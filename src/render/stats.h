@@ -11,6 +11,8 @@ struct RenderCounters {
   uint64_t reflectionRays = 0;
   uint64_t cones = 0;          ///< shadow and reflection cones traced
   uint64_t conePrimitives = 0; ///< primitives drawn into cone buffers
+  uint64_t coneEdges = 0;      ///< silhouette edges drawn into shadow cone buffers
+  uint64_t coneFallbacks = 0;  ///< triangles of silhouette meshes drawn as triangles (cut by the near/far plane)
 
   RenderCounters& operator+=(const RenderCounters& o) {
     primaryRays += o.primaryRays;
@@ -18,6 +20,8 @@ struct RenderCounters {
     reflectionRays += o.reflectionRays;
     cones += o.cones;
     conePrimitives += o.conePrimitives;
+    coneEdges += o.coneEdges;
+    coneFallbacks += o.coneFallbacks;
     return *this;
   }
 };

@@ -34,6 +34,21 @@ std::optional<ReflectionMode> parseReflectionMode(const std::string& s) {
   return std::nullopt;
 }
 
+const char* toString(ConeSilhouettes m) {
+  switch (m) {
+    case ConeSilhouettes::Auto: return "auto";
+    case ConeSilhouettes::On: return "on";
+    case ConeSilhouettes::Off: return "off";
+  }
+  return "?";
+}
+
+std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s) {
+  for (const ConeSilhouettes m : {ConeSilhouettes::Auto, ConeSilhouettes::On, ConeSilhouettes::Off})
+    if (s == toString(m)) return m;
+  return std::nullopt;
+}
+
 ShadowMode defaultShadowMode() { return ShadowMode::Cone; }
 ReflectionMode defaultReflectionMode() { return ReflectionMode::Cone; }
 

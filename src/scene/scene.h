@@ -16,12 +16,19 @@ namespace ct {
 enum class ShadowMode { Hard, Rays, Cone };
 enum class ReflectionMode { Mirror, Rays, Cone };
 enum class Aov { Color, Visibility };
+/// How shadow cones draw triangle meshes: by their silhouette edges (issue 9), by their triangles (the reference
+/// path), or per mesh by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up).
+enum class ConeSilhouettes { Auto, On, Off };
+inline constexpr size_t kSilhouetteAutoTriangles = 20000;
 
 const char* toString(ShadowMode m);
 const char* toString(ReflectionMode m);
 /// Parses "hard"/"rays"/"cone" (resp. "mirror"/"rays"/"cone"); nullopt for anything else.
 std::optional<ShadowMode> parseShadowMode(const std::string& s);
 std::optional<ReflectionMode> parseReflectionMode(const std::string& s);
+const char* toString(ConeSilhouettes m);
+/// Parses "auto"/"on"/"off"; nullopt for anything else.
+std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s);
 
 /// The best shadow / reflection mode implemented; what the scene format's defaults resolve to.
 ShadowMode defaultShadowMode();
@@ -36,6 +43,7 @@ struct RenderSettings {
   int shadowSamples = 16;
   int glossySamples = 16;
   int coneBuffer = 64;
+  ConeSilhouettes coneSilhouettes = ConeSilhouettes::Auto;
   int maxDepth = 3;
   uint64_t seed = 0;
 };
