@@ -5,7 +5,9 @@
 #include "core/spherical.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "io/image_compare.h"
 #include "scene/mesh_import.h"
+#include "scene/scene_json.h"
 #include "test_scenes.h"
 
 using namespace ct;
@@ -193,4 +195,25 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   // Measured: mean 1e-4, max 5e-3 (4096 stratified rays carry ~1e-3 noise themselves in the penumbra).
   EXPECT_LT(mean, 1e-3);
   EXPECT_LT(maxDiff, 0.02);
+}
+
+// Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's.
+TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
+  for (const char* name : {"bunny-full", "bunny-dense"}) {
+    Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name + ".json");
+    s.render.width = 64;
+    s.render.height = 36;
+    s.render.spp = 1;
+    Image img[2];
+    uint64_t edges[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      s.render.coneSilhouettes = k ? ConeSilhouettes::On : ConeSilhouettes::Off;
+      RenderResult r = renderScene(s, RenderOptions{});
+      img[k] = std::move(r.image);
+      edges[k] = r.counters.coneEdges;
+    }
+    EXPECT_EQ(edges[0], 0u) << name;
+    EXPECT_GT(edges[1], 1000u) << name;
+    EXPECT_LE(compareImages(img[1], img[0]).rmse, 1e-5) << name;
+  }
 }

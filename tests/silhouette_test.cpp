@@ -17,21 +17,6 @@ using namespace ct::test;
 
 namespace {
 
-/// An icosphere with every vertex moved radially by up to `bump` of the radius (a smooth random bumpy surface:
-/// concave, several layers deep from most viewpoints, still closed and consistently oriented).
-Mesh bumpySphere(const Vec3& centre, float radius, int levels, float bump, uint64_t seed) {
-  Mesh m = makeIcosphere(centre, radius, levels);
-  Rng rng(seed);
-  Vec3 k[3];
-  for (auto& v : k) v = Vec3{rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f} * 9.0f;
-  for (Vec3& p : m.positions) {
-    const Vec3 u = (p - centre) / radius;
-    const float f = std::sin(dot(u, k[0])) * std::cos(dot(u, k[1])) + 0.5f * std::sin(dot(u, k[2]));
-    p = centre + u * (radius * (1 + bump * f));
-  }
-  return m;
-}
-
 /// The triangle path of the shadow cones: every triangle, less those facing the apex in closed, oriented meshes.
 void drawTriangles(ConeBuffer& buf, const Mesh& m, const Vec3& apex) {
   const bool closed = isClosedOriented(m);
@@ -139,7 +124,7 @@ TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
   Rng rng(91);
   for (int level = 0; level <= 6; ++level) {
     const Mesh m = level < 2 ? makeIcosphere({0.3f, -0.2f, 0.1f}, 1.2f, level)
-                             : bumpySphere({0.3f, -0.2f, 0.1f}, 1.2f, level, 0.25f, 7 + level);
+                             : makeBumpySphere({0.3f, -0.2f, 0.1f}, 1.2f, level, 0.25f, 7 + level);
     const SilhouetteMesh sm(m);
     Comparison c;
     const int cones = level >= 5 ? 12 : 40;
@@ -154,8 +139,8 @@ TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
 
 TEST(Silhouettes, OverlappingOpenAndNonManifoldMeshesMatchTheTrianglePath) {
   Rng rng(92);
-  const Mesh a = bumpySphere({0, 0, 0}, 1, 4, 0.3f, 1), b = bumpySphere({0.8f, 0.3f, 0}, 0.7f, 3, 0.3f, 2);
-  Mesh hemi = bumpySphere({0.2f, -0.5f, 0.4f}, 0.9f, 4, 0.1f, 3);  // open: the lower half removed
+  const Mesh a = makeBumpySphere({0, 0, 0}, 1, 4, 0.3f, 1), b = makeBumpySphere({0.8f, 0.3f, 0}, 0.7f, 3, 0.3f, 2);
+  Mesh hemi = makeBumpySphere({0.2f, -0.5f, 0.4f}, 0.9f, 4, 0.1f, 3);  // open: the lower half removed
   std::erase_if(hemi.triangles, [&](const auto& t) { return hemi.positions[t[0]].y + hemi.positions[t[1]].y + hemi.positions[t[2]].y < -1.5f; });
   Mesh fins = b;  // non-manifold: a fin on every 7th triangle's first edge
   for (size_t t = 0; t < b.triangles.size(); t += 7) {
@@ -182,7 +167,7 @@ TEST(Silhouettes, OverlappingOpenAndNonManifoldMeshesMatchTheTrianglePath) {
 // (the light inside the mesh's extent): the cut triangles are drawn as triangles, the rest by silhouettes.
 TEST(Silhouettes, MeshesStraddlingNearOrFarPlaneAndReceiversOnTheMeshMatch) {
   Rng rng(93);
-  const Mesh m = bumpySphere({0, 0, 0}, 1, 5, 0.3f, 4);
+  const Mesh m = makeBumpySphere({0, 0, 0}, 1, 5, 0.3f, 4);
   const SilhouetteMesh sm(m);
   Comparison inside, farCut, receiver;
   for (int k = 0; k < 30; ++k) {
@@ -212,7 +197,7 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
   Rng rng(94);
   int found = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    const Mesh m = bumpySphere({0, 0, 0}, 1, 2 + trial % 4, 0.4f * rng.nextFloat(), 100 + trial);
+    const Mesh m = makeBumpySphere({0, 0, 0}, 1, 2 + trial % 4, 0.4f * rng.nextFloat(), 100 + trial);
     const SilhouetteMesh sm(m);
     for (int k = 0; k < 10; ++k) {
       const Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,

@@ -22,6 +22,7 @@
 #include "io/image_compare.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
+#include "scene/procedural.h"
 #include "scene/scene_json.h"
 
 namespace ct {
@@ -50,6 +51,7 @@ BenchConfig BenchConfig::tiny() {
   c.glossyConeStandInSamples = 16;
   c.scalingConeBuffer = 16;
   c.scalingRaySamples = 4;
+  c.scalingGenerated = false;
   c.shortRunSeconds = 0;  // one render per run: the smoke test checks files, not speeds
   c.scenes = suiteScenes("paper");
   return c;
@@ -148,7 +150,10 @@ class Runner {
     m_results.threads = r.threads;
     const double pixels = double(r.image.width) * double(r.image.height);
     run.conesPerPixel = pixels > 0 ? double(r.counters.cones) / pixels : 0;
-    run.primitivesPerCone = r.counters.cones ? double(r.counters.conePrimitives) / double(r.counters.cones) : 0;
+    const double cones = std::max<double>(1.0, double(r.counters.cones));
+    run.primitivesPerCone = double(r.counters.conePrimitives) / cones;
+    run.edgesPerCone = double(r.counters.coneEdges) / cones;
+    run.fallbacksPerCone = double(r.counters.coneFallbacks) / cones;
     run.pixels = std::move(r.image);
     return run;
   }
@@ -412,11 +417,45 @@ void benchScene(const BenchConfig& config, Runner& runner, const BenchScene& inf
   results.summaries.push_back(std::move(summary));
 }
 
-/// Cone (fixed buffer) and rays (fixed samples) on the bunny at three triangle counts.
+/// One scene of the scaling row: a scene file, or bunny-full with its bunny replaced by a generated mesh.
+struct ScalingScene {
+  std::string name;
+  int subdivide = 0;    ///< midpoint subdivisions of the bunny
+  int sphereLevels = 0; ///< > 0: a bumpy icosphere of 20 * 4^levels triangles instead of the bunny
+};
+
+Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
+  int height = 0;
+  if (s.subdivide == 0 && s.sphereLevels == 0) return loadBenchScene(config, s.name, height);
+  Scene scene = loadBenchScene(config, "bunny-full", height);
+  for (Mesh& m : scene.meshes) {
+    if (m.source.find("bunny") == std::string::npos) continue;
+    if (s.sphereLevels > 0) {
+      Mesh sphere = makeBumpySphere({0, 0.75f, 0}, 0.7f, s.sphereLevels, 0.12f, 9, m.material);
+      sphere.objectIndex = m.objectIndex;
+      m = std::move(sphere);
+    } else {
+      m = subdivideMidpoints(std::move(m), s.subdivide);
+    }
+  }
+  return scene;
+}
+
+std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
+  std::vector<ScalingScene> v = {{"bunny"}, {"bunny-full"}, {"bunny-dense"}};
+  if (config.scalingGenerated) {
+    v.push_back({"bunny-235k", 3, 0});
+    v.push_back({"bumpy-sphere-1.3M", 0, 8});
+  }
+  return v;
+}
+
+/// Cone (fixed buffer) and rays (fixed samples) at triangle counts from 200 to 1.3M; the generated meshes are also
+/// scored against a reference, with 1024 rays beside.
 void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results) {
-  for (const char* name : {"bunny", "bunny-full", "bunny-dense"}) {
-    int height = 0;
-    Scene scene = loadBenchScene(config, name, height);
+  for (const ScalingScene& s : scalingScenes(config)) {
+    Scene scene = loadScalingScene(config, s);
+    const std::string& name = s.name;
     runner.warmUp(scene);
     ScalingRow row;
     row.scene = name;
@@ -429,17 +468,46 @@ void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results
     cone.label = fmt::format("scaling: cone buffer {}, {} triangles", cone.coneBuffer, row.triangles);
     RunSpec rays = sweepSpec(config, BenchKind::Shadows, config.scalingRaySamples, "rays");
     rays.label = fmt::format("scaling: rays {} shadow samples, {} triangles", config.scalingRaySamples, row.triangles);
-    for (const RunSpec* spec : {&cone, &rays}) {
+    const bool scored = s.subdivide > 0 || s.sphereLevels > 0;
+    std::optional<BenchRun> ref;
+    if (scored) {
+      RunSpec refSpec = sweepSpec(config, BenchKind::Shadows, config.referenceShadowSamples, "reference");
+      refSpec.label = fmt::format("scaling: reference, {} shadow samples", config.referenceShadowSamples);
+      ref = runner.run(scene, name, refSpec);
+    }
+    RunSpec rays1024 = sweepSpec(config, BenchKind::Shadows, 1024, "rays");
+    rays1024.label = fmt::format("scaling: rays 1024 shadow samples, {} triangles", row.triangles);
+    std::vector<const RunSpec*> specs = {&cone, &rays};
+    if (scored) specs.push_back(&rays1024);
+    for (const RunSpec* spec : specs) {
       BenchRun run = runner.run(scene, name, *spec);
       run.group = "scaling";
-      run.scored = false;
+      run.scored = scored;
+      if (scored) score(run, ref->pixels);
       run.pixels = Image();
-      (spec == &cone ? row.coneSeconds : row.raySeconds) = run.seconds;
-      if (spec == &cone) row.primitivesPerCone = run.primitivesPerCone;
+      if (spec == &cone) {
+        row.coneSeconds = run.seconds;
+        row.primitivesPerCone = run.primitivesPerCone;
+        row.edgesPerCone = run.edgesPerCone;
+        if (scored) row.coneRmse = run.rmse;
+      } else if (spec == &rays) {
+        row.raySeconds = run.seconds;
+        if (scored) row.rayRmse = run.rmse;
+      } else {
+        row.rays1024Seconds = run.seconds;
+        row.rays1024Rmse = run.rmse;
+      }
       results.runs.push_back(std::move(run));
     }
     results.scaling.push_back(row);
   }
+  std::vector<double> x, y;
+  for (const ScalingRow& r : results.scaling)
+    if (r.coneSeconds > 0) {
+      x.push_back(std::log(double(r.triangles)));
+      y.push_back(std::log(r.coneSeconds));
+    }
+  if (x.size() >= 2) results.scalingExponent = leastSquaresSlope(x, y);
 }
 
 }  // namespace
@@ -457,7 +525,8 @@ BenchResults runBench(const BenchConfig& configIn) {
   prepareOutDir(config.outDir);
 
   const int perScene = 1 + static_cast<int>(config.sweep.size() + config.coneBuffers.size()) + 2;
-  const int total = perScene * static_cast<int>(config.scenes.size()) + (config.scaling ? 6 : 0);
+  const int total = perScene * static_cast<int>(config.scenes.size()) +
+                    (config.scaling ? 2 * static_cast<int>(scalingScenes(config).size()) + (config.scalingGenerated ? 4 : 0) : 0);
   Runner runner(config, results, total);
   for (const BenchScene& info : config.scenes) benchScene(config, runner, info, results);
   if (config.scaling) scalingRow(config, runner, results);

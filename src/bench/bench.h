@@ -41,6 +41,9 @@ struct BenchConfig {
   int glossySweepShadowSamples = 64; ///< shadow rays held fixed while a glossy sweep varies glossy rays
   int glossyConeStandInSamples = 64; ///< glossy rays of the stand-in run when cone reflections are missing
   bool scaling = true;               ///< the triangle-count scaling row (bunny, bunny-full, bunny-dense)
+  /// The scaling row's generated meshes (issue 9): bunny-full refined to 235,136 triangles and a bumpy sphere of
+  /// 1,310,720, each scored against a reference with 64 and 1024 shadow rays beside the cone run.
+  bool scalingGenerated = true;
   int scalingConeBuffer = 64;
   int scalingRaySamples = 64;
   double shortRunSeconds = 2.0;      ///< runs faster than this are rendered twice and the minimum is kept
@@ -76,6 +79,8 @@ struct BenchRun {
   double rmse = 0, ssim = 1;   ///< against the reference (0 and 1 for the reference itself)
   double conesPerPixel = 0;     ///< shadow and reflection cones traced, per pixel
   double primitivesPerCone = 0; ///< primitives drawn into cone buffers, per cone
+  double edgesPerCone = 0;      ///< silhouette edges drawn into shadow cone buffers, per cone
+  double fallbacksPerCone = 0;  ///< triangles of silhouette meshes drawn as triangles, per cone
   std::string image;           ///< PNG of the run, relative to outDir
   Image pixels;                ///< the render (not written to JSON)
 };
@@ -109,7 +114,10 @@ struct ScalingRow {
   std::string scene;
   size_t triangles = 0;
   double coneSeconds = 0, raySeconds = 0;
-  double primitivesPerCone = 0;  ///< of the cone run
+  double primitivesPerCone = 0;  ///< of the cone run: triangles (and other primitives) drawn per cone
+  double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per cone
+  /// Generated rows only: RMSE against the reference of the cone run, the ray run and a 1024-ray run.
+  std::optional<double> coneRmse, rayRmse, rays1024Rmse, rays1024Seconds;
 };
 
 struct TargetCheck {
@@ -125,6 +133,7 @@ struct BenchResults {
   std::vector<BenchRun> runs;
   std::vector<SceneSummary> summaries;
   std::vector<ScalingRow> scaling;
+  std::optional<double> scalingExponent;  ///< least-squares slope of log(cone seconds) against log(triangles)
   std::vector<std::string> skipped;  ///< runs not made, with the reason
   std::vector<TargetCheck> targets;
   std::string plotNote;              ///< why plots are missing, or empty

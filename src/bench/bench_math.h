@@ -50,4 +50,7 @@ uint64_t fnv1a64(const std::string& bytes, uint64_t h = kFnvOffset);
 /// "0:04:59" style h:mm:ss for seconds >= 3600, "4:59" for >= 60, else "12.3 s".
 std::string formatDuration(double seconds);
 
+/// Least-squares slope of y against x (at least two distinct x): the exponent of a power law fitted in log-log.
+double leastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y);
+
 }  // namespace ct

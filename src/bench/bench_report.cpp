@@ -81,6 +81,54 @@ std::string speedupWhy(const BenchResults& results, const SceneSummary& s, const
 
 }  // namespace
 
+namespace {
+
+const ScalingRow* scalingRowOf(const BenchResults& results, const std::string& scene) {
+  for (const ScalingRow& r : results.scaling)
+    if (r.scene == scene) return &r;
+  return nullptr;
+}
+
+/// Issue 9's targets: cone time at 235k vs 3,674 triangles, the equal-quality speed-up at 235k and 1.3M triangles.
+void scalingTargets(const BenchResults& results, std::vector<TargetCheck>& out) {
+  if (results.scaling.size() < 2) return;
+  const ScalingRow* lo = scalingRowOf(results, "bunny-full");
+  const ScalingRow* hi = scalingRowOf(results, "bunny-235k");
+  if (!lo || !hi) {
+    lo = &results.scaling.front();
+    hi = &results.scaling.back();
+  }
+  const double r = lo->coneSeconds > 0 ? hi->coneSeconds / lo->coneSeconds : INFINITY;
+  out.push_back({fmt::format("scaling: cone time at {} vs {} triangles", hi->triangles, lo->triangles), "<= 3x",
+                 fmt::format("{} ({} vs {})", ratio(r), formatDuration(hi->coneSeconds), formatDuration(lo->coneSeconds)),
+                 hi->triangles >= 50000 && r <= 3.0 ? "met" : "missed",
+                 fmt::format("Dense meshes are drawn by silhouette edges: {:.1f} triangles and {:.1f} edges per cone at {} "
+                             "triangles, {:.1f} and {:.1f} at {}; the edge search itself still visits the nodes along "
+                             "the silhouette and the strip beside the buffer.",
+                             lo->primitivesPerCone, lo->edgesPerCone, lo->triangles, hi->primitivesPerCone,
+                             hi->edgesPerCone, hi->triangles)});
+  if (out.back().status == "met") out.back().why.clear();
+  if (results.scalingExponent)
+    out.push_back({"scaling: power-law exponent of cone time vs triangles", "<= 0.5",
+                   fmt::format("{:.2f}", *results.scalingExponent), *results.scalingExponent <= 0.5 ? "met" : "missed",
+                   *results.scalingExponent <= 0.5 ? "" : "See the scaling table: edges per cone and the search's node visits."});
+  for (const ScalingRow& row : results.scaling) {
+    if (!row.coneRmse || !row.rayRmse || !row.rays1024Rmse) continue;
+    const bool faster = row.coneSeconds < row.raySeconds, better = *row.coneRmse <= *row.rays1024Rmse;
+    out.push_back({fmt::format("scaling: {} ({} triangles): cone {} vs rays {}", row.scene, row.triangles,
+                               results.config.scalingConeBuffer, results.config.scalingRaySamples),
+                   "faster, RMSE <= 1024 rays'",
+                   fmt::format("{} vs {}; RMSE {:.5f} vs {:.5f} (1024 rays, {})", formatDuration(row.coneSeconds),
+                               formatDuration(row.raySeconds), *row.coneRmse, *row.rays1024Rmse,
+                               formatDuration(*row.rays1024Seconds)),
+                   faster && better ? "met" : "missed",
+                   faster && better ? "" : fmt::format("{:.1f} edges and {:.1f} triangles per cone", row.edgesPerCone,
+                                                       row.primitivesPerCone)});
+  }
+}
+
+}  // namespace
+
 std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
   std::vector<TargetCheck> out;
   const int hb = results.config.headlineConeBuffer;
@@ -133,21 +181,7 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
                                                 f->buffer, cone->primitivesPerCone)});
     }
   }
-  if (results.scaling.size() >= 2) {
-    const ScalingRow& lo = results.scaling.front();
-    const ScalingRow& hi = results.scaling.back();
-    const double r = lo.coneSeconds > 0 ? hi.coneSeconds / lo.coneSeconds : INFINITY;
-    out.push_back({fmt::format("scaling: cone time at {} vs {} triangles", hi.triangles, lo.triangles), "<= 3x",
-                   fmt::format("{} ({} vs {})", ratio(r), formatDuration(hi.coneSeconds),
-                               formatDuration(lo.coneSeconds)),
-                   hi.triangles >= 50000 && r <= 3.0 ? "met" : "missed",
-                   fmt::format("A cone draws every primitive inside it (back faces of closed meshes culled), so its cost "
-                               "grows with the triangles it covers: {:.1f} primitives per cone at {} triangles, {:.1f} "
-                               "at {}. A ray's BVH cost grows only with log n (rays: {} vs {}).",
-                               lo.primitivesPerCone, lo.triangles, hi.primitivesPerCone, hi.triangles,
-                               formatDuration(hi.raySeconds), formatDuration(lo.raySeconds))});
-    if (out.back().status == "met") out.back().why.clear();
-  }
+  scalingTargets(results, out);
   return out;
 }
 
@@ -230,13 +264,23 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
   j["summary"] = summary;
   Json scaling = Json::array();
   for (const ScalingRow& r : results.scaling)
-    scaling.push_back({{"scene", r.scene},
-                       {"triangles", r.triangles},
-                       {"cone_buffer", c.scalingConeBuffer},
-                       {"cone_seconds", r.coneSeconds},
-                       {"ray_samples", c.scalingRaySamples},
-                       {"rays_seconds", r.raySeconds}});
+  {
+    Json o = {{"scene", r.scene},
+              {"triangles", r.triangles},
+              {"cone_buffer", c.scalingConeBuffer},
+              {"cone_seconds", r.coneSeconds},
+              {"primitives_per_cone", r.primitivesPerCone},
+              {"edges_per_cone", r.edgesPerCone},
+              {"ray_samples", c.scalingRaySamples},
+              {"rays_seconds", r.raySeconds}};
+    if (r.coneRmse) o["cone_rmse"] = *r.coneRmse;
+    if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
+    if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
+    if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
+    scaling.push_back(o);
+  }
   j["scaling"] = scaling;
+  if (results.scalingExponent) j["scaling_exponent"] = *results.scalingExponent;
   Json targets = Json::array();
   for (const TargetCheck& t : results.targets)
     targets.push_back(
@@ -338,11 +382,19 @@ void writeReport(const BenchResults& results, const std::string& path) {
   }
 
   if (!results.scaling.empty()) {
-    md << fmt::format("\n## Scaling with triangle count (bunny)\n\nFixed quality: cone buffer {}, distributed rays "
-                      "{} shadow samples.\n\n| Scene | Triangles | Cone seconds | Rays seconds |\n|---|---|---|---|\n",
-                      c.scalingConeBuffer, c.scalingRaySamples);
+    md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
+                      "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
+                      "reference, with a 1024-ray run beside.\n\n| Scene | Triangles | Cone seconds | Triangles / cone "
+                      "| Edges / cone | Rays seconds | RMSE cone / rays / 1024 rays |\n|---|---|---|---|---|---|---|\n",
+                      c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
     for (const ScalingRow& r : results.scaling)
-      md << fmt::format("| {} | {} | {:.4f} | {:.4f} |\n", r.scene, r.triangles, r.coneSeconds, r.raySeconds);
+      md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} |\n", r.scene, r.triangles, r.coneSeconds,
+                        r.primitivesPerCone, r.edgesPerCone, r.raySeconds,
+                        r.coneRmse ? fmt::format("{:.5f} / {:.5f} / {:.5f}", *r.coneRmse, *r.rayRmse, *r.rays1024Rmse)
+                                   : "-");
+    if (results.scalingExponent)
+      md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
+                        *results.scalingExponent);
   }
   if (!results.skipped.empty()) {
     md << "\n## Runs not made\n\n";

@@ -9,4 +9,12 @@ namespace ct {
 /// (centre, radius); counter-clockwise seen from outside. Face normals (no vertex normals).
 Mesh makeIcosphere(const Vec3& centre, float radius, int levels, uint32_t material = 0);
 
+/// `mesh` with every triangle split into four at its edge midpoints, `levels` times (4^levels times the triangles,
+/// the same surface; vertex normals averaged). For dense versions of a mesh in benchmarks and tests.
+Mesh subdivideMidpoints(Mesh mesh, int levels);
+
+/// makeIcosphere with every vertex moved radially by up to about 1.5 `bump` of the radius along a smooth random
+/// field (seeded): concave, several layers deep from most viewpoints, still closed and consistently oriented.
+Mesh makeBumpySphere(const Vec3& centre, float radius, int levels, float bump, uint64_t seed, uint32_t material = 0);
+
 }  // namespace ct
