@@ -1,6 +1,7 @@
 // `conetrace cone-view SCENE.json --pixel X Y -o OUT.png`: the cone buffers of one pixel's primary hit.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <optional>
 
 #include "accel/cone_bvh.h"
@@ -23,6 +24,7 @@ struct ConeViewArgs {
   std::string output;
   int light = 0;
   std::optional<int> coneBuffer;
+  std::optional<std::string> coneSilhouettes;
   int magnify = 8;
 };
 
@@ -155,7 +157,9 @@ int runConeView(const ConeViewArgs& a) {
     return kExitFailure;
   }
 
-  const ConeShadowEstimator estimator(access, resolution);
+  const ConeSilhouettes silhouettes =
+      a.coneSilhouettes ? *parseConeSilhouettes(*a.coneSilhouettes) : scene.render.coneSilhouettes;
+  const ConeShadowEstimator estimator(access, resolution, silhouettes);
   ConeBuffer buffer(resolution);
   std::vector<ConeShadowEstimator::DrawnPrimitive> drawn;
   const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, true, &drawn, nullptr);
@@ -166,8 +170,11 @@ int runConeView(const ConeViewArgs& a) {
              0.25f * spawnOffset(sp.p), cone.tMax);
   fmt::print("buffer {}x{}: {} light pixels, {} covered\n", resolution, resolution, buffer.lightPixels(),
              buffer.coveredPixels());
-  fmt::print("drew {} primitives{}\n", drawn.size(), buffer.isFull() ? " (stopped: buffer full)" : "");
-  for (const auto& d : drawn) fmt::print("  {}{}\n", d.what, d.covered ? "" : "  (covered nothing new)");
+  const size_t edges = std::count_if(drawn.begin(), drawn.end(), [](const auto& d) { return d.isEdge; });
+  fmt::print("drew {} primitives and {} silhouette edges{}\n", drawn.size() - edges, edges,
+             buffer.isFull() ? " (stopped: buffer full)" : "");
+  for (const auto& d : drawn)
+    fmt::print("  {}{}\n", d.what, d.covered ? "" : d.isEdge ? "  (the edges' fill covered nothing new)" : "  (covered nothing new)");
   fmt::print("visible fraction {:.6f}; cosine-weighted visible share {:.6f}{}\n", r.visibleFraction,
              r.visibleCosine, r.horizonCut ? " (the receiver's horizon cuts the light)" : "");
   try {
@@ -177,6 +184,19 @@ int runConeView(const ConeViewArgs& a) {
     return kExitFailure;
   }
   fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
+  if (edges > 0) {  // the silhouette edges over the buffer, in red
+    Image img = shadowBufferImage(buffer, a.magnify);
+    for (const auto& d : drawn)
+      if (d.isEdge) drawViewSegment(img, buffer.view(), a.magnify, d.a, d.b, Color(1.0f, 0.15f, 0.1f));
+    const std::string path = sibling(a.output, "silhouettes");
+    try {
+      writeImage(path, img);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
+      return kExitFailure;
+    }
+    fmt::print("wrote {} (the silhouette edges drawn, in red)\n", path);
+  }
   if (sp.material->isGlossy()) {
     try {
       return writeReflectionViews(scene, access, sp, std::max(8, resolution / 2), a.magnify, a.output);
@@ -198,6 +218,9 @@ void registerConeView(CLI::App& app, CommandAction& action) {
   cmd->add_option("-o,--output", args->output, "Image of the shadow cone buffer (.png or .exr)")->required();
   cmd->add_option("--light", args->light, "Which sphere light (index in `lights`)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--cone-buffer", args->coneBuffer, "Buffer resolution N")->check(CLI::Range(4, 256));
+  cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
+                  "How the shadow cone draws meshes: silhouette edges (on), triangles (off) or auto")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   cmd->add_option("--magnify", args->magnify, "Image pixels per buffer pixel")->check(CLI::Range(1, 64));
   cmd->callback([&action, args] { action = [args] { return runConeView(*args); }; });
 }

@@ -145,8 +145,9 @@ void registerRender(CLI::App& app, CommandAction& action) {
       ->check(CLI::Range(1, 65536));
   cmd->add_option("--cone-buffer", args->coneBuffer, "Cone buffer resolution N (N x N)")->check(CLI::Range(4, 256));
   cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
-                  "Shadow cones draw meshes by silhouette edges (on), by triangles (off, the reference), or by "
-                  "silhouettes from 20000 triangles up (auto, the default)")
+                  fmt::format("Shadow cones draw meshes by silhouette edges (on), by triangles (off, the reference), "
+                              "or by silhouettes from {} triangles up (auto, the default)",
+                              kSilhouetteAutoTriangles))
       ->check(CLI::IsMember({"auto", "on", "off"}));
   cmd->add_option("--max-depth", args->maxDepth, "Maximum specular bounces")->check(CLI::Range(0, 64));
   cmd->add_option("--seed", args->seed, "Random seed");

@@ -1,5 +1,7 @@
 #include "cone/cone_debug.h"
 
+#include "cone/clip.h"
+
 namespace ct {
 
 Image shadowBufferImage(const ConeBuffer& buffer, int magnify) {
@@ -20,6 +22,28 @@ Image shadowBufferImage(const ConeBuffer& buffer, int magnify) {
     }
   }
   return img;
+}
+
+void drawViewSegment(Image& image, const ConeView& view, int magnify, const Vec3& a, const Vec3& b, const Color& colour) {
+  Vec3d p = view.toLocal(a), q = view.toLocal(b);
+  const double zn = view.zNear();
+  if (p.z < zn && q.z < zn) return;
+  if (p.z < zn || q.z < zn) {  // keep the part in front of the near plane
+    Vec3d& out = p.z < zn ? p : q;
+    const Vec3d& in = p.z < zn ? q : p;
+    out = clipPoint(in, out, in.z - zn, out.z - zn);
+  }
+  // Image coordinates: column (X + 0.5) N m, row (0.5 - Y) N m (row 0 is the top).
+  const double scale = double(view.resolution()) * std::max(1, magnify);
+  const double x0 = (view.projectX(p) + 0.5) * scale, y0 = (0.5 - view.projectY(p)) * scale;
+  const double x1 = (view.projectX(q) + 0.5) * scale, y1 = (0.5 - view.projectY(q)) * scale;
+  const double len = std::max(std::fabs(x1 - x0), std::fabs(y1 - y0));
+  const int steps = static_cast<int>(std::min(len, 4.0 * scale)) + 1;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = double(k) / steps;
+    const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+    if (x >= 0 && y >= 0 && x < image.width && y < image.height) image.at(int(x), int(y)) = colour;
+  }
 }
 
 }  // namespace ct

@@ -11,4 +11,8 @@ namespace ct {
 /// dark grey, with a thin grid line between buffer pixels when magnify >= 4.
 Image shadowBufferImage(const ConeBuffer& buffer, int magnify);
 
+/// Draws the world segment a-b as seen in `view` (its part in front of the near plane) into an image made by
+/// shadowBufferImage with the same magnification, in `colour`.
+void drawViewSegment(Image& image, const ConeView& view, int magnify, const Vec3& a, const Vec3& b, const Color& colour);
+
 }  // namespace ct

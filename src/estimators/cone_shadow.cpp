@@ -49,7 +49,7 @@ void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, 
         const MeshEdges::Edge& ed = sil->edges().edges[e];
         edgeEntries.push_back(drawn->size());
         drawn->push_back({fmt::format("objects[{}] {} silhouette edge {}-{}", mesh.objectIndex, mesh.source, ed.a, ed.b),
-                          false});
+                          false, true, mesh.positions[ed.a], mesh.positions[ed.b]});
       };
       onFallback = [&](uint32_t t) {
         drawn->push_back({fmt::format("objects[{}] {} triangle {} (fallback: cut by the near or far plane)",

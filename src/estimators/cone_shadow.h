@@ -32,6 +32,8 @@ class ConeShadowEstimator final : public ShadowEstimator {
   struct DrawnPrimitive {
     std::string what;  ///< e.g. "objects[2] sphere", "objects[4] triangle 17"
     bool covered;      ///< it covered at least one new pixel (silhouette edges: their filled sum did)
+    bool isEdge = false;  ///< a silhouette edge from a to b (world)
+    Vec3 a{}, b{};
   };
   /// What one cone drew: primitives (as conePrimitives counts them), silhouette edges, fallback triangles.
   struct Counts {

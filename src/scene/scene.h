@@ -19,7 +19,7 @@ enum class Aov { Color, Visibility };
 /// How shadow cones draw triangle meshes: by their silhouette edges (issue 9), by their triangles (the reference
 /// path), or per mesh by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up).
 enum class ConeSilhouettes { Auto, On, Off };
-inline constexpr size_t kSilhouetteAutoTriangles = 20000;
+inline constexpr size_t kSilhouetteAutoTriangles = 2000;
 
 const char* toString(ShadowMode m);
 const char* toString(ReflectionMode m);
