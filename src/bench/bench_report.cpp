@@ -214,6 +214,8 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["ssim"] = r.scored ? Json(r.ssim) : Json(nullptr);
     o["cones_per_pixel"] = r.conesPerPixel;
     o["primitives_per_cone"] = r.primitivesPerCone;
+    o["edges_per_cone"] = r.edgesPerCone;
+    o["fallbacks_per_cone"] = r.fallbacksPerCone;
     o["shadows"] = r.shadows;
     o["reflections"] = r.reflections;
     o["shadow_samples"] = r.shadowSamples;
