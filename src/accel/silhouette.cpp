@@ -101,21 +101,22 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   return index;
 }
 
-bool SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
-  if (node.cosHalf < -1) return false;
+int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
+  if (node.cosHalf < -1) return 0;
   // Every face normal n lies within theta of the axis a, every face point p in the box's bounding ball (centre C,
   // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most phi + gamma and at
   // least phi - gamma, gamma = theta + beta, sin(beta) = R / |d|: below 90 degrees all faces face the apex, above
   // none does. In cosines: cos(phi +- gamma) = cos(phi) cos(gamma) -+ sin(phi) sin(gamma).
   const Vec3d d{-c.x, -c.y, -c.z};
   const double L2 = dot(d, d), R2 = dot(half, half);
-  if (!(L2 > R2 * (1 + 1e-5))) return false;
+  if (!(L2 > R2 * (1 + 1e-5))) return 0;
   const double invL = 1 / std::sqrt(L2);
   const double sinB = std::sqrt(R2) * invL, cosB = std::sqrt(1 - sinB * sinB);
   const double cosG = node.cosHalf * cosB - node.sinHalf * sinB, sinG = node.sinHalf * cosB + node.cosHalf * sinB;
-  if (!(cosG > 0)) return false;  // gamma >= 90 degrees
+  if (!(cosG > 0)) return 0;  // gamma >= 90 degrees
   const double cosPhi = std::clamp(dot(toD(node.axis), d) * invL, -1.0, 1.0), sinPhi = std::sqrt(1 - cosPhi * cosPhi);
-  return cosPhi * cosG - sinPhi * sinG > 0 || cosPhi * cosG + sinPhi * sinG < 0;
+  if (cosPhi * cosG - sinPhi * sinG > 0) return 1;
+  return cosPhi * cosG + sinPhi * sinG < 0 ? -1 : 0;
 }
 
 void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
@@ -222,7 +223,12 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     if (outside) continue;
     const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
     const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
-    if (inDepth && node.skippable && uniformFacing(node, c, half)) continue;
+    // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves no
+    // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
+    if (node.skippable) {
+      const int facing = uniformFacing(node, c, half);
+      if ((facing > 0 && m_closed) || (facing != 0 && inDepth)) continue;
+    }
     if (node.count > 0) {
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
         visitEdge(m_order[k], inDepth, leftward, buffer, apex, counts, onEdge, onFallback);

@@ -32,9 +32,10 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// signs of its adjacent such faces (a face facing the apex of an open mesh counted reversed, so that all have the
 /// orientation of the back faces); an edge whose counts cancel (two back faces, say) is no silhouette and is never
 /// drawn. Triangles straddling the near or far plane are drawn as triangles (the fallback): only those are clipped
-/// in depth. A node is skipped when its box misses the region whose edges can reach a buffer row to the right of a
-/// pixel centre, or when it lies inside the depth range and its normal cone proves all its faces face the same way
-/// (no edge of it can be drawn), unless it holds boundary, non-manifold or degenerate elements.
+/// in depth. A node is skipped when its box misses the region whose edges can reach a buffer row on the counted
+/// side of a pixel centre (see side()), or when its normal cone proves all its faces face the same way and either
+/// it lies inside the depth range or they all face the apex of a closed mesh (culled) - unless it holds boundary,
+/// non-manifold or degenerate elements.
 class SilhouetteMesh {
  public:
   explicit SilhouetteMesh(const Mesh& mesh);
@@ -74,9 +75,9 @@ class SilhouetteMesh {
     uint32_t count = 0;   ///< leaf: number of edges; 0 for inner nodes
     bool skippable = false;  ///< no special edge and no degenerate face below this node
   };
-  /// The normal cone of `node` proves that all its faces face `apex` or all face away from it. c and half are
-  /// the node box's centre relative to the apex and its half extent.
-  bool uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const;
+  /// +1 when the normal cone of `node` proves that all its faces face the apex, -1 when it proves none does, 0
+  /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
+  int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
