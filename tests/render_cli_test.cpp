@@ -170,3 +170,25 @@ TEST_F(RenderCli, HelpAndVersion) {
   EXPECT_EQ(v.exitCode, 0);
   EXPECT_NE(v.out.find("conetrace"), std::string::npos);
 }
+
+// Issue 9: --cone-silhouettes chooses the path; the statistics count silhouette edges and fallback triangles.
+TEST_F(RenderCli, ConeSilhouettesFlagAndEdgeStatistics) {
+  const std::string scene = std::string(CONETRACE_SOURCE_DIR) + "/scenes/bunny-full.json";
+  uint64_t edges[2] = {0, 0};
+  for (int on = 0; on < 2; ++on) {
+    const std::string stats = file(on ? "on.json" : "off.json");
+    const RunResult r = run("render " + quoted(scene) + " -q --width 32 --height 18 --spp 1 --cone-silhouettes " +
+                            (on ? "on" : "off") + " -o " + quoted(file("out.png")) + " --stats-json " + quoted(stats));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream in(stats);
+    const auto j = nlohmann::json::parse(in);
+    for (const char* key : {"cone_primitives", "cone_edges", "cone_fallbacks", "cone_silhouettes"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["cone_silhouettes"], on ? "on" : "off");
+    edges[on] = j["cone_edges"].get<uint64_t>();
+  }
+  EXPECT_EQ(edges[0], 0u);
+  EXPECT_GT(edges[1], 100u);
+  const RunResult bad = run("render " + quoted(scene) + " -o " + quoted(file("x.png")) + " --cone-silhouettes maybe");
+  EXPECT_EQ(bad.exitCode, 2);
+}
