@@ -5,7 +5,9 @@
 #include "core/spherical.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "io/image_compare.h"
 #include "scene/mesh_import.h"
+#include "scene/scene_json.h"
 #include "test_scenes.h"
 
 using namespace ct;
@@ -145,6 +147,26 @@ TEST(ConeShadows, MatchesManyRaysWhereObjectsShadowEachOther) {
   EXPECT_LT(sum / cone.pixels.size(), 2e-3);
 }
 
+// Issue 12: a sky dome (a sphere round the receiver and the light) shadows nothing of the light; before the fix
+// cone mode rendered the floor black while rays were right.
+TEST(ConeShadows, SkyDomeRoundReceiverAndLightMatchesRays) {
+  Scene s = smallView({0, 3, 6}, {0, 0.5f, 0}, 45, 24, 18);
+  const uint32_t m = addMaterial(s, "white", Color(0.8f));
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, m);
+  addSphere(s, {0, 1, 0}, 1.0f, m);
+  addSphere(s, {0, 0, 0}, 40.0f, m);
+  addSphereLight(s, {2, 3, 1}, 0.7f, Color(5));
+  const Image cone = render(s, ShadowMode::Cone, Aov::Color);
+  const Image rays = render(s, ShadowMode::Rays, Aov::Color, 1024);
+  double sum = 0, lit = 0;
+  for (size_t k = 0; k < cone.pixels.size(); ++k) {
+    sum += std::fabs(cone.pixels[k].r - rays.pixels[k].r);
+    lit += rays.pixels[k].r;
+  }
+  EXPECT_GT(lit / cone.pixels.size(), 0.1);
+  EXPECT_LT(sum / cone.pixels.size(), 3e-3);
+}
+
 // The Stanford bunny (3,674 triangles) on a ground quad: cone shadows against 4096 shadow rays.
 TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   Scene s = smallView({0.5f, 6, 4}, {0, 0.6f, 0}, 40, 48, 36);
@@ -173,4 +195,25 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   // Measured: mean 1e-4, max 5e-3 (4096 stratified rays carry ~1e-3 noise themselves in the penumbra).
   EXPECT_LT(mean, 1e-3);
   EXPECT_LT(maxDiff, 0.02);
+}
+
+// Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's.
+TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
+  for (const char* name : {"bunny-full", "bunny-dense"}) {
+    Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name + ".json");
+    s.render.width = 64;
+    s.render.height = 36;
+    s.render.spp = 1;
+    Image img[2];
+    uint64_t edges[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      s.render.coneSilhouettes = k ? ConeSilhouettes::On : ConeSilhouettes::Off;
+      RenderResult r = renderScene(s, RenderOptions{});
+      img[k] = std::move(r.image);
+      edges[k] = r.counters.coneEdges;
+    }
+    EXPECT_EQ(edges[0], 0u) << name;
+    EXPECT_GT(edges[1], 1000u) << name;
+    EXPECT_LE(compareImages(img[1], img[0]).rmse, 1e-5) << name;
+  }
 }

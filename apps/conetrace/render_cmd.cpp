@@ -30,7 +30,7 @@ struct RenderArgs {
   std::optional<int> width, height, spp, shadowSamples, glossySamples, coneBuffer, glossyBuffer, glossyGrid, maxDepth,
       threads;
   std::optional<uint64_t> seed;
-  std::optional<std::string> shadows, reflections, tonemap;
+  std::optional<std::string> shadows, reflections, tonemap, coneSilhouettes;
   std::optional<float> exposure;
   std::string aov = "color";
   std::string statsJson;
@@ -68,6 +68,7 @@ void applyOverrides(const RenderArgs& a, Scene& scene) {
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
   if (a.reflections) rs.reflections = *parseReflectionMode(*a.reflections);
+  if (a.coneSilhouettes) rs.coneSilhouettes = *parseConeSilhouettes(*a.coneSilhouettes);
   if (a.exposure) scene.look.exposureEv = *a.exposure;
   if (a.tonemap) scene.look.curve = *parseToneCurve(*a.tonemap);
 }
@@ -182,6 +183,11 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--glossy-grid", args->glossyGrid,
                   "Shading grid M x M of the reflection cone buffer (cone reflections; default 4)")
       ->check(CLI::Range(1, 256));
+  cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
+                  fmt::format("Shadow cones draw meshes by silhouette edges (on), by triangles (off, the reference), "
+                              "or by silhouettes from {} triangles up (auto, the default)",
+                              kSilhouetteAutoTriangles))
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   cmd->add_option("--max-depth", args->maxDepth, "Maximum specular bounces")->check(CLI::Range(0, 64));
   cmd->add_option("--seed", args->seed, "Random seed");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));

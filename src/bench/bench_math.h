@@ -63,4 +63,7 @@ StructuredError structuredError(const Image& test, const Image& ref, int block =
 inline constexpr uint64_t kFnvOffset = 14695981039346656037ull;
 uint64_t fnv1a64(const std::string& bytes, uint64_t h = kFnvOffset);
 
+/// Least-squares slope of y against x (at least two distinct x): the exponent of a power law fitted in log-log.
+double leastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y);
+
 }  // namespace ct

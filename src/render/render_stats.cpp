@@ -14,6 +14,8 @@ nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderRes
   j["reflection_rays"] = c.reflectionRays;
   j["cones"] = c.cones;
   j["cone_primitives"] = c.conePrimitives;
+  j["cone_edges"] = c.coneEdges;
+  j["cone_fallbacks"] = c.coneFallbacks;
   j["width"] = rs.width;
   j["height"] = rs.height;
   j["spp"] = rs.spp;
@@ -30,6 +32,7 @@ nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderRes
   j["cone_buffer"] = rs.coneBuffer;
   j["glossy_buffer"] = ConeReflectionOptions::fromSettings(rs).resolution;
   j["glossy_grid"] = rs.glossyGrid;
+  j["cone_silhouettes"] = toString(rs.coneSilhouettes);
   j["max_depth"] = rs.maxDepth;
   j["seed"] = rs.seed;
   j["aov"] = aov == Aov::Visibility ? "visibility" : "color";

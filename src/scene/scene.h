@@ -17,12 +17,19 @@ namespace ct {
 enum class ShadowMode { Hard, Rays, Cone };
 enum class ReflectionMode { Mirror, Rays, Cone };
 enum class Aov { Color, Visibility };
+/// How shadow cones draw triangle meshes: by their silhouette edges (issue 9), by their triangles (the reference
+/// path), or per mesh by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up).
+enum class ConeSilhouettes { Auto, On, Off };
+inline constexpr size_t kSilhouetteAutoTriangles = 2000;
 
 const char* toString(ShadowMode m);
 const char* toString(ReflectionMode m);
 /// Parses "hard"/"rays"/"cone" (resp. "mirror"/"rays"/"cone"); nullopt for anything else.
 std::optional<ShadowMode> parseShadowMode(const std::string& s);
 std::optional<ReflectionMode> parseReflectionMode(const std::string& s);
+const char* toString(ConeSilhouettes m);
+/// Parses "auto"/"on"/"off"; nullopt for anything else.
+std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s);
 
 /// The best shadow / reflection mode implemented; what the scene format's defaults resolve to.
 ShadowMode defaultShadowMode();
@@ -39,6 +46,7 @@ struct RenderSettings {
   int coneBuffer = 64;
   std::optional<int> glossyBuffer;  ///< reflection cone buffer N at the first bounce; none = coneBuffer / 2 (>= 8)
   int glossyGrid = 4;               ///< shading grid M x M of that buffer (clamped to N)
+  ConeSilhouettes coneSilhouettes = ConeSilhouettes::Auto;
   int maxDepth = 3;
   uint64_t seed = 0;
 };

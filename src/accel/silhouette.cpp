@@ -1,0 +1,242 @@
+#include "accel/silhouette.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "cone/cone_buffer.h"
+
+namespace ct {
+namespace {
+
+constexpr uint32_t kLeafSize = 8;  // measured on bunny-dense: 1, 2, 4, 16, 32 are 10-60 % slower
+constexpr int kMaxDepth = 60;
+/// Angular safety margin (radians) of the normal-cone test, far above the float error of the stored normals.
+constexpr double kAngleMargin = 1e-4;
+
+Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
+Vec3d absD(const Vec3d& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
+
+}  // namespace
+
+SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
+    : m_mesh(&mesh), m_closed(isClosedOriented(mesh)), m_edges(buildMeshEdges(mesh)) {
+  m_faceNormals.resize(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vec3d a = toD(mesh.positions[tri[0]]);
+    const Vec3d e1 = toD(mesh.positions[tri[1]]) - a, e2 = toD(mesh.positions[tri[2]]) - a;
+    const Vec3d n = cross(e1, e2);
+    const double len = length(n);
+    // Nearly degenerate faces have no trustworthy normal direction: their nodes are never skipped by facing.
+    m_faceNormals[t] = len > 1e-9 * length(e1) * length(e2)
+                           ? Vec3{float(n.x / len), float(n.y / len), float(n.z / len)}
+                           : Vec3{0, 0, 0};
+  }
+  m_edgeBounds.resize(m_edges.edges.size());
+  for (size_t e = 0; e < m_edges.edges.size(); ++e) {
+    const MeshEdges::Edge& ed = m_edges.edges[e];
+    for (uint32_t k = 0; k < ed.faceCount; ++k)
+      for (const uint32_t v : mesh.triangles[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + k])])
+        m_edgeBounds[e].extend(mesh.positions[v]);
+  }
+  m_order.resize(m_edges.edges.size());
+  std::iota(m_order.begin(), m_order.end(), 0u);
+  m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
+  if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
+}
+
+uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
+  const uint32_t index = uint32_t(m_nodes.size());
+  m_nodes.emplace_back();
+  Node node;
+  Bounds3 box, centroids;
+  Vec3d sum{};
+  bool skippable = true;
+  for (uint32_t k = first; k < first + count; ++k) {
+    const uint32_t e = m_order[k];
+    const MeshEdges::Edge& ed = m_edges.edges[e];
+    box.extend(m_edgeBounds[e]);
+    centroids.extend(m_edgeBounds[e].center());
+    skippable &= !ed.special;
+    for (uint32_t f = 0; f < ed.faceCount; ++f) {
+      const Vec3& n = m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])];
+      skippable &= n.x != 0 || n.y != 0 || n.z != 0;
+      sum = sum + toD(n);
+    }
+  }
+  node.lo = box.lo;
+  node.hi = box.hi;
+  node.skippable = skippable;
+  const double len = length(sum);
+  if (len > 1e-6) {
+    node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
+    float cosHalf = 1;
+    for (uint32_t k = first; k < first + count; ++k) {
+      const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
+      for (uint32_t f = 0; f < ed.faceCount; ++f)
+        cosHalf = std::min(cosHalf, dot(node.axis, m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])]));
+    }
+    // The margin widens the cone; a cone wider than 90 degrees proves nothing.
+    const double theta = std::acos(std::clamp(double(cosHalf), -1.0, 1.0)) + kAngleMargin;
+    if (theta < kPiD / 2) {
+      node.cosHalf = float(std::cos(theta));
+      node.sinHalf = float(std::sin(theta));
+    }
+  }
+  if (count <= kLeafSize || depth >= kMaxDepth) {
+    node.first = first;
+    node.count = count;
+    m_nodes[index] = node;
+    return index;
+  }
+  // Median split of the edge centroids along the widest axis.
+  const Vec3 ext = centroids.diagonal();
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+  const uint32_t half = count / 2;
+  std::nth_element(m_order.begin() + first, m_order.begin() + first + half, m_order.begin() + first + count,
+                   [&](uint32_t x, uint32_t y) { return m_edgeBounds[x].center()[axis] < m_edgeBounds[y].center()[axis]; });
+  node.first = build(first, half, depth + 1);
+  node.right = build(first + half, count - half, depth + 1);
+  m_nodes[index] = node;
+  return index;
+}
+
+int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
+  if (node.cosHalf < -1) return 0;
+  // Every face normal n lies within theta of the axis a, every face point p in the box's bounding ball (centre C,
+  // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most phi + gamma and at
+  // least phi - gamma, gamma = theta + beta, sin(beta) = R / |d|: below 90 degrees all faces face the apex, above
+  // none does. In cosines: cos(phi +- gamma) = cos(phi) cos(gamma) -+ sin(phi) sin(gamma).
+  const Vec3d d{-c.x, -c.y, -c.z};
+  const double L2 = dot(d, d), R2 = dot(half, half);
+  if (!(L2 > R2 * (1 + 1e-5))) return 0;
+  const double invL = 1 / std::sqrt(L2);
+  const double sinB = std::sqrt(R2) * invL, cosB = std::sqrt(1 - sinB * sinB);
+  const double cosG = node.cosHalf * cosB - node.sinHalf * sinB, sinG = node.sinHalf * cosB + node.cosHalf * sinB;
+  if (!(cosG > 0)) return 0;  // gamma >= 90 degrees
+  const double cosPhi = std::clamp(dot(toD(node.axis), d) * invL, -1.0, 1.0), sinPhi = std::sqrt(1 - cosPhi * cosPhi);
+  if (cosPhi * cosG - sinPhi * sinG > 0) return 1;
+  return cosPhi * cosG + sinPhi * sinG < 0 ? -1 : 0;
+}
+
+void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
+                               Counts& counts,
+                               const std::function<void(uint32_t)>& onEdge,
+                               const std::function<void(uint32_t)>& onFallback) const {
+  const MeshEdges::Edge& ed = m_edges.edges[e];
+  const ConeClipVolume& clip = buffer.clipVolume();
+  const ConeView& view = buffer.view();
+  constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
+  int multiplicity = 0;
+  for (uint32_t k = 0; k < ed.faceCount; ++k) {
+    const uint32_t ref = m_edges.faceRefs[ed.firstFace + k];
+    const uint32_t t = MeshEdges::triangleOf(ref);
+    const auto& tri = m_mesh->triangles[t];
+    const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
+    const bool facing = facesPoint(v0, v1, v2, apex);
+    if (m_closed && facing) continue;  // the triangle path culls it too
+    const uint32_t c0 = inDepth ? 0 : clip.outcode(view.toLocal(v0)), c1 = inDepth ? 0 : clip.outcode(view.toLocal(v1)),
+                   c2 = inDepth ? 0 : clip.outcode(view.toLocal(v2));
+    if ((c0 | c1 | c2) & kDepth) {
+      // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
+      if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
+        buffer.drawTriangle(v0, v1, v2);
+        ++counts.fallbacks;
+        if (onFallback) onFallback(t);
+      }
+      continue;
+    }
+    // The face runs along the edge a -> b unless reversed; a face towards the apex counts with the back faces'
+    // orientation, i.e. reversed.
+    const int sign = (ref & MeshEdges::kReversed) ? -1 : 1;
+    multiplicity += facing ? -sign : sign;
+  }
+  if (multiplicity == 0) return;
+  buffer.addEdge(m_mesh->positions[ed.a], m_mesh->positions[ed.b], multiplicity, leftward);
+  ++counts.edges;
+  if (onEdge) onEdge(e);
+}
+
+namespace {
+
+/// A clip plane of the cone buffer in world space: local a x + b y + c z + d = dot(n, p - apex) + d.
+struct WorldPlane {
+  Vec3d n, absN;
+  double d;
+  /// False when the box (centre c relative to the apex, half extent `half`) lies wholly outside, with a relative
+  /// tolerance that keeps the test conservative.
+  bool reaches(const Vec3d& c, const Vec3d& half) const {
+    const double reach = dot(absN, half), centre = dot(n, c);
+    return centre + reach + d >= -1e-7 * (dot(absN, absD(c)) + reach + std::fabs(d));
+  }
+  /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
+  double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
+};
+
+WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
+  const ClipPlane& p = buffer.clipVolume().plane(i);
+  const Vec3d n = buffer.view().dirToWorld({p.a, p.b, p.c});
+  return {n, absD(n), p.d};
+}
+
+}  // namespace
+
+SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
+  if (m_nodes.empty()) return Side::None;
+  const Node& root = m_nodes[0];
+  const Vec3d lo = toD(root.lo), hi = toD(root.hi);
+  const Vec3d c = (lo + hi) * 0.5 - buffer.view().origin(), half = (hi - lo) * 0.5;
+  const bool finiteFar = std::isfinite(buffer.view().zFar());
+  for (int i = 0; i < ConeClipVolume::kPlanes; ++i)
+    if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return Side::None;
+  return worldPlane(buffer, 2).beyond(c, half) <= worldPlane(buffer, 3).beyond(c, half) ? Side::Right : Side::Left;
+}
+
+void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, bool bruteForce,
+                          const std::function<void(uint32_t)>& onEdge,
+                          const std::function<void(uint32_t)>& onFallback) const {
+  const Side s = side(buffer);
+  if (s == Side::None) return;
+  const bool leftward = s == Side::Left;
+  if (bruteForce) {
+    for (uint32_t e = 0; e < m_edges.edges.size(); ++e)
+      visitEdge(e, false, leftward, buffer, apex, counts, onEdge, onFallback);
+    return;
+  }
+  // The region that matters (see side()): planes near, far, top, bottom and the uncounted side's.
+  const ConeView& view = buffer.view();
+  WorldPlane planes[5];
+  int planeCount = 0;
+  for (const int i : {0, 1, leftward ? 2 : 3, 4, 5})
+    if (i != 1 || std::isfinite(view.zFar())) planes[planeCount++] = worldPlane(buffer, i);
+  const Vec3d axis = view.dirToWorld({0, 0, 1}), absAxis = absD(axis);
+  const Vec3d ad = toD(apex);
+  uint32_t stack[2 * kMaxDepth + 4];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const Node& node = m_nodes[stack[--sp]];
+    const Vec3d lo = toD(node.lo), hi = toD(node.hi);
+    const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
+    bool outside = false;
+    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
+    if (outside) continue;
+    const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
+    const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
+    // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves no
+    // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
+    if (node.skippable) {
+      const int facing = uniformFacing(node, c, half);
+      if ((facing > 0 && m_closed) || (facing != 0 && inDepth)) continue;
+    }
+    if (node.count > 0) {
+      for (uint32_t k = node.first; k < node.first + node.count; ++k)
+        visitEdge(m_order[k], inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
+    } else {
+      stack[sp++] = node.right;
+      stack[sp++] = node.first;
+    }
+  }
+}
+
+}  // namespace ct
