@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -7,6 +9,7 @@
 #include <string>
 
 #include "scene/mesh_import.h"
+#include "scene/ply_reader.h"
 
 using namespace ct;
 
@@ -206,4 +209,59 @@ TEST(MeshImport, GltfNodeTransformIsBakedBeforeTheObjectTransform) {
   std::set<std::array<float, 3>> got;
   for (const Vec3& p : m.positions) got.insert({p.x, p.y, p.z});
   EXPECT_EQ(got, (std::set<std::array<float, 3>>{{10, 0, -2}, {13, 0, -2}, {10, 3, -2}}));
+}
+
+// PLY is read by our own reader (scene/ply_reader.h): assimp's crashed on a binary body cut short (SIGSEGV),
+// aborted on faces naming vertices the header does not declare (ai_assert), and looped forever on a header
+// without end_header. Each reproducer now gives a located message.
+TEST(MeshImport, MalformedPlyFilesGiveMessages) {
+  struct Case { const char* file; const char* message; };
+  for (const Case& c : {Case{"ply_truncated_binary.ply", "byte 206: a list of 3 values does not fit in the rest of the file"},
+                        Case{"ply_index_out_of_range.ply", "face 0 has vertex index 5 out of range (2 vertices)"},
+                        Case{"ply_no_end_header.ply", "line 7: unknown header keyword '0'"},
+                        Case{"ply_huge_list.ply", "byte 205: a list of 4294967295 values does not fit in the rest of "
+                                                  "the file"}}) {
+    const std::string path = kData + "/" + c.file;
+    EXPECT_EQ(importError(path), "cannot read '" + path + "': " + c.message);
+  }
+  const std::string noEnd = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x";  // no newline at all
+  EXPECT_THROW(parsePly(noEnd), std::runtime_error);
+}
+
+TEST(MeshImport, BinaryPlyReadsLikeAscii) {
+  const Mesh m = importMesh(kData + "/ply_binary_ok.ply", {});
+  ASSERT_EQ(m.triangles.size(), 1u);
+  ASSERT_EQ(m.positions.size(), 3u);
+  expectNear(m.positions[1], {1, 0, 0});
+  expectNear(m.positions[2], {0, 1, 0});
+}
+
+// A glTF buffer URI "../../../../etc/passwd" was opened and its bytes became vertices (exit 0). Files a mesh
+// refers to must lie inside the mesh's folder; an OBJ's mtllib likewise.
+TEST(MeshImport, ReferencedFilesOutsideTheMeshFolderAreRefused) {
+  for (const char* file : {"gltf_buffer_outside.gltf", "obj_mtl_outside.obj"}) {
+    const std::string msg = importError(kData + "/" + file);
+    EXPECT_NE(msg.find("outside the mesh's folder"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("etc/passwd"), std::string::npos) << msg;
+  }
+}
+
+// A FIFO as the mesh blocked forever; /dev/zero grew memory without bound.
+TEST(MeshImport, MeshFileMustBeARegularFile) {
+  EXPECT_EQ(importError("/dev/zero"), "cannot read '/dev/zero': is not a regular file (a FIFO, device or socket)");
+  const std::string fifo =
+      (std::filesystem::temp_directory_path() / ("conetrace_mesh_fifo_" + std::to_string(::getpid()) + ".ply")).string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string msg = importError(fifo);
+  std::filesystem::remove(fifo);
+  EXPECT_EQ(msg, "cannot read '" + fifo + "': is not a regular file (a FIFO, device or socket)");
+}
+
+TEST(MeshImport, UnsupportedFormatsAreRefused) {
+  EXPECT_EQ(importError(kData + "/tetra.obj").substr(0, 10), "(no error)");
+  const std::string copy = (std::filesystem::temp_directory_path() / "conetrace_tetra.fbx").string();
+  std::filesystem::copy_file(kData + "/tetra.obj", copy, std::filesystem::copy_options::overwrite_existing);
+  const std::string msg = importError(copy);
+  std::filesystem::remove(copy);
+  EXPECT_EQ(msg, "cannot read '" + copy + "': unsupported mesh format '.fbx' (supported: .obj, .ply, .gltf, .glb)");
 }

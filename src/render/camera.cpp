@@ -1,5 +1,7 @@
 #include "render/camera.h"
 
+#include <stdexcept>
+
 namespace ct {
 
 PinholeCamera::PinholeCamera(const Camera& cam, int width, int height)
@@ -7,6 +9,8 @@ PinholeCamera::PinholeCamera(const Camera& cam, int width, int height)
   m_forward = normalize(cam.lookAt - cam.eye);
   m_right = normalize(cross(m_forward, cam.up));
   m_up = cross(m_right, m_forward);
+  if (!isFinite(m_right) || !isFinite(m_forward) || !(lengthSquared(m_right) > 0.5f))
+    throw std::invalid_argument("camera: up is parallel to the view direction (look_at - eye), or eye equals look_at");
   m_tanHalfFov = std::tan(cam.fovDeg * kPi / 360.0f);
   m_aspect = static_cast<float>(width) / static_cast<float>(height);
 }

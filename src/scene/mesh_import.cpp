@@ -1,19 +1,25 @@
 #include "scene/mesh_import.h"
 
+#include <assimp/BaseImporter.h>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
 #include <bit>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
 #include <fmt/format.h>
+
+#include "io/input_file.h"
+#include "scene/ply_reader.h"
 
 namespace ct {
 namespace {
@@ -92,57 +98,150 @@ struct VertexKeyHash {
   }
 };
 
-std::string readableProblem(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return "no such file";
-  if (fs::is_directory(path, ec)) return "is a directory";
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe) return "cannot open for reading";
-  return {};
+/// The formats read: PLY by our own reader (ply_reader.h), the others by assimp. assimp's other importers are
+/// unregistered, so no file, whatever its name or content, reaches an importer that is not fuzzed.
+constexpr const char* kAssimpFormats[] = {".obj", ".gltf", ".glb"};
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
-/// PLY headers declare element counts that assimp allocates for before reading: a 200-byte file claiming 4e9
-/// vertices asks for 48 GB (out of memory, or the OOM killer). Every element needs at least one byte per property
-/// (binary) or two per property (ASCII: a digit and a separator), so a larger count cannot be honest.
-std::string plyHeaderProblem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return {};  // not a PLY file: assimp decides
-  std::error_code ec;
-  const uintmax_t fileSize = std::filesystem::file_size(path, ec);
-  if (ec) return {};
-  bool ascii = false;
-  std::string element;
-  uint64_t count = 0, properties = 0;
-  auto check = [&]() -> std::string {
-    if (element.empty()) return {};
-    const double needed = static_cast<double>(count) * static_cast<double>(properties) *
-                          (ascii ? 2.0 : 1.0);
-    if (needed <= static_cast<double>(fileSize)) return {};
-    return fmt::format("the header declares {} '{}' elements but the file holds only {} bytes", count, element,
-                       fileSize);
+/// Files assimp opens (the mesh, and the buffers, images and MTL files it names) must lie inside the mesh's
+/// folder and be regular files within the size limit; anything else is refused and remembered for the message.
+class ConfinedIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  explicit ConfinedIOSystem(const std::string& meshPath)
+      : m_root(std::filesystem::weakly_canonical(std::filesystem::absolute(meshPath)).parent_path()) {}
+  bool Exists(const char* file) const override { return problem(file).empty(); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (std::strchr(mode, 'w') || std::strchr(mode, 'a') || std::strchr(mode, '+')) {
+      m_refusal = fmt::format("refused to open '{}' for writing", file);
+      return nullptr;
+    }
+    if (std::string why = problem(file); !why.empty()) {
+      if (why != kMissing) m_refusal = std::move(why);  // a missing file is assimp's to report (or to do without)
+      return nullptr;
+    }
+    return Assimp::DefaultIOSystem::Open(file, mode);
+  }
+  const std::string& refusal() const { return m_refusal; }
+
+ private:
+  std::string problem(const char* file) const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path resolved = fs::weakly_canonical(fs::absolute(file), ec);
+    const fs::path relative = resolved.lexically_relative(m_root);
+    if (ec || relative.empty() || *relative.begin() == "..")
+      return fmt::format("it refers to '{}', outside the mesh's folder '{}'", file, m_root.string());
+    if (std::string why = inputFileProblem(file, kMaxMeshFileBytes); !why.empty())
+      return why == "no such file" ? kMissing : fmt::format("'{}' {}", file, why);
+    return {};
+  }
+  static constexpr const char* kMissing = "missing";
+  std::filesystem::path m_root;
+  std::string m_refusal;
+};
+
+/// Keeps only the importers of kAssimpFormats (the removed ones are deleted here: the importer no longer owns them).
+void restrictImporters(Assimp::Importer& importer) {
+  std::vector<Assimp::BaseImporter*> unwanted;
+  for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    const std::string extensions = std::string(" ") + importer.GetImporterInfo(i)->mFileExtensions + " ";
+    bool wanted = false;
+    for (const char* ext : kAssimpFormats) wanted |= extensions.find(fmt::format(" {} ", ext + 1)) != std::string::npos;
+    if (!wanted) unwanted.push_back(importer.GetImporter(i));
+  }
+  for (Assimp::BaseImporter* imp : unwanted)
+    if (importer.UnregisterLoader(imp) == aiReturn_SUCCESS) delete imp;
+}
+
+/// Checks what assimp returned before using it: present arrays, whole faces, finite positions.
+void checkAssimpMesh(const std::string& path, const aiMesh* am) {
+  if (am == nullptr || (am->mNumVertices > 0 && am->mVertices == nullptr) || (am->mNumFaces > 0 && am->mFaces == nullptr))
+    throw std::runtime_error(fmt::format("cannot read '{}': the importer returned an incomplete mesh", path));
+  for (unsigned f = 0; f < am->mNumFaces; ++f)
+    if (am->mFaces[f].mNumIndices > 0 && am->mFaces[f].mIndices == nullptr)
+      throw std::runtime_error(fmt::format("cannot read '{}': the importer returned an incomplete face", path));
+}
+
+/// Reads a glTF or OBJ file with assimp: node transforms baked in, polygons triangulated, points and lines skipped.
+RawMesh readWithAssimp(const std::string& path) {
+  Assimp::Importer importer;
+  restrictImporters(importer);
+  auto* io = new ConfinedIOSystem(path);
+  importer.SetIOHandler(io);  // the importer owns and deletes it
+  auto fail = [&](const std::string& assimpMessage) -> std::runtime_error {
+    return std::runtime_error(
+        fmt::format("cannot read '{}': {}", path, io->refusal().empty() ? assimpMessage : io->refusal()));
   };
-  for (int lines = 0; lines < 10000 && std::getline(in, line); ++lines) {
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
-    if (keyword == "format") {
-      std::string kind;
-      words >> kind;
-      ascii = kind == "ascii";
-    } else if (keyword == "element" || keyword == "end_header") {
-      if (std::string problem = check(); !problem.empty()) return problem;
-      if (keyword == "end_header") return {};
-      element.clear();
-      words >> element >> count;
-      if (!words) return {};  // malformed: assimp reports it
-      properties = 0;
-    } else if (keyword == "property") {
-      ++properties;
+  const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  if (ai == nullptr) throw fail(importer.GetErrorString());
+  if (!io->refusal().empty()) throw fail("");
+  if (ai->mNumMeshes == 0) return {};  // "contains no triangles"
+  ai = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
+  if (ai == nullptr || (ai->mNumMeshes > 0 && ai->mMeshes == nullptr)) throw fail(importer.GetErrorString());
+
+  RawMesh raw;
+  bool hasNormals = true;
+  for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
+    const aiMesh* am = ai->mMeshes[m];
+    checkAssimpMesh(path, am);
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // point and line meshes
+    hasNormals = hasNormals && am->HasNormals();
+    const auto base = static_cast<uint32_t>(raw.positions.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      raw.positions.push_back({am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z});
+      if (hasNormals) raw.normals.push_back({am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z});
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= am->mNumVertices)
+          throw std::runtime_error(fmt::format("cannot read '{}': face {} has vertex index {} out of range ({} vertices)",
+                                               path, f, face.mIndices[k], am->mNumVertices));
+      raw.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
-  return {};
+  if (!hasNormals) raw.normals.clear();
+  return raw;
+}
+
+/// Reads the file into a triangle soup, by format; "cannot read '<path>': <reason>" on any problem.
+RawMesh readRawMesh(const std::string& path) {
+  if (const std::string problem = inputFileProblem(path, kMaxMeshFileBytes); !problem.empty())
+    throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
+  const std::string ext = lowerExtension(path);
+  if (ext == ".ply") {
+    try {
+      return parsePly(readInputFile(path, kMaxMeshFileBytes));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("cannot read '{}': {}", path, e.what()));
+    }
+  }
+  if (std::find(std::begin(kAssimpFormats), std::end(kAssimpFormats), ext) == std::end(kAssimpFormats))
+    throw std::runtime_error(fmt::format("cannot read '{}': unsupported mesh format '{}' (supported: .obj, .ply, "
+                                         ".gltf, .glb)", path, ext));
+  return readWithAssimp(path);
+}
+
+/// Finite positions and in-range indices; normals are kept only when every one is finite and non-zero.
+void validateRawMesh(const std::string& path, RawMesh& raw) {
+  for (size_t v = 0; v < raw.positions.size(); ++v)
+    if (!isFinite(raw.positions[v]))
+      throw std::runtime_error(fmt::format("'{}': vertex {} is not finite ({}, {}, {})", path, v, raw.positions[v].x,
+                                           raw.positions[v].y, raw.positions[v].z));
+  for (size_t t = 0; t < raw.triangles.size(); ++t)
+    for (uint32_t i : raw.triangles[t])
+      if (i >= raw.positions.size())
+        throw std::runtime_error(fmt::format("cannot read '{}': face {} has vertex index {} out of range ({} vertices)",
+                                             path, t, i, raw.positions.size()));
+  bool usable = raw.normals.size() == raw.positions.size();
+  for (const Vec3& n : raw.normals) usable = usable && isFinite(n) && lengthSquared(n) > 0;
+  if (!usable) raw.normals.clear();
 }
 
 }  // namespace
@@ -158,57 +257,12 @@ bool transformMirrors(const MeshTransform& t) {
 }
 
 Mesh importMesh(const std::string& path, const MeshTransform& t) {
-  // Step 1: read with assimp. Node transforms are baked in, polygons triangulated, points and lines split off
-  // (and skipped below).
-  if (const std::string problem = readableProblem(path); !problem.empty())
-    throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
-  if (const std::string problem = plyHeaderProblem(path); !problem.empty())
-    throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
-  Assimp::Importer importer;
-  const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
-  if (ai == nullptr) throw std::runtime_error(fmt::format("cannot read '{}': {}", path, importer.GetErrorString()));
-  size_t faces = 0;
-  for (unsigned m = 0; m < ai->mNumMeshes; ++m)
-    if (ai->mMeshes[m]->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) faces += ai->mMeshes[m]->mNumFaces;
-  if (faces == 0) throw std::runtime_error(fmt::format("'{}' contains no triangles", path));
-  ai = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
-  if (ai == nullptr) throw std::runtime_error(fmt::format("cannot read '{}': {}", path, importer.GetErrorString()));
-
-  auto hasTriangles = [](const aiMesh* m) { return (m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) != 0; };
-  bool hasNormals = true;
-  for (unsigned m = 0; m < ai->mNumMeshes; ++m)
-    if (hasTriangles(ai->mMeshes[m])) hasNormals = hasNormals && ai->mMeshes[m]->HasNormals();
-
-  // Step 2: merge all meshes into one vertex list (file order) and one triangle list.
-  std::vector<Vec3> rawPositions, rawNormals;
-  std::vector<std::array<uint32_t, 3>> rawTriangles;
-  bool normalsUsable = hasNormals;
-  for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
-    const aiMesh* am = ai->mMeshes[m];
-    if (!hasTriangles(am)) continue;  // point and line meshes
-    const auto base = static_cast<uint32_t>(rawPositions.size());
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& p = am->mVertices[v];
-      if (!isFinite(Vec3{p.x, p.y, p.z}))
-        throw std::runtime_error(
-            fmt::format("'{}': vertex {} is not finite ({}, {}, {})", path, rawPositions.size(), p.x, p.y, p.z));
-      rawPositions.push_back({p.x, p.y, p.z});
-      if (hasNormals) {
-        const Vec3 n{am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z};
-        if (!isFinite(n) || lengthSquared(n) == 0) normalsUsable = false;
-        rawNormals.push_back(n);
-      }
-    }
-    for (unsigned f = 0; f < am->mNumFaces; ++f) {
-      const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      for (unsigned k = 0; k < 3; ++k)
-        if (face.mIndices[k] >= am->mNumVertices)
-          throw std::runtime_error(fmt::format("cannot read '{}': face {} has vertex index {} out of range ({} vertices)",
-                                               path, f, face.mIndices[k], am->mNumVertices));
-      rawTriangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-    }
-  }
+  // Steps 1 and 2: read into one vertex list (file order) and one triangle list, and validate it.
+  RawMesh raw = readRawMesh(path);
+  validateRawMesh(path, raw);
+  if (raw.triangles.empty()) throw std::runtime_error(fmt::format("'{}' contains no triangles", path));
+  const std::vector<Vec3>& rawPositions = raw.positions;
+  const bool normalsUsable = !raw.normals.empty();
 
   // Step 3: join vertices with identical values (position, plus normal when normals are kept), keeping the
   // first occurrence's order; drop triangles the join collapsed.
@@ -219,7 +273,7 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
   std::unordered_map<VertexKey, uint32_t, VertexKeyHash> joined;
   for (size_t v = 0; v < rawPositions.size(); ++v) {
     const Vec3& p = rawPositions[v];
-    const Vec3 n = normalsUsable ? rawNormals[v] : Vec3{};
+    const Vec3 n = normalsUsable ? raw.normals[v] : Vec3{};
     const VertexKey key{{p.x + 0.0f, p.y + 0.0f, p.z + 0.0f, n.x + 0.0f, n.y + 0.0f, n.z + 0.0f}};
     const auto [it, inserted] = joined.try_emplace(key, static_cast<uint32_t>(mesh.positions.size()));
     if (inserted) {
@@ -228,8 +282,8 @@ Mesh importMesh(const std::string& path, const MeshTransform& t) {
     }
     remap[v] = it->second;
   }
-  for (const auto& raw : rawTriangles) {
-    const std::array<uint32_t, 3> tri{remap[raw[0]], remap[raw[1]], remap[raw[2]]};
+  for (const auto& rt : raw.triangles) {
+    const std::array<uint32_t, 3> tri{remap[rt[0]], remap[rt[1]], remap[rt[2]]};
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
     mesh.triangles.push_back(tri);
   }

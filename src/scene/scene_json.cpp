@@ -6,20 +6,28 @@
 #include <climits>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/input_file.h"
 #include "scene/mesh_import.h"
 
 namespace ct {
 namespace {
 
 using Json = nlohmann::ordered_json;  // file order: materials keep their order, first error is the earliest
+
+// Limits (docs/scene-format.md, "Limits"). Coordinates: fourth powers of scene distances stay finite in 32-bit
+// floats (1e36 < 3.4e38), which the cone geometry and Embree's builder rely on. Light values and the colours of
+// background and ambient: sums of many such terms, divided by small squared distances, stay finite. Material
+// coefficients above 1 would gain energy at each bounce.
+constexpr double kMaxCoordinate = 1e9;
+constexpr float kMaxLightValue = 1e12f;
+constexpr float kMaxMaterialValue = 1.0f;
+constexpr float kMinFovDeg = 1e-3f;
 
 // ---------------------------------------------------------------------------------------------------------
 // "Did you mean" hints.
@@ -170,17 +178,27 @@ class Node {
     if (m_j->size() != 3) fail(fmt::format("expected an array of 3 numbers, got {} element(s)", m_j->size()));
     return {element(0).real(), element(1).real(), element(2).real()};
   }
+  /// A point or extent in the scene: every coordinate within +-kMaxCoordinate.
+  Vec3 position() const {
+    const Vec3 v = vec3();
+    for (int i = 0; i < 3; ++i)
+      if (std::fabs(v[i]) > kMaxCoordinate)
+        element(i).fail(fmt::format("{} is beyond the coordinate limit of +-{:g}", (*m_j)[i].dump(), kMaxCoordinate));
+    return v;
+  }
   /// Non-zero-length vector.
   Vec3 direction() const {
     const Vec3 v = vec3();
     if (!(lengthSquared(v) > 0) || !std::isfinite(lengthSquared(v))) fail("must be a non-zero, finite-length vector");
     return v;
   }
-  /// Three non-negative finite numbers (colours, intensities, radiance).
-  Color color() const {
+  /// Three numbers in [0, max] (colours, intensities, radiance).
+  Color color(float max) const {
     const Vec3 v = vec3();
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < 3; ++i) {
       if (v[i] < 0) element(i).fail(fmt::format("must be >= 0, got {}", (*m_j)[i].dump()));
+      if (v[i] > max) element(i).fail(fmt::format("must be <= {:g}, got {}", max, (*m_j)[i].dump()));
+    }
     return {v.x, v.y, v.z};
   }
 
@@ -308,22 +326,22 @@ Camera parseCamera(const Node& root) {
   const Node n = root.child("camera");
   n.allowKeys({"eye", "look_at", "up", "fov"});
   Camera c;
-  c.eye = n.child("eye").vec3();
+  c.eye = n.child("eye").position();
   const Node lookAt = n.child("look_at");
-  c.lookAt = lookAt.vec3();
+  c.lookAt = lookAt.position();
   if (c.lookAt == c.eye || !(lengthSquared(c.lookAt - c.eye) > 0)) lookAt.fail("must differ from camera.eye");
-  // The view direction is normalised in 32-bit floats: its squared length must not overflow.
-  if (!std::isfinite(lengthSquared(c.lookAt - c.eye)))
-    lookAt.fail("is too far from camera.eye (|look_at - eye| must stay below 1e19)");
+  const Vec3 forward = normalize(c.lookAt - c.eye);
+  auto parallel = [&](const Vec3& up) { return length(cross(forward, normalize(up))) < 1e-6f; };
   if (auto up = n.optional("up")) {
     c.up = up->direction();
-    const Vec3 forward = normalize(c.lookAt - c.eye);
-    if (length(cross(forward, normalize(c.up))) < 1e-6f)
-      up->fail("must not be parallel to the view direction (look_at - eye)");
+    if (parallel(c.up)) up->fail("must not be parallel to the view direction (look_at - eye)");
+  } else if (parallel(c.up)) {
+    c.up = {0, 0, forward.y < 0 ? -1.0f : 1.0f};  // a vertical view: image top towards -z looking down, +z up
   }
   const Node fov = n.child("fov");
   c.fovDeg = fov.real();
-  if (!(c.fovDeg > 0 && c.fovDeg < 180)) fov.fail(fmt::format("must be in (0, 180), got {}", fov.json().dump()));
+  if (!(c.fovDeg >= kMinFovDeg && c.fovDeg < 180))
+    fov.fail(fmt::format("must be in [{:g}, 180), got {}", kMinFovDeg, fov.json().dump()));
   return c;
 }
 
@@ -368,8 +386,8 @@ std::vector<Material> parseMaterials(const Node& root) {
     m.allowKeys({"diffuse", "specular", "exponent"});
     Material mat;
     mat.name = item.key();
-    if (auto v = m.optional("diffuse")) mat.diffuse = v->color();
-    if (auto v = m.optional("specular")) mat.specular = v->color();
+    if (auto v = m.optional("diffuse")) mat.diffuse = v->color(kMaxMaterialValue);
+    if (auto v = m.optional("specular")) mat.specular = v->color(kMaxMaterialValue);
     if (auto v = m.optional("exponent")) mat.exponent = v->realAbove(0);
     out.push_back(std::move(mat));
   }
@@ -385,11 +403,12 @@ std::string typeOf(const Node& n, const std::vector<std::string>& types, const c
   return s;
 }
 
-/// A sphere's bounds (centre +- radius) must be finite 32-bit floats, or the accelerators see infinities.
-void requireFiniteExtent(const Node& radiusNode, const Vec3& center, float radius) {
+/// A sphere's bounds (centre +- radius) must stay within the coordinate limit.
+void requireBoundedExtent(const Node& radiusNode, const Vec3& center, float radius) {
   for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(std::fabs(center[i]) + radius))
-      radiusNode.fail(fmt::format("center +- radius overflows a 32-bit float (|center[{}]| + radius > {:g})", i, FLT_MAX));
+    if (!(std::fabs(double(center[i])) + radius <= kMaxCoordinate))
+      radiusNode.fail(fmt::format("center +- radius is beyond the coordinate limit (|center[{}]| + radius > {:g})", i,
+                                  kMaxCoordinate));
 }
 
 std::vector<Light> parseLights(const Node& root) {
@@ -404,15 +423,15 @@ std::vector<Light> parseLights(const Node& root) {
     if (typeOf(l, {"point", "sphere"}, "light") == "point") {
       l.allowKeys({"type", "position", "intensity"});
       light.type = Light::Type::Point;
-      light.position = l.child("position").vec3();
-      light.power = l.child("intensity").color();
+      light.position = l.child("position").position();
+      light.power = l.child("intensity").color(kMaxLightValue);
     } else {
       l.allowKeys({"type", "center", "radius", "radiance"});
       light.type = Light::Type::Sphere;
-      light.position = l.child("center").vec3();
+      light.position = l.child("center").position();
       light.radius = l.child("radius").realAbove(0);
-      requireFiniteExtent(l.child("radius"), light.position, light.radius);
-      light.power = l.child("radiance").color();
+      requireBoundedExtent(l.child("radius"), light.position, light.radius);
+      light.power = l.child("radiance").color(kMaxLightValue);
     }
     out.push_back(light);
   }
@@ -436,7 +455,7 @@ Mesh parseTriangles(const Node& o) {
   mesh.source = "triangles";
   const Node vertices = o.child("vertices");
   const size_t nv = vertices.arraySize();
-  for (size_t i = 0; i < nv; ++i) mesh.positions.push_back(vertices.element(i).vec3());
+  for (size_t i = 0; i < nv; ++i) mesh.positions.push_back(vertices.element(i).position());
   const Node indices = o.child("indices");
   const size_t nt = indices.arraySize();
   if (nt == 0) indices.fail("must contain at least one triangle");
@@ -457,7 +476,7 @@ Mesh parseTriangles(const Node& o) {
 }
 
 Mesh parseQuad(const Node& o) {
-  const Vec3 origin = o.child("origin").vec3();
+  const Vec3 origin = o.child("origin").position();
   const Vec3 e1 = o.child("edge1").direction();
   const Node edge2 = o.child("edge2");
   const Vec3 e2 = edge2.direction();
@@ -466,7 +485,21 @@ Mesh parseQuad(const Node& o) {
   mesh.source = "quad";
   mesh.positions = {origin, origin + e1, origin + e1 + e2, origin + e2};
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  for (const Vec3& p : mesh.positions)
+    for (int i = 0; i < 3; ++i)
+      if (!(std::fabs(p[i]) <= kMaxCoordinate))
+        edge2.fail(fmt::format("a corner of the quad is beyond the coordinate limit of +-{:g}", kMaxCoordinate));
   return mesh;
+}
+
+/// Every vertex of an imported (and transformed) mesh within the coordinate limit.
+void requireBoundedVertices(const Node& file, const Mesh& mesh) {
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Vec3& p = mesh.positions[v];
+    if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate || std::fabs(p.z) > kMaxCoordinate)
+      file.fail(fmt::format("'{}': vertex {} ({:g}, {:g}, {:g}) is beyond the coordinate limit of +-{:g} after the "
+                            "transform", mesh.source, v, p.x, p.y, p.z, kMaxCoordinate));
+  }
 }
 
 MeshTransform parseTransform(const Node& o) {
@@ -485,7 +518,7 @@ MeshTransform parseTransform(const Node& o) {
       if (t.scale[i] == 0) (s->json().is_number() ? *s : s->element(i)).fail("must be non-zero, got 0");
   }
   if (auto r = n->optional("rotate")) t.rotateDeg = r->vec3();
-  if (auto tr = n->optional("translate")) t.translate = tr->vec3();
+  if (auto tr = n->optional("translate")) t.translate = tr->position();
   return t;
 }
 
@@ -498,12 +531,12 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
     const std::string type = typeOf(o, {"sphere", "plane", "quad", "triangles", "mesh"}, "object");
     if (type == "sphere") {
       o.allowKeys({"type", "center", "radius", "material"});
-      Sphere s{o.child("center").vec3(), o.child("radius").realAbove(0), materialIndex(o, scene.materials), index};
-      requireFiniteExtent(o.child("radius"), s.center, s.radius);
+      Sphere s{o.child("center").position(), o.child("radius").realAbove(0), materialIndex(o, scene.materials), index};
+      requireBoundedExtent(o.child("radius"), s.center, s.radius);
       scene.spheres.push_back(s);
     } else if (type == "plane") {
       o.allowKeys({"type", "point", "normal", "material"});
-      Plane p{o.child("point").vec3(), normalize(o.child("normal").direction()), materialIndex(o, scene.materials), index};
+      Plane p{o.child("point").position(), normalize(o.child("normal").direction()), materialIndex(o, scene.materials), index};
       scene.planes.push_back(p);
     } else {
       Mesh mesh;
@@ -525,6 +558,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         } catch (const std::exception& e) {
           file.fail(e.what());
         }
+        requireBoundedVertices(file, mesh);
       }
       mesh.material = materialIndex(o, scene.materials);
       mesh.objectIndex = index;
@@ -559,8 +593,8 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   scene.sourcePath = sourceName;
   scene.camera = parseCamera(root);
   parseRender(root, scene.render);
-  if (auto v = root.optional("background")) scene.background = v->color();
-  if (auto v = root.optional("ambient")) scene.ambient = v->color();
+  if (auto v = root.optional("background")) scene.background = v->color(kMaxLightValue);
+  if (auto v = root.optional("ambient")) scene.ambient = v->color(kMaxLightValue);
   scene.materials = parseMaterials(root);
   scene.lights = parseLights(root);
   parseObjects(root, baseDir, scene);
@@ -568,17 +602,15 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
 }
 
 Scene loadSceneFile(const std::string& path) {
-  // A folder opens as a stream on Linux and reads as empty: say what it is instead of "unexpected end of input".
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw SceneError(fmt::format("{}: cannot open scene file: is a directory", path));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(fmt::format("{}: cannot open scene file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw SceneError(fmt::format("{}: error while reading the scene file", path));
+  std::string text;
+  try {
+    text = readInputFile(path, kMaxSceneFileBytes);
+  } catch (const std::runtime_error& e) {
+    const std::string why = e.what();
+    throw SceneError(fmt::format("{}: cannot open scene file{}", path, why == "no such file" ? "" : ": " + why));
+  }
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
-  return parseSceneText(text.str(), path, baseDir);
+  return parseSceneText(text, path, baseDir);
 }
 
 }  // namespace ct

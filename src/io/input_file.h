@@ -1,0 +1,23 @@
+// Reading untrusted input files (scenes, meshes and the files meshes refer to): only regular files, only up to a
+// documented size, never blocking on a FIFO or reading a device such as /dev/zero forever.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace ct {
+
+/// Size limits (docs/scene-format.md, "Limits").
+inline constexpr std::uintmax_t kMaxSceneFileBytes = 64ull << 20;  ///< 64 MiB
+inline constexpr std::uintmax_t kMaxMeshFileBytes = 1ull << 30;    ///< 1 GiB, also each file a mesh refers to
+
+/// Why `path` cannot be read as an input of at most `maxBytes`, or "" when it can: "no such file",
+/// "is a directory", "is not a regular file (a FIFO, device or socket)", "is <n> bytes, more than the limit of
+/// <maxBytes> bytes", "cannot open for reading: <errno text>". Never blocks (a FIFO is not opened for reading).
+std::string inputFileProblem(const std::string& path, std::uintmax_t maxBytes);
+
+/// The whole content of `path`, checked as inputFileProblem (also against a file that grows while read).
+/// Throws std::runtime_error whose message is the problem alone (the caller names the file).
+std::string readInputFile(const std::string& path, std::uintmax_t maxBytes);
+
+}  // namespace ct
