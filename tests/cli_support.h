@@ -43,11 +43,12 @@ class CliTest : public ::testing::Test {
   }
   std::string file(const std::string& name) const { return (m_dir / name).string(); }
 
-  /// Runs `conetrace <args>` (args already quoted), capturing stdout and stderr and the exit code.
-  RunResult run(const std::string& args) const {
+  /// Runs `conetrace <args>` (args already quoted), capturing stdout and stderr and the exit code. `shellPrefix`
+  /// runs first in the same shell (e.g. "ulimit -f 1; "), which then execs the binary.
+  RunResult run(const std::string& args, const std::string& shellPrefix = "") const {
     RunResult r;
     const std::string errFile = file("stderr.txt");
-    const std::string cmd = quoted(CONETRACE_BINARY) + " " + args + " 2>" + quoted(errFile);
+    const std::string cmd = (shellPrefix.empty() ? "" : shellPrefix + "exec ") + quoted(CONETRACE_BINARY) + " " + args + " 2>" + quoted(errFile);
     FILE* p = ::popen(cmd.c_str(), "r");
     if (!p) return r;
     char buf[4096];

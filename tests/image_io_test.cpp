@@ -1,8 +1,14 @@
 // PNG/EXR reading and writing, the sRGB curve, and atomic writes.
 #include <gtest/gtest.h>
 #include <stb/stb_image_write.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -43,6 +49,7 @@ class TempDir {
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(m_path)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
     return names;
   }
 
@@ -403,51 +410,42 @@ TEST(ImageIo, EmptyImageIsRejected) {
 
 // ---------------------------------------------------------------------------------------------- atomic files
 
-TEST(AtomicFile, ThrowingWriterLeavesNoFileBehind) {
+TEST(AtomicFile, UncommittedOutputsLeaveNoFileBehind) {
   TempDir dir;
   const std::string path = dir.file("out.txt");
-  std::string seenTmp;
-  EXPECT_THROW(writeFileAtomically(path,
-                                   [&](const std::string& tmp) {
-                                     seenTmp = tmp;
-                                     writeAll(tmp, "partial");
-                                     throw std::logic_error("writer failed");
-                                   }),
-               std::logic_error);  // the writer's own exception propagates unchanged
-  EXPECT_FALSE(seenTmp.empty());
-  EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(seenTmp));
+  {
+    OutputFiles out;
+    out.add(path, "written but never committed");
+    EXPECT_FALSE(fs::exists(path));
+  }
   EXPECT_TRUE(dir.entries().empty());
 
-  // An existing file is left untouched by a failed replacement.
+  // An existing file is left untouched by a replacement that is not committed.
   writeTextFileAtomically(path, "old");
-  EXPECT_THROW(writeFileAtomically(path,
-                                   [&](const std::string& tmp) {
-                                     writeAll(tmp, "new but incomplete");
-                                     throw std::runtime_error("disk full");
-                                   }),
-               std::runtime_error);
+  {
+    OutputFiles out;
+    out.add(path, "new");
+  }
   EXPECT_EQ(readAll(path), "old");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.txt"});
 }
 
-TEST(AtomicFile, TemporaryIsHiddenUniqueAndBesideTarget) {
+TEST(AtomicFile, TemporariesAreHiddenUniqueAndBesideTheTargets) {
   TempDir dir;
-  const std::string path = dir.file("result.png");
-  std::vector<std::string> tmps;
-  for (int i = 0; i < 2; ++i)
-    writeFileAtomically(path, [&](const std::string& tmp) {
-      tmps.push_back(tmp);
-      writeAll(tmp, "content " + std::to_string(i));
-    });
+  const std::string a = dir.file("result.png"), b = dir.file("stats.json");
+  OutputFiles out;
+  out.add(a, "image");
+  out.add(b, "stats");
+  const std::vector<std::string> tmps = dir.entries();
   ASSERT_EQ(tmps.size(), 2u);
   EXPECT_NE(tmps[0], tmps[1]);
-  for (const std::string& t : tmps) {
-    EXPECT_EQ(fs::path(t).parent_path(), fs::path(path).parent_path());
-    EXPECT_EQ(fs::path(t).filename().string().rfind(".result.png.tmp-", 0), 0u) << t;
-  }
-  EXPECT_EQ(readAll(path), "content 1");
-  EXPECT_EQ(dir.entries(), std::vector<std::string>{"result.png"});
+  for (const std::string& t : tmps)
+    EXPECT_TRUE(t.rfind(".result.png.tmp-" + std::to_string(::getpid()) + "-", 0) == 0 ||
+                t.rfind(".stats.json.tmp-" + std::to_string(::getpid()) + "-", 0) == 0) << t;
+  out.commit();
+  EXPECT_EQ(readAll(a), "image");
+  EXPECT_EQ(readAll(b), "stats");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"result.png", "stats.json"}));
 }
 
 TEST(AtomicFile, UnwritablePathThrowsAndLeavesNothing) {
@@ -459,11 +457,68 @@ TEST(AtomicFile, UnwritablePathThrowsAndLeavesNothing) {
   EXPECT_TRUE(dir.entries().empty());
 }
 
-TEST(AtomicFile, WriterThatCreatesNothingIsAnError) {
+// `-o x.png --stats-json x.png` overwrote the image with the JSON (exit 0): one set never writes a file twice,
+// also when the second name reaches it through "..".
+TEST(AtomicFile, TheSameTargetTwiceInOneSetIsRefused) {
   TempDir dir;
-  const std::string path = dir.file("never.txt");
-  EXPECT_THROW(writeFileAtomically(path, [](const std::string&) {}), std::runtime_error);
-  EXPECT_FALSE(fs::exists(path));
+  fs::create_directory(dir.file("sub"));
+  OutputFiles out;
+  out.add(dir.file("x.png"), "image");
+  const std::string other = dir.file("sub/../x.png");
+  EXPECT_EQ(runtimeErrorOf([&] { out.add(other, "json"); }),
+            "cannot write '" + other + "': the same file as the output '" + dir.file("x.png") + "' of this command");
+}
+
+// A FIFO (or device) named *.png was replaced by a regular file: outputs go only over regular files or new names.
+TEST(AtomicFile, NonRegularTargetsAreNotReplaced) {
+  TempDir dir;
+  const std::string fifo = dir.file("pipe.png");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(runtimeErrorOf([&] { writeTextFileAtomically(fifo, "x"); }),
+            "cannot write '" + fifo + "': is not a regular file (a device, FIFO or socket); refusing to replace it");
+  EXPECT_EQ(runtimeErrorOf([&] { writeTextFileAtomically("/dev/null", "x"); }),
+            "cannot write '/dev/null': is not a regular file (a device, FIFO or socket); refusing to replace it");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"pipe.png"});
+}
+
+// A write that fails part-way (here the file-size limit, EFBIG, standing in for a full disk) is an error, and
+// neither the target nor a temporary is left.
+TEST(AtomicFile, FailingWriteLeavesNothing) {
+  TempDir dir;
+  const std::string path = dir.file("big.bin");
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  auto* previous = ::signal(SIGXFSZ, SIG_IGN);
+  rlimit small = saved;
+  small.rlim_cur = 1000;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const std::string msg = runtimeErrorOf([&] { writeTextFileAtomically(path, std::string(5000, 'x')); });
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  ::signal(SIGXFSZ, previous);
+  EXPECT_EQ(msg, "cannot write '" + path + "': File too large");
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// SIGINT while an output's temporary exists (the PNG write) left ".NAME.png.tmp-PID-0" behind. The handlers
+// remove the temporaries and end the process by the signal.
+TEST(AtomicFile, SignalRemovesTemporariesInProgress) {
+  TempDir dir;
+  const std::string path = dir.file("out.png");
+  for (int sig : {SIGINT, SIGTERM}) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      removeTemporariesOnSignals();
+      OutputFiles out;
+      out.add(path, "encoded image");
+      ::raise(sig);
+      ::_exit(0);  // reached only if the handler failed to end the process
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << status;
+    EXPECT_TRUE(dir.entries().empty());
+  }
 }
 
 TEST(AtomicFile, TextFileIsWrittenVerbatim) {

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.h"
+#include "io/atomic_file.h"
 #include "scene/scene_json.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("conetrace ") + CONETRACE_VERSION);
   app.require_subcommand(1);
 
+  ct::removeTemporariesOnSignals();  // SIGINT/SIGTERM/SIGHUP: no output and no temporary is left
   ct::app::CommandAction action;
   ct::app::registerRender(app, action);
   ct::app::registerCompare(app, action);

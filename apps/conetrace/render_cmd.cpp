@@ -59,6 +59,10 @@ int runRender(const RenderArgs& a) {
     return kExitBadInput;
   }
 
+  if (!a.statsJson.empty() && sameFile(output, a.statsJson)) {
+    fmt::print(stderr, "conetrace render: --stats-json '{}' is the same file as the image '{}'\n", a.statsJson, output);
+    return kExitBadInput;
+  }
   // Outputs that are bound to fail are refused before rendering, so no image is written without its statistics.
   for (const std::string& target : {output, a.statsJson}) {
     if (target.empty()) continue;
@@ -81,7 +85,9 @@ int runRender(const RenderArgs& a) {
     return kExitBadInput;
   }
   try {
-    writeImage(output, result.image);
+    // Both outputs are written to temporaries first and renamed together: a failure leaves neither.
+    OutputFiles outputs;
+    outputs.add(output, encodeImage(output, result.image));
     if (!a.statsJson.empty()) {
       const RenderCounters& c = result.counters;
       nlohmann::ordered_json j;
@@ -106,8 +112,9 @@ int runRender(const RenderArgs& a) {
       j["max_depth"] = rs.maxDepth;
       j["seed"] = rs.seed;
       j["aov"] = a.aov;
-      writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
+      outputs.add(a.statsJson, j.dump(2) + "\n");
     }
+    outputs.commit();
   } catch (const std::exception& e) {
     fmt::print(stderr, "conetrace render: {}\n", e.what());
     return kExitFailure;

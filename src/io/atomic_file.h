@@ -1,27 +1,56 @@
 // Writing files so that readers never see a half-written result: write a hidden temporary beside the target,
-// then rename it over the target (rename(2) is atomic within one file system).
+// checking every write, fsync and close, then rename it over the target (rename(2) is atomic within one file
+// system). Several outputs of one command are written as a set: all temporaries first, then all renames.
 #pragma once
 
-#include <functional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace ct {
 
-/// Writes a file by calling write(tmpPath) on a temporary file in the same folder as `path`, then renames it
-/// over `path`. On any exception the temporary is removed and the exception propagates: no partial file ever
-/// appears at `path` (an existing file at `path` is left untouched). The temporary name is hidden and unique
-/// within and across processes: ".<name>.tmp-<pid>-<counter>". `write` must create the file at tmpPath; if it
-/// returns without doing so, std::runtime_error is thrown. The data is flushed (fsync) before the rename.
-/// Errors of the rename itself are std::runtime_error naming `path`.
-void writeFileAtomically(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
+/// Installs SIGINT, SIGTERM and SIGHUP handlers that remove the temporaries of writes in progress and then end
+/// the process by the same signal (its default action). During OutputFiles::commit the signal is held back until
+/// every rename is done, so a set of outputs appears whole or not at all. Called once by the command-line tool.
+void removeTemporariesOnSignals();
 
-/// Why writeFileAtomically(path, ...) is bound to fail, or "" when it can be tried: the folder of `path` must exist
-/// and `path` must not be a folder. Lets a command refuse before hours of work; permissions are only found out by
-/// writing. The reason reads "cannot write '<path>': <why>".
+/// Why a file cannot be written at `path`, or "" when it can be tried: the folder must exist, and `path` must be
+/// a new name or an existing regular file (not a folder, device, FIFO or socket). Lets a command refuse before
+/// hours of work; permissions and free space are only found out by writing. Reads "cannot write '<path>': <why>".
 std::string unwritableTargetReason(const std::string& path);
 
-/// Writes `text` verbatim (binary mode, no newline translation) to `path` atomically, as writeFileAtomically.
-/// Throws std::runtime_error naming `path` when the folder is missing or unwritable.
-void writeTextFileAtomically(const std::string& path, const std::string& text);
+/// True when `a` and `b` name the same file (symbolic links and ".." resolved; the files need not exist).
+bool sameFile(const std::string& a, const std::string& b);
+
+/// Output files written together. add() writes each to its own hidden temporary in the target's folder
+/// (".<name>.tmp-<pid>-<counter>", unique within and across processes); commit() renames them all into place.
+/// Until commit succeeds nothing appears at any target; temporaries left uncommitted are removed by the
+/// destructor (and by the signal handlers above).
+class OutputFiles {
+ public:
+  OutputFiles() = default;
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+  ~OutputFiles();
+
+  /// Writes `bytes` to the temporary of `path`. Throws std::runtime_error "cannot write '<path>': <why>" when the
+  /// target is unwritable (unwritableTargetReason), names the same file as an earlier add() of this set, or any
+  /// write, fsync or close fails (a full disk: "No space left on device").
+  void add(const std::string& path, std::string_view bytes);
+
+  /// Renames every temporary over its target, in the order added. If a rename fails, the targets this commit
+  /// already replaced are removed and std::runtime_error naming the failed target is thrown.
+  void commit();
+
+ private:
+  struct Pending {
+    std::string target, temporary;
+    int slot;  ///< index in the signal handler's list of temporaries
+  };
+  std::vector<Pending> m_pending;
+};
+
+/// Writes `text` (any bytes, verbatim) to `path` atomically: a set of one OutputFiles.
+void writeTextFileAtomically(const std::string& path, std::string_view text);
 
 }  // namespace ct

@@ -4,6 +4,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <stb_image.h>
@@ -16,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <limits>
@@ -55,18 +57,41 @@ std::uint8_t encodeSrgb8(float v) {
   return static_cast<std::uint8_t>(std::lround(linearToSrgb(c) * 255.0f));
 }
 
-void writePng(const std::string& tmp, const std::string& path, const Image& img) {
+/// An OpenEXR output stream into memory, so the file itself is written (and checked) by OutputFiles.
+class MemoryOStream : public Imf::OStream {
+ public:
+  MemoryOStream() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    if (m_pos + static_cast<size_t>(n) > m_bytes.size()) m_bytes.resize(m_pos + static_cast<size_t>(n));
+    std::memcpy(m_bytes.data() + m_pos, c, static_cast<size_t>(n));
+    m_pos += static_cast<size_t>(n);
+  }
+  uint64_t tellp() override { return m_pos; }
+  void seekp(uint64_t pos) override { m_pos = static_cast<size_t>(pos); }
+  std::string take() { return std::move(m_bytes); }
+
+ private:
+  std::string m_bytes;
+  size_t m_pos = 0;
+};
+
+std::string encodePng(const std::string& path, const Image& img) {
   std::vector<std::uint8_t> bytes(img.pixels.size() * 3);
   for (std::size_t i = 0; i < img.pixels.size(); ++i) {
     bytes[3 * i + 0] = encodeSrgb8(img.pixels[i].r);
     bytes[3 * i + 1] = encodeSrgb8(img.pixels[i].g);
     bytes[3 * i + 2] = encodeSrgb8(img.pixels[i].b);
   }
-  if (stbi_write_png(tmp.c_str(), img.width, img.height, 3, bytes.data(), img.width * 3) == 0)
-    throw std::runtime_error("cannot write image '" + path + "': PNG encoder failed (folder missing or unwritable?)");
+  std::string png;
+  auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+  };
+  if (stbi_write_png_to_func(append, &png, img.width, img.height, 3, bytes.data(), img.width * 3) == 0)
+    throw std::runtime_error("cannot write image '" + path + "': PNG encoder failed");
+  return png;
 }
 
-void writeExr(const std::string& tmp, const std::string& path, const Image& img) {
+std::string encodeExr(const std::string& path, const Image& img) {
   try {
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
@@ -78,9 +103,13 @@ void writeExr(const std::string& tmp, const std::string& path, const Image& img)
     fb.insert("R", Imf::Slice(Imf::FLOAT, base + offsetof(Color, r), xs, ys));
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + offsetof(Color, g), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + offsetof(Color, b), xs, ys));
-    Imf::OutputFile file(tmp.c_str(), header);
-    file.setFrameBuffer(fb);
-    file.writePixels(img.height);
+    MemoryOStream stream;
+    {
+      Imf::OutputFile file(stream, header);
+      file.setFrameBuffer(fb);
+      file.writePixels(img.height);
+    }  // the destructor writes the line offset table
+    return stream.take();
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot write image '" + path + "': " + e.what());
   }
@@ -168,26 +197,17 @@ float linearToSrgb(float v) {
 
 bool isSupportedImageExtension(const std::string& path) { return formatOf(path) != Format::Unknown; }
 
-void writeImage(const std::string& path, const Image& img) {
+std::string encodeImage(const std::string& path, const Image& img) {
   const Format format = formatOf(path);
   if (format == Format::Unknown) throw std::runtime_error("cannot write image: " + unsupportedMessage(path));
   if (img.width <= 0 || img.height <= 0 ||
       img.pixels.size() != static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height))
     throw std::runtime_error("cannot write image '" + path + "': empty or inconsistent image (" +
                              std::to_string(img.width) + "x" + std::to_string(img.height) + ")");
-  try {
-    writeFileAtomically(path, [&](const std::string& tmp) {
-      if (format == Format::Png)
-        writePng(tmp, path, img);
-      else
-        writeExr(tmp, path, img);
-    });
-  } catch (const std::runtime_error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw std::runtime_error("cannot write image '" + path + "': " + e.what());
-  }
+  return format == Format::Png ? encodePng(path, img) : encodeExr(path, img);
 }
+
+void writeImage(const std::string& path, const Image& img) { writeTextFileAtomically(path, encodeImage(path, img)); }
 
 Image readImage(const std::string& path) {
   const Format format = formatOf(path);

@@ -11,10 +11,14 @@ namespace ct {
 ///  - .png: 8-bit sRGB RGB. Linear values are clamped to [0, 1] (NaN -> 0), passed through the sRGB transfer
 ///    curve (linearToSrgb) and rounded to the nearest of 0..255.
 ///  - .exr: 32-bit float linear RGB (OpenEXR, ZIP compression, lossless), values stored unchanged.
-/// Anything else: std::runtime_error naming the extension and the choices. The write is atomic
-/// (writeFileAtomically). Errors (unwritable folder, empty image, ...) are std::runtime_error with the path in
+/// Anything else: std::runtime_error naming the extension and the choices. The write is atomic and every write
+/// is checked (writeTextFileAtomically). Errors (unwritable folder, empty image, ...) are std::runtime_error with the path in
 /// the message.
 void writeImage(const std::string& path, const Image& img);
+
+/// The bytes writeImage(path, img) writes (the format chosen by the extension of `path`), encoded in memory so
+/// that every write of the file itself is checked (OutputFiles). Throws as writeImage.
+std::string encodeImage(const std::string& path, const Image& img);
 
 /// Reads an image, format chosen by the extension (case-insensitive):
 ///  - .png: any 8- or 16-bit PNG. Values are treated as sRGB-encoded (gAMA/iCCP chunks are ignored) and decoded
