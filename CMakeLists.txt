@@ -11,7 +11,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CONETRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONETRACE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
-option(CONETRACE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+option(CONETRACE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies CONETRACE_SANITIZE)" OFF)
+option(CONETRACE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
@@ -29,6 +30,20 @@ option(CONETRACE_NATIVE "Compile with -march=native" OFF)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CONETRACE_NATIVE)
   add_compile_options(-march=native)
+endif()
+# Sanitized builds (the `sanitize` preset, run by scripts/test.sh): every finding is fatal. With CONETRACE_FUZZ the
+# code also gets libFuzzer's coverage instrumentation; the test binaries link without libFuzzer (the sanitizer
+# runtime provides the coverage callbacks), so one build serves both the suite and the fuzz targets.
+if(CONETRACE_FUZZ)
+  set(CONETRACE_SANITIZE ON)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CONETRACE_FUZZ=ON needs clang (libFuzzer); use the sanitize preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(CONETRACE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 file(GLOB_RECURSE CONETRACE_SOURCES CONFIGURE_DEPENDS src/*.cpp)

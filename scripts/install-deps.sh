@@ -7,7 +7,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libembree-dev libtbb-dev libassimp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libstb-dev libopenexr-dev libmeshoptimizer-dev libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox clang-14 libclang-rt-14-dev
 )
 
 missing=()

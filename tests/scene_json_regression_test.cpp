@@ -172,3 +172,23 @@ TEST(SceneJsonRegression, SceneFileMustBeARegularFile) {
   std::filesystem::remove(fifo);
   EXPECT_EQ(message, fifo + ": cannot open scene file: is not a regular file (a FIFO, device or socket)");
 }
+
+// A 10-million-triangle mesh in cone mode took 397 s at 64x48 without a word. Above 1 million triangles a cone
+// mode gets a warning with the count.
+TEST(SceneJsonRegression, DenseMeshesInConeModesGetAWarning) {
+  Scene s;
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles.assign(kConeTriangleWarning + 1, {0, 1, 2});
+  s.meshes.push_back(m);
+  s.render.shadows = ShadowMode::Cone;
+  s.render.reflections = ReflectionMode::Mirror;
+  EXPECT_EQ(coneDensityWarning(s).rfind("warning: 1000001 triangles with cone shadows or reflections", 0), 0u)
+      << coneDensityWarning(s);
+  s.render.shadows = ShadowMode::Rays;
+  EXPECT_EQ(coneDensityWarning(s), "");
+  s.render.reflections = ReflectionMode::Cone;
+  EXPECT_NE(coneDensityWarning(s), "");
+  s.meshes[0].triangles.resize(kConeTriangleWarning);
+  EXPECT_EQ(coneDensityWarning(s), "");
+}

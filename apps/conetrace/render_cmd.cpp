@@ -51,6 +51,8 @@ int runRender(const RenderArgs& a) {
   if (a.seed) rs.seed = *a.seed;
   if (a.shadows) rs.shadows = *parseShadowMode(*a.shadows);
   if (a.reflections) rs.reflections = *parseReflectionMode(*a.reflections);
+  if (const std::string warning = coneDensityWarning(scene); !warning.empty())
+    fmt::print(stderr, "conetrace render: {}\n", warning);
 
   const std::string output =
       a.output.empty() ? std::filesystem::path(a.scene).stem().string() + ".png" : a.output;

@@ -601,6 +601,15 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   return scene;
 }
 
+std::string coneDensityWarning(const Scene& scene) {
+  const bool cones = scene.render.shadows == ShadowMode::Cone || scene.render.reflections == ReflectionMode::Cone;
+  size_t triangles = 0;
+  for (const Mesh& m : scene.meshes) triangles += m.triangles.size();
+  if (!cones || triangles <= kConeTriangleWarning) return {};
+  return fmt::format("warning: {} triangles with cone shadows or reflections: every cone draws every triangle "
+                     "inside it, so this render may be very slow (the rays modes scale better)", triangles);
+}
+
 Scene loadSceneFile(const std::string& path) {
   std::string text;
   try {

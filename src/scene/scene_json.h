@@ -26,6 +26,14 @@ Scene loadSceneFile(const std::string& path);
 /// relative to `baseDir` (empty = current directory). Throws SceneError.
 Scene parseSceneText(const std::string& text, const std::string& sourceName, const std::string& baseDir);
 
+/// Triangles above which a render with cone shadows or cone reflections gets a warning: every cone draws every
+/// primitive inside it, so its cost grows with the triangle count (10 million took 397 s at 64x48).
+inline constexpr size_t kConeTriangleWarning = 1'000'000;
+
+/// "warning: <n> triangles with cone shadows/reflections: ..." when scene.render uses a cone mode and the meshes
+/// hold more than kConeTriangleWarning triangles; "" otherwise.
+std::string coneDensityWarning(const Scene& scene);
+
 /// Levenshtein edit distance (insertions, deletions, substitutions each cost 1); for "did you mean" hints.
 size_t editDistance(const std::string& a, const std::string& b);
 

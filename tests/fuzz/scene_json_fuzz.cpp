@@ -1,6 +1,6 @@
 // libFuzzer target for the scene loader: any input must either parse or throw ct::SceneError. Any other
 // exception, a crash, a sanitizer report or a hang is a bug. Mesh `file` paths resolve against tests/data, so
-// the seeds' meshes (tetra.obj, garbage.ply, ...) are reachable. Built only with -DCONETRACE_FUZZ=ON (clang).
+// the seeds' meshes (tetra.obj, garbage.ply, ...) are reachable. Built by the `sanitize` preset (clang).
 #include <cstddef>
 #include <cstdint>
 #include <string>
