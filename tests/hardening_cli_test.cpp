@@ -16,18 +16,6 @@ extern char** environ;
 
 namespace {
 
-const char* kScene = R"({
-  "camera": {"eye": [0, 2, 5], "look_at": [0, 0.5, 0], "fov": 40},
-  "image": {"width": 64, "height": 48},
-  "render": {"spp": 2, "shadows": "rays", "shadow_samples": 4},
-  "materials": {"white": {"diffuse": [0.8, 0.8, 0.8]}},
-  "lights": [{"type": "sphere", "center": [1, 4, 1], "radius": 0.5, "radiance": [10, 10, 10]}],
-  "objects": [
-    {"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "white"},
-    {"type": "sphere", "center": [0, 0.5, 0], "radius": 0.5, "material": "white"}
-  ]
-})";
-
 /// A file-size limit of 512 bytes (ulimit -f counts 512-byte blocks) with SIGXFSZ ignored: every write beyond it
 /// fails with EFBIG, as writes on a full disk fail with ENOSPC.
 const std::string kSmallDisk = "trap '' XFSZ; ulimit -f 1; ";
@@ -36,7 +24,7 @@ class HardeningCli : public CliTest {
  protected:
   std::string scene() const {
     const std::string path = file("scene.json");
-    std::ofstream(path) << kScene;
+    std::ofstream(path) << kTinyScene;
     return path;
   }
   /// Every entry of the test folder except the scene and the captured stderr (outputs and temporaries).
@@ -56,12 +44,13 @@ class HardeningCli : public CliTest {
 TEST_F(HardeningCli, FullDiskGivesExit1AndNoOutput) {
   for (const char* name : {"out.png", "out.exr"}) {
     SCOPED_TRACE(name);
-    const RunResult r = run("render " + quoted(scene()) + " -q -o " + quoted(file(name)), kSmallDisk);
+    const std::string args = "render " + quoted(scene()) + " -q --width 64 --height 48 -o " + quoted(file(name));
+    const RunResult r = run(args, kSmallDisk);
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_NE(r.err.find("cannot write '" + file(name) + "': File too large"), std::string::npos) << r.err;
     EXPECT_EQ(leftovers(), std::vector<std::string>{});
     // Without the limit the same command succeeds, and the file is larger than the limit (the test can fail).
-    ASSERT_EQ(run("render " + quoted(scene()) + " -q -o " + quoted(file(name))).exitCode, 0);
+    ASSERT_EQ(run(args).exitCode, 0);
     EXPECT_GT(fs::file_size(file(name)), 512u);
     fs::remove(file(name));
   }

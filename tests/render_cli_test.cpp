@@ -9,18 +9,6 @@ using namespace ct::test;
 
 namespace {
 
-const char* kTinyScene = R"({
-  "camera": {"eye": [0, 2, 5], "look_at": [0, 0.5, 0], "fov": 40},
-  "image": {"width": 24, "height": 16},
-  "render": {"spp": 2, "shadows": "rays", "shadow_samples": 4},
-  "materials": {"white": {"diffuse": [0.8, 0.8, 0.8]}},
-  "lights": [{"type": "sphere", "center": [1, 4, 1], "radius": 0.5, "radiance": [10, 10, 10]}],
-  "objects": [
-    {"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "white"},
-    {"type": "sphere", "center": [0, 0.5, 0], "radius": 0.5, "material": "white"}
-  ]
-})";
-
 class RenderCli : public CliTest {
  protected:
   std::string writeScene(const std::string& name, const std::string& text) const {
