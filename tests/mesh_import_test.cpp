@@ -9,6 +9,7 @@
 #include <string>
 
 #include "scene/mesh_import.h"
+#include "scene/obj_reader.h"
 #include "scene/ply_reader.h"
 
 using namespace ct;
@@ -237,13 +238,24 @@ TEST(MeshImport, BinaryPlyReadsLikeAscii) {
 }
 
 // A glTF buffer URI "../../../../etc/passwd" was opened and its bytes became vertices (exit 0). Files a mesh
-// refers to must lie inside the mesh's folder; an OBJ's mtllib likewise.
+// refers to must lie inside the mesh's folder. OBJ files are read by our own reader, which opens no other file.
 TEST(MeshImport, ReferencedFilesOutsideTheMeshFolderAreRefused) {
-  for (const char* file : {"gltf_buffer_outside.gltf", "obj_mtl_outside.obj"}) {
-    const std::string msg = importError(kData + "/" + file);
-    EXPECT_NE(msg.find("outside the mesh's folder"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("etc/passwd"), std::string::npos) << msg;
-  }
+  const std::string msg = importError(kData + "/gltf_buffer_outside.gltf");
+  EXPECT_NE(msg.find("outside the mesh's folder"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("etc/passwd"), std::string::npos) << msg;
+  EXPECT_EQ(importMesh(kData + "/obj_mtl_outside.obj", {}).triangles.size(), 1u);  // mtllib ignored
+}
+
+// assimp's OBJ importer leaked its mesh on a face naming a vertex that does not exist (found by
+// mesh_import_fuzz in its first minute); OBJ is now read by scene/obj_reader.
+TEST(MeshImport, ObjErrorsAreLocated) {
+  const std::string path = kData + "/obj_index_out_of_range.obj";
+  EXPECT_EQ(importError(path), "cannot read '" + path + "': line 6: vertex index 9 out of range (4 vertexs)");
+  EXPECT_THROW(parseObj("v 1 2\n"), std::runtime_error);
+  EXPECT_THROW(parseObj("v 0 0 0\nf 1 1 0\n"), std::runtime_error);
+  const RawMesh negative = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf -4 -3 -2 -1\n");  // a quad, relative
+  EXPECT_EQ(negative.triangles.size(), 2u);
+  EXPECT_EQ(negative.positions[5], (Vec3{0, 0, 1}));
 }
 
 // A FIFO as the mesh blocked forever; /dev/zero grew memory without bound.

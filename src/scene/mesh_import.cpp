@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "io/input_file.h"
+#include "scene/obj_reader.h"
 #include "scene/ply_reader.h"
 
 namespace ct {
@@ -98,9 +99,9 @@ struct VertexKeyHash {
   }
 };
 
-/// The formats read: PLY by our own reader (ply_reader.h), the others by assimp. assimp's other importers are
-/// unregistered, so no file, whatever its name or content, reaches an importer that is not fuzzed.
-constexpr const char* kAssimpFormats[] = {".obj", ".gltf", ".glb"};
+/// The formats read: PLY and OBJ by our own readers (ply_reader.h, obj_reader.h), glTF by assimp. assimp's other
+/// importers are unregistered, so no file, whatever its name or content, reaches an importer that is not fuzzed.
+constexpr const char* kAssimpFormats[] = {".gltf", ".glb"};
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -167,7 +168,7 @@ void checkAssimpMesh(const std::string& path, const aiMesh* am) {
       throw std::runtime_error(fmt::format("cannot read '{}': the importer returned an incomplete face", path));
 }
 
-/// Reads a glTF or OBJ file with assimp: node transforms baked in, polygons triangulated, points and lines skipped.
+/// Reads a glTF file with assimp: node transforms baked in, polygons triangulated, points and lines skipped.
 RawMesh readWithAssimp(const std::string& path) {
   Assimp::Importer importer;
   restrictImporters(importer);
@@ -215,9 +216,10 @@ RawMesh readRawMesh(const std::string& path) {
   if (const std::string problem = inputFileProblem(path, kMaxMeshFileBytes); !problem.empty())
     throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
   const std::string ext = lowerExtension(path);
-  if (ext == ".ply") {
+  if (ext == ".ply" || ext == ".obj") {
     try {
-      return parsePly(readInputFile(path, kMaxMeshFileBytes));
+      const std::string data = readInputFile(path, kMaxMeshFileBytes);
+      return ext == ".ply" ? parsePly(data) : parseObj(data);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(fmt::format("cannot read '{}': {}", path, e.what()));
     }

@@ -28,14 +28,14 @@ Vec3 applyNormalTransform(const MeshTransform& t, const Vec3& n);
 /// on import so that face normals keep their orientation relative to the surface.
 bool transformMirrors(const MeshTransform& t);
 
-/// Loads every mesh of a file (PLY by our own reader, OBJ/glTF/GLB by assimp with node transforms baked in; any
+/// Loads every mesh of a file (PLY and OBJ by our own readers, glTF/GLB by assimp with node transforms baked in; any
 /// other extension is refused; all meshes merged into one), applies
 /// `t`, keeps per-vertex normals when every mesh in the file has them (all unit after transform; if any
 /// normal is zero or non-finite, all are dropped and renderers fall back to face normals), and joins
 /// identical vertices exactly (same position and normal), so adjacent triangles share vertex indices and
 /// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
 /// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
-/// The file and every file it refers to (glTF buffers and images, MTL files) must be regular files of at most
+/// The file and every file it refers to (glTF buffers and images; OBJ `mtllib` is ignored) must be regular files of at most
 /// kMaxMeshFileBytes, the referenced ones inside the mesh's folder; assimp's output is validated (arrays
 /// present, indices in range, positions finite) before use.
 /// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing, unreadable or malformed file,

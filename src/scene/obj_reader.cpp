@@ -1,0 +1,114 @@
+#include "scene/obj_reader.h"
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace ct {
+namespace {
+
+struct Corner {
+  uint32_t position;
+  std::optional<uint32_t> normal;
+};
+
+class LineParser {
+ public:
+  LineParser(std::string_view line, size_t lineNo) : m_line(line), m_no(lineNo) {}
+
+  /// The next whitespace-separated word, or "" at the end of the line.
+  std::string_view word() {
+    while (m_pos < m_line.size() && (m_line[m_pos] == ' ' || m_line[m_pos] == '\t')) ++m_pos;
+    const size_t start = m_pos;
+    while (m_pos < m_line.size() && m_line[m_pos] != ' ' && m_line[m_pos] != '\t') ++m_pos;
+    return m_line.substr(start, m_pos - start);
+  }
+  /// Three numbers (a fourth, `w`, is ignored).
+  Vec3 vector() {
+    float v[3];
+    for (float& x : v) {
+      const std::string_view w = word();
+      double d = 0;
+      const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), d);
+      if (w.empty() || ec != std::errc() || end != w.data() + w.size())
+        fail(fmt::format("expected 3 numbers, got '{}'", w.substr(0, 40)));
+      x = static_cast<float>(std::fmax(-1e300, std::fmin(1e300, d)));  // NaN stays NaN: refused by importMesh
+    }
+    return {v[0], v[1], v[2]};
+  }
+  /// A 1-based (or negative, relative) index into a list of `count` items, as a 0-based index.
+  uint32_t index(std::string_view text, size_t count, const char* what) const {
+    long long i = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), i);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+      fail(fmt::format("bad {} index '{}'", what, text.substr(0, 40)));
+    const long long resolved = i < 0 ? static_cast<long long>(count) + i : i - 1;
+    if (i == 0 || resolved < 0 || resolved >= static_cast<long long>(count))
+      fail(fmt::format("{} index {} out of range ({} defined before this line)", what, i, count));
+    return static_cast<uint32_t>(resolved);
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error(fmt::format("line {}: {}", m_no, what));
+  }
+
+ private:
+  std::string_view m_line;
+  size_t m_no;
+  size_t m_pos = 0;
+};
+
+/// "v", "v/vt", "v//vn" or "v/vt/vn".
+Corner parseCorner(const LineParser& p, std::string_view word, size_t positions, size_t normals) {
+  const size_t slash = word.find('/');
+  Corner c{p.index(word.substr(0, slash), positions, "vertex"), std::nullopt};
+  if (slash == std::string_view::npos) return c;
+  const size_t second = word.find('/', slash + 1);
+  if (second != std::string_view::npos && second + 1 < word.size())
+    c.normal = p.index(word.substr(second + 1), normals, "normal");
+  return c;
+}
+
+}  // namespace
+
+RawMesh parseObj(std::string_view data) {
+  std::vector<Vec3> positions, normals;
+  std::vector<Corner> corners;  // three per triangle
+  std::vector<Corner> polygon;
+  size_t pos = 0;
+  for (size_t lineNo = 1; pos < data.size(); ++lineNo) {
+    size_t eol = data.find('\n', pos);
+    if (eol == std::string_view::npos) eol = data.size();
+    std::string_view line = data.substr(pos, eol - pos);
+    pos = eol + 1;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    LineParser p(line, lineNo);
+    const std::string_view keyword = p.word();
+    if (keyword == "v") {
+      positions.push_back(p.vector());
+    } else if (keyword == "vn") {
+      normals.push_back(p.vector());
+    } else if (keyword == "f") {
+      polygon.clear();
+      for (std::string_view w = p.word(); !w.empty(); w = p.word())
+        polygon.push_back(parseCorner(p, w, positions.size(), normals.size()));
+      for (size_t k = 2; k < polygon.size(); ++k) corners.insert(corners.end(), {polygon[0], polygon[k - 1], polygon[k]});
+    }
+  }
+  RawMesh mesh;
+  bool withNormals = !corners.empty();
+  for (const Corner& c : corners) withNormals = withNormals && c.normal.has_value();
+  mesh.positions.reserve(corners.size());
+  for (size_t i = 0; i < corners.size(); ++i) {
+    mesh.positions.push_back(positions[corners[i].position]);
+    if (withNormals) mesh.normals.push_back(normals[*corners[i].normal]);
+    if (i % 3 == 2) mesh.triangles.push_back({uint32_t(i - 2), uint32_t(i - 1), uint32_t(i)});
+  }
+  return mesh;
+}
+
+}  // namespace ct
