@@ -250,7 +250,7 @@ TEST(MeshImport, ReferencedFilesOutsideTheMeshFolderAreRefused) {
 // mesh_import_fuzz in its first minute); OBJ is now read by scene/obj_reader.
 TEST(MeshImport, ObjErrorsAreLocated) {
   const std::string path = kData + "/obj_index_out_of_range.obj";
-  EXPECT_EQ(importError(path), "cannot read '" + path + "': line 6: vertex index 9 out of range (4 vertexs)");
+  EXPECT_EQ(importError(path), "cannot read '" + path + "': line 6: vertex index 9 out of range (4 defined before this line)");
   EXPECT_THROW(parseObj("v 1 2\n"), std::runtime_error);
   EXPECT_THROW(parseObj("v 0 0 0\nf 1 1 0\n"), std::runtime_error);
   const RawMesh negative = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf -4 -3 -2 -1\n");  // a quad, relative
