@@ -18,6 +18,8 @@ built=$SECONDS
 ctest --preset sanitize -j "$jobs"
 tested=$SECONDS
 
+# Fuzzing only: leaks inside assimp are suppressed (tests/fuzz/lsan.supp says which and why).
+fuzz_lsan="suppressions=$PWD/tests/fuzz/lsan.supp"
 fuzz_out=build/sanitize/fuzz
 mkdir -p "$fuzz_out/artifacts"
 for target in scene_json_fuzz mesh_import_fuzz pipeline_fuzz; do
@@ -27,7 +29,7 @@ for target in scene_json_fuzz mesh_import_fuzz pipeline_fuzz; do
   dict=tests/fuzz/${target%_fuzz}.dict
   [[ $target == pipeline_fuzz ]] && dict=tests/fuzz/scene_json.dict  # the pipeline's input is a scene too
   echo "test-sanitize: $target for ${seconds} s" >&2
-  "build/sanitize/tests/fuzz/$target" "$work" "$corpus" -dict="$dict" -max_total_time="$seconds" -timeout=10 \
+  LSAN_OPTIONS=$fuzz_lsan "build/sanitize/tests/fuzz/$target" "$work" "$corpus" -dict="$dict" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$fuzz_out/artifacts/$target-" \
     2>"$fuzz_out/$target.log" || { tail -n 60 "$fuzz_out/$target.log" >&2; echo "test-sanitize: $target found a bug" >&2; exit 1; }
   grep -E '^stat::number_of_executed_units' "$fuzz_out/$target.log" | sed "s/^/test-sanitize: $target /" >&2
