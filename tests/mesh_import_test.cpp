@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -7,6 +9,8 @@
 #include <string>
 
 #include "scene/mesh_import.h"
+#include "scene/obj_reader.h"
+#include "scene/ply_reader.h"
 
 using namespace ct;
 
@@ -206,4 +210,70 @@ TEST(MeshImport, GltfNodeTransformIsBakedBeforeTheObjectTransform) {
   std::set<std::array<float, 3>> got;
   for (const Vec3& p : m.positions) got.insert({p.x, p.y, p.z});
   EXPECT_EQ(got, (std::set<std::array<float, 3>>{{10, 0, -2}, {13, 0, -2}, {10, 3, -2}}));
+}
+
+// PLY is read by our own reader (scene/ply_reader.h): assimp's crashed on a binary body cut short (SIGSEGV),
+// aborted on faces naming vertices the header does not declare (ai_assert), and looped forever on a header
+// without end_header. Each reproducer now gives a located message.
+TEST(MeshImport, MalformedPlyFilesGiveMessages) {
+  struct Case { const char* file; const char* message; };
+  for (const Case& c : {Case{"ply_truncated_binary.ply", "byte 206: a list of 3 values does not fit in the rest of the file"},
+                        Case{"ply_index_out_of_range.ply", "face 0 has vertex index 5 out of range (2 vertices)"},
+                        Case{"ply_no_end_header.ply", "line 7: unknown header keyword '0'"},
+                        Case{"ply_huge_list.ply", "byte 205: a list of 4294967295 values does not fit in the rest of "
+                                                  "the file"}}) {
+    const std::string path = kData + "/" + c.file;
+    EXPECT_EQ(importError(path), "cannot read '" + path + "': " + c.message);
+  }
+  const std::string noEnd = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x";  // no newline at all
+  EXPECT_THROW(parsePly(noEnd), std::runtime_error);
+}
+
+TEST(MeshImport, BinaryPlyReadsLikeAscii) {
+  const Mesh m = importMesh(kData + "/ply_binary_ok.ply", {});
+  ASSERT_EQ(m.triangles.size(), 1u);
+  ASSERT_EQ(m.positions.size(), 3u);
+  expectNear(m.positions[1], {1, 0, 0});
+  expectNear(m.positions[2], {0, 1, 0});
+}
+
+// A glTF buffer URI "../../../../etc/passwd" was opened and its bytes became vertices (exit 0). Files a mesh
+// refers to must lie inside the mesh's folder. OBJ files are read by our own reader, which opens no other file.
+TEST(MeshImport, ReferencedFilesOutsideTheMeshFolderAreRefused) {
+  const std::string msg = importError(kData + "/gltf_buffer_outside.gltf");
+  EXPECT_NE(msg.find("outside the mesh's folder"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("etc/passwd"), std::string::npos) << msg;
+  EXPECT_EQ(importMesh(kData + "/obj_mtl_outside.obj", {}).triangles.size(), 1u);  // mtllib ignored
+}
+
+// assimp's OBJ importer leaked its mesh on a face naming a vertex that does not exist (found by
+// mesh_import_fuzz in its first minute); OBJ is now read by scene/obj_reader.
+TEST(MeshImport, ObjErrorsAreLocated) {
+  const std::string path = kData + "/obj_index_out_of_range.obj";
+  EXPECT_EQ(importError(path), "cannot read '" + path + "': line 6: vertex index 9 out of range (4 defined before this line)");
+  EXPECT_THROW(parseObj("v 1 2\n"), std::runtime_error);
+  EXPECT_THROW(parseObj("v 0 0 0\nf 1 1 0\n"), std::runtime_error);
+  const RawMesh negative = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf -4 -3 -2 -1\n");  // a quad, relative
+  EXPECT_EQ(negative.triangles.size(), 2u);
+  EXPECT_EQ(negative.positions[5], (Vec3{0, 0, 1}));
+}
+
+// A FIFO as the mesh blocked forever; /dev/zero grew memory without bound.
+TEST(MeshImport, MeshFileMustBeARegularFile) {
+  EXPECT_EQ(importError("/dev/zero"), "cannot read '/dev/zero': is not a regular file (a FIFO, device or socket)");
+  const std::string fifo =
+      (std::filesystem::temp_directory_path() / ("conetrace_mesh_fifo_" + std::to_string(::getpid()) + ".ply")).string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string msg = importError(fifo);
+  std::filesystem::remove(fifo);
+  EXPECT_EQ(msg, "cannot read '" + fifo + "': is not a regular file (a FIFO, device or socket)");
+}
+
+TEST(MeshImport, UnsupportedFormatsAreRefused) {
+  EXPECT_EQ(importError(kData + "/tetra.obj").substr(0, 10), "(no error)");
+  const std::string copy = (std::filesystem::temp_directory_path() / "conetrace_tetra.fbx").string();
+  std::filesystem::copy_file(kData + "/tetra.obj", copy, std::filesystem::copy_options::overwrite_existing);
+  const std::string msg = importError(copy);
+  std::filesystem::remove(copy);
+  EXPECT_EQ(msg, "cannot read '" + copy + "': unsupported mesh format '.fbx' (supported: .obj, .ply, .gltf, .glb)");
 }

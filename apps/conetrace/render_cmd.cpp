@@ -78,6 +78,9 @@ void applyOverrides(const RenderArgs& a, Scene& scene) {
 std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string& output) {
   if (!isSupportedImageExtension(output))
     return {kExitBadInput, fmt::format("cannot write '{}': the output must end in .png or .exr", output)};
+  if (!a.statsJson.empty() && sameFile(output, a.statsJson))
+    return {kExitBadInput,
+            fmt::format("--stats-json '{}' is the same file as the image '{}'", a.statsJson, output)};
   for (const std::string& target : {output, a.statsJson}) {
     if (target.empty()) continue;
     if (std::string why = unwritableTargetReason(target); !why.empty()) return {kExitFailure, why};
@@ -85,18 +88,22 @@ std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string&
   return {kExitOk, ""};
 }
 
+/// Both outputs are written to temporaries first and renamed together: a failure leaves neither.
 void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, RenderResult& result,
                   Aov aov) {
   applyOutputLook(scene.look, output, result.image);
-  writeImage(output, result.image);
-  if (a.statsJson.empty()) return;
-  nlohmann::ordered_json j;
-  j["scene"] = a.scene;
-  j["output"] = output;
-  j.update(renderStatsJson(scene.render, result, aov));
-  j["exposure"] = scene.look.exposureEv;
-  j["tonemap"] = toString(scene.look.curve);
-  writeTextFileAtomically(a.statsJson, j.dump(2) + "\n");
+  OutputFiles outputs;
+  outputs.add(output, encodeImage(output, result.image));
+  if (!a.statsJson.empty()) {
+    nlohmann::ordered_json j;
+    j["scene"] = a.scene;
+    j["output"] = output;
+    j.update(renderStatsJson(scene.render, result, aov));
+    j["exposure"] = scene.look.exposureEv;
+    j["tonemap"] = toString(scene.look.curve);
+    outputs.add(a.statsJson, j.dump(2) + "\n");
+  }
+  outputs.commit();
 }
 
 void printSummary(const RenderSettings& rs, const RenderResult& result, const std::string& output) {
@@ -127,6 +134,8 @@ int runRender(const RenderArgs& a) {
   if (const int c = group->agree(code, kPrefix + message)) return c;
   if (group->isRoot() && !a.quiet)
     for (const std::string& w : scene.warnings) fmt::print(stderr, "{}warning: {}\n", kPrefix, w);
+  if (const std::string warning = coneDensityWarning(scene); group->isRoot() && !a.quiet && !warning.empty())
+    fmt::print(stderr, "{}{}\n", kPrefix, warning);
 
   const std::string output =
       a.output.empty() ? std::filesystem::path(a.scene).stem().string() + ".png" : a.output;

@@ -115,12 +115,23 @@ std::vector<std::pair<uint32_t, Mesh>> splitByMaterial(const Mesh& merged,
   return parts;
 }
 
+namespace {
+
+/// What a file without materials of its own (PLY, OBJ without MTL) is shaded with.
+Material fileDefaultMaterial() {
+  Material m;
+  m.diffuse = Color(kFileDefaultDiffuse);
+  return m;
+}
+
+}  // namespace
+
 void addMeshWithFileMaterials(Scene& scene, const Mesh& merged, const std::vector<uint32_t>& triangleMaterial,
                               const std::vector<Material>& fileMaterials, int objectIndex) {
   for (auto& [material, part] : splitByMaterial(merged, triangleMaterial)) {
     part.material = static_cast<uint32_t>(scene.materials.size());
     part.objectIndex = objectIndex;
-    scene.materials.push_back(material < fileMaterials.size() ? fileMaterials[material] : Material{});
+    scene.materials.push_back(material < fileMaterials.size() ? fileMaterials[material] : fileDefaultMaterial());
     scene.meshes.push_back(std::move(part));
   }
 }

@@ -1,4 +1,4 @@
-// Triangle-mesh import through assimp (OBJ, PLY, glTF, GLB, ...), with the scene format's object transform.
+// Triangle-mesh import (PLY and OBJ by our own readers, glTF/GLB through assimp), with the scene format's object transform.
 #pragma once
 
 #include <functional>
@@ -42,14 +42,19 @@ struct MeshFileContents {
   std::set<std::string> ignored;           ///< what those materials hold that is not used
 };
 
-/// Loads every mesh of a file with assimp (node transforms baked in, all meshes merged into one), applies
+/// Loads every mesh of a file (PLY and OBJ by our own readers, glTF/GLB by assimp with node transforms baked in; any
+/// other extension is refused; all meshes merged into one), applies
 /// `t`, keeps per-vertex normals when every mesh in the file has them (all unit after transform; if any
 /// normal is zero or non-finite, all are dropped and renderers fall back to face normals), and joins
 /// identical vertices exactly (same position and normal), so adjacent triangles share vertex indices and
 /// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
 /// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
-/// `contents`, when given, receives the file's materials and each kept triangle's material.
-/// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing or unreadable file,
+/// The file and every file it refers to (glTF buffers and images, an OBJ's MTL library) must be regular files of at
+/// most kMaxMeshFileBytes, the referenced ones inside the mesh's folder; assimp's output is validated (arrays
+/// present, indices in range, positions finite) before use.
+/// `contents`, when given, receives the file's materials and each kept triangle's material (an OBJ naming an MTL
+/// library is then read again by assimp, after our reader accepted it, for its materials and groups).
+/// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing, unreadable or malformed file,
 /// "'<path>' contains no triangles", "'<path>': vertex <i> is not finite (x, y, z)".
 Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr);
 
