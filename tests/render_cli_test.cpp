@@ -48,6 +48,12 @@ TEST_F(RenderCli, QuietPrintsNothingButErrors) {
   EXPECT_TRUE(fs::exists(file("a.png")));
   EXPECT_EQ(ok.out, "");
   EXPECT_EQ(ok.err, "");
+  // The note that a look does not apply to EXR is not an error either.
+  const RunResult exr = run("render " + quoted(scene) + " --exposure 1 -o " + quoted(file("x.exr")) + " -q");
+  ASSERT_EQ(exr.exitCode, 0) << exr.err;
+  EXPECT_TRUE(fs::exists(file("x.exr")));
+  EXPECT_EQ(exr.out, "");
+  EXPECT_EQ(exr.err, "");
   const RunResult bad = run("render " + quoted(file("missing.json")) + " -o " + quoted(file("b.png")) + " -q");
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("cannot open scene file"), std::string::npos) << bad.err;

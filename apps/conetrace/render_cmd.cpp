@@ -43,12 +43,14 @@ std::string humanCount(uint64_t n) {
   return std::to_string(n);
 }
 
-/// PNG output gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a look was asked.
-void applyOutputLook(const Look& look, const std::string& output, Image& image) {
+/// PNG output gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a look was asked
+/// (none under --quiet).
+void applyOutputLook(const Look& look, const std::string& output, bool quiet, Image& image) {
   if (look.isIdentity()) return;
   if (!hasPngExtension(output)) {
-    fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds linear, "
-               "unscaled radiance\n", output);
+    if (!quiet)
+      fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds "
+                 "linear, unscaled radiance\n", output);
     return;
   }
   for (Color& c : image.pixels) c = applyLook(look, c);
@@ -87,7 +89,7 @@ std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string&
 
 void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, RenderResult& result,
                   Aov aov) {
-  applyOutputLook(scene.look, output, result.image);
+  applyOutputLook(scene.look, output, a.quiet, result.image);
   writeImage(output, result.image);
   if (a.statsJson.empty()) return;
   nlohmann::ordered_json j;
