@@ -127,6 +127,24 @@ TEST_F(RenderCli, VisibilityAovIsGrey) {
   EXPECT_TRUE(someLit);
 }
 
+TEST_F(RenderCli, LookDoesNotChangeVisibilityPng) {
+  // Visibility is data, not colour: exposure and tone curve leave its PNG as it is.
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult plain = run("render " + quoted(scene) + " -o " + quoted(file("v.png")) + " --aov visibility -q");
+  ASSERT_EQ(plain.exitCode, 0) << plain.err;
+  const RunResult look = run("render " + quoted(scene) + " -o " + quoted(file("l.png")) +
+                             " --aov visibility --exposure 2 --tonemap aces -q");
+  ASSERT_EQ(look.exitCode, 0) << look.err;
+  const Image a = readImage(file("v.png")), b = readImage(file("l.png"));
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  bool someShadow = false;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    EXPECT_EQ(a.pixels[i].r, b.pixels[i].r) << i;
+    someShadow |= a.pixels[i].r < 0.5f;
+  }
+  EXPECT_TRUE(someShadow);  // an all-white image would hide a scaled one
+}
+
 TEST_F(RenderCli, MalformedJsonReportsLineAndColumnAndWritesNothing) {
   const std::string scene = writeScene("bad.json", "{\n  \"camera\": {\"eye\": [0, 1, 2],,}\n}\n");
   const RunResult r = run("render " + quoted(scene) + " -o " + quoted(file("out.png")));

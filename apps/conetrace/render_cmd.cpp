@@ -43,10 +43,10 @@ std::string humanCount(uint64_t n) {
   return std::to_string(n);
 }
 
-/// PNG output gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a look was asked
-/// (none under --quiet).
-void applyOutputLook(const Look& look, const std::string& output, bool quiet, Image& image) {
-  if (look.isIdentity()) return;
+/// PNG output of colour gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a
+/// look was asked (none under --quiet). Other AOVs are data and are written as rendered.
+void applyOutputLook(const Look& look, const std::string& output, bool quiet, Aov aov, Image& image) {
+  if (look.isIdentity() || aov != Aov::Color) return;
   if (!hasPngExtension(output)) {
     if (!quiet)
       fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds "
@@ -89,7 +89,7 @@ std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string&
 
 void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, RenderResult& result,
                   Aov aov) {
-  applyOutputLook(scene.look, output, a.quiet, result.image);
+  applyOutputLook(scene.look, output, a.quiet, aov, result.image);
   writeImage(output, result.image);
   if (a.statsJson.empty()) return;
   nlohmann::ordered_json j;
