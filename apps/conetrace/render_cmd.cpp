@@ -125,6 +125,8 @@ int runRender(const RenderArgs& a) {
     applyOverrides(a, scene);
   } catch (const SceneError& e) {
     code = kExitBadInput, message = e.what();
+  } catch (const std::exception& e) {  // any rank returning alone would leave the others waiting in agree
+    code = kExitFailure, message = e.what();
   }
   if (const int c = group->agree(code, kPrefix + message)) return c;
   if (group->isRoot() && !a.quiet)
@@ -145,6 +147,8 @@ int runRender(const RenderArgs& a) {
     result = group->render(scene, options);
   } catch (const std::invalid_argument& e) {
     code = kExitBadInput, message = e.what();
+  } catch (const std::exception& e) {
+    code = kExitFailure, message = e.what();
   }
   if (const int c = group->agree(code, kPrefix + message)) return c;
   if (!group->isRoot()) return kExitOk;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -229,6 +230,9 @@ class MpiGroup final : public ProcessGroup {
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &m_rank);
     MPI_Comm_size(MPI_COMM_WORLD, &m_size);
+    if (provided < MPI_THREAD_FUNNELED)  // rank 0 renders on threads while its main thread calls MPI
+      abortJob(m_rank, fmt::format("this MPI library gives thread level {}, conetrace needs MPI_THREAD_FUNNELED ({})",
+                                   provided, MPI_THREAD_FUNNELED));
   }
   ~MpiGroup() override { MPI_Finalize(); }
 
@@ -260,8 +264,19 @@ class MpiGroup final : public ProcessGroup {
   }
 
   RenderResult render(const Scene& scene, const RenderOptions& options) override {
-    // Bad settings throw here on every rank alike, before any message is exchanged.
-    TileRenderer tiles(scene, options);
+    // Bad settings throw std::invalid_argument here on every rank alike, before any message is exchanged, so
+    // every rank reports them through agree; any other failure is one rank's own and ends the job.
+    std::optional<TileRenderer> built;
+    try {
+      built.emplace(scene, options);
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::exception& e) {
+      abortJob(m_rank, e.what());
+    } catch (...) {
+      abortJob(m_rank, "unknown error");
+    }
+    TileRenderer& tiles = *built;
     RenderResult result;
     result.ranks = m_size;
     try {
@@ -284,6 +299,8 @@ class MpiGroup final : public ProcessGroup {
       result.threads = threads;
     } catch (const std::exception& e) {
       abortJob(m_rank, e.what());
+    } catch (...) {
+      abortJob(m_rank, "unknown error");
     }
     return result;
   }
