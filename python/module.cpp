@@ -108,7 +108,8 @@ PYBIND11_MODULE(_conetrace, m) {
       .def_property_readonly("height", [](const ct::Scene& s) { return s.render.height; })
       .def_property_readonly("source", [](const ct::Scene& s) { return s.sourcePath; });
 
-  m.def("load_file", &ct::loadSceneFile, py::arg("path"), "Load a scene file exactly as `conetrace render` does");
+  m.def("load_file", [](const std::string& path) { return ct::loadSceneOrGltfFile(path); }, py::arg("path"), "Load a scene file exactly as `conetrace render` does");
+  m.def("is_gltf_path", &ct::isGltfPath, py::arg("path"), "True for a .gltf or .glb path, as the CLI decides");
   m.def("parse_text", &ct::parseSceneText, py::arg("text"), py::arg("source_name"), py::arg("base_dir"),
         "Parse scene JSON text; mesh paths are relative to base_dir");
   m.def("render", &render, py::arg("scene"), py::arg("threads") = 0, py::arg("aov") = "color",

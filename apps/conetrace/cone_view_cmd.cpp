@@ -112,7 +112,7 @@ int writeReflectionViews(const Scene& scene, const SceneAccess& access, const Sh
 int runConeView(const ConeViewArgs& a) {
   Scene scene;
   try {
-    scene = loadSceneFile(a.scene);
+    scene = loadSceneOrGltfFile(a.scene);
   } catch (const SceneError& e) {
     fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
     return kExitBadInput;
@@ -213,7 +213,7 @@ int runConeView(const ConeViewArgs& a) {
 void registerConeView(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<ConeViewArgs>();
   CLI::App* cmd = app.add_subcommand("cone-view", "Show the cone buffer of one pixel's primary hit (debug view)");
-  cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  cmd->add_option("scene", args->scene, "Scene file (JSON), or a glTF file (.gltf, .glb)")->required();
   cmd->add_option("--pixel", args->pixel, "Pixel column and row (X Y), from the top-left")->expected(2)->required();
   cmd->add_option("-o,--output", args->output, "Image of the shadow cone buffer (.png or .exr)")->required();
   cmd->add_option("--light", args->light, "Which sphere light (index in `lights`)")->check(CLI::NonNegativeNumber);

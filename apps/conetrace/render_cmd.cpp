@@ -121,7 +121,7 @@ int runRender(const RenderArgs& a) {
   int code = kExitOk;
   std::string message;
   try {
-    scene = isGltfPath(a.scene) ? loadGltfScene(a.scene, {a.width, a.height}) : loadSceneFile(a.scene);
+    scene = loadSceneOrGltfFile(a.scene, {a.width, a.height});
     applyOverrides(a, scene);
   } catch (const SceneError& e) {
     code = kExitBadInput, message = e.what();

@@ -80,7 +80,8 @@ def _parse(native_call, source):
 
 
 def load_scene(scene, base_dir=None, **overrides):
-    """Load and validate a scene: a path to a JSON scene file, a dict in the same format, or a Scene.
+    """Load and validate a scene: a path to a JSON scene file or a glTF file (.gltf, .glb), a dict in the JSON
+    format, or a Scene.
 
     Overrides are the "image" and "render" keys (width, height, spp, shadows, reflections, shadow_samples,
     glossy_samples, cone_buffer, max_depth, seed, ...) and are validated like the file's own values. Mesh paths of
@@ -97,6 +98,11 @@ def load_scene(scene, base_dir=None, **overrides):
     path = os.fspath(scene)
     if not overrides:
         return Scene(_parse(lambda: _conetrace.load_file(path), path), path, base_dir)
+    if _conetrace.is_gltf_path(path):
+        # A glTF file takes overrides as the JSON scene that imports it (docs/scene-format.md, "import").
+        text = json.dumps(_with_overrides({"import": os.path.basename(path)}, overrides))
+        folder = os.path.dirname(path)
+        return Scene(_parse(lambda: _conetrace.parse_text(text, path, folder), path), path, base_dir)
     try:
         with open(path, "rb") as f:
             doc = json.loads(f.read(), object_pairs_hook=_no_duplicates)

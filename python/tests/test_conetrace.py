@@ -150,3 +150,44 @@ def test_dict_with_a_mesh_resolves_it_from_base_dir_also_after_overrides():
     assert np.array_equal(from_dict, from_path)
     with pytest.raises(conetrace.SceneError):
         conetrace.load_scene(bunny, base_dir=os.path.join(SCENES, "no-such-folder"))
+
+
+def write_gltf(folder):
+    """A glTF file: a floor quad (two triangles, grey) seen from a camera above, lit by one point light."""
+    import struct
+    positions = [-2, 0, -2, 2, 0, -2, 2, 0, 2, -2, 0, 2]
+    indices = [0, 3, 2, 0, 2, 1]
+    data = struct.pack("<12f", *positions) + struct.pack("<6H", *indices) + b"\0\0"
+    (folder / "floor.bin").write_bytes(data)
+    gltf = {
+        "asset": {"version": "2.0"},
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "scene": 0, "scenes": [{"nodes": [0, 1, 2]}],
+        "nodes": [{"mesh": 0},
+                  {"camera": 0, "translation": [0, 3, 3], "rotation": [-0.3826834, 0, 0, 0.9238795]},
+                  {"translation": [0, 1, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+        "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "aspectRatio": 2.0, "znear": 0.1}}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.7, 0.7, 1], "metallicFactor": 0}}],
+        "buffers": [{"uri": "floor.bin", "byteLength": len(data)}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                        {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+        "accessors": [{"bufferView": 0, "count": 4, "componentType": 5126, "type": "VEC3",
+                       "min": [-2, 0, -2], "max": [2, 0, 2]},
+                      {"bufferView": 1, "count": 6, "componentType": 5123, "type": "SCALAR"}],
+        "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 5}]}},
+    }
+    path = folder / "floor.gltf"
+    path.write_text(json.dumps(gltf))
+    return path
+
+
+def test_gltf_file_loads_and_renders_like_the_cli(tmp_path):
+    path = write_gltf(tmp_path)
+    scene = conetrace.load_scene(path)
+    image, stats = conetrace.render(scene, spp=1)
+    assert image.shape == (scene.height, scene.width, 3)
+    assert image.max() > 0  # the lit floor
+    small, _ = conetrace.render(path, width=40, height=20, spp=1)
+    assert small.shape == (20, 40, 3)
+    assert np.array_equal(small, cli_render(tmp_path, path, "--width", "40", "--height", "20", "--spp", "1"))

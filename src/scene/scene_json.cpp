@@ -641,4 +641,8 @@ Scene loadSceneFile(const std::string& path) {
   return parseSceneText(text.str(), path, baseDir);
 }
 
+Scene loadSceneOrGltfFile(const std::string& path, const GltfImageSize& size) {
+  return isGltfPath(path) ? loadGltfScene(path, size) : loadSceneFile(path);
+}
+
 }  // namespace ct

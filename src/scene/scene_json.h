@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "scene/gltf_scene.h"
 #include "scene/scene.h"
 
 namespace ct {
@@ -21,6 +22,10 @@ struct SceneError : std::runtime_error {
 /// Reads and parses a scene file. Mesh `file` paths are resolved relative to the scene file's folder.
 /// Scene::sourcePath is `path`. Throws SceneError (also for an unreadable scene file: "<file>: cannot open ...").
 Scene loadSceneFile(const std::string& path);
+
+/// What `conetrace render` and Python's load_scene open: a glTF file (isGltfPath: loadGltfScene with `size`),
+/// else a JSON scene file (loadSceneFile; `size` is then applied by the caller). Throws SceneError.
+Scene loadSceneOrGltfFile(const std::string& path, const GltfImageSize& size = {});
 
 /// Parses scene text. `sourceName` is used in messages and as Scene::sourcePath; mesh files are resolved
 /// relative to `baseDir` (empty = current directory). Throws SceneError.
