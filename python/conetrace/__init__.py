@@ -18,7 +18,7 @@ __all__ = ["Scene", "SceneError", "load_scene", "render", "compare", "read_image
 __version__ = _conetrace.__version__
 
 # Overrides that belong to the scene's "image" section; every other override goes to "render".
-_IMAGE_KEYS = ("width", "height")
+_IMAGE_KEYS = ("width", "height", "exposure", "tonemap")
 # A JSON path as the loader writes it: (root), or keys and [index] / ["key"] subscripts.
 _JSON_PATH = r"(\(root\)|(?:[A-Za-z_]\w*|\[[^\]]*\])(?:\.[A-Za-z_]\w*|\[[^\]]*\])*)"
 
@@ -121,8 +121,9 @@ def render(scene, threads=0, aov="color", progress=False, **overrides):
     """Render a scene (path, dict or Scene; overrides as in load_scene).
 
     Returns (image, stats): a float32 array of shape (height, width, 3) of linear RGB, bit-identical to the CLI's
-    EXR output, and the dict `conetrace render --stats-json` writes (without scene and output). threads=0 uses
-    every core; aov is "color" or "visibility". The GIL is released while rendering; Ctrl-C (KeyboardInterrupt)
+    EXR output, and the dict `conetrace render --stats-json` writes (without scene and output). The look
+    overrides exposure= and tonemap= (the "image" keys) are validated but change only the CLI's PNG output: the
+    array stays linear, and write_image does not apply them. threads=0 uses every core; aov is "color" or "visibility". The GIL is released while rendering; Ctrl-C (KeyboardInterrupt)
     stops the render."""
     loaded = load_scene(scene, **overrides)
     return _conetrace.render(loaded._native, threads=threads, aov=aov, progress=progress)

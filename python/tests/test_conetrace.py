@@ -79,6 +79,15 @@ def test_overrides_apply():
     assert not np.array_equal(buf16, base)
 
 
+def test_look_overrides_are_image_keys_and_leave_the_array_linear():
+    base, _ = conetrace.render(SMALL)
+    looked, _ = conetrace.render(SMALL, exposure=1.5, tonemap="aces")
+    assert np.array_equal(looked, base)
+    with pytest.raises(conetrace.SceneError) as e:
+        conetrace.load_scene(SMALL, tonemap="sepia")
+    assert e.value.json_path == "image.tonemap"
+
+
 def test_bad_scene_raises_with_the_json_path_and_the_cli_message(tmp_path):
     bad = json.loads(json.dumps(SMALL))
     bad["objects"][1]["radius"] = -1
