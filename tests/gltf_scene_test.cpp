@@ -302,6 +302,31 @@ TEST_F(GltfScene, UnsupportedExtensionsAreNamed) {
   EXPECT_EQ(s.warnings[0].find("KHR_lights_punctual"), std::string::npos) << s.warnings[0];
 }
 
+TEST_F(GltfScene, NoLightsWarningOnlyWhenTheFinalSceneHasNoLights) {
+  writeTestGltf(m_dir, true);
+  std::ifstream in(file("scene.gltf"));
+  Json g = Json::parse(in);
+  g.erase("extensions");
+  g.erase("extensionsUsed");
+  for (Json& node : g["nodes"]) node.erase("extensions");
+  std::ofstream(file("unlit.gltf")) << g.dump();
+  const auto warnsUnlit = [](const Scene& s) {
+    for (const std::string& w : s.warnings)
+      if (w.find("holds no point lights") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(warnsUnlit(loadGltfScene(file("unlit.gltf"), {})));
+  const Scene imported = parseSceneText(R"({"import": "unlit.gltf"})", "s.json", m_dir.string());
+  EXPECT_TRUE(warnsUnlit(imported));
+  ASSERT_FALSE(imported.warnings.empty());
+  EXPECT_EQ(imported.warnings.back().rfind("import: ", 0), 0u) << imported.warnings.back();
+  const Scene lit = parseSceneText(
+      R"({"import": "unlit.gltf", "lights": [{"type": "point", "position": [0, 5, 0], "intensity": [1, 1, 1]}]})",
+      "s.json", m_dir.string());
+  ASSERT_EQ(lit.lights.size(), 1u);
+  EXPECT_FALSE(warnsUnlit(lit));
+}
+
 TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {
   // The same scene packed as .glb: header, JSON chunk (padded with spaces), BIN chunk (padded with zeros).
   writeTestGltf(m_dir, true);

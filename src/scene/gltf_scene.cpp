@@ -218,7 +218,9 @@ bool isGltfPath(const std::string& path) {
   return ext == ".gltf" || ext == ".glb";
 }
 
-Scene loadGltfScene(const std::string& path, const GltfImageSize& size) {
+std::string noLightsWarning(const std::string& path) { return fmt::format("'{}' holds no point lights", path); }
+
+Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLightWarning lightWarning) {
   Scene scene;
   scene.sourcePath = path;
   MeshFileContents contents;
@@ -238,8 +240,8 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size) {
   addPointLights(nodes.lights, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
   noteIgnoredExtensions(path, ignored);
   if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
-  if (scene.lights.empty())
-    scene.warnings.push_back(fmt::format("'{}' holds no point lights", path));
+  if (lightWarning == GltfLightWarning::IfNone && scene.lights.empty())
+    scene.warnings.push_back(noLightsWarning(path));
   return scene;
 }
 

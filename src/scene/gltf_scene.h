@@ -25,7 +25,13 @@ struct GltfImageSize {
 /// camera, one looking at the bounding box from +z (glTF's front) that shows all of it, and every
 /// KHR_lights_punctual point light as a sphere light of the same intensity (radius kGltfLightRadiusFraction of
 /// the bounds' diagonal, radiance I / (pi r^2)). What the file holds that is ignored goes to Scene::warnings,
-/// one line per kind. Throws SceneError ("<file>: <problem>").
-Scene loadGltfScene(const std::string& path, const GltfImageSize& size);
+/// one line per kind, and noLightsWarning when it has no lights unless `lightWarning` leaves that to the caller
+/// (a JSON import, whose own lights count too). Throws SceneError ("<file>: <problem>").
+enum class GltfLightWarning { IfNone, ByCaller };
+Scene loadGltfScene(const std::string& path, const GltfImageSize& size,
+                    GltfLightWarning lightWarning = GltfLightWarning::IfNone);
+
+/// The warning for a scene from glTF file `path` that ends up without lights.
+std::string noLightsWarning(const std::string& path);
 
 }  // namespace ct

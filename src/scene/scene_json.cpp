@@ -576,14 +576,15 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
   }
 }
 
-/// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to.
+/// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to; its
+/// sourcePath is the resolved file. Whether it ends up without lights is checked after the JSON's own lights.
 Scene importGltf(const Node& n, const std::string& baseDir) {
   const std::string name = n.string();
   if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
   const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
   Scene scene;
   try {
-    scene = loadGltfScene(resolved, {});
+    scene = loadGltfScene(resolved, {}, GltfLightWarning::ByCaller);
   } catch (const SceneError& e) {
     n.fail(e.what());
   }
@@ -616,6 +617,7 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
   const bool imported = root.has("import");
   Scene scene = imported ? importGltf(root.child("import"), baseDir) : Scene{};
+  const std::string importedFile = scene.sourcePath;
   scene.sourcePath = sourceName;
   if (!imported || root.has("camera")) scene.camera = parseCamera(root);
   parseRender(root, scene.render, scene.look, imported);
@@ -623,6 +625,8 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   if (auto v = root.optional("ambient")) scene.ambient = v->color();
   for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
   for (const Light& l : parseLights(root)) scene.lights.push_back(l);
+  if (imported && scene.lights.empty())
+    scene.warnings.push_back(root.child("import").path() + ": " + noLightsWarning(importedFile));
   if (!imported || root.has("objects")) parseObjects(root, baseDir, scene);
   return scene;
 }
