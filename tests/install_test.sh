@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `cmake --install` into a temporary prefix, then the installed binary run from another folder: a render of an
-# installed scene (with its mesh), `bench --tiny` finding the installed scenes, the man page, the docs; and a copy
-# of the binary with no share folder saying `--scenes DIR`. Usage: install_test.sh BUILD_DIR
+# installed scene (with its mesh), `bench --tiny` finding the installed scenes, the man page, the docs, the Python
+# package on the PYTHONPATH the README names; and a copy of the binary with no share folder saying `--scenes DIR`.
+# Usage: install_test.sh BUILD_DIR
 set -euo pipefail
 build=$1
 work=$(mktemp -d)
@@ -32,9 +33,13 @@ for want in "conetrace - soft shadows" "Usage: conetrace render" "--stats-json" 
   grep -qF -- "$want" man.txt || fail "the man page lacks '$want'"
 done
 
-# The installed Python package, when the build has one.
-pkg=$prefix/lib/python3/dist-packages
-if [[ -d $pkg/conetrace ]]; then
+# The installed Python package, when the build has one, imported with the PYTHONPATH the README gives.
+if [[ -d $build/python/conetrace ]]; then
+  documented=$(grep -o 'PYTHONPATH=PREFIX/[^ `]*' "$prefix/share/doc/conetrace/README.md" | head -n 1) ||
+    fail "the README names no PYTHONPATH=PREFIX/... for the Python package"
+  pkg=${documented#PYTHONPATH=}
+  pkg=$prefix${pkg#PREFIX}
+  [[ -d $pkg/conetrace ]] || fail "the README's PYTHONPATH $pkg holds no conetrace package"
   PYTHONPATH=$pkg /usr/bin/python3 -c "
 import conetrace
 image, stats = conetrace.render('$share/three-spheres.json', width=32, height=18, spp=1)
