@@ -203,6 +203,22 @@ TEST_F(GltfScene, WithoutACameraTheViewFramesTheBounds) {
   EXPECT_GT(s.camera.eye.z, s.camera.lookAt.z);  // from glTF's front, +z
 }
 
+TEST_F(GltfScene, SizeFlagsKeepTheCamerasAspectAlsoThroughAJsonImport) {
+  writeTestGltf(m_dir, true);
+  std::ofstream(file("imports.json")) << R"({"import": "scene.gltf"})";
+  std::ofstream(file("sized.json")) << R"({"import": "scene.gltf", "image": {"width": 30, "height": 30}})";
+  const auto size = [&](const std::string& scene, const std::string& flags) {
+    const RunResult r = run("render " + quoted(file(scene)) + flags + " -q --spp 1 -o " + quoted(file("s.png")));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    const Image img = readImage(file("s.png"));
+    return std::pair(img.width, img.height);
+  };
+  EXPECT_EQ(size("imports.json", " --width 60"), std::pair(60, 40));  // the camera's aspect ratio 1.5
+  EXPECT_EQ(size("imports.json", " --height 20"), std::pair(30, 20));
+  EXPECT_EQ(size("scene.gltf", " --height 20"), std::pair(30, 20));
+  EXPECT_EQ(size("sized.json", " --width 60"), std::pair(60, 30));  // the JSON's size: one side changes
+}
+
 TEST_F(GltfScene, RenderCommandTakesGltfAndWarnsOnce) {
   writeTestGltf(m_dir, true);
   const RunResult r = run("render " + quoted(file("scene.gltf")) + " --width 60 --spp 1 -o " + quoted(file("out.png")));

@@ -58,8 +58,6 @@ void applyOutputLook(const Look& look, const std::string& output, bool quiet, Ao
 
 void applyOverrides(const RenderArgs& a, Scene& scene) {
   RenderSettings& rs = scene.render;
-  if (a.width) rs.width = *a.width;
-  if (a.height) rs.height = *a.height;
   if (a.spp) rs.spp = *a.spp;
   if (a.shadowSamples) rs.shadowSamples = *a.shadowSamples;
   if (a.glossySamples) rs.glossySamples = *a.glossySamples;

@@ -81,15 +81,6 @@ Bounds boundsOf(const Scene& scene) {
   return b;
 }
 
-/// Width and height from what was asked, the missing side (or both) filled in from `aspect` (width / height).
-void chooseImageSize(const GltfImageSize& size, double aspect, RenderSettings& r) {
-  auto side = [](double v) { return static_cast<int>(std::clamp(std::lround(v), 1L, 16384L)); };
-  if (size.width && size.height) r.width = *size.width, r.height = *size.height;
-  else if (size.width) r.width = *size.width, r.height = side(*size.width / aspect);
-  else if (size.height) r.height = *size.height, r.width = side(*size.height * aspect);
-  else r.height = side(r.width / aspect);
-}
-
 /// A camera at +z of the bounds' centre (slightly above), far enough that the bounding sphere fits the view.
 Camera framingCamera(const Bounds& b, double aspect) {
   Camera c;
@@ -110,8 +101,8 @@ void chooseCamera(const std::vector<FileCamera>& cameras, const Bounds& bounds, 
     ignored.insert(fmt::format("the orthographic camera '{}' (the view frames the bounds instead)", cam->name));
     cam = nullptr;
   }
-  const double aspect = cam && cam->aspect > 0 ? cam->aspect : 16.0 / 9.0;
-  chooseImageSize(size, aspect, scene.render);
+  scene.sizeAspect = cam && cam->aspect > 0 ? cam->aspect : 16.0 / 9.0;
+  applyImageSize(size, scene);
   if (!cam) {
     scene.camera = framingCamera(bounds, double(scene.render.width) / scene.render.height);
     return;
@@ -216,6 +207,17 @@ bool isGltfPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext == ".gltf" || ext == ".glb";
+}
+
+void applyImageSize(const GltfImageSize& size, Scene& scene) {
+  RenderSettings& r = scene.render;
+  const double aspect = scene.sizeAspect;
+  auto side = [](double v) { return static_cast<int>(std::clamp(std::lround(v), 1L, 16384L)); };
+  if (size.width) r.width = *size.width;
+  if (size.height) r.height = *size.height;
+  if (aspect <= 0 || (size.width && size.height)) return;
+  if (size.height) r.width = side(r.height * aspect);
+  else r.height = side(r.width / aspect);
 }
 
 std::string noLightsWarning(const std::string& path) { return fmt::format("'{}' holds no point lights", path); }

@@ -20,6 +20,10 @@ struct GltfImageSize {
   std::optional<int> width, height;
 };
 
+/// Sets the sides `size` gives; with Scene::sizeAspect > 0 (a glTF camera's, also through a JSON import) the
+/// other side follows it (also when neither is given), else it stays as the scene has it.
+void applyImageSize(const GltfImageSize& size, Scene& scene);
+
 /// Loads a glTF file as a scene with default render settings: every mesh (node transforms applied) with the
 /// file's materials (file_materials.h), camera 0 (vertical field of view and aspect ratio kept) or, without a
 /// camera, one looking at the bounding box from +z (glTF's front) that shows all of it, and every

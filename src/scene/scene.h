@@ -116,6 +116,9 @@ struct Scene {
   Camera camera;
   RenderSettings render;
   Look look;  ///< exposure and tone curve of PNG output (scene `image` keys)
+  /// Width / height that a size asked for on one side keeps (applyImageSize): a glTF camera's aspect ratio; 0 for
+  /// a scene whose JSON `image` gives the size, where the other side stays as it is.
+  double sizeAspect = 0;
   Color background;
   Color ambient;
   std::vector<Material> materials;

@@ -621,6 +621,7 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   scene.sourcePath = sourceName;
   if (!imported || root.has("camera")) scene.camera = parseCamera(root);
   parseRender(root, scene.render, scene.look, imported);
+  if (root.has("image")) scene.sizeAspect = 0;  // the JSON's own size: flags then change one side only
   if (auto v = root.optional("background")) scene.background = v->color();
   if (auto v = root.optional("ambient")) scene.ambient = v->color();
   for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
@@ -646,7 +647,10 @@ Scene loadSceneFile(const std::string& path) {
 }
 
 Scene loadSceneOrGltfFile(const std::string& path, const GltfImageSize& size) {
-  return isGltfPath(path) ? loadGltfScene(path, size) : loadSceneFile(path);
+  if (isGltfPath(path)) return loadGltfScene(path, size);  // applies the size before framing its camera
+  Scene scene = loadSceneFile(path);
+  applyImageSize(size, scene);
+  return scene;
 }
 
 }  // namespace ct

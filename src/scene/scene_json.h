@@ -23,8 +23,8 @@ struct SceneError : std::runtime_error {
 /// Scene::sourcePath is `path`. Throws SceneError (also for an unreadable scene file: "<file>: cannot open ...").
 Scene loadSceneFile(const std::string& path);
 
-/// What `conetrace render` and Python's load_scene open: a glTF file (isGltfPath: loadGltfScene with `size`),
-/// else a JSON scene file (loadSceneFile; `size` is then applied by the caller). Throws SceneError.
+/// What `conetrace render` and Python's load_scene open: a glTF file (isGltfPath: loadGltfScene), else a JSON
+/// scene file (loadSceneFile), with the image size `size` applied (applyImageSize). Throws SceneError.
 Scene loadSceneOrGltfFile(const std::string& path, const GltfImageSize& size = {});
 
 /// Parses scene text. `sourceName` is used in messages and as Scene::sourcePath; mesh files are resolved
