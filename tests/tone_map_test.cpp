@@ -109,7 +109,7 @@ TEST_F(ToneMapCli, PngGetsExposureAndCurveExrStaysLinear) {
   EXPECT_NEAR(linearToSrgb(renderPng("--exposure 2 --tonemap aces", "aces.png")), linearToSrgb(float(acesFormula(1.2))), q);
   EXPECT_NEAR(linearToSrgb(renderPng("--tonemap filmic", "filmic.png")), linearToSrgb(float(hableFormula(0.3))), q);
 
-  const RunResult e = run("render " + quoted(scene) + " -q -o " + quoted(file("lin.exr")) + " --exposure 3");
+  const RunResult e = run("render " + quoted(scene) + " -o " + quoted(file("lin.exr")) + " --exposure 3");
   ASSERT_EQ(e.exitCode, 0) << e.err;
   EXPECT_NE(e.err.find("PNG output only"), std::string::npos) << e.err;
   EXPECT_NEAR(readImage(file("lin.exr")).at(3, 2).r, 0.3f, 1e-6);
