@@ -203,6 +203,22 @@ TEST_F(GltfScene, WithoutACameraTheViewFramesTheBounds) {
   EXPECT_GT(s.camera.eye.z, s.camera.lookAt.z);  // from glTF's front, +z
 }
 
+TEST_F(GltfScene, SizeFlagsKeepTheCamerasAspectAlsoThroughAJsonImport) {
+  writeTestGltf(m_dir, true);
+  std::ofstream(file("imports.json")) << R"({"import": "scene.gltf"})";
+  std::ofstream(file("sized.json")) << R"({"import": "scene.gltf", "image": {"width": 30, "height": 30}})";
+  const auto size = [&](const std::string& scene, const std::string& flags) {
+    const RunResult r = run("render " + quoted(file(scene)) + flags + " -q --spp 1 -o " + quoted(file("s.png")));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    const Image img = readImage(file("s.png"));
+    return std::pair(img.width, img.height);
+  };
+  EXPECT_EQ(size("imports.json", " --width 60"), std::pair(60, 40));  // the camera's aspect ratio 1.5
+  EXPECT_EQ(size("imports.json", " --height 20"), std::pair(30, 20));
+  EXPECT_EQ(size("scene.gltf", " --height 20"), std::pair(30, 20));
+  EXPECT_EQ(size("sized.json", " --width 60"), std::pair(60, 30));  // the JSON's size: one side changes
+}
+
 TEST_F(GltfScene, RenderCommandTakesGltfAndWarnsOnce) {
   writeTestGltf(m_dir, true);
   const RunResult r = run("render " + quoted(file("scene.gltf")) + " --width 60 --spp 1 -o " + quoted(file("out.png")));
@@ -300,6 +316,31 @@ TEST_F(GltfScene, UnsupportedExtensionsAreNamed) {
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("extensions KHR_materials_emissive_strength"), std::string::npos) << s.warnings[0];
   EXPECT_EQ(s.warnings[0].find("KHR_lights_punctual"), std::string::npos) << s.warnings[0];
+}
+
+TEST_F(GltfScene, NoLightsWarningOnlyWhenTheFinalSceneHasNoLights) {
+  writeTestGltf(m_dir, true);
+  std::ifstream in(file("scene.gltf"));
+  Json g = Json::parse(in);
+  g.erase("extensions");
+  g.erase("extensionsUsed");
+  for (Json& node : g["nodes"]) node.erase("extensions");
+  std::ofstream(file("unlit.gltf")) << g.dump();
+  const auto warnsUnlit = [](const Scene& s) {
+    for (const std::string& w : s.warnings)
+      if (w.find("holds no point lights") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(warnsUnlit(loadGltfScene(file("unlit.gltf"), {})));
+  const Scene imported = parseSceneText(R"({"import": "unlit.gltf"})", "s.json", m_dir.string());
+  EXPECT_TRUE(warnsUnlit(imported));
+  ASSERT_FALSE(imported.warnings.empty());
+  EXPECT_EQ(imported.warnings.back().rfind("import: ", 0), 0u) << imported.warnings.back();
+  const Scene lit = parseSceneText(
+      R"({"import": "unlit.gltf", "lights": [{"type": "point", "position": [0, 5, 0], "intensity": [1, 1, 1]}]})",
+      "s.json", m_dir.string());
+  ASSERT_EQ(lit.lights.size(), 1u);
+  EXPECT_FALSE(warnsUnlit(lit));
 }
 
 TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {

@@ -36,6 +36,12 @@ TEST_F(RenderCli, QuietPrintsNothingButErrors) {
   EXPECT_TRUE(fs::exists(file("a.png")));
   EXPECT_EQ(ok.out, "");
   EXPECT_EQ(ok.err, "");
+  // The note that a look does not apply to EXR is not an error either.
+  const RunResult exr = run("render " + quoted(scene) + " --exposure 1 -o " + quoted(file("x.exr")) + " -q");
+  ASSERT_EQ(exr.exitCode, 0) << exr.err;
+  EXPECT_TRUE(fs::exists(file("x.exr")));
+  EXPECT_EQ(exr.out, "");
+  EXPECT_EQ(exr.err, "");
   const RunResult bad = run("render " + quoted(file("missing.json")) + " -o " + quoted(file("b.png")) + " -q");
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("cannot open scene file"), std::string::npos) << bad.err;
@@ -107,6 +113,24 @@ TEST_F(RenderCli, VisibilityAovIsGrey) {
   }
   EXPECT_TRUE(someShadow);
   EXPECT_TRUE(someLit);
+}
+
+TEST_F(RenderCli, LookDoesNotChangeVisibilityPng) {
+  // Visibility is data, not colour: exposure and tone curve leave its PNG as it is.
+  const std::string scene = writeScene("tiny.json", kTinyScene);
+  const RunResult plain = run("render " + quoted(scene) + " -o " + quoted(file("v.png")) + " --aov visibility -q");
+  ASSERT_EQ(plain.exitCode, 0) << plain.err;
+  const RunResult look = run("render " + quoted(scene) + " -o " + quoted(file("l.png")) +
+                             " --aov visibility --exposure 2 --tonemap aces -q");
+  ASSERT_EQ(look.exitCode, 0) << look.err;
+  const Image a = readImage(file("v.png")), b = readImage(file("l.png"));
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  bool someShadow = false;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    EXPECT_EQ(a.pixels[i].r, b.pixels[i].r) << i;
+    someShadow |= a.pixels[i].r < 0.5f;
+  }
+  EXPECT_TRUE(someShadow);  // an all-white image would hide a scaled one
 }
 
 TEST_F(RenderCli, MalformedJsonReportsLineAndColumnAndWritesNothing) {

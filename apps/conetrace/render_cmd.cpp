@@ -43,12 +43,14 @@ std::string humanCount(uint64_t n) {
   return std::to_string(n);
 }
 
-/// PNG output gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a look was asked.
-void applyOutputLook(const Look& look, const std::string& output, Image& image) {
-  if (look.isIdentity()) return;
+/// PNG output of colour gets the scene's look (exposure, tone curve); EXR keeps linear radiance, with a note if a
+/// look was asked (none under --quiet). Other AOVs are data and are written as rendered.
+void applyOutputLook(const Look& look, const std::string& output, bool quiet, Aov aov, Image& image) {
+  if (look.isIdentity() || aov != Aov::Color) return;
   if (!hasPngExtension(output)) {
-    fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds linear, "
-               "unscaled radiance\n", output);
+    if (!quiet)
+      fmt::print(stderr, "conetrace render: note: exposure and tone curve apply to PNG output only; '{}' holds "
+                 "linear, unscaled radiance\n", output);
     return;
   }
   for (Color& c : image.pixels) c = applyLook(look, c);
@@ -56,8 +58,6 @@ void applyOutputLook(const Look& look, const std::string& output, Image& image) 
 
 void applyOverrides(const RenderArgs& a, Scene& scene) {
   RenderSettings& rs = scene.render;
-  if (a.width) rs.width = *a.width;
-  if (a.height) rs.height = *a.height;
   if (a.spp) rs.spp = *a.spp;
   if (a.shadowSamples) rs.shadowSamples = *a.shadowSamples;
   if (a.glossySamples) rs.glossySamples = *a.glossySamples;
@@ -91,7 +91,7 @@ std::pair<int, std::string> checkOutputs(const RenderArgs& a, const std::string&
 /// Both outputs are written to temporaries first and renamed together: a failure leaves neither.
 void writeOutputs(const RenderArgs& a, const std::string& output, const Scene& scene, RenderResult& result,
                   Aov aov) {
-  applyOutputLook(scene.look, output, result.image);
+  applyOutputLook(scene.look, output, a.quiet, aov, result.image);
   OutputFiles outputs;
   outputs.add(output, encodeImage(output, result.image));
   if (!a.statsJson.empty()) {
@@ -126,10 +126,12 @@ int runRender(const RenderArgs& a) {
   int code = kExitOk;
   std::string message;
   try {
-    scene = isGltfPath(a.scene) ? loadGltfScene(a.scene, {a.width, a.height}) : loadSceneFile(a.scene);
+    scene = loadSceneOrGltfFile(a.scene, {a.width, a.height});
     applyOverrides(a, scene);
   } catch (const SceneError& e) {
     code = kExitBadInput, message = e.what();
+  } catch (const std::exception& e) {  // any rank returning alone would leave the others waiting in agree
+    code = kExitFailure, message = e.what();
   }
   if (const int c = group->agree(code, kPrefix + message)) return c;
   if (group->isRoot() && !a.quiet)
@@ -152,6 +154,8 @@ int runRender(const RenderArgs& a) {
     result = group->render(scene, options);
   } catch (const std::invalid_argument& e) {
     code = kExitBadInput, message = e.what();
+  } catch (const std::exception& e) {
+    code = kExitFailure, message = e.what();
   }
   if (const int c = group->agree(code, kPrefix + message)) return c;
   if (!group->isRoot()) return kExitOk;

@@ -610,14 +610,15 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
   }
 }
 
-/// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to.
+/// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to; its
+/// sourcePath is the resolved file. Whether it ends up without lights is checked after the JSON's own lights.
 Scene importGltf(const Node& n, const std::string& baseDir) {
   const std::string name = n.string();
   if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
   const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
   Scene scene;
   try {
-    scene = loadGltfScene(resolved, {});
+    scene = loadGltfScene(resolved, {}, GltfLightWarning::ByCaller);
   } catch (const SceneError& e) {
     n.fail(e.what());
   }
@@ -650,13 +651,17 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
   const bool imported = root.has("import");
   Scene scene = imported ? importGltf(root.child("import"), baseDir) : Scene{};
+  const std::string importedFile = scene.sourcePath;
   scene.sourcePath = sourceName;
   if (!imported || root.has("camera")) scene.camera = parseCamera(root);
   parseRender(root, scene.render, scene.look, imported);
+  if (root.has("image")) scene.sizeAspect = 0;  // the JSON's own size: flags then change one side only
   if (auto v = root.optional("background")) scene.background = v->color(kMaxLightValue);
   if (auto v = root.optional("ambient")) scene.ambient = v->color(kMaxLightValue);
   for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
   for (const Light& l : parseLights(root)) scene.lights.push_back(l);
+  if (imported && scene.lights.empty())
+    scene.warnings.push_back(root.child("import").path() + ": " + noLightsWarning(importedFile));
   if (!imported || root.has("objects")) parseObjects(root, baseDir, scene);
   return scene;
 }
@@ -680,6 +685,13 @@ Scene loadSceneFile(const std::string& path) {
   }
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
   return parseSceneText(text, path, baseDir);
+}
+
+Scene loadSceneOrGltfFile(const std::string& path, const GltfImageSize& size) {
+  if (isGltfPath(path)) return loadGltfScene(path, size);  // applies the size before framing its camera
+  Scene scene = loadSceneFile(path);
+  applyImageSize(size, scene);
+  return scene;
 }
 
 }  // namespace ct
