@@ -220,7 +220,7 @@ void registerConeView(CLI::App& app, CommandAction& action) {
   cmd->add_option("--cone-buffer", args->coneBuffer, "Buffer resolution N")->check(CLI::Range(4, 256));
   cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
                   "How the shadow cone draws meshes: silhouette edges (on), triangles (off) or auto")
-      ->check(CLI::IsMember({"auto", "on", "off"}));
+      ->check(CLI::IsMember(coneSilhouettesNames()));
   cmd->add_option("--magnify", args->magnify, "Image pixels per buffer pixel")->check(CLI::Range(1, 64));
   cmd->callback([&action, args] { action = [args] { return runConeView(*args); }; });
 }

@@ -182,9 +182,9 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--width", args->width, "Image width in pixels")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", args->height, "Image height in pixels")->check(CLI::Range(1, 16384));
   cmd->add_option("--spp", args->spp, "Pixel samples (stratified)")->check(CLI::Range(1, 65536));
-  cmd->add_option("--shadows", args->shadows, "Shadow mode")->check(CLI::IsMember({"hard", "rays", "cone"}));
+  cmd->add_option("--shadows", args->shadows, "Shadow mode")->check(CLI::IsMember(shadowModeNames()));
   cmd->add_option("--reflections", args->reflections, "Reflection mode")
-      ->check(CLI::IsMember({"mirror", "rays", "cone"}));
+      ->check(CLI::IsMember(reflectionModeNames()));
   cmd->add_option("--shadow-samples", args->shadowSamples, "Shadow rays per sphere light (rays mode)")
       ->check(CLI::Range(1, 65536));
   cmd->add_option("--glossy-samples", args->glossySamples, "Glossy rays at the first bounce (rays mode)")
@@ -200,7 +200,7 @@ void registerRender(CLI::App& app, CommandAction& action) {
                   fmt::format("Shadow cones draw meshes by silhouette edges (on), by triangles (off, the reference), "
                               "or by silhouettes from {} triangles up (auto, the default)",
                               kSilhouetteAutoTriangles))
-      ->check(CLI::IsMember({"auto", "on", "off"}));
+      ->check(CLI::IsMember(coneSilhouettesNames()));
   cmd->add_option("--max-depth", args->maxDepth, "Maximum specular bounces")->check(CLI::Range(0, 64));
   cmd->add_option("--seed", args->seed, "Random seed");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));

@@ -1,52 +1,67 @@
 #include "scene/scene.h"
 
+#include <initializer_list>
+#include <utility>
+
 namespace ct {
 
-const char* toString(ShadowMode m) {
-  switch (m) {
-    case ShadowMode::Hard: return "hard";
-    case ShadowMode::Rays: return "rays";
-    case ShadowMode::Cone: return "cone";
-  }
+namespace {
+
+/// Each mode's names, written once: printing, parsing, CLI checks and "did you mean" hints all read these tables.
+template <class Mode>
+using NameTable = std::initializer_list<std::pair<Mode, const char*>>;
+
+constexpr NameTable<ShadowMode> kShadowModes = {
+    {ShadowMode::Hard, "hard"}, {ShadowMode::Rays, "rays"}, {ShadowMode::Cone, "cone"}};
+constexpr NameTable<ReflectionMode> kReflectionModes = {
+    {ReflectionMode::Mirror, "mirror"}, {ReflectionMode::Rays, "rays"}, {ReflectionMode::Cone, "cone"}};
+constexpr NameTable<ConeSilhouettes> kConeSilhouettes = {
+    {ConeSilhouettes::Auto, "auto"}, {ConeSilhouettes::On, "on"}, {ConeSilhouettes::Off, "off"}};
+
+template <class Mode>
+const char* nameIn(NameTable<Mode> table, Mode m) {
+  for (const auto& [mode, name] : table)
+    if (mode == m) return name;
   return "?";
 }
 
-const char* toString(ReflectionMode m) {
-  switch (m) {
-    case ReflectionMode::Mirror: return "mirror";
-    case ReflectionMode::Rays: return "rays";
-    case ReflectionMode::Cone: return "cone";
-  }
-  return "?";
-}
-
-std::optional<ShadowMode> parseShadowMode(const std::string& s) {
-  if (s == "hard") return ShadowMode::Hard;
-  if (s == "rays") return ShadowMode::Rays;
-  if (s == "cone") return ShadowMode::Cone;
+template <class Mode>
+std::optional<Mode> parseIn(NameTable<Mode> table, const std::string& s) {
+  for (const auto& [mode, name] : table)
+    if (s == name) return mode;
   return std::nullopt;
 }
 
-std::optional<ReflectionMode> parseReflectionMode(const std::string& s) {
-  if (s == "mirror") return ReflectionMode::Mirror;
-  if (s == "rays") return ReflectionMode::Rays;
-  if (s == "cone") return ReflectionMode::Cone;
-  return std::nullopt;
+template <class Mode>
+std::vector<std::string> namesIn(NameTable<Mode> table) {
+  std::vector<std::string> names;
+  for (const auto& entry : table) names.emplace_back(entry.second);
+  return names;
 }
 
-const char* toString(ConeSilhouettes m) {
-  switch (m) {
-    case ConeSilhouettes::Auto: return "auto";
-    case ConeSilhouettes::On: return "on";
-    case ConeSilhouettes::Off: return "off";
-  }
-  return "?";
+}  // namespace
+
+const char* toString(ShadowMode m) { return nameIn(kShadowModes, m); }
+const char* toString(ReflectionMode m) { return nameIn(kReflectionModes, m); }
+const char* toString(ConeSilhouettes m) { return nameIn(kConeSilhouettes, m); }
+
+std::optional<ShadowMode> parseShadowMode(const std::string& s) { return parseIn(kShadowModes, s); }
+std::optional<ReflectionMode> parseReflectionMode(const std::string& s) { return parseIn(kReflectionModes, s); }
+std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s) { return parseIn(kConeSilhouettes, s); }
+
+const std::vector<std::string>& shadowModeNames() {
+  static const std::vector<std::string> names = namesIn(kShadowModes);
+  return names;
 }
 
-std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s) {
-  for (const ConeSilhouettes m : {ConeSilhouettes::Auto, ConeSilhouettes::On, ConeSilhouettes::Off})
-    if (s == toString(m)) return m;
-  return std::nullopt;
+const std::vector<std::string>& reflectionModeNames() {
+  static const std::vector<std::string> names = namesIn(kReflectionModes);
+  return names;
+}
+
+const std::vector<std::string>& coneSilhouettesNames() {
+  static const std::vector<std::string> names = namesIn(kConeSilhouettes);
+  return names;
 }
 
 ShadowMode defaultShadowMode() { return ShadowMode::Cone; }

@@ -17,19 +17,23 @@ namespace ct {
 enum class ShadowMode { Hard, Rays, Cone };
 enum class ReflectionMode { Mirror, Rays, Cone };
 enum class Aov { Color, Visibility };
-/// How shadow cones draw triangle meshes: by their silhouette edges (issue 9), by their triangles (the reference
-/// path), or per mesh by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up).
+/// How shadow cones draw triangle meshes: by their silhouette edges, by their triangles (the reference path), or
+/// per mesh by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up).
 enum class ConeSilhouettes { Auto, On, Off };
 inline constexpr size_t kSilhouetteAutoTriangles = 2000;
 
+/// Mode names ("hard"/"rays"/"cone", "mirror"/"rays"/"cone", "auto"/"on"/"off"), each written once in scene.cpp.
 const char* toString(ShadowMode m);
 const char* toString(ReflectionMode m);
-/// Parses "hard"/"rays"/"cone" (resp. "mirror"/"rays"/"cone"); nullopt for anything else.
+const char* toString(ConeSilhouettes m);
+/// Parses a mode's name; nullopt for anything else.
 std::optional<ShadowMode> parseShadowMode(const std::string& s);
 std::optional<ReflectionMode> parseReflectionMode(const std::string& s);
-const char* toString(ConeSilhouettes m);
-/// Parses "auto"/"on"/"off"; nullopt for anything else.
 std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s);
+/// Every name of a mode, in declaration order (for CLI checks and "did you mean" hints).
+const std::vector<std::string>& shadowModeNames();
+const std::vector<std::string>& reflectionModeNames();
+const std::vector<std::string>& coneSilhouettesNames();
 
 /// The best shadow / reflection mode implemented; what the scene format's defaults resolve to.
 ShadowMode defaultShadowMode();

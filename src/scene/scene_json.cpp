@@ -380,14 +380,14 @@ void parseRender(const Node& root, RenderSettings& r, Look& look, bool imageOpti
   if (auto v = n->optional("shadows")) {
     const std::string s = v->string();
     const auto mode = parseShadowMode(s);
-    if (!mode) v->fail(fmt::format("unknown shadow mode '{}'{}", s, hint(s, {"hard", "rays", "cone"}, "expected one of")));
+    if (!mode) v->fail(fmt::format("unknown shadow mode '{}'{}", s, hint(s, shadowModeNames(), "expected one of")));
     r.shadows = *mode;
   }
   if (auto v = n->optional("reflections")) {
     const std::string s = v->string();
     const auto mode = parseReflectionMode(s);
     if (!mode)
-      v->fail(fmt::format("unknown reflection mode '{}'{}", s, hint(s, {"mirror", "rays", "cone"}, "expected one of")));
+      v->fail(fmt::format("unknown reflection mode '{}'{}", s, hint(s, reflectionModeNames(), "expected one of")));
     r.reflections = *mode;
   }
   if (auto v = n->optional("shadow_samples")) r.shadowSamples = static_cast<int>(v->integer(1, 65536));
