@@ -31,10 +31,6 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
 
 ConeShadowEstimator::~ConeShadowEstimator() = default;
 
-bool ConeShadowEstimator::drawsSilhouettes(size_t mesh) const {
-  return mesh < m_silhouettes.size() && m_silhouettes[mesh] != nullptr;
-}
-
 void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
                                           Counts* counts) const {
   SilhouetteMesh::Counts c;

@@ -48,8 +48,6 @@ class ConeShadowEstimator final : public ShadowEstimator {
   /// estimate() and `conetrace cone-view`.
   Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer, bool wantVisibility,
                    std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
-  /// True when Scene::meshes[mesh] is drawn by its silhouette edges.
-  bool drawsSilhouettes(size_t mesh) const;
 
  private:
   /// Adds the silhouette meshes' edges and fallback triangles to `buffer` and fills them.

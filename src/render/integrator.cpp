@@ -49,7 +49,6 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     const double lobeMass = highlights && light.type == Light::Type::Sphere ? preset->lightMass[i] : 0.0;
     if (!diffuse && !wantVisibility && !(lobeMass > 0)) continue;
     if (light.type == Light::Type::Point) {
-      if (!diffuse && !wantVisibility) continue;
       // Geometry from the surface point itself; only the occlusion ray starts from the offset origin.
       const Vec3 v = light.position - sp.p;
       const float d2 = lengthSquared(v);
