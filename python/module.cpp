@@ -78,8 +78,9 @@ ct::RenderResult renderInterruptibly(const ct::Scene& scene, ct::RenderOptions o
 
 py::tuple render(const ct::Scene& scene, int threads, const std::string& aov, bool progress) {
   ct::RenderOptions options;
-  if (aov != "color" && aov != "visibility") throw py::value_error("aov must be 'color' or 'visibility', got '" + aov + "'");
-  options.aov = aov == "visibility" ? ct::Aov::Visibility : ct::Aov::Color;
+  const std::optional<ct::Aov> parsed = ct::parseAov(aov);
+  if (!parsed) throw py::value_error("aov must be 'color' or 'visibility', got '" + aov + "'");
+  options.aov = *parsed;
   options.threads = threads;
   options.progress = progress;
   options.estimate = progress;

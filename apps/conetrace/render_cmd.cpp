@@ -145,7 +145,7 @@ int runRender(const RenderArgs& a) {
   if (const int c = group->agree(code, kPrefix + message)) return c;
 
   RenderOptions options;
-  options.aov = a.aov == "visibility" ? Aov::Visibility : Aov::Color;
+  options.aov = *parseAov(a.aov);  // CLI11 checked the name
   options.threads = a.threads.value_or(0);
   options.progress = !a.quiet && isatty(STDERR_FILENO);
   options.estimate = !a.quiet;
@@ -205,7 +205,7 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--seed", args->seed, "Random seed");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--aov", args->aov, "What to write: color, or visibility (of light 0)")
-      ->check(CLI::IsMember({"color", "visibility"}));
+      ->check(CLI::IsMember(aovNames()));
   cmd->add_option("--exposure", args->exposure, "Exposure in EV for PNG output: radiance is scaled by 2^EV")
       ->check(CLI::Range(-kMaxExposureEv, kMaxExposureEv))
       ->check(CLI::Validator(

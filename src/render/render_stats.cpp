@@ -35,7 +35,7 @@ nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderRes
   j["cone_silhouettes"] = toString(rs.coneSilhouettes);
   j["max_depth"] = rs.maxDepth;
   j["seed"] = rs.seed;
-  j["aov"] = aov == Aov::Visibility ? "visibility" : "color";
+  j["aov"] = toString(aov);
   return j;
 }
 

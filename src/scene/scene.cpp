@@ -15,6 +15,7 @@ constexpr NameTable<ShadowMode> kShadowModes = {
     {ShadowMode::Hard, "hard"}, {ShadowMode::Rays, "rays"}, {ShadowMode::Cone, "cone"}};
 constexpr NameTable<ReflectionMode> kReflectionModes = {
     {ReflectionMode::Mirror, "mirror"}, {ReflectionMode::Rays, "rays"}, {ReflectionMode::Cone, "cone"}};
+constexpr NameTable<Aov> kAovs = {{Aov::Color, "color"}, {Aov::Visibility, "visibility"}};
 constexpr NameTable<ConeSilhouettes> kConeSilhouettes = {
     {ConeSilhouettes::Auto, "auto"}, {ConeSilhouettes::On, "on"}, {ConeSilhouettes::Off, "off"}};
 
@@ -44,10 +45,12 @@ std::vector<std::string> namesIn(NameTable<Mode> table) {
 const char* toString(ShadowMode m) { return nameIn(kShadowModes, m); }
 const char* toString(ReflectionMode m) { return nameIn(kReflectionModes, m); }
 const char* toString(ConeSilhouettes m) { return nameIn(kConeSilhouettes, m); }
+const char* toString(Aov a) { return nameIn(kAovs, a); }
 
 std::optional<ShadowMode> parseShadowMode(const std::string& s) { return parseIn(kShadowModes, s); }
 std::optional<ReflectionMode> parseReflectionMode(const std::string& s) { return parseIn(kReflectionModes, s); }
 std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s) { return parseIn(kConeSilhouettes, s); }
+std::optional<Aov> parseAov(const std::string& s) { return parseIn(kAovs, s); }
 
 const std::vector<std::string>& shadowModeNames() {
   static const std::vector<std::string> names = namesIn(kShadowModes);
@@ -56,6 +59,11 @@ const std::vector<std::string>& shadowModeNames() {
 
 const std::vector<std::string>& reflectionModeNames() {
   static const std::vector<std::string> names = namesIn(kReflectionModes);
+  return names;
+}
+
+const std::vector<std::string>& aovNames() {
+  static const std::vector<std::string> names = namesIn(kAovs);
   return names;
 }
 

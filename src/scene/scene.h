@@ -22,18 +22,21 @@ enum class Aov { Color, Visibility };
 enum class ConeSilhouettes { Auto, On, Off };
 inline constexpr size_t kSilhouetteAutoTriangles = 2000;
 
-/// Mode names ("hard"/"rays"/"cone", "mirror"/"rays"/"cone", "auto"/"on"/"off"), each written once in scene.cpp.
+/// Mode names ("hard"/"rays"/"cone", "mirror"/"rays"/"cone", "auto"/"on"/"off", "color"/"visibility"), each written once in scene.cpp.
 const char* toString(ShadowMode m);
 const char* toString(ReflectionMode m);
 const char* toString(ConeSilhouettes m);
+const char* toString(Aov a);
 /// Parses a mode's name; nullopt for anything else.
 std::optional<ShadowMode> parseShadowMode(const std::string& s);
 std::optional<ReflectionMode> parseReflectionMode(const std::string& s);
 std::optional<ConeSilhouettes> parseConeSilhouettes(const std::string& s);
+std::optional<Aov> parseAov(const std::string& s);
 /// Every name of a mode, in declaration order (for CLI checks and "did you mean" hints).
 const std::vector<std::string>& shadowModeNames();
 const std::vector<std::string>& reflectionModeNames();
 const std::vector<std::string>& coneSilhouettesNames();
+const std::vector<std::string>& aovNames();
 
 /// The best shadow / reflection mode implemented; what the scene format's defaults resolve to.
 ShadowMode defaultShadowMode();
