@@ -13,17 +13,15 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     : m_access(access), m_resolution(resolution), m_bvh(access.cones) {
   const Scene& scene = access.scene;
   std::vector<bool> skip(scene.meshes.size(), false);
-  bool any = false;
-  m_silhouettes.resize(scene.meshes.size());
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const size_t triangles = scene.meshes[m].triangles.size();
     const bool use = silhouettes == ConeSilhouettes::On ||
                      (silhouettes == ConeSilhouettes::Auto && triangles >= kSilhouetteAutoTriangles);
     if (!use || triangles == 0) continue;
-    m_silhouettes[m] = std::make_unique<SilhouetteMesh>(scene.meshes[m]);
-    skip[m] = any = true;
+    m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(scene.meshes[m]));
+    skip[m] = true;
   }
-  if (any) {
+  if (!m_silhouettes.empty()) {
     m_rest = std::make_unique<ConeBvh>(scene, ConeBvhOptions{}, skip);
     m_bvh = m_rest.get();
   }
@@ -35,10 +33,9 @@ void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, 
                                           Counts* counts) const {
   SilhouetteMesh::Counts c;
   std::vector<size_t> edgeEntries;  // the entries of `drawn` that are edges
-  for (size_t m = 0; m < m_silhouettes.size(); ++m) {
-    const SilhouetteMesh* sil = m_silhouettes[m].get();
-    if (!sil) continue;
-    const Mesh& mesh = m_access.scene.meshes[m];
+  for (const std::unique_ptr<SilhouetteMesh>& owned : m_silhouettes) {
+    const SilhouetteMesh* sil = owned.get();
+    const Mesh& mesh = sil->mesh();
     std::function<void(uint32_t)> onEdge, onFallback;
     if (drawn) {
       onEdge = [&](uint32_t e) {
@@ -111,7 +108,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
           return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
         });
   }
-  if (!buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
+  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (wantVisibility) result.visibleFraction = buffer.visibleFraction();
 

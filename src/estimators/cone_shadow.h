@@ -55,7 +55,7 @@ class ConeShadowEstimator final : public ShadowEstimator {
 
   SceneAccess m_access;
   int m_resolution;
-  std::vector<std::unique_ptr<SilhouetteMesh>> m_silhouettes;  ///< per scene mesh, null for the triangle path
+  std::vector<std::unique_ptr<SilhouetteMesh>> m_silhouettes;  ///< the meshes drawn by their edges
   std::unique_ptr<ConeBvh> m_rest;  ///< the cone BVH without the silhouette meshes, when there are any
   const ConeBvh* m_bvh = nullptr;   ///< m_rest or the shared one
 };
