@@ -177,25 +177,20 @@ int runConeView(const ConeViewArgs& a) {
     fmt::print("  {}{}\n", d.what, d.covered ? "" : d.isEdge ? "  (the edges' fill covered nothing new)" : "  (covered nothing new)");
   fmt::print("visible fraction {:.6f}; cosine-weighted visible share {:.6f}{}\n", r.visibleFraction,
              r.visibleCosine, r.horizonCut ? " (the receiver's horizon cuts the light)" : "");
+  Image img = shadowBufferImage(buffer, a.magnify);
+  const std::string silhouettePath = sibling(a.output, "silhouettes");
   try {
-    writeImage(a.output, shadowBufferImage(buffer, a.magnify));
+    writeImage(a.output, img);
+    fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
+    if (edges > 0) {  // the silhouette edges over the same buffer image, in red
+      for (const auto& d : drawn)
+        if (d.isEdge) drawViewSegment(img, buffer.view(), a.magnify, d.a, d.b, Color(1.0f, 0.15f, 0.1f));
+      writeImage(silhouettePath, img);
+      fmt::print("wrote {} (the silhouette edges drawn, in red)\n", silhouettePath);
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
     return kExitFailure;
-  }
-  fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
-  if (edges > 0) {  // the silhouette edges over the buffer, in red
-    Image img = shadowBufferImage(buffer, a.magnify);
-    for (const auto& d : drawn)
-      if (d.isEdge) drawViewSegment(img, buffer.view(), a.magnify, d.a, d.b, Color(1.0f, 0.15f, 0.1f));
-    const std::string path = sibling(a.output, "silhouettes");
-    try {
-      writeImage(path, img);
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
-      return kExitFailure;
-    }
-    fmt::print("wrote {} (the silhouette edges drawn, in red)\n", path);
   }
   if (sp.material->isGlossy()) {
     try {
