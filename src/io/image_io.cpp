@@ -24,6 +24,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/file_extension.h"
 #include "io/atomic_file.h"
 
 namespace ct {
@@ -31,12 +32,6 @@ namespace ct {
 namespace {
 
 enum class Format { Png, Exr, Unknown };
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
 
 Format formatOf(const std::string& path) {
   const std::string ext = lowerExtension(path);

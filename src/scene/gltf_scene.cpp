@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/file_extension.h"
 #include "scene/file_materials.h"
 #include "scene/mesh_import.h"
 #include "scene/scene_json.h"
@@ -204,8 +205,7 @@ void noteIgnoredExtensions(const std::string& path, std::set<std::string>& ignor
 }  // namespace
 
 bool isGltfPath(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lowerExtension(path);
   return ext == ".gltf" || ext == ".glb";
 }
 

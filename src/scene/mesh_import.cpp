@@ -18,8 +18,10 @@
 
 #include <fmt/format.h>
 
+#include "core/file_extension.h"
 #include "io/input_file.h"
 #include "scene/file_materials.h"
+#include "scene/gltf_scene.h"
 #include "scene/obj_reader.h"
 #include "scene/ply_reader.h"
 
@@ -100,17 +102,6 @@ struct VertexKeyHash {
   }
 };
 
-/// The formats read: PLY and OBJ by our own readers (ply_reader.h, obj_reader.h), glTF by assimp. assimp's other
-/// importers are unregistered, so no file, whatever its name or content, reaches an importer that is not fuzzed.
-/// The one exception: an OBJ whose materials are wanted (its MTL colours and groups), which assimp reads only after
-/// our reader has accepted the whole file (every index in range, every number finite).
-constexpr const char* kAssimpFormats[] = {".gltf", ".glb"};
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 /// Files assimp opens (the mesh, and the buffers, images and MTL files it names) must lie inside the mesh's
 /// folder and be regular files within the size limit; anything else is refused and remembered for the message.
@@ -248,13 +239,17 @@ bool objNamesMaterials(const std::string& data) {
   return false;
 }
 
-/// Reads the file into a validated triangle soup, by format; "cannot read '<path>': <reason>" on any problem.
+/// Reads the file into a validated triangle soup, by format: PLY and OBJ by our own readers (ply_reader.h,
+/// obj_reader.h), glTF by assimp. assimp's other importers are unregistered, so no file, whatever its name or
+/// content, reaches an importer that is not fuzzed. The one exception: an OBJ whose materials are wanted (its MTL
+/// colours and groups), which assimp reads only after our reader has accepted the whole file (every index in range,
+/// every number finite); "cannot read '<path>': <reason>" on any problem.
 RawMesh readRawMesh(const std::string& path, MeshFileContents* contents) {
   if (const std::string problem = inputFileProblem(path, kMaxMeshFileBytes); !problem.empty())
     throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
   const std::string ext = lowerExtension(path);
   const bool own = ext == ".ply" || ext == ".obj";
-  if (!own && std::find(std::begin(kAssimpFormats), std::end(kAssimpFormats), ext) == std::end(kAssimpFormats))
+  if (!own && !isGltfPath(path))
     throw std::runtime_error(fmt::format("cannot read '{}': unsupported mesh format '{}' (supported: .obj, .ply, "
                                          ".gltf, .glb)", path, ext));
   RawMesh raw;
