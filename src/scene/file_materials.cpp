@@ -138,9 +138,7 @@ void addMeshWithFileMaterials(Scene& scene, const Mesh& merged, const std::vecto
 
 std::string ignoredWarning(const std::string& file, const std::set<std::string>& ignored) {
   if (ignored.empty()) return {};
-  std::string list;
-  for (const std::string& s : ignored) list += (list.empty() ? "" : ", ") + s;
-  return fmt::format("'{}': ignored {}", file, list);
+  return fmt::format("'{}': ignored {}", file, fmt::join(ignored, ", "));
 }
 
 }  // namespace ct

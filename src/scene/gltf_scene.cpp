@@ -160,11 +160,8 @@ void addPointLights(const std::vector<FileLight>& lights, float radius, Scene& s
   }
   if (skipped.empty()) return;
   std::string list;
-  for (const auto& [kind, names] : skipped) {
-    std::string quoted;
-    for (const std::string& n : names) quoted += (quoted.empty() ? "" : ", ") + n;
-    list += fmt::format("{}{} {} ({})", list.empty() ? "" : ", ", names.size(), kind, quoted);
-  }
+  for (const auto& [kind, names] : skipped)
+    list += fmt::format("{}{} {} ({})", list.empty() ? "" : ", ", names.size(), kind, fmt::join(names, ", "));
   ignored.insert(fmt::format("lights other than point lights: {}", list));
 }
 
@@ -195,11 +192,10 @@ nlohmann::json gltfJson(const std::string& path) {
 void noteIgnoredExtensions(const std::string& path, std::set<std::string>& ignored) {
   const nlohmann::json j = gltfJson(path);
   if (!j.is_object() || !j.contains("extensionsUsed") || !j["extensionsUsed"].is_array()) return;
-  std::string list;
+  std::vector<std::string> unmapped;
   for (const auto& e : j["extensionsUsed"])
-    if (e.is_string() && e.get<std::string>() != "KHR_lights_punctual")
-      list += (list.empty() ? "" : ", ") + e.get<std::string>();
-  if (!list.empty()) ignored.insert("extensions " + list);
+    if (e.is_string() && e.get<std::string>() != "KHR_lights_punctual") unmapped.push_back(e.get<std::string>());
+  if (!unmapped.empty()) ignored.insert(fmt::format("extensions {}", fmt::join(unmapped, ", ")));
 }
 
 }  // namespace
