@@ -29,7 +29,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 # Release builds optimise for the build machine's own cores only when asked: CI and users get portable code.
 option(CONETRACE_NATIVE "Compile with -march=native" OFF)
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra)
 if(CONETRACE_NATIVE)
   add_compile_options(-march=native)
 endif()

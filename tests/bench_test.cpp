@@ -203,8 +203,9 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   EXPECT_TRUE(fs::exists(out / j.at("summary").at("glossy").at("crop_image").get<std::string>()));
   EXPECT_EQ(j.at("summary").at("bunny").at("crop_image"), "");
   for (const auto& run : j.at("runs"))
-    if (run.at("mode") != "reference" && run.at("group") == "paper")
+    if (run.at("mode") != "reference" && run.at("group") == "paper") {
       for (const char* k : {"blurred_rmse", "block_p99", "block_max"}) EXPECT_TRUE(run.at(k).is_number()) << k;
+    }
   EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
   ASSERT_EQ(j.at("scaling").size(), 3u);
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
@@ -214,7 +215,9 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
                 status == "not measured")
         << status;
     // Every target that is not met says why.
-    if (status != "met" && status != "not measured") EXPECT_FALSE(t.at("why").get<std::string>().empty()) << t;
+    if (status != "met" && status != "not measured") {
+      EXPECT_FALSE(t.at("why").get<std::string>().empty()) << t;
+    }
   }
 
   // A second run reuses the cached references (same scenes, same settings).

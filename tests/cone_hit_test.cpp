@@ -106,7 +106,7 @@ Vec3 nearCone(Rng& rng, const Cone& cone) {
 
 TEST(ConeHit, SphereAgreesWithBruteForce) {
   checkPredicate(
-      [](Rng& rng, const Cone& cone, std::function<bool()>& pred, SegmentHit& hit, PointHit& points) {
+      [](Rng& rng, const Cone& cone, std::function<bool()>& pred, SegmentHit& hit, PointHit&) {
         const Vec3 c = nearCone(rng, cone);
         const float r = 0.05f + 0.6f * rng.nextFloat();
         pred = [=] { return coneIntersectsSphere(cone, c, r); };
@@ -162,7 +162,7 @@ TEST(ConeHit, TriangleAgreesWithBruteForce) {
 
 TEST(ConeHit, PlaneAgreesWithBruteForce) {
   checkPredicate(
-      [](Rng& rng, const Cone& cone, std::function<bool()>& pred, SegmentHit& hit, PointHit& points) {
+      [](Rng& rng, const Cone& cone, std::function<bool()>& pred, SegmentHit& hit, PointHit&) {
         const Vec3 p = nearCone(rng, cone);
         const Vec3 n = randomUnit(rng);
         pred = [=] { return coneIntersectsPlane(cone, p, n); };

@@ -125,7 +125,9 @@ TEST(ConeShadows, NoSelfShadowingOnPlanesAndCurvedReceivers) {
           horizonCut += std::fabs(cosT) < sinA;
         }
       EXPECT_GT(lit, 40) << "receiver " << receiver;
-      if (lightPos.y < 0.5f) EXPECT_GT(horizonCut, 10) << "receiver " << receiver << " light y " << lightPos.y;
+      if (lightPos.y < 0.5f) {
+        EXPECT_GT(horizonCut, 10) << "receiver " << receiver << " light y " << lightPos.y;
+      }
     }
   }
 }
