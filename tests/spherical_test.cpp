@@ -275,5 +275,54 @@ TEST(Spherical, PhongLobeOverCapMatchesMonteCarlo) {
     EXPECT_NEAR(exact + phongLobeOverCap(r3, e, ml3, kPi64 - a, n3), phongLobeOverCap(r3, e, n3, kPi64 / 2, r3), 1e-9);
     std::printf("[phong/cap] e=%5.0f a=%.4f tilt=%.3f exact=%.6f mc=%.6f se=%.1e\n", e, a, tilt, exact, p, se);
     EXPECT_NEAR(exact, p, 4.0 * se + 1e-9) << "case " << i;
+    EXPECT_NEAR(phongLobeOverCapGauss(r3, e, l3, a, n3), p, 4.0 * se + 2e-5) << "case " << i << " (order 8)";
   }
+}
+
+/// Configurations of PhongLobeOverCapMatchesMonteCarlo's kind, plus caps around the lobe axis and caps the horizon
+/// cuts: the fixed-order rule against the adaptive reference, error falling with the order.
+TEST(Spherical, PhongLobeOverCapGaussConvergesToAdaptive) {
+  Rng rng(7);
+  const int orders[] = {2, 4, 6, 8, 16, 32};
+  double worst[6] = {0, 0, 0, 0, 0, 0};
+  int cut = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double e = std::pow(10.0, 3.0 * rng.nextDouble());  // 1 to 1000
+    const Vec3d rv = randomUnit(rng);
+    const double width = std::acos(std::pow(0.5, 1.0 / (e + 1.0)));
+    Vec3d s, t;
+    frameFor(rv, &s, &t);
+    const double off = 3.0 * width * rng.nextDouble(), ang = 2 * kPi64 * rng.nextDouble();
+    const Vec3d lv = normalize(rv * std::cos(off) + (s * std::cos(ang) + t * std::sin(ang)) * std::sin(off));
+    const double a = std::min(1.5, (0.05 + 3.0 * rng.nextDouble()) * width);
+    const double tilt = 1.6 * rng.nextDouble(), ang2 = 2 * kPi64 * rng.nextDouble();
+    const Vec3d nv = normalize(rv * std::cos(tilt) + (s * std::cos(ang2) + t * std::sin(ang2)) * std::sin(tilt));
+    cut += angleBetween(lv, nv) + a > 0.5 * kPi64;
+    const double r3[3] = {rv.x, rv.y, rv.z}, l3[3] = {lv.x, lv.y, lv.z}, n3[3] = {nv.x, nv.y, nv.z};
+    const double ref = phongLobeOverCap(r3, e, l3, a, n3);  // ~1e-9 relative
+    for (int k = 0; k < 6; ++k)
+      worst[k] = std::max(worst[k], std::fabs(phongLobeOverCapGauss(r3, e, l3, a, n3, orders[k]) - ref));
+  }
+  for (int k = 0; k < 6; ++k) std::printf("[phong/cap gauss] order %2d: worst error %.2e\n", orders[k], worst[k]);
+  EXPECT_GT(cut, 50);  // the horizon cuts the cap in a good share of the cases
+  for (int k = 1; k < 6; ++k) EXPECT_LE(worst[k], worst[k - 1] + 1e-12) << "order " << orders[k];
+  // Measured: 1.7e-3, 6.2e-5, 2.9e-6, 2.1e-7 at orders 6, 8, 16, 32 (worst cases: a cap boundary passing close to
+  // the lobe axis, where the share's pole at theta = 0 lies near the piece).
+  EXPECT_LT(worst[2], 4e-3);  // order 6
+  EXPECT_LT(worst[3], 1.5e-4);  // order 8, the renderer's
+  EXPECT_LT(worst[4], 1e-5);  // order 16
+  EXPECT_LT(worst[5], 1e-6);  // order 32
+  EXPECT_GT(worst[0], 10 * worst[4]);  // the low orders do err: the test can tell orders apart
+}
+
+TEST(Spherical, PhongLobeOverCapGaussExactCases) {
+  const double z[3] = {0, 0, 1}, xAxis[3] = {1, 0, 0};
+  for (double e : {1.0, 10.0, 100.0, 1000.0})
+    for (double a : {0.01, 0.1, 0.5, 1.2}) {
+      const double exact = -std::expm1((e + 1.0) * std::log(std::cos(a)));  // 1 - cos^(e+1) a
+      EXPECT_NEAR(phongLobeOverCapGauss(z, e, z, a, z), exact, 1e-12) << "e " << e << " a " << a;
+      EXPECT_NEAR(phongLobeOverCapGauss(z, e, z, a, xAxis), 0.5 * exact, 1e-12) << "e " << e << " a " << a;
+    }
+  const double down[3] = {0, 0, -1};
+  EXPECT_EQ(phongLobeOverCapGauss(z, 10.0, down, 0.3, z), 0.0);
 }

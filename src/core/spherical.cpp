@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 
 namespace ct {
 namespace {
@@ -46,6 +47,44 @@ double adaptiveGk(const F& f, double lo, double hi, double tol, int depth) {
   if (err <= tol || depth >= 40) return v;
   const double mid = 0.5 * (lo + hi);
   return adaptiveGk(f, lo, mid, 0.5 * tol, depth + 1) + adaptiveGk(f, mid, hi, 0.5 * tol, depth + 1);
+}
+
+/// Gauss-Legendre nodes and weights on [0, 1].
+struct GaussRule {
+  std::vector<double> x, w;
+};
+
+/// The n-point rule (n in [1, kMaxGaussOrder]): nodes by Newton's method on the Legendre polynomial P_n from the
+/// Tricomi initial guesses, weights 2 / ((1 - x^2) P_n'(x)^2) (halved for [0, 1]).
+GaussRule makeGaussRule(int n) {
+  GaussRule r;
+  for (int i = 0; i < n; ++i) {
+    double x = std::cos(kPi64 * (i + 0.75) / (n + 0.5)), dp = 1;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1, p1 = x;
+      for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (std::fabs(dx) < 1e-16) break;
+    }
+    r.x.push_back(0.5 * (1 - x));
+    r.w.push_back(1.0 / ((1 - x * x) * dp * dp));
+  }
+  return r;
+}
+
+const GaussRule& gaussRule(int n) {
+  static const std::vector<GaussRule> rules = [] {
+    std::vector<GaussRule> v(kMaxGaussOrder + 1);
+    for (int k = 1; k <= kMaxGaussOrder; ++k) v[k] = makeGaussRule(k);
+    return v;
+  }();
+  return rules[std::clamp(n, 1, kMaxGaussOrder)];
 }
 
 /// Measure of the intersection of the circle arcs [-h1, h1] and [d - h2, d + h2] (h1, h2 in [0, pi]).
@@ -126,60 +165,91 @@ double sphereLightCosineIntegral(double sinA, double cosTheta) {
   return clampd(v, 0.0, kPi64 * sin2);
 }
 
-double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3],
-                        double relTol) {
-  const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]});
-  const Vec3d L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
-  const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
-  a = clampd(a, 0.0, kPi64);
-  if (a <= 0.0) return 0.0;
-  const double cosA = std::cos(a);
-  // Angles of the cap axis and the normal from the lobe axis, and the azimuth between them about the lobe axis.
-  const double gl = angleBetween(R, L), gn = angleBetween(R, N);
-  const double cgl = std::cos(gl), sgl = std::sin(gl), cgn = std::cos(gn), sgn = std::sin(gn);
-  const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
-  const double delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
+namespace {
 
-  // Integrand over the lobe's polar angle theta: pdf(theta) sin(theta) times the azimuth measure where the
-  // direction is both inside the cap and above the horizon (found in closed form). A cap wholly above the
-  // horizon needs no horizon arc.
-  const bool capAbove = angleBetween(L, N) + a < kHalfPi64;
-  auto f = [&](double theta) {
-    const double ct = std::cos(theta), st = std::sin(theta);
+/// The geometry shared by both lobe-over-cap quadratures: the angles of the cap axis and of the normal from the
+/// lobe axis, the azimuth between them, and the breakpoints in the lobe's polar angle where the azimuth measure
+/// of (cap and hemisphere) is not smooth.
+struct LobeCap {
+  double cosA = 1, gl = 0, cgl = 1, sgl = 0, gn = 0, cgn = 1, sgn = 0, delta = 0;
+  bool capAbove = true;  ///< the cap lies wholly above the horizon: no horizon arc
+  double bp[12];
+  int nb = 0;
+
+  LobeCap(const Vec3d& R, const Vec3d& L, const Vec3d& N, double a) : cosA(std::cos(a)) {
+    gl = angleBetween(R, L);
+    gn = angleBetween(R, N);
+    cgl = std::cos(gl), sgl = std::sin(gl), cgn = std::cos(gn), sgn = std::sin(gn);
+    const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
+    delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
+    capAbove = angleBetween(L, N) + a < kHalfPi64;
+    findBreakpoints(R, L, N, a);
+  }
+
+  /// Share in [0, 1] of the circle of directions at polar angle theta (cos ct, sin st) about the lobe axis that is
+  /// both inside the cap and above the horizon (closed form per circle).
+  double fraction(double ct, double st) const {
     if (ct <= 0.0) return 0.0;
     const double hl = arcHalfWidth(ct * cgl, st * sgl, cosA);
     if (hl <= 0.0) return 0.0;
-    const double phiMeasure = capAbove ? 2.0 * hl : arcOverlap(hl, arcHalfWidth(ct * cgn, st * sgn, 0.0), delta);
-    return (e + 1.0) * std::pow(ct, e) * st * phiMeasure / (2.0 * kPi64);
-  };
+    const double phi = capAbove ? 2.0 * hl : arcOverlap(hl, arcHalfWidth(ct * cgn, st * sgn, 0.0), delta);
+    return phi / (2.0 * kPi64);
+  }
 
-  // Breakpoints where the azimuth measure is not smooth: tangencies of the theta-circle with the cap boundary and
-  // with the horizon, and the polar angles of the points where the cap boundary crosses the horizon.
-  double bp[12];
-  int nb = 0;
-  bp[nb++] = 0.0;
-  bp[nb++] = kHalfPi64;
-  bp[nb++] = std::fabs(gl - a);
-  bp[nb++] = std::min(gl + a, 2.0 * kPi64 - gl - a);
-  bp[nb++] = std::fabs(kHalfPi64 - gn);
-  {
-    const double c = dot(L, N), q = 1.0 - c * c;
-    if (q > 1e-14) {
-      const double xl = cosA / q, yn = -c * cosA / q;
-      const Vec3d w0 = L * xl + N * yn;
-      const double t2 = 1.0 - cosA * cosA / q;
-      if (t2 > 0.0) {
-        const Vec3d m = normalize(cross(L, N));
-        const double t = std::sqrt(t2);
-        bp[nb++] = angleBetween(R, w0 + m * t);
-        bp[nb++] = angleBetween(R, w0 - m * t);
+ private:
+  /// Tangencies of the theta-circle with the cap boundary (|gl - a|, gl + a) and, when the horizon cuts the cap,
+  /// with the horizon, and the polar angles of the points where the cap boundary crosses the horizon; clamped to
+  /// [0, pi/2], sorted, unique.
+  void findBreakpoints(const Vec3d& R, const Vec3d& L, const Vec3d& N, double a) {
+    bp[nb++] = 0.0;
+    bp[nb++] = kHalfPi64;
+    bp[nb++] = std::fabs(gl - a);
+    bp[nb++] = std::min(gl + a, 2.0 * kPi64 - gl - a);
+    if (!capAbove) {
+      bp[nb++] = std::fabs(kHalfPi64 - gn);
+      const double c = dot(L, N), q = 1.0 - c * c;
+      if (q > 1e-14) {
+        const double xl = cosA / q, yn = -c * cosA / q;
+        const Vec3d w0 = L * xl + N * yn;
+        const double t2 = 1.0 - cosA * cosA / q;
+        if (t2 > 0.0) {
+          const Vec3d m = normalize(cross(L, N));
+          const double t = std::sqrt(t2);
+          bp[nb++] = angleBetween(R, w0 + m * t);
+          bp[nb++] = angleBetween(R, w0 - m * t);
+        }
       }
     }
+    for (int i = 0; i < nb; ++i) bp[i] = clampd(bp[i], 0.0, kHalfPi64);
+    std::sort(bp, bp + nb);
+    nb = static_cast<int>(std::unique(bp, bp + nb) - bp);
   }
-  for (int i = 0; i < nb; ++i) bp[i] = clampd(bp[i], 0.0, kHalfPi64);
-  std::sort(bp, bp + nb);
-  nb = static_cast<int>(std::unique(bp, bp + nb) - bp);
+};
 
+/// Whether the piece [lo, hi] of polar angles can meet the cap: outside [gl - a, gl + a] the fraction is 0.
+bool pieceMeetsCap(const LobeCap& g, double a, double lo, double hi) {
+  return hi > lo && hi > g.gl - a && lo < g.gl + a;
+}
+
+/// 1 - cos^(e+1) theta without cancellation: the lobe's mass within polar angle theta (theta in [0, pi/2]).
+double lobeCdf(double e, double theta) {
+  const double h = std::sin(0.5 * theta);
+  return -std::expm1((e + 1.0) * std::log1p(-2.0 * h * h));
+}
+
+}  // namespace
+
+double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3],
+                        double relTol) {
+  a = clampd(a, 0.0, kPi64);
+  if (a <= 0.0) return 0.0;
+  const LobeCap g(normalize(Vec3d{r[0], r[1], r[2]}), normalize(Vec3d{toLight[0], toLight[1], toLight[2]}),
+                  normalize(Vec3d{n[0], n[1], n[2]}), a);
+  // Integrand over the lobe's polar angle theta: pdf(theta) sin(theta) times the azimuth share.
+  auto f = [&](double theta) {
+    const double ct = std::cos(theta);
+    return ct <= 0.0 ? 0.0 : (e + 1.0) * std::pow(ct, e) * std::sin(theta) * g.fraction(ct, std::sin(theta));
+  };
   // Each piece [lo, hi] by the smoothstep substitution theta = lo + (hi - lo)(3 s^2 - 2 s^3), which removes the
   // square-root behaviour of the azimuth measure at tangencies; then adaptive Gauss-Kronrod in s.
   auto piece = [&](double lo, double hi) {
@@ -189,18 +259,59 @@ double phongLobeOverCap(const double r[3], double e, const double toLight[3], do
     };
   };
   double estimate = 0, estimateErr = 0;
-  for (int i = 0; i + 1 < nb; ++i) {
-    if (bp[i + 1] <= bp[i]) continue;
+  for (int i = 0; i + 1 < g.nb; ++i) {
+    if (g.bp[i + 1] <= g.bp[i]) continue;
     double err = 0;
-    estimate += gk15(piece(bp[i], bp[i + 1]), 0.0, 1.0, &err);
+    estimate += gk15(piece(g.bp[i], g.bp[i + 1]), 0.0, 1.0, &err);
     estimateErr += err;
   }
   const double tol = std::max(relTol * std::fabs(estimate), 1e-16);
   if (estimateErr <= tol) return clampd(estimate, 0.0, 1.0);
   double total = 0;
-  for (int i = 0; i + 1 < nb; ++i) {
-    if (bp[i + 1] <= bp[i]) continue;
-    total += adaptiveGk(piece(bp[i], bp[i + 1]), 0.0, 1.0, tol / (nb - 1), 0);
+  for (int i = 0; i + 1 < g.nb; ++i) {
+    if (g.bp[i + 1] <= g.bp[i]) continue;
+    total += adaptiveGk(piece(g.bp[i], g.bp[i + 1]), 0.0, 1.0, tol / (g.nb - 1), 0);
+  }
+  return clampd(total, 0.0, 1.0);
+}
+
+double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3], double a, const double n[3],
+                             int order) {
+  a = clampd(a, 0.0, kPi64);
+  if (a <= 0.0) return 0.0;
+  const LobeCap g(normalize(Vec3d{r[0], r[1], r[2]}), normalize(Vec3d{toLight[0], toLight[1], toLight[2]}),
+                  normalize(Vec3d{n[0], n[1], n[2]}), a);
+  const GaussRule& rule = gaussRule(order);
+  const double inv = 1.0 / (e + 1.0);
+  // Gauss-Legendre in s of h(u(s)) u'(s) for the smoothstep u = lo + (hi - lo)(3 s^2 - 2 s^3).
+  auto smoothGauss = [&](double lo, double hi, const auto& h) {
+    double sum = 0;
+    for (size_t k = 0; k < rule.x.size(); ++k) {
+      const double s = rule.x[k];
+      sum += rule.w[k] * 6.0 * s * (1.0 - s) * h(lo + (hi - lo) * s * s * (3.0 - 2.0 * s));
+    }
+    return sum * (hi - lo);
+  };
+  double total = 0;
+  for (int i = 0; i + 1 < g.nb; ++i) {
+    const double lo = g.bp[i], hi = g.bp[i + 1];
+    if (!pieceMeetsCap(g, a, lo, hi)) continue;
+    if (hi < kHalfPi64) {
+      // q = sqrt(1 - cos^(e+1) theta): the lobe's measure is d(q^2) = 2 q dq, flat for every exponent, and q is
+      // analytic in theta about theta = 0 (q ~ theta sqrt((e+1)/2)), where 1 - cos^(e+1) alone has a square root.
+      total += smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
+        const double lc = std::log1p(-q * q) * inv;  // log cos theta
+        const double ct = std::exp(lc), omc = -std::expm1(lc);
+        return 2.0 * q * g.fraction(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
+      });
+    } else {
+      // The piece up to the lobe's horizon in theta itself: theta(v) has a branch point at v = 1 (theta = pi/2),
+      // where the lobe's weight vanishes smoothly.
+      total += smoothGauss(lo, hi, [&](double theta) {
+        const double ct = std::cos(theta), st = std::sin(theta);
+        return ct <= 0.0 ? 0.0 : (e + 1.0) * std::pow(ct, e) * st * g.fraction(ct, st);
+      });
+    }
   }
   return clampd(total, 0.0, 1.0);
 }

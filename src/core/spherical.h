@@ -53,4 +53,17 @@ double sphereLightCosineIntegral(double sinA, double cosTheta);
 double phongLobeOverCap(const double r[3], double e, const double toLight[3], double a, const double n[3],
                         double relTol = 1e-10);
 
+/// Largest order phongLobeOverCapGauss accepts.
+constexpr int kMaxGaussOrder = 64;
+
+/// The same mass as phongLobeOverCap by a fixed-order rule, for the renderer's inner loops: on each piece between
+/// the breakpoints that meets the cap, `order`-point Gauss-Legendre (clamped to [1, kMaxGaussOrder]) after the
+/// smoothstep map (3 s^2 - 2 s^3, smooth at the square-root ends) of q = sqrt(1 - cos^(e+1) theta), in which the
+/// lobe's measure is 2 q dq for every exponent (the piece reaching theta = pi/2 in theta itself). The error falls
+/// with the order, algebraically where a cap boundary passes close to the lobe axis (the share's pole at theta = 0
+/// lies near the piece): worst of 400 random configurations 1.7e-3, 6e-5, 3e-6, 2e-7 (absolute, of the lobe's unit
+/// mass) at orders 6, 8, 16, 32 (tests/spherical_test.cpp).
+double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3], double a, const double n[3],
+                             int order = 8);
+
 }  // namespace ct
