@@ -305,6 +305,112 @@ TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
   EXPECT_NEAR(meanCone, meanRays, 0.05 * meanRays);
 }
 
+namespace {
+
+/// An axis-aligned box [lo, hi] as one closed mesh of 12 triangles wound outwards.
+void addBoxMesh(Scene& s, Vec3 lo, Vec3 hi, uint32_t mat) {
+  Mesh m;
+  for (int k = 0; k < 8; ++k) m.positions.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  // Faces as corner quads (a, b, c, d) counter-clockwise seen from outside.
+  const uint32_t faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& f : faces) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  m.material = mat;
+  m.source = "box";
+  s.meshes.push_back(std::move(m));
+}
+
+/// The lower half of a sphere (centre c, radius r) as an open mesh, `rings` x `segments` quads, wound outwards.
+void addBowlMesh(Scene& s, Vec3 c, float r, int rings, int segments, uint32_t mat) {
+  Mesh m;
+  for (int i = 0; i <= rings; ++i) {
+    const float th = 0.5f * float(kPiD) * float(i) / float(rings);  // 0 at the rim, pi/2 at the bottom
+    for (int k = 0; k < segments; ++k) {
+      const float ph = 2 * float(kPiD) * float(k) / float(segments);
+      m.positions.push_back(c + Vec3{std::cos(th) * std::cos(ph), -std::sin(th), std::cos(th) * std::sin(ph)} * r);
+    }
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int k = 0; k < segments; ++k) {
+      const uint32_t a = uint32_t(i * segments + k), b = uint32_t(i * segments + (k + 1) % segments);
+      const uint32_t cc = a + uint32_t(segments), d = b + uint32_t(segments);
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, cc});
+    }
+  m.material = mat;
+  m.source = "bowl";
+  s.meshes.push_back(std::move(m));
+}
+
+double summedLuminance(const Image& img) {
+  double sum = 0;
+  for (int j = 0; j < img.height; ++j)
+    for (int i = 0; i < img.width; ++i) sum += img.at(i, j).luminance();
+  return sum;
+}
+
+}  // namespace
+
+// Issue 12: the camera inside a closed glossy mesh box, the light and a bright background outside. Nothing inside
+// is lit: rays render black, and so must cones; a secondary cone that left out the mesh it starts from looked
+// through the walls at the background.
+TEST(ConeReflection, ClosedMeshBoxDoesNotLeakTheLightOutside) {
+  Scene s;
+  s.camera = Camera{{0.3f, 0.4f, 1.5f}, {-0.2f, -0.6f, -1}, {0, 1, 0}, 70};
+  s.render.width = 24;
+  s.render.height = 16;
+  s.render.spp = 1;
+  s.render.shadows = ShadowMode::Rays;  // exact visibility of the highlights: the reflections alone are judged
+  s.render.shadowSamples = 4;
+  s.render.maxDepth = 2;
+  s.render.reflections = ReflectionMode::Cone;
+  s.background = Color(1.0f);
+  addBoxMesh(s, {-2, -1, -2}, {2, 2, 2}, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
+  addSphereLight(s, {0, 6, 0}, 1.5f, Color(50));
+  const Image img = renderScene(s, RenderOptions{}).image;
+  double peak = 0;
+  for (int j = 0; j < s.render.height; ++j)
+    for (int i = 0; i < s.render.width; ++i) peak = std::max(peak, double(img.at(i, j).luminance()));
+  const double mean = summedLuminance(img) / (s.render.width * s.render.height);
+  std::printf("inside a closed mesh box, light outside: mean %.5f, peak %.5f\n", mean, peak);
+  EXPECT_LT(peak, 1e-3);
+  EXPECT_LT(mean, 1e-5);
+  // With the light inside, the walls reflect each other: the cone's image has the rays' mean.
+  s.lights[0].position = {0.5f, 1.2f, -0.5f};
+  s.lights[0].radius = 0.3f;
+  s.render.maxDepth = 3;
+  const double cone = summedLuminance(renderScene(s, RenderOptions{}).image);
+  s.render.reflections = ReflectionMode::Rays;
+  s.render.glossySamples = 64;
+  const double rays = summedLuminance(renderScene(s, RenderOptions{}).image);
+  std::printf("light inside the box: summed luminance cone %.2f, rays %.2f\n", cone, rays);
+  EXPECT_NEAR(cone, rays, 0.05 * rays);
+}
+
+// A concave glossy mesh bowl reflecting itself (its inside sees its inside from the second bounce on), lit from
+// above: cone reflections must give what rays give.
+TEST(ConeReflection, ConcaveMeshBowlReflectsItself) {
+  Scene s;
+  s.camera = Camera{{0, 1.6f, 1.2f}, {0, -0.6f, 0}, {0, 1, 0}, 50};
+  s.render.width = 24;
+  s.render.height = 16;
+  s.render.spp = 1;
+  s.render.shadows = ShadowMode::Rays;
+  s.render.shadowSamples = 16;
+  s.render.maxDepth = 3;
+  s.render.reflections = ReflectionMode::Cone;
+  addBowlMesh(s, {0, 0, 0}, 1, 12, 32, addMaterial(s, "bowl", Color(0.5f), Color(0.5f), 8));
+  addSphereLight(s, {0.4f, 3, 0.3f}, 0.5f, Color(40));
+  const double cone = summedLuminance(renderScene(s, RenderOptions{}).image);
+  s.render.reflections = ReflectionMode::Rays;
+  s.render.glossySamples = 256;
+  const double rays = summedLuminance(renderScene(s, RenderOptions{}).image);
+  std::printf("concave mesh bowl: summed luminance cone %.3f, rays %.3f\n", cone, rays);
+  EXPECT_NEAR(cone, rays, 0.03 * rays);
+}
+
 // glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
 // half of cone_buffer (today's behaviour).
 TEST(ConeReflection, OptionsFromSettings) {

@@ -43,6 +43,20 @@ Cone discInsideSphere(const Cone& cone, const Sphere& sphere) {
   return r0 <= fit ? cone : Cone::fromDisc(c, cone.axis, cone.spread, fit, INFINITY);
 }
 
+/// A secondary cone of a mesh region, its start disc shrunk to stay above the region's mean tangent plane (unit
+/// normal n; makeSecondaryCone puts the disc's centre c spawnOffset(c) above it): the disc is perpendicular to the
+/// axis, so for grazing reflections it reaches below the surface, and its rays there pass behind the mesh (drawn
+/// one-sided) and see what is outside. The disc's lowest point lies spawnOffset - r0 sin(alpha) above the plane,
+/// alpha the angle between axis and normal.
+Cone discAbovePlane(const Cone& cone, const Vec3& n) {
+  const Vec3 c = cone.origin + cone.axis * cone.tMin;
+  const float cosAlpha = std::clamp(dot(cone.axis, n), -1.0f, 1.0f);
+  const float sinAlpha = std::sqrt(std::max(0.0f, 1.0f - cosAlpha * cosAlpha));
+  const float r0 = cone.tMin * cone.spread, lift = spawnOffset(c);
+  const float fit = std::max(0.999f * lift / std::max(sinAlpha, 1e-6f), 0.25f * lift);
+  return r0 <= fit ? cone : Cone::fromDisc(c, cone.axis, cone.spread, fit, INFINITY);
+}
+
 }  // namespace
 
 ConeReflectionOptions ConeReflectionOptions::fromSettings(const RenderSettings& settings) {
@@ -123,6 +137,10 @@ struct ConeReflectionEstimator::Gather {
   Vec3 normal;                  ///< unit geometric normal of the reflecting surface (facing the viewer)
   int cells = 4;
   int64_t exclude = -1;         ///< object not drawn (the convex reflector of a secondary cone)
+  /// The mesh a secondary cone starts from (-1: none) and the side of its winding (+1 front, -1 back) the cone's
+  /// region was seen from: of that mesh only the triangles showing the apex the same side are drawn.
+  int64_t ownMesh = -1;
+  int ownSide = 0;
   bool renormalize = false;
   bool lightsApart = false;     ///< the sphere lights' weights are not summed (secondary cones)
 };
@@ -187,8 +205,20 @@ bool ConeReflectionEstimator::excludedFromOwnCone(uint32_t obj, const Vec3& view
   // A sphere seen from inside (the viewer within it) is concave there and sees itself: it must stay in.
   if (obj < scene.spheres.size())
     return lengthSquared(viewer - scene.spheres[obj].center) >= scene.spheres[obj].radius * scene.spheres[obj].radius;
-  return true;
+  return obj >= scene.spheres.size() + scene.meshes.size();  // planes; meshes stay in, drawn one-sided
 }
+
+namespace {
+
+/// +1 when a triangle hit is seen from the side its winding normal (e1 x e2) faces, else -1.
+int windingSide(const ShadingPoint& sp) { return dot(sp.hit.ng, sp.ng) >= 0 ? 1 : -1; }
+
+/// Whether the triangle (v0, v1, v2) shows the point `apex` its winding side `side` (+1 front, -1 back).
+bool showsSide(const ConePrimitive& t, const Vec3& apex, int side) {
+  return float(side) * dot(cross(t.v1 - t.v0, t.v2 - t.v0), apex - t.v0) > 0;
+}
+
+}  // namespace
 
 bool ConeReflectionEstimator::pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const {
   const uint32_t id = b.itemAt(i, j);
@@ -255,6 +285,9 @@ void ConeReflectionEstimator::draw(const Gather& g, SurfaceBuffer& B, ThreadScra
   m_access.cones->query(g.cone, [&](const ConePrimitive& p) {
     if (p.kind == ConePrimitive::Kind::Triangle) {
       if (g.exclude == int64_t(nSpheres + p.geomIndex)) return;
+      // The reflecting mesh itself: its faces seen from the other side are the surface the cone starts from
+      // (behind the start disc), or, for a consistently wound mesh, faces no ray from the region can reach first.
+      if (g.ownMesh == int64_t(p.geomIndex) && !showsSide(p, g.cone.origin, g.ownSide)) return;
       B.drawTriangle(p.v0, p.v1, p.v2, {SurfaceItem::Kind::Triangle, p.geomIndex, p.primIndex});
     } else {
       // §3.1 the exact cone-sphere test first: spheres whose box merely touched the cone cost a buffer pass.
@@ -524,6 +557,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
   L.regions.clear();
   L.regionIncoming.clear();
   L.regionObject.clear();
+  L.regionSide.clear();
   L.regionOfEntry.assign(L.entries.size(), -1);
   const size_t nLights = scene.lights.size();
   L.entryLightMass.assign(L.entries.size() * nLights, 0.0);
@@ -535,6 +569,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
       L.regionOfEntry[e] = int(L.regions.size());
       L.regions.push_back(entryRegion(L, en, g.lobe, std::clamp(g.cells, 1, L.buffer.resolution()), mass));
       L.regionObject.push_back(en.object);
+      L.regionSide.push_back(windingSide(en.sp));
       continue;
     }
     for (size_t k = 0; k < nLights; ++k)
@@ -546,6 +581,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
       r = int(L.regions.size());
       L.regions.emplace_back();
       L.regionObject.push_back(en.object);
+      L.regionSide.push_back(windingSide(en.sp));
     }
     L.regionOfEntry[e] = r;
     L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
@@ -561,6 +597,11 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
     cg.cells = cellsAt(path.depth + 1);
     cg.exclude = excludedFromOwnCone(obj, g.cone.origin) ? int64_t(obj) : -1;
     if (cg.exclude < 0 && obj < scene.spheres.size()) cg.cone = discInsideSphere(cg.cone, scene.spheres[obj]);
+    if (cg.exclude < 0 && obj >= scene.spheres.size()) {
+      cg.ownMesh = int64_t(obj - scene.spheres.size());
+      cg.ownSide = L.regionSide[r];
+      cg.cone = discAbovePlane(cg.cone, sc.normal);
+    }
     cg.renormalize = true;
     cg.lightsApart = true;
     cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());

@@ -120,6 +120,7 @@ struct ReflectionConeScratch {
   std::vector<GlossyRegion> regions;
   std::vector<Color> regionIncoming;
   std::vector<uint32_t> regionObject;
+  std::vector<int> regionSide;     ///< per region: the winding side its first shade point is seen from
   std::vector<int> regionOfEntry;  ///< entry -> its secondary cone's region (-1)
   std::vector<double> entryLightMass;  ///< entry x light: the lobe's mass over the light's cap, averaged
 };
@@ -202,9 +203,10 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   int cellsAt(int depth) const;
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
   /// Whether object `obj`, seen from `viewer`, is left out of its own secondary cone: exactly when it cannot
-  /// see itself there (a plane; a sphere seen from outside). A mesh is left out too, as its own surface around
-  /// the start disc would block the cone (limitation: a concave mesh loses its own inter-reflection from the
-  /// second bounce on).
+  /// see itself there (a plane; a sphere seen from outside). A mesh stays in, drawn one-sided: only its triangles
+  /// that show the cone's apex the winding side the region was seen from (its own surface around the start disc,
+  /// seen from behind, drops out), so closed and concave meshes see themselves (exact for consistently wound
+  /// meshes; a mesh with flipped triangles may lose those).
   bool excludedFromOwnCone(uint32_t obj, const Vec3& viewer) const;
 
   SceneAccess m_access;
