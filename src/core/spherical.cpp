@@ -178,11 +178,14 @@ struct LobeCap {
 
   LobeCap(const Vec3d& R, const Vec3d& L, const Vec3d& N, double a) : cosA(std::cos(a)) {
     gl = angleBetween(R, L);
-    gn = angleBetween(R, N);
-    cgl = std::cos(gl), sgl = std::sin(gl), cgn = std::cos(gn), sgn = std::sin(gn);
-    const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
-    delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
+    cgl = std::cos(gl), sgl = std::sin(gl);
     capAbove = angleBetween(L, N) + a < kHalfPi64;
+    if (!capAbove) {  // the normal enters only through the horizon arc
+      gn = angleBetween(R, N);
+      cgn = std::cos(gn), sgn = std::sin(gn);
+      const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
+      delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
+    }
     findBreakpoints(R, L, N, a);
   }
 
@@ -300,8 +303,7 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
       // q = sqrt(1 - cos^(e+1) theta): the lobe's measure is d(q^2) = 2 q dq, flat for every exponent, and q is
       // analytic in theta about theta = 0 (q ~ theta sqrt((e+1)/2)), where 1 - cos^(e+1) alone has a square root.
       total += smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
-        const double lc = std::log1p(-q * q) * inv;  // log cos theta
-        const double ct = std::exp(lc), omc = -std::expm1(lc);
+        const double omc = -std::expm1(std::log1p(-q * q) * inv), ct = 1.0 - omc;  // 1 - cos theta, cos theta
         return 2.0 * q * g.fraction(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
       });
     } else {
