@@ -168,8 +168,8 @@ double sphereLightCosineIntegral(double sinA, double cosTheta) {
 namespace {
 
 /// The geometry shared by both lobe-over-cap quadratures: the angles of the cap axis and of the normal from the
-/// lobe axis, the azimuth between them, and the breakpoints in the lobe's polar angle where the azimuth measure
-/// of (cap and hemisphere) is not smooth.
+/// lobe axis, the azimuth between them, and (findBreakpoints) the breakpoints in the lobe's polar angle where the
+/// azimuth measure of (cap and hemisphere) is not smooth.
 struct LobeCap {
   double cosA = 1, gl = 0, cgl = 1, sgl = 0, gn = 0, cgn = 1, sgn = 0, delta = 0;
   bool capAbove = true;  ///< the cap lies wholly above the horizon: no horizon arc
@@ -186,7 +186,6 @@ struct LobeCap {
       const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
       delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
     }
-    findBreakpoints(R, L, N, a);
   }
 
   /// Share in [0, 1] of the circle of directions at polar angle theta (cos ct, sin st) about the lobe axis that is
@@ -199,7 +198,6 @@ struct LobeCap {
     return phi / (2.0 * kPi64);
   }
 
- private:
   /// Tangencies of the theta-circle with the cap boundary (|gl - a|, gl + a) and, when the horizon cuts the cap,
   /// with the horizon, and the polar angles of the points where the cap boundary crosses the horizon; clamped to
   /// [0, pi/2], sorted, unique.
@@ -246,8 +244,10 @@ double phongLobeOverCap(const double r[3], double e, const double toLight[3], do
                         double relTol) {
   a = clampd(a, 0.0, kPi64);
   if (a <= 0.0) return 0.0;
-  const LobeCap g(normalize(Vec3d{r[0], r[1], r[2]}), normalize(Vec3d{toLight[0], toLight[1], toLight[2]}),
-                  normalize(Vec3d{n[0], n[1], n[2]}), a);
+  const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]}), L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
+  const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
+  LobeCap g(R, L, N, a);
+  g.findBreakpoints(R, L, N, a);
   // Integrand over the lobe's polar angle theta: pdf(theta) sin(theta) times the azimuth share.
   auto f = [&](double theta) {
     const double ct = std::cos(theta);
@@ -282,8 +282,9 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
                              int order) {
   a = clampd(a, 0.0, kPi64);
   if (a <= 0.0) return 0.0;
-  const LobeCap g(normalize(Vec3d{r[0], r[1], r[2]}), normalize(Vec3d{toLight[0], toLight[1], toLight[2]}),
-                  normalize(Vec3d{n[0], n[1], n[2]}), a);
+  const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]}), L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
+  const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
+  LobeCap g(R, L, N, a);
   const GaussRule& rule = gaussRule(order);
   const double inv = 1.0 / (e + 1.0);
   // Gauss-Legendre in s of h(u(s)) u'(s) for the smoothstep u = lo + (hi - lo)(3 s^2 - 2 s^3).
@@ -295,26 +296,32 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
     }
     return sum * (hi - lo);
   };
-  double total = 0;
-  for (int i = 0; i + 1 < g.nb; ++i) {
-    const double lo = g.bp[i], hi = g.bp[i + 1];
-    if (!pieceMeetsCap(g, a, lo, hi)) continue;
+  auto piece = [&](double lo, double hi) {
+    if (!pieceMeetsCap(g, a, lo, hi)) return 0.0;
     if (hi < kHalfPi64) {
       // q = sqrt(1 - cos^(e+1) theta): the lobe's measure is d(q^2) = 2 q dq, flat for every exponent, and q is
       // analytic in theta about theta = 0 (q ~ theta sqrt((e+1)/2)), where 1 - cos^(e+1) alone has a square root.
-      total += smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
+      return smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
         const double omc = -std::expm1(std::log1p(-q * q) * inv), ct = 1.0 - omc;  // 1 - cos theta, cos theta
         return 2.0 * q * g.fraction(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
       });
-    } else {
-      // The piece up to the lobe's horizon in theta itself: theta(v) has a branch point at v = 1 (theta = pi/2),
-      // where the lobe's weight vanishes smoothly.
-      total += smoothGauss(lo, hi, [&](double theta) {
-        const double ct = std::cos(theta), st = std::sin(theta);
-        return ct <= 0.0 ? 0.0 : (e + 1.0) * std::pow(ct, e) * st * g.fraction(ct, st);
-      });
     }
+    // The piece up to the lobe's horizon in theta itself: theta(q) has a branch point at q = 1 (theta = pi/2),
+    // where the lobe's weight vanishes smoothly.
+    return smoothGauss(lo, hi, [&](double theta) {
+      const double ct = std::cos(theta), st = std::sin(theta);
+      return ct <= 0.0 ? 0.0 : (e + 1.0) * std::pow(ct, e) * st * g.fraction(ct, st);
+    });
+  };
+  if (g.capAbove) {
+    // No horizon: one piece where the theta-circle crosses the cap's boundary; inside it, when the cap holds the
+    // lobe axis, every circle lies wholly in the cap and the lobe's mass there is in closed form.
+    const double lo = std::fabs(g.gl - a), hi = std::min(g.gl + a, kHalfPi64);
+    return clampd((g.gl < a ? lobeCdf(e, lo) : 0.0) + (hi > lo ? piece(lo, hi) : 0.0), 0.0, 1.0);
   }
+  g.findBreakpoints(R, L, N, a);
+  double total = 0;
+  for (int i = 0; i + 1 < g.nb; ++i) total += piece(g.bp[i], g.bp[i + 1]);
   return clampd(total, 0.0, 1.0);
 }
 
