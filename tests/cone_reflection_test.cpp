@@ -1,7 +1,10 @@
 // The reflection cone tracer (issue 5) against exact answers: a glossy floor reflecting a sphere light (the Phong
 // lobe's mass over the light's cap), a uniform background (ks times the background, less the below-horizon share),
-// a very sharp lobe (the mirror image), and the spread of secondary cones.
+// a very sharp lobe (the mirror image), the spread of secondary cones, and closed or concave reflectors that see
+// themselves (a sphere and a mesh box from inside, a mesh bowl) against rays.
 #include <gtest/gtest.h>
+
+#include <utility>
 
 #include "accel/cone_bvh.h"
 #include "accel/ray_accel.h"
@@ -351,6 +354,15 @@ double summedLuminance(const Image& img) {
   return sum;
 }
 
+/// Summed luminance of `s` rendered with cone reflections and with `glossySamples` MIS glossy rays.
+std::pair<double, double> coneAndRays(Scene s, int glossySamples) {
+  s.render.reflections = ReflectionMode::Cone;
+  const double cone = summedLuminance(renderScene(s, RenderOptions{}).image);
+  s.render.reflections = ReflectionMode::Rays;
+  s.render.glossySamples = glossySamples;
+  return {cone, summedLuminance(renderScene(s, RenderOptions{}).image)};
+}
+
 }  // namespace
 
 // Issue 12: the camera inside a closed glossy mesh box, the light and a bright background outside. Nothing inside
@@ -381,10 +393,7 @@ TEST(ConeReflection, ClosedMeshBoxDoesNotLeakTheLightOutside) {
   s.lights[0].position = {0.5f, 1.2f, -0.5f};
   s.lights[0].radius = 0.3f;
   s.render.maxDepth = 3;
-  const double cone = summedLuminance(renderScene(s, RenderOptions{}).image);
-  s.render.reflections = ReflectionMode::Rays;
-  s.render.glossySamples = 64;
-  const double rays = summedLuminance(renderScene(s, RenderOptions{}).image);
+  const auto [cone, rays] = coneAndRays(s, 64);
   std::printf("light inside the box: summed luminance cone %.2f, rays %.2f\n", cone, rays);
   EXPECT_NEAR(cone, rays, 0.05 * rays);
 }
@@ -400,13 +409,9 @@ TEST(ConeReflection, ConcaveMeshBowlReflectsItself) {
   s.render.shadows = ShadowMode::Rays;
   s.render.shadowSamples = 16;
   s.render.maxDepth = 3;
-  s.render.reflections = ReflectionMode::Cone;
   addBowlMesh(s, {0, 0, 0}, 1, 12, 32, addMaterial(s, "bowl", Color(0.5f), Color(0.5f), 8));
   addSphereLight(s, {0.4f, 3, 0.3f}, 0.5f, Color(40));
-  const double cone = summedLuminance(renderScene(s, RenderOptions{}).image);
-  s.render.reflections = ReflectionMode::Rays;
-  s.render.glossySamples = 256;
-  const double rays = summedLuminance(renderScene(s, RenderOptions{}).image);
+  const auto [cone, rays] = coneAndRays(s, 256);
   std::printf("concave mesh bowl: summed luminance cone %.3f, rays %.3f\n", cone, rays);
   EXPECT_NEAR(cone, rays, 0.03 * rays);
 }

@@ -28,6 +28,11 @@ void frameFor(const Vec3d& w, Vec3d* s, Vec3d* t) {
   *t = cross(w, *s);
 }
 
+/// The unit vector `angle` from w towards azimuth `azimuth` in w's frame (s, t).
+Vec3d tiltedFrom(const Vec3d& w, const Vec3d& s, const Vec3d& t, double angle, double azimuth) {
+  return normalize(w * std::cos(angle) + (s * std::cos(azimuth) + t * std::sin(azimuth)) * std::sin(angle));
+}
+
 Vec3d randomUnit(Rng& rng) {
   const double z = 2.0 * rng.nextDouble() - 1.0, phi = 2.0 * kPi64 * rng.nextDouble();
   const double s = std::sqrt(1.0 - z * z);
@@ -251,11 +256,10 @@ TEST(Spherical, PhongLobeOverCapMatchesMonteCarlo) {
     Vec3d s, t;
     frameFor(rv, &s, &t);
     const double off = 2.0 * width * rng.nextDouble(), ang = 2 * kPi64 * rng.nextDouble();
-    const Vec3d lv = normalize(rv * std::cos(off) + (s * std::cos(ang) + t * std::sin(ang)) * std::sin(off));
+    const Vec3d lv = tiltedFrom(rv, s, t, off, ang);
     const double a = (0.3 + 1.5 * rng.nextDouble()) * width;
     const double tilt = (i % 3 == 0 ? 1.4 : 0.6) * rng.nextDouble() + (i % 3 == 0 ? 0.3 : 0.0);
-    const double ang2 = 2 * kPi64 * rng.nextDouble();
-    const Vec3d nv = normalize(rv * std::cos(tilt) + (s * std::cos(ang2) + t * std::sin(ang2)) * std::sin(tilt));
+    const Vec3d nv = tiltedFrom(rv, s, t, tilt, 2 * kPi64 * rng.nextDouble());
     const double r3[3] = {rv.x, rv.y, rv.z}, l3[3] = {lv.x, lv.y, lv.z}, n3[3] = {nv.x, nv.y, nv.z};
     const double exact = phongLobeOverCap(r3, e, l3, a, n3);
     // Monte Carlo: sample the lobe exactly (cos theta = u^(1/(e+1))) and count hits of cap and hemisphere.
@@ -293,10 +297,10 @@ TEST(Spherical, PhongLobeOverCapGaussConvergesToAdaptive) {
     Vec3d s, t;
     frameFor(rv, &s, &t);
     const double off = 3.0 * width * rng.nextDouble(), ang = 2 * kPi64 * rng.nextDouble();
-    const Vec3d lv = normalize(rv * std::cos(off) + (s * std::cos(ang) + t * std::sin(ang)) * std::sin(off));
+    const Vec3d lv = tiltedFrom(rv, s, t, off, ang);
     const double a = std::min(1.5, (0.05 + 3.0 * rng.nextDouble()) * width);
-    const double tilt = 1.6 * rng.nextDouble(), ang2 = 2 * kPi64 * rng.nextDouble();
-    const Vec3d nv = normalize(rv * std::cos(tilt) + (s * std::cos(ang2) + t * std::sin(ang2)) * std::sin(tilt));
+    const double tilt = 1.6 * rng.nextDouble();
+    const Vec3d nv = tiltedFrom(rv, s, t, tilt, 2 * kPi64 * rng.nextDouble());
     cut += angleBetween(lv, nv) + a > 0.5 * kPi64;
     const double r3[3] = {rv.x, rv.y, rv.z}, l3[3] = {lv.x, lv.y, lv.z}, n3[3] = {nv.x, nv.y, nv.z};
     const double ref = phongLobeOverCap(r3, e, l3, a, n3);  // ~1e-9 relative

@@ -176,7 +176,15 @@ struct LobeCap {
   double bp[12];
   int nb = 0;
 
-  LobeCap(const Vec3d& R, const Vec3d& L, const Vec3d& N, double a) : cosA(std::cos(a)) {
+  Vec3d R, L, N;  ///< unit lobe axis, cap axis, normal
+  double a = 0;    ///< cap half-angle
+
+  LobeCap(const double r[3], const double toLight[3], const double n[3], double halfAngle)
+      : cosA(std::cos(halfAngle)),
+        R(normalize(Vec3d{r[0], r[1], r[2]})),
+        L(normalize(Vec3d{toLight[0], toLight[1], toLight[2]})),
+        N(normalize(Vec3d{n[0], n[1], n[2]})),
+        a(halfAngle) {
     gl = angleBetween(R, L);
     cgl = std::cos(gl), sgl = std::sin(gl);
     capAbove = angleBetween(L, N) + a < kHalfPi64;
@@ -201,7 +209,7 @@ struct LobeCap {
   /// Tangencies of the theta-circle with the cap boundary (|gl - a|, gl + a) and, when the horizon cuts the cap,
   /// with the horizon, and the polar angles of the points where the cap boundary crosses the horizon; clamped to
   /// [0, pi/2], sorted, unique.
-  void findBreakpoints(const Vec3d& R, const Vec3d& L, const Vec3d& N, double a) {
+  void findBreakpoints() {
     bp[nb++] = 0.0;
     bp[nb++] = kHalfPi64;
     bp[nb++] = std::fabs(gl - a);
@@ -244,10 +252,8 @@ double phongLobeOverCap(const double r[3], double e, const double toLight[3], do
                         double relTol) {
   a = clampd(a, 0.0, kPi64);
   if (a <= 0.0) return 0.0;
-  const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]}), L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
-  const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
-  LobeCap g(R, L, N, a);
-  g.findBreakpoints(R, L, N, a);
+  LobeCap g(r, toLight, n, a);
+  g.findBreakpoints();
   // Integrand over the lobe's polar angle theta: pdf(theta) sin(theta) times the azimuth share.
   auto f = [&](double theta) {
     const double ct = std::cos(theta);
@@ -282,9 +288,7 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
                              int order) {
   a = clampd(a, 0.0, kPi64);
   if (a <= 0.0) return 0.0;
-  const Vec3d R = normalize(Vec3d{r[0], r[1], r[2]}), L = normalize(Vec3d{toLight[0], toLight[1], toLight[2]});
-  const Vec3d N = normalize(Vec3d{n[0], n[1], n[2]});
-  LobeCap g(R, L, N, a);
+  LobeCap g(r, toLight, n, a);
   const GaussRule& rule = gaussRule(order);
   const double inv = 1.0 / (e + 1.0);
   // Gauss-Legendre in s of h(u(s)) u'(s) for the smoothstep u = lo + (hi - lo)(3 s^2 - 2 s^3).
@@ -319,7 +323,7 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
     const double lo = std::fabs(g.gl - a), hi = std::min(g.gl + a, kHalfPi64);
     return clampd((g.gl < a ? lobeCdf(e, lo) : 0.0) + (hi > lo ? piece(lo, hi) : 0.0), 0.0, 1.0);
   }
-  g.findBreakpoints(R, L, N, a);
+  g.findBreakpoints();
   double total = 0;
   for (int i = 0; i + 1 < g.nb; ++i) total += piece(g.bp[i], g.bp[i + 1]);
   return clampd(total, 0.0, 1.0);
