@@ -260,55 +260,22 @@ TEST(ConeReflection, SecondaryConeSpread) {
   EXPECT_GT(rms, 0.05);
 }
 
-// Issue 12: camera and a glossy floor inside a closed glossy sphere, the light outside. Nothing inside is lit, so
-// every mode must render black; a secondary cone that leaves out the sphere it starts from (valid only for a
-// convex object seen from outside) looked through the wall and found the light.
-TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
+namespace {
+
+/// A 24 x 16 scene, spp 1, cone reflections, ray shadows (the highlights' visibility then exact: the reflections
+/// alone are judged), for the reflectors that see themselves.
+Scene selfReflectionScene(const Camera& camera, int shadowSamples, int maxDepth) {
   Scene s;
-  s.camera = Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60};
+  s.camera = camera;
   s.render.width = 24;
   s.render.height = 16;
   s.render.spp = 1;
-  // Ray shadows: the highlights' visibility is then exact (cone shadows of a point inside a sphere are issue 12's
-  // other row).
   s.render.shadows = ShadowMode::Rays;
-  s.render.shadowSamples = 4;
-  s.render.maxDepth = 2;  // the leak needs a secondary cone, no more
+  s.render.shadowSamples = shadowSamples;
+  s.render.maxDepth = maxDepth;
   s.render.reflections = ReflectionMode::Cone;
-  addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.6f), 20));
-  addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
-  addSphereLight(s, {0, 8, 0}, 1.5f, Color(50));
-  const Image img = renderScene(s, RenderOptions{}).image;
-  double mean = 0, peak = 0;
-  for (int j = 0; j < s.render.height; ++j)
-    for (int i = 0; i < s.render.width; ++i) {
-      mean += img.at(i, j).luminance();
-      peak = std::max(peak, double(img.at(i, j).luminance()));
-    }
-  mean /= s.render.width * s.render.height;
-  std::printf("inside a closed sphere, light outside: mean %.5f, peak %.5f\n", mean, peak);
-  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4) is the highlights' visibility rays where
-  // the light's cap grazes the horizon.
-  EXPECT_LT(peak, 1e-3);
-  EXPECT_LT(mean, 1e-5);
-  // The wall still reflects what is inside: with the light inside too, the cone's image has the mean of rays'.
-  s.lights[0].position = {0, 3, 0};
-  s.lights[0].radius = 0.5f;
-  const Image cone = renderScene(s, RenderOptions{}).image;
-  s.render.reflections = ReflectionMode::Rays;
-  s.render.glossySamples = 32;
-  const Image rays = renderScene(s, RenderOptions{}).image;
-  double meanCone = 0, meanRays = 0;
-  for (int j = 0; j < s.render.height; ++j)
-    for (int i = 0; i < s.render.width; ++i) {
-      meanCone += cone.at(i, j).luminance();
-      meanRays += rays.at(i, j).luminance();
-    }
-  std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", meanCone, meanRays);
-  EXPECT_NEAR(meanCone, meanRays, 0.05 * meanRays);
+  return s;
 }
-
-namespace {
 
 /// An axis-aligned box [lo, hi] as one closed mesh of 12 triangles wound outwards.
 void addBoxMesh(Scene& s, Vec3 lo, Vec3 hi, uint32_t mat) {
@@ -349,9 +316,14 @@ void addBowlMesh(Scene& s, Vec3 c, float r, int rings, int segments, uint32_t ma
 
 double summedLuminance(const Image& img) {
   double sum = 0;
-  for (int j = 0; j < img.height; ++j)
-    for (int i = 0; i < img.width; ++i) sum += img.at(i, j).luminance();
+  for (const Color& c : img.pixels) sum += c.luminance();
   return sum;
+}
+
+double peakLuminance(const Image& img) {
+  double peak = 0;
+  for (const Color& c : img.pixels) peak = std::max(peak, double(c.luminance()));
+  return peak;
 }
 
 /// Summed luminance of `s` rendered with cone reflections and with `glossySamples` MIS glossy rays.
@@ -365,27 +337,41 @@ std::pair<double, double> coneAndRays(Scene s, int glossySamples) {
 
 }  // namespace
 
+// Issue 12: camera and a glossy floor inside a closed glossy sphere, the light outside. Nothing inside is lit, so
+// every mode must render black; a secondary cone that leaves out the sphere it starts from (valid only for a
+// convex object seen from outside) looked through the wall and found the light.
+TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
+  // Ray shadows (cone shadows of a point inside a sphere are issue 12's other row); max_depth 2: the leak needs a
+  // secondary cone, no more.
+  Scene s = selfReflectionScene(Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60}, 4, 2);
+  addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.6f), 20));
+  addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
+  addSphereLight(s, {0, 8, 0}, 1.5f, Color(50));
+  const Image img = renderScene(s, RenderOptions{}).image;
+  const double mean = summedLuminance(img) / (s.render.width * s.render.height), peak = peakLuminance(img);
+  std::printf("inside a closed sphere, light outside: mean %.5f, peak %.5f\n", mean, peak);
+  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4) is the highlights' visibility rays where
+  // the light's cap grazes the horizon.
+  EXPECT_LT(peak, 1e-3);
+  EXPECT_LT(mean, 1e-5);
+  // The wall still reflects what is inside: with the light inside too, the cone's image has the mean of rays'.
+  s.lights[0].position = {0, 3, 0};
+  s.lights[0].radius = 0.5f;
+  const auto [cone, rays] = coneAndRays(s, 32);
+  std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", cone, rays);
+  EXPECT_NEAR(cone, rays, 0.05 * rays);
+}
+
 // Issue 12: the camera inside a closed glossy mesh box, the light and a bright background outside. Nothing inside
 // is lit: rays render black, and so must cones; a secondary cone that left out the mesh it starts from looked
 // through the walls at the background.
 TEST(ConeReflection, ClosedMeshBoxDoesNotLeakTheLightOutside) {
-  Scene s;
-  s.camera = Camera{{0.3f, 0.4f, 1.5f}, {-0.2f, -0.6f, -1}, {0, 1, 0}, 70};
-  s.render.width = 24;
-  s.render.height = 16;
-  s.render.spp = 1;
-  s.render.shadows = ShadowMode::Rays;  // exact visibility of the highlights: the reflections alone are judged
-  s.render.shadowSamples = 4;
-  s.render.maxDepth = 2;
-  s.render.reflections = ReflectionMode::Cone;
+  Scene s = selfReflectionScene(Camera{{0.3f, 0.4f, 1.5f}, {-0.2f, -0.6f, -1}, {0, 1, 0}, 70}, 4, 2);
   s.background = Color(1.0f);
   addBoxMesh(s, {-2, -1, -2}, {2, 2, 2}, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
   addSphereLight(s, {0, 6, 0}, 1.5f, Color(50));
   const Image img = renderScene(s, RenderOptions{}).image;
-  double peak = 0;
-  for (int j = 0; j < s.render.height; ++j)
-    for (int i = 0; i < s.render.width; ++i) peak = std::max(peak, double(img.at(i, j).luminance()));
-  const double mean = summedLuminance(img) / (s.render.width * s.render.height);
+  const double mean = summedLuminance(img) / (s.render.width * s.render.height), peak = peakLuminance(img);
   std::printf("inside a closed mesh box, light outside: mean %.5f, peak %.5f\n", mean, peak);
   EXPECT_LT(peak, 1e-3);
   EXPECT_LT(mean, 1e-5);
@@ -401,14 +387,7 @@ TEST(ConeReflection, ClosedMeshBoxDoesNotLeakTheLightOutside) {
 // A concave glossy mesh bowl reflecting itself (its inside sees its inside from the second bounce on), lit from
 // above: cone reflections must give what rays give.
 TEST(ConeReflection, ConcaveMeshBowlReflectsItself) {
-  Scene s;
-  s.camera = Camera{{0, 1.6f, 1.2f}, {0, -0.6f, 0}, {0, 1, 0}, 50};
-  s.render.width = 24;
-  s.render.height = 16;
-  s.render.spp = 1;
-  s.render.shadows = ShadowMode::Rays;
-  s.render.shadowSamples = 16;
-  s.render.maxDepth = 3;
+  Scene s = selfReflectionScene(Camera{{0, 1.6f, 1.2f}, {0, -0.6f, 0}, {0, 1, 0}, 50}, 16, 3);
   addBowlMesh(s, {0, 0, 0}, 1, 12, 32, addMaterial(s, "bowl", Color(0.5f), Color(0.5f), 8));
   addSphereLight(s, {0.4f, 3, 0.3f}, 0.5f, Color(40));
   const auto [cone, rays] = coneAndRays(s, 256);
