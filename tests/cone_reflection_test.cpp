@@ -326,6 +326,15 @@ double peakLuminance(const Image& img) {
   return peak;
 }
 
+/// Renders `s` and expects it black (peak luminance < 1e-3, mean < 1e-5), as rays render it.
+void expectBlack(const Scene& s, const char* what) {
+  const Image img = renderScene(s, RenderOptions{}).image;
+  const double mean = summedLuminance(img) / (s.render.width * s.render.height), peak = peakLuminance(img);
+  std::printf("%s: mean %.5f, peak %.5f\n", what, mean, peak);
+  EXPECT_LT(peak, 1e-3) << what;
+  EXPECT_LT(mean, 1e-5) << what;
+}
+
 /// Summed luminance of `s` rendered with cone reflections and with `glossySamples` MIS glossy rays.
 std::pair<double, double> coneAndRays(Scene s, int glossySamples) {
   s.render.reflections = ReflectionMode::Cone;
@@ -347,13 +356,9 @@ TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
   addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.6f), 20));
   addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
   addSphereLight(s, {0, 8, 0}, 1.5f, Color(50));
-  const Image img = renderScene(s, RenderOptions{}).image;
-  const double mean = summedLuminance(img) / (s.render.width * s.render.height), peak = peakLuminance(img);
-  std::printf("inside a closed sphere, light outside: mean %.5f, peak %.5f\n", mean, peak);
-  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4) is the highlights' visibility rays where
-  // the light's cap grazes the horizon.
-  EXPECT_LT(peak, 1e-3);
-  EXPECT_LT(mean, 1e-5);
+  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4 at three bounces) is the highlights'
+  // visibility rays where the light's cap grazes the horizon.
+  expectBlack(s, "inside a closed sphere, light outside");
   // The wall still reflects what is inside: with the light inside too, the cone's image has the mean of rays'.
   s.lights[0].position = {0, 3, 0};
   s.lights[0].radius = 0.5f;
@@ -370,11 +375,7 @@ TEST(ConeReflection, ClosedMeshBoxDoesNotLeakTheLightOutside) {
   s.background = Color(1.0f);
   addBoxMesh(s, {-2, -1, -2}, {2, 2, 2}, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
   addSphereLight(s, {0, 6, 0}, 1.5f, Color(50));
-  const Image img = renderScene(s, RenderOptions{}).image;
-  const double mean = summedLuminance(img) / (s.render.width * s.render.height), peak = peakLuminance(img);
-  std::printf("inside a closed mesh box, light outside: mean %.5f, peak %.5f\n", mean, peak);
-  EXPECT_LT(peak, 1e-3);
-  EXPECT_LT(mean, 1e-5);
+  expectBlack(s, "inside a closed mesh box, light outside");  // before: mean 0.41, peak 0.48
   // With the light inside, the walls reflect each other: the cone's image has the rays' mean.
   s.lights[0].position = {0.5f, 1.2f, -0.5f};
   s.lights[0].radius = 0.3f;
