@@ -1,7 +1,10 @@
 // The reflection cone tracer (issue 5) against exact answers: a glossy floor reflecting a sphere light (the Phong
 // lobe's mass over the light's cap), a uniform background (ks times the background, less the below-horizon share),
-// a very sharp lobe (the mirror image), and the spread of secondary cones.
+// a very sharp lobe (the mirror image), the spread of secondary cones, and closed or concave reflectors that see
+// themselves (a sphere and a mesh box from inside, a mesh bowl) against rays.
 #include <gtest/gtest.h>
+
+#include <utility>
 
 #include "accel/cone_bvh.h"
 #include "accel/ray_accel.h"
@@ -257,52 +260,140 @@ TEST(ConeReflection, SecondaryConeSpread) {
   EXPECT_GT(rms, 0.05);
 }
 
+namespace {
+
+/// A 24 x 16 scene, spp 1, cone reflections, ray shadows (the highlights' visibility then exact: the reflections
+/// alone are judged), for the reflectors that see themselves.
+Scene selfReflectionScene(const Camera& camera, int shadowSamples, int maxDepth) {
+  Scene s;
+  s.camera = camera;
+  s.render.width = 24;
+  s.render.height = 16;
+  s.render.spp = 1;
+  s.render.shadows = ShadowMode::Rays;
+  s.render.shadowSamples = shadowSamples;
+  s.render.maxDepth = maxDepth;
+  s.render.reflections = ReflectionMode::Cone;
+  return s;
+}
+
+/// An axis-aligned box [lo, hi] as one closed mesh of 12 triangles wound outwards.
+void addBoxMesh(Scene& s, Vec3 lo, Vec3 hi, uint32_t mat) {
+  Mesh m;
+  for (int k = 0; k < 8; ++k) m.positions.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  // Faces as corner quads (a, b, c, d) counter-clockwise seen from outside.
+  const uint32_t faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& f : faces) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  m.material = mat;
+  m.source = "box";
+  s.meshes.push_back(std::move(m));
+}
+
+/// The lower half of a sphere (centre c, radius r) as an open mesh, `rings` x `segments` quads, wound outwards.
+void addBowlMesh(Scene& s, Vec3 c, float r, int rings, int segments, uint32_t mat) {
+  Mesh m;
+  for (int i = 0; i <= rings; ++i) {
+    const float th = 0.5f * float(kPiD) * float(i) / float(rings);  // 0 at the rim, pi/2 at the bottom
+    for (int k = 0; k < segments; ++k) {
+      const float ph = 2 * float(kPiD) * float(k) / float(segments);
+      m.positions.push_back(c + Vec3{std::cos(th) * std::cos(ph), -std::sin(th), std::cos(th) * std::sin(ph)} * r);
+    }
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int k = 0; k < segments; ++k) {
+      const uint32_t a = uint32_t(i * segments + k), b = uint32_t(i * segments + (k + 1) % segments);
+      const uint32_t cc = a + uint32_t(segments), d = b + uint32_t(segments);
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, cc});
+    }
+  m.material = mat;
+  m.source = "bowl";
+  s.meshes.push_back(std::move(m));
+}
+
+double summedLuminance(const Image& img) {
+  double sum = 0;
+  for (const Color& c : img.pixels) sum += c.luminance();
+  return sum;
+}
+
+double peakLuminance(const Image& img) {
+  double peak = 0;
+  for (const Color& c : img.pixels) peak = std::max(peak, double(c.luminance()));
+  return peak;
+}
+
+/// Renders `s` and expects it black (peak luminance < 1e-3, mean < 1e-5), as rays render it.
+void expectBlack(const Scene& s, const char* what) {
+  const Image img = renderScene(s, RenderOptions{}).image;
+  const double mean = summedLuminance(img) / (s.render.width * s.render.height), peak = peakLuminance(img);
+  std::printf("%s: mean %.5f, peak %.5f\n", what, mean, peak);
+  EXPECT_LT(peak, 1e-3) << what;
+  EXPECT_LT(mean, 1e-5) << what;
+}
+
+/// Summed luminance of `s` rendered with cone reflections and with `glossySamples` MIS glossy rays.
+std::pair<double, double> coneAndRays(Scene s, int glossySamples) {
+  s.render.reflections = ReflectionMode::Cone;
+  const double cone = summedLuminance(renderScene(s, RenderOptions{}).image);
+  s.render.reflections = ReflectionMode::Rays;
+  s.render.glossySamples = glossySamples;
+  return {cone, summedLuminance(renderScene(s, RenderOptions{}).image)};
+}
+
+}  // namespace
+
 // Issue 12: camera and a glossy floor inside a closed glossy sphere, the light outside. Nothing inside is lit, so
 // every mode must render black; a secondary cone that leaves out the sphere it starts from (valid only for a
 // convex object seen from outside) looked through the wall and found the light.
 TEST(ConeReflection, ClosedSphereDoesNotLeakTheLightOutside) {
-  Scene s;
-  s.camera = Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60};
-  s.render.width = 24;
-  s.render.height = 16;
-  s.render.spp = 1;
-  // Ray shadows: the highlights' visibility is then exact (cone shadows of a point inside a sphere are issue 12's
-  // other row).
-  s.render.shadows = ShadowMode::Rays;
-  s.render.shadowSamples = 4;
-  s.render.maxDepth = 2;  // the leak needs a secondary cone, no more
-  s.render.reflections = ReflectionMode::Cone;
+  // Ray shadows (cone shadows of a point inside a sphere are issue 12's other row); max_depth 2: the leak needs a
+  // secondary cone, no more.
+  Scene s = selfReflectionScene(Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60}, 4, 2);
   addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.6f), 20));
   addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
   addSphereLight(s, {0, 8, 0}, 1.5f, Color(50));
-  const Image img = renderScene(s, RenderOptions{}).image;
-  double mean = 0, peak = 0;
-  for (int j = 0; j < s.render.height; ++j)
-    for (int i = 0; i < s.render.width; ++i) {
-      mean += img.at(i, j).luminance();
-      peak = std::max(peak, double(img.at(i, j).luminance()));
-    }
-  mean /= s.render.width * s.render.height;
-  std::printf("inside a closed sphere, light outside: mean %.5f, peak %.5f\n", mean, peak);
-  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4) is the highlights' visibility rays where
-  // the light's cap grazes the horizon.
-  EXPECT_LT(peak, 1e-3);
-  EXPECT_LT(mean, 1e-5);
+  // Before the fix: mean 0.127, peak 0.83. What is left (peak 2e-4 at three bounces) is the highlights'
+  // visibility rays where the light's cap grazes the horizon.
+  expectBlack(s, "inside a closed sphere, light outside");
   // The wall still reflects what is inside: with the light inside too, the cone's image has the mean of rays'.
   s.lights[0].position = {0, 3, 0};
   s.lights[0].radius = 0.5f;
-  const Image cone = renderScene(s, RenderOptions{}).image;
-  s.render.reflections = ReflectionMode::Rays;
-  s.render.glossySamples = 32;
-  const Image rays = renderScene(s, RenderOptions{}).image;
-  double meanCone = 0, meanRays = 0;
-  for (int j = 0; j < s.render.height; ++j)
-    for (int i = 0; i < s.render.width; ++i) {
-      meanCone += cone.at(i, j).luminance();
-      meanRays += rays.at(i, j).luminance();
-    }
-  std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", meanCone, meanRays);
-  EXPECT_NEAR(meanCone, meanRays, 0.05 * meanRays);
+  const auto [cone, rays] = coneAndRays(s, 32);
+  std::printf("light inside: summed luminance cone %.2f, rays %.2f\n", cone, rays);
+  EXPECT_NEAR(cone, rays, 0.05 * rays);
+}
+
+// Issue 12: the camera inside a closed glossy mesh box, the light and a bright background outside. Nothing inside
+// is lit: rays render black, and so must cones; a secondary cone that left out the mesh it starts from looked
+// through the walls at the background.
+TEST(ConeReflection, ClosedMeshBoxDoesNotLeakTheLightOutside) {
+  Scene s = selfReflectionScene(Camera{{0.3f, 0.4f, 1.5f}, {-0.2f, -0.6f, -1}, {0, 1, 0}, 70}, 4, 2);
+  s.background = Color(1.0f);
+  addBoxMesh(s, {-2, -1, -2}, {2, 2, 2}, addMaterial(s, "wall", Color(0.2f), Color(0.7f), 10));
+  addSphereLight(s, {0, 6, 0}, 1.5f, Color(50));
+  expectBlack(s, "inside a closed mesh box, light outside");  // before: mean 0.41, peak 0.48
+  // With the light inside, the walls reflect each other: the cone's image has the rays' mean.
+  s.lights[0].position = {0.5f, 1.2f, -0.5f};
+  s.lights[0].radius = 0.3f;
+  s.render.maxDepth = 3;
+  const auto [cone, rays] = coneAndRays(s, 64);
+  std::printf("light inside the box: summed luminance cone %.2f, rays %.2f\n", cone, rays);
+  EXPECT_NEAR(cone, rays, 0.05 * rays);
+}
+
+// A concave glossy mesh bowl reflecting itself (its inside sees its inside from the second bounce on), lit from
+// above: cone reflections must give what rays give.
+TEST(ConeReflection, ConcaveMeshBowlReflectsItself) {
+  Scene s = selfReflectionScene(Camera{{0, 1.6f, 1.2f}, {0, -0.6f, 0}, {0, 1, 0}, 50}, 16, 3);
+  addBowlMesh(s, {0, 0, 0}, 1, 12, 32, addMaterial(s, "bowl", Color(0.5f), Color(0.5f), 8));
+  addSphereLight(s, {0.4f, 3, 0.3f}, 0.5f, Color(40));
+  const auto [cone, rays] = coneAndRays(s, 256);
+  std::printf("concave mesh bowl: summed luminance cone %.3f, rays %.3f\n", cone, rays);
+  EXPECT_NEAR(cone, rays, 0.03 * rays);
 }
 
 // glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
