@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 
 #include "accel/silhouette.h"
 #include "cap_reference.h"
@@ -192,6 +193,37 @@ TEST(Silhouettes, MeshesStraddlingNearOrFarPlaneAndReceiversOnTheMeshMatch) {
   }
 }
 
+/// Draws `cone` by the search and by the scan of all edges and expects every edge and fallback triangle the scan
+/// keeps (those reaching the region that can matter) among those the search finds (which may find more: its tests
+/// are conservative). Returns the number of edges the scan keeps.
+int expectSearchFindsScan(const SilhouetteMesh& sm, const Cone& cone, const std::string& what) {
+  const Mesh& m = sm.mesh();
+  std::set<uint32_t> edges[2], tris[2];
+  for (int brute = 0; brute < 2; ++brute) {
+    ConeBuffer buf(64);
+    buf.reset(cone);
+    SilhouetteMesh::Counts counts;
+    const auto& pos = m.positions;
+    sm.draw(
+        buf, cone.origin, counts, brute == 1,
+        [&](uint32_t e) {
+          const auto& ed = sm.edges().edges[e];
+          if (!brute || reachesRegion(buf, sm.side(buf), {pos[ed.a], pos[ed.b]})) edges[brute].insert(e);
+        },
+        [&](uint32_t t) {
+          const auto& tri = m.triangles[t];
+          if (!brute || reachesRegion(buf, sm.side(buf), {pos[tri[0]], pos[tri[1]], pos[tri[2]]})) tris[brute].insert(t);
+        });
+  }
+  for (int kind = 0; kind < 2; ++kind) {
+    const auto& search = kind ? tris[0] : edges[0];
+    const auto& scan = kind ? tris[1] : edges[1];
+    EXPECT_TRUE(std::includes(search.begin(), search.end(), scan.begin(), scan.end()))
+        << (kind ? "triangles, " : "edges, ") << what;
+  }
+  return int(edges[1].size());
+}
+
 // The hierarchy finds every edge (and fallback triangle) the scan of all edges finds, over random meshes and apexes.
 TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
   Rng rng(94);
@@ -202,36 +234,42 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
     for (int k = 0; k < 10; ++k) {
       const Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,
                                      k % 2 ? LightPlacement{-0.2f, 0.2f, 0.3f, 0.9f} : LightPlacement{});
-      std::set<uint32_t> edges[2], tris[2];
-      for (int brute = 0; brute < 2; ++brute) {
-        ConeBuffer buf(64);
-        buf.reset(cone);
-        SilhouetteMesh::Counts counts;
-        // The scan of all edges keeps what can matter: edges and fallback triangles reaching the region.
-        const auto& pos = m.positions;
-        sm.draw(
-            buf, cone.origin, counts, brute == 1,
-            [&](uint32_t e) {
-              const auto& ed = sm.edges().edges[e];
-              if (!brute || reachesRegion(buf, sm.side(buf), {pos[ed.a], pos[ed.b]})) edges[brute].insert(e);
-            },
-            [&](uint32_t t) {
-              const auto& tri = m.triangles[t];
-              if (!brute || reachesRegion(buf, sm.side(buf), {pos[tri[0]], pos[tri[1]], pos[tri[2]]}))
-                tris[brute].insert(t);
-            });
-      }
-      // Every edge the scan keeps is found by the search (which may return more: its tests are conservative).
-      for (int kind = 0; kind < 2; ++kind) {
-        const auto& search = kind ? tris[0] : edges[0];
-        const auto& scan = kind ? tris[1] : edges[1];
-        const bool covered = std::includes(search.begin(), search.end(), scan.begin(), scan.end());
-        EXPECT_TRUE(covered) << (kind ? "triangles" : "edges") << " trial " << trial << " cone " << k;
-      }
-      found += int(edges[1].size());
+      found += expectSearchFindsScan(sm, cone, "trial " + std::to_string(trial) + " cone " + std::to_string(k));
     }
   }
   EXPECT_GT(found, 2000);
+}
+
+// Flat patches (a coarse bumpy sphere split at edge midpoints: many coplanar faces per node) are where the search's
+// plane-offset bound is tightest; apexes lying in a face's plane or on a vertex are its limit cases. The search
+// still finds everything the scan finds, and the buffer equals the triangle path's.
+TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
+  Rng rng(95);
+  const Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 5), 3);
+  const SilhouetteMesh sm(m);
+  int found = 0;
+  Comparison c;
+  for (int k = 0; k < 60; ++k) {
+    const auto& t = m.triangles[rng.nextU32() % m.triangles.size()];
+    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &p = m.positions[t[2]];
+    // In the face's plane (outside the mesh, mostly), or exactly on a vertex for every fourth cone.
+    const float u = 4 * rng.nextFloat() - 2, v = 4 * rng.nextFloat() - 2;
+    const Vec3 apex = k % 4 == 0 ? a : a + (b - a) * u + (p - a) * v;
+    // Towards the outline as seen from the apex (as coneTowards aims), so that the mesh covers the light in part.
+    const float d = length(apex);
+    const Vec3 toC = apex * (-1 / d), perp = normalize(cross(toC, randomDirection(rng)));
+    const float angle = (d > 1 ? std::asin(1 / d) : 0.5f * kPi) * (0.8f + 0.4f * rng.nextFloat());
+    const Vec3 dir = toC * std::cos(angle) + perp * std::sin(angle);
+    Cone cone = Cone::toSphere(apex, apex + dir * 4.0f, 0.5f + rng.nextFloat());
+    cone.tMin = 1e-4f;
+    found += expectSearchFindsScan(sm, cone, "cone " + std::to_string(k));
+    compare({&sm}, cone, 64, c);
+  }
+  std::printf("flat patches, %zu triangles: %d edges kept by the scan, %d partly covered cones of 60, %d mismatches\n",
+              m.triangles.size(), found, c.partial, c.mismatches);
+  EXPECT_GT(found, 200);
+  EXPECT_EQ(c.mismatches, 0);
+  EXPECT_GT(c.partial, 10);
 }
 
 // Visible fractions behind tessellated spheres against the exact two-cap overlap, as for the triangle path.

@@ -43,6 +43,30 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   std::iota(m_order.begin(), m_order.end(), 0u);
   m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
   if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
+  layOutFaces();
+}
+
+void SilhouetteMesh::layOutFaces() {
+  std::vector<uint32_t> faceOf(m_mesh->triangles.size(), UINT32_MAX);
+  m_slotFirst.reserve(m_order.size() + 1);
+  m_slotFaces.reserve(m_edges.faceRefs.size());
+  for (const uint32_t e : m_order) {
+    m_slotFirst.push_back(uint32_t(m_slotFaces.size()));
+    const MeshEdges::Edge& ed = m_edges.edges[e];
+    for (uint32_t k = 0; k < ed.faceCount; ++k) {
+      const uint32_t ref = m_edges.faceRefs[ed.firstFace + k], t = MeshEdges::triangleOf(ref);
+      if (faceOf[t] == UINT32_MAX) {
+        faceOf[t] = uint32_t(m_faces.size());
+        const auto& tri = m_mesh->triangles[t];
+        m_faces.push_back({FacePlane(m_mesh->positions[tri[0]], m_mesh->positions[tri[1]], m_mesh->positions[tri[2]]), t});
+      }
+      m_slotFaces.push_back(faceOf[t] << 2 | (ref & (MeshEdges::kReversed | MeshEdges::kOwner)));
+    }
+  }
+  m_slotFirst.push_back(uint32_t(m_slotFaces.size()));
+  // Only the hierarchy's build needs these.
+  m_faceNormals = {};
+  m_edgeBounds = {};
 }
 
 uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
@@ -81,6 +105,7 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
     if (theta < kPiD / 2) {
       node.cosHalf = float(std::cos(theta));
       node.sinHalf = float(std::sin(theta));
+      setOffsets(node, first, count, theta);
     }
   }
   if (count <= kLeafSize || depth >= kMaxDepth) {
@@ -101,8 +126,38 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   return index;
 }
 
+void SilhouetteMesh::setOffsets(Node& node, uint32_t first, uint32_t count, double theta) const {
+  const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5;
+  double lo = INFINITY, hi = -INFINITY;
+  for (uint32_t k = first; k < first + count; ++k) {
+    const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
+    for (uint32_t f = 0; f < ed.faceCount; ++f) {
+      const uint32_t t = MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f]);
+      const double e = dot(toD(m_faceNormals[t]), toD(m_mesh->positions[m_mesh->triangles[t][0]]) - centre);
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+  }
+  node.chord = std::nextafter(float(2 * std::sin(theta / 2)), INFINITY);
+  node.offsetLo = std::nextafter(float(lo), -INFINITY);
+  node.offsetHi = std::nextafter(float(hi), INFINITY);
+}
+
+int SilhouetteMesh::facingByOffsets(const Node& node, const Vec3d& c, const Vec3d& half) {
+  // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With r = x - centre,
+  // n . (x - v0) = n . r - e, e = n . (v0 - centre) in [offsetLo, offsetHi], and n . r within chord |r| of
+  // axis . r. The tolerance covers the stored normals' error against the exact winding normal (below 1e-6 rad for
+  // the faces of skippable nodes) times |x - v0| <= |r| + |half|, with a wide margin.
+  const Vec3d r{-c.x, -c.y, -c.z};
+  const double L = length(r), s = dot(toD(node.axis), r), spread = node.chord * L;
+  const double tol = 1e-5 * (L + length(half));
+  if (s - spread - node.offsetHi > tol) return 1;
+  return s + spread - node.offsetLo < -tol ? -1 : 0;
+}
+
 int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
   if (node.cosHalf < -1) return 0;
+  if (const int byOffsets = facingByOffsets(node, c, half)) return byOffsets;
   // Every face normal n lies within theta of the axis a, every face point p in the box's bounding ball (centre C,
   // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most phi + gamma and at
   // least phi - gamma, gamma = theta + beta, sin(beta) = R / |d|: below 90 degrees all faces face the apex, above
@@ -119,32 +174,33 @@ int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d&
   return cosPhi * cosG + sinPhi * sinG < 0 ? -1 : 0;
 }
 
-void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
+void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
                                Counts& counts,
                                const std::function<void(uint32_t)>& onEdge,
                                const std::function<void(uint32_t)>& onFallback) const {
-  const MeshEdges::Edge& ed = m_edges.edges[e];
-  const ConeClipVolume& clip = buffer.clipVolume();
-  const ConeView& view = buffer.view();
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
   int multiplicity = 0;
-  for (uint32_t k = 0; k < ed.faceCount; ++k) {
-    const uint32_t ref = m_edges.faceRefs[ed.firstFace + k];
-    const uint32_t t = MeshEdges::triangleOf(ref);
-    const auto& tri = m_mesh->triangles[t];
-    const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
-    const bool facing = facesPoint(v0, v1, v2, apex);
+  for (uint32_t k = m_slotFirst[slot]; k < m_slotFirst[slot + 1]; ++k) {
+    const uint32_t ref = m_slotFaces[k];
+    const Face& face = m_faces[ref >> 2];
+    const bool facing = face.plane.faces(apex);
     if (m_closed && facing) continue;  // the triangle path culls it too
-    const uint32_t c0 = inDepth ? 0 : clip.outcode(view.toLocal(v0)), c1 = inDepth ? 0 : clip.outcode(view.toLocal(v1)),
-                   c2 = inDepth ? 0 : clip.outcode(view.toLocal(v2));
-    if ((c0 | c1 | c2) & kDepth) {
-      // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
-      if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
-        buffer.drawTriangle(v0, v1, v2);
-        ++counts.fallbacks;
-        if (onFallback) onFallback(t);
+    if (!inDepth) {
+      const ConeClipVolume& clip = buffer.clipVolume();
+      const ConeView& view = buffer.view();
+      const auto& tri = m_mesh->triangles[face.triangle];
+      const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
+      const uint32_t c0 = clip.outcode(view.toLocal(v0)), c1 = clip.outcode(view.toLocal(v1)),
+                     c2 = clip.outcode(view.toLocal(v2));
+      if ((c0 | c1 | c2) & kDepth) {
+        // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
+        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
+          buffer.drawTriangle(v0, v1, v2);
+          ++counts.fallbacks;
+          if (onFallback) onFallback(face.triangle);
+        }
+        continue;
       }
-      continue;
     }
     // The face runs along the edge a -> b unless reversed; a face towards the apex counts with the back faces'
     // orientation, i.e. reversed.
@@ -152,6 +208,8 @@ void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuff
     multiplicity += facing ? -sign : sign;
   }
   if (multiplicity == 0) return;
+  const uint32_t e = m_order[slot];
+  const MeshEdges::Edge& ed = m_edges.edges[e];
   buffer.addEdge(m_mesh->positions[ed.a], m_mesh->positions[ed.b], multiplicity, leftward);
   ++counts.edges;
   if (onEdge) onEdge(e);
@@ -199,8 +257,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   if (s == Side::None) return;
   const bool leftward = s == Side::Left;
   if (bruteForce) {
-    for (uint32_t e = 0; e < m_edges.edges.size(); ++e)
-      visitEdge(e, false, leftward, buffer, apex, counts, onEdge, onFallback);
+    for (uint32_t slot = 0; slot < m_order.size(); ++slot)
+      visitEdge(slot, false, leftward, buffer, apex, counts, onEdge, onFallback);
     return;
   }
   // The region that matters (see side()): planes near, far, top, bottom and the uncounted side's.
@@ -231,7 +289,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     }
     if (node.count > 0) {
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
-        visitEdge(m_order[k], inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
+        visitEdge(k, inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
     } else {
       stack[sp++] = node.right;
       stack[sp++] = node.first;

@@ -17,10 +17,21 @@ class ConeBuffer;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
 /// Shadow cones skip such triangles of closed, consistently oriented meshes.
+/// The triangle's winding normal n = (b - a) x (c - a) in double and its vertex a: facesPoint's test, prepared once
+/// (the silhouette search stores one per face, so that its facing tests read no vertices).
+struct FacePlane {
+  Vec3d n;
+  Vec3 a;
+  FacePlane() = default;
+  FacePlane(const Vec3& a_, const Vec3& b, const Vec3& c) : a(a_) {
+    const Vec3d ad{a.x, a.y, a.z};
+    n = cross(Vec3d{b.x, b.y, b.z} - ad, Vec3d{c.x, c.y, c.z} - ad);
+  }
+  bool faces(const Vec3& x) const { return dot(n, Vec3d{x.x - double(a.x), x.y - double(a.y), x.z - double(a.z)}) > 0; }
+};
+
 inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
-  const Vec3d ad{a.x, a.y, a.z};
-  const Vec3d n = cross(Vec3d{b.x, b.y, b.z} - ad, Vec3d{c.x, c.y, c.z} - ad);
-  return dot(n, Vec3d{x.x, x.y, x.z} - ad) > 0;
+  return FacePlane(a, b, c).faces(x);
 }
 
 /// One mesh prepared for silhouette cones: its edges (MeshEdges) in a binary hierarchy whose nodes bound the faces
@@ -70,26 +81,46 @@ class SilhouetteMesh {
     /// Cosine and sine of the normal cone's half-angle plus the safety margin; cosHalf below -1 when no cone is
     /// known (or it is wider than 90 degrees).
     float cosHalf = -2, sinHalf = 0;
+    /// With a known cone: an upper bound on |n - axis| over its face normals n (the chord of the half-angle plus the
+    /// margin), and the range of the faces' plane offsets n . (v0 - centre) from the box centre, rounded outwards.
+    float chord = 0, offsetLo = 0, offsetHi = 0;
     uint32_t first = 0;   ///< leaf: first index into m_order; inner: index of the left child
     uint32_t right = 0;   ///< inner: index of the right child
     uint32_t count = 0;   ///< leaf: number of edges; 0 for inner nodes
     bool skippable = false;  ///< no special edge and no degenerate face below this node
   };
   /// +1 when the normal cone of `node` proves that all its faces face the apex, -1 when it proves none does, 0
-  /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
+  /// otherwise. c and half are the node box's centre relative to the apex and its half extent. Two bounds, either
+  /// may prove it: the cone against the box's bounding ball, and the cone against the faces' plane offsets.
   int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const;
+  /// The plane-offset bound alone: tight for flat or gently curved clusters, whatever their extent.
+  static int facingByOffsets(const Node& node, const Vec3d& c, const Vec3d& half);
+  /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
+  void setOffsets(Node& node, uint32_t first, uint32_t count, double theta) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
-  void visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
+  void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
+
+  /// Lays the facing data out in leaf order (m_slotFirst, m_slotFaces, m_faces), so that a leaf's edges and their
+  /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.
+  void layOutFaces();
 
   const Mesh* m_mesh;
   bool m_closed;
   MeshEdges m_edges;
-  std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces
-  std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces
+  std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
+  std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
   std::vector<uint32_t> m_order;      ///< edge indices in leaf order
+  /// Leaf slot k (edge m_order[k]) has the face references m_slotFaces[m_slotFirst[k], m_slotFirst[k + 1]): an
+  /// index into m_faces shifted by 2, with the MeshEdges::kReversed / kOwner bits of the edge's own reference.
+  std::vector<uint32_t> m_slotFirst, m_slotFaces;
+  struct Face {
+    FacePlane plane;
+    uint32_t triangle;
+  };
+  std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<Node> m_nodes;
 };
 
