@@ -48,11 +48,11 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
 
 void SilhouetteMesh::layOutFaces() {
   std::vector<uint32_t> faceOf(m_mesh->triangles.size(), UINT32_MAX);
-  m_slotFirst.reserve(m_order.size() + 1);
+  m_slots.reserve(m_order.size() + 1);
   m_slotFaces.reserve(m_edges.faceRefs.size());
   for (const uint32_t e : m_order) {
-    m_slotFirst.push_back(uint32_t(m_slotFaces.size()));
     const MeshEdges::Edge& ed = m_edges.edges[e];
+    m_slots.push_back({uint32_t(m_slotFaces.size()), ed.a, ed.b});
     for (uint32_t k = 0; k < ed.faceCount; ++k) {
       const uint32_t ref = m_edges.faceRefs[ed.firstFace + k], t = MeshEdges::triangleOf(ref);
       if (faceOf[t] == UINT32_MAX) {
@@ -63,13 +63,14 @@ void SilhouetteMesh::layOutFaces() {
       m_slotFaces.push_back(faceOf[t] << 2 | (ref & (MeshEdges::kReversed | MeshEdges::kOwner)));
     }
   }
-  m_slotFirst.push_back(uint32_t(m_slotFaces.size()));
+  m_slots.push_back({uint32_t(m_slotFaces.size()), 0, 0});
   // Only the hierarchy's build needs these.
   m_faceNormals = {};
   m_edgeBounds = {};
 }
 
 uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
+  static_assert(sizeof(Node) == 64, "a node is one cache line");
   const uint32_t index = uint32_t(m_nodes.size());
   m_nodes.emplace_back();
   Node node;
@@ -120,8 +121,8 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   const uint32_t half = count / 2;
   std::nth_element(m_order.begin() + first, m_order.begin() + first + half, m_order.begin() + first + count,
                    [&](uint32_t x, uint32_t y) { return m_edgeBounds[x].center()[axis] < m_edgeBounds[y].center()[axis]; });
-  node.first = build(first, half, depth + 1);
-  node.right = build(first + half, count - half, depth + 1);
+  build(first, half, depth + 1);  // index + 1
+  node.first = build(first + half, count - half, depth + 1);
   m_nodes[index] = node;
   return index;
 }
@@ -180,7 +181,7 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
                                const std::function<void(uint32_t)>& onFallback) const {
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
   int multiplicity = 0;
-  for (uint32_t k = m_slotFirst[slot]; k < m_slotFirst[slot + 1]; ++k) {
+  for (uint32_t k = m_slots[slot].firstFace; k < m_slots[slot + 1].firstFace; ++k) {
     const uint32_t ref = m_slotFaces[k];
     const Face& face = m_faces[ref >> 2];
     const bool facing = face.plane.faces(apex);
@@ -208,11 +209,9 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
     multiplicity += facing ? -sign : sign;
   }
   if (multiplicity == 0) return;
-  const uint32_t e = m_order[slot];
-  const MeshEdges::Edge& ed = m_edges.edges[e];
-  buffer.addEdge(m_mesh->positions[ed.a], m_mesh->positions[ed.b], multiplicity, leftward);
+  buffer.addEdge(m_mesh->positions[m_slots[slot].a], m_mesh->positions[m_slots[slot].b], multiplicity, leftward);
   ++counts.edges;
-  if (onEdge) onEdge(e);
+  if (onEdge) onEdge(m_order[slot]);
 }
 
 namespace {
@@ -273,7 +272,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   int sp = 0;
   stack[sp++] = 0;
   while (sp > 0) {
-    const Node& node = m_nodes[stack[--sp]];
+    const uint32_t index = stack[--sp];
+    const Node& node = m_nodes[index];
     const Vec3d lo = toD(node.lo), hi = toD(node.hi);
     const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
     bool outside = false;
@@ -291,8 +291,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
         visitEdge(k, inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
     } else {
-      stack[sp++] = node.right;
       stack[sp++] = node.first;
+      stack[sp++] = index + 1;
     }
   }
 }

@@ -75,7 +75,8 @@ class SilhouetteMesh {
   size_t nodeCount() const { return m_nodes.size(); }
 
  private:
-  struct Node {
+  /// One cache line. Nodes are stored in depth-first order: an inner node's left child follows it.
+  struct alignas(64) Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
     Vec3 axis;            ///< unit mean of their normals
     /// Cosine and sine of the normal cone's half-angle plus the safety margin; cosHalf below -1 when no cone is
@@ -84,10 +85,9 @@ class SilhouetteMesh {
     /// With a known cone: an upper bound on |n - axis| over its face normals n (the chord of the half-angle plus the
     /// margin), and the range of the faces' plane offsets n . (v0 - centre) from the box centre, rounded outwards.
     float chord = 0, offsetLo = 0, offsetHi = 0;
-    uint32_t first = 0;   ///< leaf: first index into m_order; inner: index of the left child
-    uint32_t right = 0;   ///< inner: index of the right child
-    uint32_t count = 0;   ///< leaf: number of edges; 0 for inner nodes
-    bool skippable = false;  ///< no special edge and no degenerate face below this node
+    uint32_t first = 0;         ///< leaf: first index into m_order; inner: index of the right child
+    uint32_t count : 31 = 0;    ///< leaf: number of edges; 0 for inner nodes
+    uint32_t skippable : 1 = 0; ///< no special edge and no degenerate face below this node
   };
   /// +1 when the normal cone of `node` proves that all its faces face the apex, -1 when it proves none does, 0
   /// otherwise. c and half are the node box's centre relative to the apex and its half extent. Two bounds, either
@@ -103,7 +103,7 @@ class SilhouetteMesh {
   void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
 
-  /// Lays the facing data out in leaf order (m_slotFirst, m_slotFaces, m_faces), so that a leaf's edges and their
+  /// Lays the facing data out in leaf order (m_slots, m_slotFaces, m_faces), so that a leaf's edges and their
   /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.
   void layOutFaces();
 
@@ -113,9 +113,14 @@ class SilhouetteMesh {
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
   std::vector<uint32_t> m_order;      ///< edge indices in leaf order
-  /// Leaf slot k (edge m_order[k]) has the face references m_slotFaces[m_slotFirst[k], m_slotFirst[k + 1]): an
-  /// index into m_faces shifted by 2, with the MeshEdges::kReversed / kOwner bits of the edge's own reference.
-  std::vector<uint32_t> m_slotFirst, m_slotFaces;
+  /// Leaf slot k (edge m_order[k]): its end vertices and its face references m_slotFaces[m_slots[k].firstFace,
+  /// m_slots[k + 1].firstFace) (the last slot is a sentinel), each an index into m_faces shifted by 2 with the
+  /// MeshEdges::kReversed / kOwner bits of the edge's own reference.
+  struct Slot {
+    uint32_t firstFace, a, b;
+  };
+  std::vector<Slot> m_slots;
+  std::vector<uint32_t> m_slotFaces;
   struct Face {
     FacePlane plane;
     uint32_t triangle;
