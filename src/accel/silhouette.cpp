@@ -10,8 +10,8 @@ namespace {
 
 constexpr uint32_t kLeafSize = 8;  // measured on bunny-dense: 1, 2, 4, 16, 32 are 10-60 % slower
 constexpr int kMaxDepth = 60;
-/// Angular safety margin (radians) of the normal-cone test, far above the float error of the stored normals.
-constexpr double kAngleMargin = 1e-4;
+/// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
+constexpr double kChordMargin = 1e-4;
 
 Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3d absD(const Vec3d& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
@@ -95,19 +95,7 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   const double len = length(sum);
   if (len > 1e-6) {
     node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
-    float cosHalf = 1;
-    for (uint32_t k = first; k < first + count; ++k) {
-      const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
-      for (uint32_t f = 0; f < ed.faceCount; ++f)
-        cosHalf = std::min(cosHalf, dot(node.axis, m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])]));
-    }
-    // The margin widens the cone; a cone wider than 90 degrees proves nothing.
-    const double theta = std::acos(std::clamp(double(cosHalf), -1.0, 1.0)) + kAngleMargin;
-    if (theta < kPiD / 2) {
-      node.cosHalf = float(std::cos(theta));
-      node.sinHalf = float(std::sin(theta));
-      setOffsets(node, first, count, theta);
-    }
+    setFacingBound(node, first, count);
   }
   if (count <= kLeafSize || depth >= kMaxDepth) {
     node.first = first;
@@ -127,24 +115,27 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   return index;
 }
 
-void SilhouetteMesh::setOffsets(Node& node, uint32_t first, uint32_t count, double theta) const {
-  const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5;
-  double lo = INFINITY, hi = -INFINITY;
+void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) const {
+  const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5, axis = toD(node.axis);
+  double chord = 0, lo = INFINITY, hi = -INFINITY;
   for (uint32_t k = first; k < first + count; ++k) {
     const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
     for (uint32_t f = 0; f < ed.faceCount; ++f) {
       const uint32_t t = MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f]);
-      const double e = dot(toD(m_faceNormals[t]), toD(m_mesh->positions[m_mesh->triangles[t][0]]) - centre);
+      const Vec3d n = toD(m_faceNormals[t]);
+      chord = std::max(chord, length(n - axis));
+      const double e = dot(n, toD(m_mesh->positions[m_mesh->triangles[t][0]]) - centre);
       lo = std::min(lo, e);
       hi = std::max(hi, e);
     }
   }
-  node.chord = std::nextafter(float(2 * std::sin(theta / 2)), INFINITY);
+  node.chord = std::nextafter(float(chord + kChordMargin), INFINITY);
   node.offsetLo = std::nextafter(float(lo), -INFINITY);
   node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
-int SilhouetteMesh::facingByOffsets(const Node& node, const Vec3d& c, const Vec3d& half) {
+int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) {
+  if (node.chord < 0) return 0;
   // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With r = x - centre,
   // n . (x - v0) = n . r - e, e = n . (v0 - centre) in [offsetLo, offsetHi], and n . r within chord |r| of
   // axis . r. The tolerance covers the stored normals' error against the exact winding normal (below 1e-6 rad for
@@ -154,25 +145,6 @@ int SilhouetteMesh::facingByOffsets(const Node& node, const Vec3d& c, const Vec3
   const double tol = 1e-5 * (L + length(half));
   if (s - spread - node.offsetHi > tol) return 1;
   return s + spread - node.offsetLo < -tol ? -1 : 0;
-}
-
-int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
-  if (node.cosHalf < -1) return 0;
-  if (const int byOffsets = facingByOffsets(node, c, half)) return byOffsets;
-  // Every face normal n lies within theta of the axis a, every face point p in the box's bounding ball (centre C,
-  // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most phi + gamma and at
-  // least phi - gamma, gamma = theta + beta, sin(beta) = R / |d|: below 90 degrees all faces face the apex, above
-  // none does. In cosines: cos(phi +- gamma) = cos(phi) cos(gamma) -+ sin(phi) sin(gamma).
-  const Vec3d d{-c.x, -c.y, -c.z};
-  const double L2 = dot(d, d), R2 = dot(half, half);
-  if (!(L2 > R2 * (1 + 1e-5))) return 0;
-  const double invL = 1 / std::sqrt(L2);
-  const double sinB = std::sqrt(R2) * invL, cosB = std::sqrt(1 - sinB * sinB);
-  const double cosG = node.cosHalf * cosB - node.sinHalf * sinB, sinG = node.sinHalf * cosB + node.cosHalf * sinB;
-  if (!(cosG > 0)) return 0;  // gamma >= 90 degrees
-  const double cosPhi = std::clamp(dot(toD(node.axis), d) * invL, -1.0, 1.0), sinPhi = std::sqrt(1 - cosPhi * cosPhi);
-  if (cosPhi * cosG - sinPhi * sinG > 0) return 1;
-  return cosPhi * cosG + sinPhi * sinG < 0 ? -1 : 0;
 }
 
 void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,

@@ -35,7 +35,7 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 }
 
 /// One mesh prepared for silhouette cones: its edges (MeshEdges) in a binary hierarchy whose nodes bound the faces
-/// adjacent to their edges (a box) and those faces' unit normals (a cone of directions).
+/// adjacent to their edges (a box), those faces' unit normals (an axis and a chord) and their planes' offsets.
 ///
 /// draw() gives a cone buffer the same coverage as drawing every triangle the triangle path draws (for closed,
 /// consistently oriented meshes the triangles not facing the apex, else all), by linearity of winding numbers:
@@ -44,7 +44,7 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// orientation of the back faces); an edge whose counts cancel (two back faces, say) is no silhouette and is never
 /// drawn. Triangles straddling the near or far plane are drawn as triangles (the fallback): only those are clipped
 /// in depth. A node is skipped when its box misses the region whose edges can reach a buffer row on the counted
-/// side of a pixel centre (see side()), or when its normal cone proves all its faces face the same way and either
+/// side of a pixel centre (see side()), or when its facing bound proves all its faces face the same way and either
 /// it lies inside the depth range or they all face the apex of a closed mesh (culled) - unless it holds boundary,
 /// non-manifold or degenerate elements.
 class SilhouetteMesh {
@@ -79,24 +79,18 @@ class SilhouetteMesh {
   struct alignas(64) Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
     Vec3 axis;            ///< unit mean of their normals
-    /// Cosine and sine of the normal cone's half-angle plus the safety margin; cosHalf below -1 when no cone is
-    /// known (or it is wider than 90 degrees).
-    float cosHalf = -2, sinHalf = 0;
-    /// With a known cone: an upper bound on |n - axis| over its face normals n (the chord of the half-angle plus the
-    /// margin), and the range of the faces' plane offsets n . (v0 - centre) from the box centre, rounded outwards.
-    float chord = 0, offsetLo = 0, offsetHi = 0;
+    /// An upper bound on |n - axis| over the faces' unit normals n (plus a margin), or -1 when no axis is known; the
+    /// range of the faces' plane offsets n . (v0 - centre) from the box centre, rounded outwards.
+    float chord = -1, offsetLo = 0, offsetHi = 0;
     uint32_t first = 0;         ///< leaf: first index into m_order; inner: index of the right child
     uint32_t count : 31 = 0;    ///< leaf: number of edges; 0 for inner nodes
     uint32_t skippable : 1 = 0; ///< no special edge and no degenerate face below this node
   };
-  /// +1 when the normal cone of `node` proves that all its faces face the apex, -1 when it proves none does, 0
-  /// otherwise. c and half are the node box's centre relative to the apex and its half extent. Two bounds, either
-  /// may prove it: the cone against the box's bounding ball, and the cone against the faces' plane offsets.
-  int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const;
-  /// The plane-offset bound alone: tight for flat or gently curved clusters, whatever their extent.
-  static int facingByOffsets(const Node& node, const Vec3d& c, const Vec3d& half);
+  /// +1 when the node's facing bound proves that all its faces face the apex, -1 when it proves none does, 0
+  /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
+  static int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
-  void setOffsets(Node& node, uint32_t first, uint32_t count, double theta) const;
+  void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
