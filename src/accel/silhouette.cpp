@@ -8,7 +8,7 @@
 namespace ct {
 namespace {
 
-constexpr uint32_t kLeafSize = 8;  // measured on bunny-dense: 1, 2, 4, 16, 32 are 10-60 % slower
+constexpr uint32_t kLeafSize = 12;  // see docs/cone-tracing.md §4c for the measured alternatives
 constexpr int kMaxDepth = 60;
 /// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
 constexpr double kChordMargin = 1e-4;
@@ -248,9 +248,6 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     const Node& node = m_nodes[index];
     const Vec3d lo = toD(node.lo), hi = toD(node.hi);
     const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
-    bool outside = false;
-    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
-    if (outside) continue;
     const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
     const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
     // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves no
@@ -259,6 +256,10 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       const int facing = uniformFacing(node, c, half);
       if ((facing > 0 && m_closed) || (facing != 0 && inDepth)) continue;
     }
+    // The region test after the facing test: the faster order (docs/cone-tracing.md §4c).
+    bool outside = false;
+    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
+    if (outside) continue;
     if (node.count > 0) {
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
         visitEdge(k, inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
