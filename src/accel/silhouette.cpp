@@ -8,10 +8,10 @@
 namespace ct {
 namespace {
 
-constexpr uint32_t kLeafSize = 8;  // measured on bunny-dense: 1, 2, 4, 16, 32 are 10-60 % slower
+constexpr uint32_t kLeafSize = 12;  // see docs/cone-tracing.md §4c for the measured alternatives
 constexpr int kMaxDepth = 60;
-/// Angular safety margin (radians) of the normal-cone test, far above the float error of the stored normals.
-constexpr double kAngleMargin = 1e-4;
+/// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
+constexpr double kChordMargin = 1e-4;
 
 Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3d absD(const Vec3d& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
@@ -43,9 +43,34 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   std::iota(m_order.begin(), m_order.end(), 0u);
   m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
   if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
+  layOutFaces();
+}
+
+void SilhouetteMesh::layOutFaces() {
+  std::vector<uint32_t> faceOf(m_mesh->triangles.size(), UINT32_MAX);
+  m_slots.reserve(m_order.size() + 1);
+  m_slotFaces.reserve(m_edges.faceRefs.size());
+  for (const uint32_t e : m_order) {
+    const MeshEdges::Edge& ed = m_edges.edges[e];
+    m_slots.push_back({uint32_t(m_slotFaces.size()), ed.a, ed.b});
+    for (uint32_t k = 0; k < ed.faceCount; ++k) {
+      const uint32_t ref = m_edges.faceRefs[ed.firstFace + k], t = MeshEdges::triangleOf(ref);
+      if (faceOf[t] == UINT32_MAX) {
+        faceOf[t] = uint32_t(m_faces.size());
+        const auto& tri = m_mesh->triangles[t];
+        m_faces.push_back({FacePlane(m_mesh->positions[tri[0]], m_mesh->positions[tri[1]], m_mesh->positions[tri[2]]), t});
+      }
+      m_slotFaces.push_back(faceOf[t] << 2 | (ref & (MeshEdges::kReversed | MeshEdges::kOwner)));
+    }
+  }
+  m_slots.push_back({uint32_t(m_slotFaces.size()), 0, 0});
+  // Only the hierarchy's build needs these.
+  m_faceNormals = {};
+  m_edgeBounds = {};
 }
 
 uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
+  static_assert(sizeof(Node) == 64, "a node is one cache line");
   const uint32_t index = uint32_t(m_nodes.size());
   m_nodes.emplace_back();
   Node node;
@@ -70,18 +95,7 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   const double len = length(sum);
   if (len > 1e-6) {
     node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
-    float cosHalf = 1;
-    for (uint32_t k = first; k < first + count; ++k) {
-      const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
-      for (uint32_t f = 0; f < ed.faceCount; ++f)
-        cosHalf = std::min(cosHalf, dot(node.axis, m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])]));
-    }
-    // The margin widens the cone; a cone wider than 90 degrees proves nothing.
-    const double theta = std::acos(std::clamp(double(cosHalf), -1.0, 1.0)) + kAngleMargin;
-    if (theta < kPiD / 2) {
-      node.cosHalf = float(std::cos(theta));
-      node.sinHalf = float(std::sin(theta));
-    }
+    setFacingBound(node, first, count);
   }
   if (count <= kLeafSize || depth >= kMaxDepth) {
     node.first = first;
@@ -95,56 +109,71 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   const uint32_t half = count / 2;
   std::nth_element(m_order.begin() + first, m_order.begin() + first + half, m_order.begin() + first + count,
                    [&](uint32_t x, uint32_t y) { return m_edgeBounds[x].center()[axis] < m_edgeBounds[y].center()[axis]; });
-  node.first = build(first, half, depth + 1);
-  node.right = build(first + half, count - half, depth + 1);
+  build(first, half, depth + 1);  // index + 1
+  node.first = build(first + half, count - half, depth + 1);
   m_nodes[index] = node;
   return index;
 }
 
-int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const {
-  if (node.cosHalf < -1) return 0;
-  // Every face normal n lies within theta of the axis a, every face point p in the box's bounding ball (centre C,
-  // radius R); with d = apex - C at angle phi to a, the angle between n and apex - p is at most phi + gamma and at
-  // least phi - gamma, gamma = theta + beta, sin(beta) = R / |d|: below 90 degrees all faces face the apex, above
-  // none does. In cosines: cos(phi +- gamma) = cos(phi) cos(gamma) -+ sin(phi) sin(gamma).
-  const Vec3d d{-c.x, -c.y, -c.z};
-  const double L2 = dot(d, d), R2 = dot(half, half);
-  if (!(L2 > R2 * (1 + 1e-5))) return 0;
-  const double invL = 1 / std::sqrt(L2);
-  const double sinB = std::sqrt(R2) * invL, cosB = std::sqrt(1 - sinB * sinB);
-  const double cosG = node.cosHalf * cosB - node.sinHalf * sinB, sinG = node.sinHalf * cosB + node.cosHalf * sinB;
-  if (!(cosG > 0)) return 0;  // gamma >= 90 degrees
-  const double cosPhi = std::clamp(dot(toD(node.axis), d) * invL, -1.0, 1.0), sinPhi = std::sqrt(1 - cosPhi * cosPhi);
-  if (cosPhi * cosG - sinPhi * sinG > 0) return 1;
-  return cosPhi * cosG + sinPhi * sinG < 0 ? -1 : 0;
+void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) const {
+  const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5, axis = toD(node.axis);
+  double chord = 0, lo = INFINITY, hi = -INFINITY;
+  for (uint32_t k = first; k < first + count; ++k) {
+    const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
+    for (uint32_t f = 0; f < ed.faceCount; ++f) {
+      const uint32_t t = MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f]);
+      const Vec3d n = toD(m_faceNormals[t]);
+      chord = std::max(chord, length(n - axis));
+      const double e = dot(n, toD(m_mesh->positions[m_mesh->triangles[t][0]]) - centre);
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+  }
+  node.chord = std::nextafter(float(chord + kChordMargin), INFINITY);
+  node.offsetLo = std::nextafter(float(lo), -INFINITY);
+  node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
-void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
+int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) {
+  if (node.chord < 0) return 0;
+  // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With r = x - centre,
+  // n . (x - v0) = n . r - e, e = n . (v0 - centre) in [offsetLo, offsetHi], and n . r within chord |r| of
+  // axis . r. The tolerance covers the stored normals' error against the exact winding normal (below 1e-6 rad for
+  // the faces of skippable nodes) times |x - v0| <= |r| + |half|, with a wide margin.
+  const Vec3d r{-c.x, -c.y, -c.z};
+  const double L = length(r), s = dot(toD(node.axis), r), spread = node.chord * L;
+  const double tol = 1e-5 * (L + length(half));
+  if (s - spread - node.offsetHi > tol) return 1;
+  return s + spread - node.offsetLo < -tol ? -1 : 0;
+}
+
+void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
                                Counts& counts,
                                const std::function<void(uint32_t)>& onEdge,
                                const std::function<void(uint32_t)>& onFallback) const {
-  const MeshEdges::Edge& ed = m_edges.edges[e];
-  const ConeClipVolume& clip = buffer.clipVolume();
-  const ConeView& view = buffer.view();
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
   int multiplicity = 0;
-  for (uint32_t k = 0; k < ed.faceCount; ++k) {
-    const uint32_t ref = m_edges.faceRefs[ed.firstFace + k];
-    const uint32_t t = MeshEdges::triangleOf(ref);
-    const auto& tri = m_mesh->triangles[t];
-    const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
-    const bool facing = facesPoint(v0, v1, v2, apex);
+  for (uint32_t k = m_slots[slot].firstFace; k < m_slots[slot + 1].firstFace; ++k) {
+    const uint32_t ref = m_slotFaces[k];
+    const Face& face = m_faces[ref >> 2];
+    const bool facing = face.plane.faces(apex);
     if (m_closed && facing) continue;  // the triangle path culls it too
-    const uint32_t c0 = inDepth ? 0 : clip.outcode(view.toLocal(v0)), c1 = inDepth ? 0 : clip.outcode(view.toLocal(v1)),
-                   c2 = inDepth ? 0 : clip.outcode(view.toLocal(v2));
-    if ((c0 | c1 | c2) & kDepth) {
-      // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
-      if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
-        buffer.drawTriangle(v0, v1, v2);
-        ++counts.fallbacks;
-        if (onFallback) onFallback(t);
+    if (!inDepth) {
+      const ConeClipVolume& clip = buffer.clipVolume();
+      const ConeView& view = buffer.view();
+      const auto& tri = m_mesh->triangles[face.triangle];
+      const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
+      const uint32_t c0 = clip.outcode(view.toLocal(v0)), c1 = clip.outcode(view.toLocal(v1)),
+                     c2 = clip.outcode(view.toLocal(v2));
+      if ((c0 | c1 | c2) & kDepth) {
+        // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
+        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
+          buffer.drawTriangle(v0, v1, v2);
+          ++counts.fallbacks;
+          if (onFallback) onFallback(face.triangle);
+        }
+        continue;
       }
-      continue;
     }
     // The face runs along the edge a -> b unless reversed; a face towards the apex counts with the back faces'
     // orientation, i.e. reversed.
@@ -152,9 +181,9 @@ void SilhouetteMesh::visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuff
     multiplicity += facing ? -sign : sign;
   }
   if (multiplicity == 0) return;
-  buffer.addEdge(m_mesh->positions[ed.a], m_mesh->positions[ed.b], multiplicity, leftward);
+  buffer.addEdge(m_mesh->positions[m_slots[slot].a], m_mesh->positions[m_slots[slot].b], multiplicity, leftward);
   ++counts.edges;
-  if (onEdge) onEdge(e);
+  if (onEdge) onEdge(m_order[slot]);
 }
 
 namespace {
@@ -199,8 +228,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   if (s == Side::None) return;
   const bool leftward = s == Side::Left;
   if (bruteForce) {
-    for (uint32_t e = 0; e < m_edges.edges.size(); ++e)
-      visitEdge(e, false, leftward, buffer, apex, counts, onEdge, onFallback);
+    for (uint32_t slot = 0; slot < m_order.size(); ++slot)
+      visitEdge(slot, false, leftward, buffer, apex, counts, onEdge, onFallback);
     return;
   }
   // The region that matters (see side()): planes near, far, top, bottom and the uncounted side's.
@@ -215,12 +244,10 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   int sp = 0;
   stack[sp++] = 0;
   while (sp > 0) {
-    const Node& node = m_nodes[stack[--sp]];
+    const uint32_t index = stack[--sp];
+    const Node& node = m_nodes[index];
     const Vec3d lo = toD(node.lo), hi = toD(node.hi);
     const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
-    bool outside = false;
-    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
-    if (outside) continue;
     const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
     const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
     // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves no
@@ -229,12 +256,16 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       const int facing = uniformFacing(node, c, half);
       if ((facing > 0 && m_closed) || (facing != 0 && inDepth)) continue;
     }
+    // The region test after the facing test: the faster order (docs/cone-tracing.md §4c).
+    bool outside = false;
+    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
+    if (outside) continue;
     if (node.count > 0) {
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
-        visitEdge(m_order[k], inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
+        visitEdge(k, inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
     } else {
-      stack[sp++] = node.right;
       stack[sp++] = node.first;
+      stack[sp++] = index + 1;
     }
   }
 }

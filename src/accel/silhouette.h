@@ -17,14 +17,25 @@ class ConeBuffer;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
 /// Shadow cones skip such triangles of closed, consistently oriented meshes.
+/// The triangle's winding normal n = (b - a) x (c - a) in double and its vertex a: facesPoint's test, prepared once
+/// (the silhouette search stores one per face, so that its facing tests read no vertices).
+struct FacePlane {
+  Vec3d n;
+  Vec3 a;
+  FacePlane() = default;
+  FacePlane(const Vec3& a_, const Vec3& b, const Vec3& c) : a(a_) {
+    const Vec3d ad{a.x, a.y, a.z};
+    n = cross(Vec3d{b.x, b.y, b.z} - ad, Vec3d{c.x, c.y, c.z} - ad);
+  }
+  bool faces(const Vec3& x) const { return dot(n, Vec3d{x.x - double(a.x), x.y - double(a.y), x.z - double(a.z)}) > 0; }
+};
+
 inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
-  const Vec3d ad{a.x, a.y, a.z};
-  const Vec3d n = cross(Vec3d{b.x, b.y, b.z} - ad, Vec3d{c.x, c.y, c.z} - ad);
-  return dot(n, Vec3d{x.x, x.y, x.z} - ad) > 0;
+  return FacePlane(a, b, c).faces(x);
 }
 
 /// One mesh prepared for silhouette cones: its edges (MeshEdges) in a binary hierarchy whose nodes bound the faces
-/// adjacent to their edges (a box) and those faces' unit normals (a cone of directions).
+/// adjacent to their edges (a box), those faces' unit normals (an axis and a chord) and their planes' offsets.
 ///
 /// draw() gives a cone buffer the same coverage as drawing every triangle the triangle path draws (for closed,
 /// consistently oriented meshes the triangles not facing the apex, else all), by linearity of winding numbers:
@@ -33,7 +44,7 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// orientation of the back faces); an edge whose counts cancel (two back faces, say) is no silhouette and is never
 /// drawn. Triangles straddling the near or far plane are drawn as triangles (the fallback): only those are clipped
 /// in depth. A node is skipped when its box misses the region whose edges can reach a buffer row on the counted
-/// side of a pixel centre (see side()), or when its normal cone proves all its faces face the same way and either
+/// side of a pixel centre (see side()), or when its facing bound proves all its faces face the same way and either
 /// it lies inside the depth range or they all face the apex of a closed mesh (culled) - unless it holds boundary,
 /// non-manifold or degenerate elements.
 class SilhouetteMesh {
@@ -64,32 +75,51 @@ class SilhouetteMesh {
   size_t nodeCount() const { return m_nodes.size(); }
 
  private:
-  struct Node {
+  /// One cache line. Nodes are stored in depth-first order: an inner node's left child follows it.
+  struct alignas(64) Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
     Vec3 axis;            ///< unit mean of their normals
-    /// Cosine and sine of the normal cone's half-angle plus the safety margin; cosHalf below -1 when no cone is
-    /// known (or it is wider than 90 degrees).
-    float cosHalf = -2, sinHalf = 0;
-    uint32_t first = 0;   ///< leaf: first index into m_order; inner: index of the left child
-    uint32_t right = 0;   ///< inner: index of the right child
-    uint32_t count = 0;   ///< leaf: number of edges; 0 for inner nodes
-    bool skippable = false;  ///< no special edge and no degenerate face below this node
+    /// An upper bound on |n - axis| over the faces' unit normals n (plus a margin), or -1 when no axis is known; the
+    /// range of the faces' plane offsets n . (v0 - centre) from the box centre, rounded outwards.
+    float chord = -1, offsetLo = 0, offsetHi = 0;
+    uint32_t first = 0;         ///< leaf: first index into m_order; inner: index of the right child
+    uint32_t count : 31 = 0;    ///< leaf: number of edges; 0 for inner nodes
+    uint32_t skippable : 1 = 0; ///< no special edge and no degenerate face below this node
   };
-  /// +1 when the normal cone of `node` proves that all its faces face the apex, -1 when it proves none does, 0
+  /// +1 when the node's facing bound proves that all its faces face the apex, -1 when it proves none does, 0
   /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
-  int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) const;
+  static int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half);
+  /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
+  void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
-  void visitEdge(uint32_t e, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
+  void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
+
+  /// Lays the facing data out in leaf order (m_slots, m_slotFaces, m_faces), so that a leaf's edges and their
+  /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.
+  void layOutFaces();
 
   const Mesh* m_mesh;
   bool m_closed;
   MeshEdges m_edges;
-  std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces
-  std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces
+  std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
+  std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
   std::vector<uint32_t> m_order;      ///< edge indices in leaf order
+  /// Leaf slot k (edge m_order[k]): its end vertices and its face references m_slotFaces[m_slots[k].firstFace,
+  /// m_slots[k + 1].firstFace) (the last slot is a sentinel), each an index into m_faces shifted by 2 with the
+  /// MeshEdges::kReversed / kOwner bits of the edge's own reference.
+  struct Slot {
+    uint32_t firstFace, a, b;
+  };
+  std::vector<Slot> m_slots;
+  std::vector<uint32_t> m_slotFaces;
+  struct Face {
+    FacePlane plane;
+    uint32_t triangle;
+  };
+  std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<Node> m_nodes;
 };
 
