@@ -23,6 +23,12 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(meshoptimizer REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's package file lists /usr/include/opencv4 (its OpenCV plugin's headers) among OpenImageIO's include
+# folders; CMake refuses a folder that does not exist, and conetrace does not use OpenCV.
+get_target_property(CONETRACE_OIIO_INCLUDES OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER CONETRACE_OIIO_INCLUDES EXCLUDE REGEX "/opencv4$")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${CONETRACE_OIIO_INCLUDES}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
@@ -55,7 +61,7 @@ target_include_directories(conetrace_lib PUBLIC src)
 target_compile_definitions(conetrace_lib PUBLIC CONETRACE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(conetrace_lib
   PUBLIC fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree assimp::assimp OpenEXR::OpenEXR PkgConfig::STB meshoptimizer::meshoptimizer)
+  PRIVATE embree assimp::assimp OpenEXR::OpenEXR PkgConfig::STB meshoptimizer::meshoptimizer OpenImageIO::OpenImageIO)
 
 # src/dist: the render command's process group, one process or the ranks of an MPI job (mpirun).
 option(CONETRACE_MPI "Build MPI rendering (mpirun -np N conetrace render ...) when MPI is found" ON)

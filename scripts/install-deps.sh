@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libembree-dev libtbb-dev libassimp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libstb-dev libopenexr-dev libmeshoptimizer-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libstb-dev libopenexr-dev libmeshoptimizer-dev libopenimageio-dev openimageio-tools libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox clang-14 libclang-rt-14-dev
   help2man man-db
   pybind11-dev python3-dev python3-numpy python3-pytest

@@ -29,6 +29,7 @@ inline void addQuad(Scene& s, Vec3 o, Vec3 e1, Vec3 e2, uint32_t mat) {
   Mesh m;
   m.positions = {o, o + e1, o + e1 + e2, o + e2};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
   m.material = mat;
   m.source = "quad";
   s.meshes.push_back(std::move(m));

@@ -1,5 +1,7 @@
 #include "render/integrator.h"
 
+#include "materials/texture_footprint.h"
+
 namespace ct {
 
 
@@ -7,7 +9,9 @@ Integrator::Integrator(const SceneAccess& access, const RenderSettings& settings
     : m_access(access),
       m_settings(settings),
       m_shadows(makeShadowEstimator(settings.shadows, access, settings.coneBuffer, settings.coneSilhouettes)),
-      m_reflections(makeReflectionEstimator(settings.reflections, access, settings)) {}
+      m_reflections(makeReflectionEstimator(settings.reflections, access, settings)) {
+  if (!access.scene.textures.empty()) m_textures = std::make_unique<TextureLookup>(access.scene.textures);
+}
 
 Integrator::~Integrator() = default;
 
@@ -15,11 +19,11 @@ Color Integrator::radiance(const Ray& ray, const PathContext& path, ThreadScratc
                            double* visibility) const {
   SurfaceHit hit;
   const bool found = m_access.rays.intersect(ray, hit);
-  return radianceOfHit(ray.dir, found ? &hit : nullptr, path, scratch, visibility);
+  return radianceOfHit(ray.dir, found ? &hit : nullptr, path, scratch, visibility, found ? ray.widthAt(hit.t) : 0);
 }
 
 Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const PathContext& path,
-                                ThreadScratch& scratch, double* visibility) const {
+                                ThreadScratch& scratch, double* visibility, float footprint) const {
   if (!found) {
     if (visibility) *visibility = 0;
     return m_access.scene.background;
@@ -29,18 +33,19 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
     if (visibility) *visibility = 1;
     return m_access.scene.lights[hit.geom].power;
   }
-  return shade(makeShadingPoint(hit, dir, m_access.scene), path, scratch, visibility);
+  return shade(makeShadingPoint(hit, dir, m_access.scene, footprint), path, scratch, visibility);
 }
 
 Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
                         double* visibility, const SpecularPreset* preset) const {
   const Scene& scene = m_access.scene;
   const Material& mat = *sp.material;
-  Color L = mat.emission + mat.diffuse * scene.ambient;
+  const Color kd = diffuseReflectance(sp);
+  Color L = mat.emission + kd * scene.ambient;
 
   // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0 or a
   // preset specular term asks for the lights' highlights.
-  const bool diffuse = !mat.diffuse.isBlack();
+  const bool diffuse = !kd.isBlack();
   const bool highlights = preset && mat.isSpecular() && path.depth < m_settings.maxDepth;
   Color highlight;
   for (uint32_t i = 0; i < scene.lights.size(); ++i) {
@@ -61,7 +66,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
       const float dSpawn = length(toLight);
       const bool blocked = m_access.rays.occluded(Ray{sp.spawn, toLight / dSpawn, 0.0f, dSpawn});
       if (wantVisibility) *visibility = blocked ? 0.0 : 1.0;
-      if (!blocked && cosTheta > 0) L += mat.diffuse * light.power * (kInvPi * cosTheta / d2);
+      if (!blocked && cosTheta > 0) L += kd * light.power * (kInvPi * cosTheta / d2);
       continue;
     }
     // Sphere light: skip the estimator where the whole cap is below the horizon (the term is exactly 0).
@@ -69,7 +74,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     const int samples = path.primary() ? m_settings.shadowSamples : 1;
     const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility || lobeMass > 0, path, scratch);
     if (wantVisibility) *visibility = e.visibleFraction;
-    if (diffuse) L += mat.diffuse * light.power * static_cast<float>(kInvPi * e.cosIntegral);
+    if (diffuse) L += kd * light.power * static_cast<float>(kInvPi * e.cosIntegral);
     // The light's highlight: the lobe over its cap, exact, times the visible fraction the shadow mode measured.
     highlight += light.power * static_cast<float>(lobeMass * e.visibleFraction);
   }
@@ -79,6 +84,13 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     L += mat.specular *
          (preset ? preset->incoming + highlight : m_reflections->incoming(sp, *this, path, scratch));
   return L;
+}
+
+Color Integrator::diffuseReflectance(const ShadingPoint& sp) const {
+  const Material& mat = *sp.material;
+  if (!mat.diffuseTexture || !m_textures) return mat.diffuse;
+  const std::optional<TextureFootprint> f = textureFootprint(m_access.scene, sp);
+  return mat.diffuse * m_textures->lookup(*mat.diffuseTexture, f ? *f : wholeTexture());
 }
 
 }  // namespace ct

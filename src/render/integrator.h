@@ -3,6 +3,8 @@
 
 #include <memory>
 
+#include "materials/texture.h"
+
 #include "estimators/reflection_estimator.h"
 #include "estimators/shadow_estimator.h"
 
@@ -25,9 +27,10 @@ class Integrator {
   /// shaded hit (L = kd*ambient + L_direct + L_spec). `visibility`, when given, receives the visible fraction of
   /// light 0 at the hit (0 on a miss, 1 on an emitter).
   Color radiance(const Ray& ray, const PathContext& path, ThreadScratch& scratch, double* visibility = nullptr) const;
-  /// radiance() for a ray already traced along `dir`: `hit` is its first hit, or null for a miss.
+  /// radiance() for a ray already traced along `dir`: `hit` is its first hit, or null for a miss; `footprint` is
+  /// the ray's footprint width at the hit (Ray::widthAt), which filters the textures there.
   Color radianceOfHit(const Vec3& dir, const SurfaceHit* hit, const PathContext& path, ThreadScratch& scratch,
-                      double* visibility = nullptr) const;
+                      double* visibility = nullptr, float footprint = 0) const;
 
   /// L at a surface point (not on a light). `preset`, when given, replaces the reflection estimator's incoming
   /// radiance of the specular term: preset->incoming plus, per sphere light, L_e times preset->lightMass times
@@ -37,10 +40,14 @@ class Integrator {
               double* visibility = nullptr, const SpecularPreset* preset = nullptr) const;
 
  private:
+  /// kd at the shading point: the material's diffuse colour times its texture filtered over sp's footprint.
+  Color diffuseReflectance(const ShadingPoint& sp) const;
+
   SceneAccess m_access;
   RenderSettings m_settings;
   std::unique_ptr<ShadowEstimator> m_shadows;
   std::unique_ptr<ReflectionEstimator> m_reflections;
+  std::unique_ptr<TextureLookup> m_textures;  ///< null for a scene without textures
 };
 
 }  // namespace ct

@@ -107,7 +107,9 @@ void TileRenderer::Impl::renderPixel(int x, int y, ThreadScratch& scratch, Image
   for (int s = 0; s < spp; ++s) {
     const Sampler sampler(rs.seed, x, y, s);
     const PathContext path{&sampler, 0, 0};
-    const Ray ray = camera.generateRay(x + uv[s].x, y + uv[s].y);
+    // Each sample's footprint is its stratum of the pixel, so filtered textures converge as spp grows.
+    Ray ray = camera.generateRay(x + uv[s].x, y + uv[s].y);
+    ray.spread = camera.pixelSpread() / std::sqrt(static_cast<float>(spp));
     ++scratch.counters.primaryRays;
     double visibility = 0;
     sum += integrator->radiance(ray, path, scratch, options.aov == Aov::Visibility ? &visibility : nullptr);

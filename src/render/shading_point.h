@@ -16,10 +16,12 @@ struct ShadingPoint {
   Vec3 spawn;  ///< origin for secondary rays and cones: p pushed off the surface on the side of wo
   const Material* material = nullptr;
   SurfaceHit hit;  ///< which shape was hit (kind, geom, prim)
+  float footprint = 0;  ///< width of the cone or ray footprint that found the point, across wo; 0 = a point sample
 };
 
-/// Builds the shading point for a hit seen along direction `dir` (from the viewer towards the hit).
-inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, const Scene& scene) {
+/// Builds the shading point for a hit seen along direction `dir` (from the viewer towards the hit) by a cone or
+/// ray footprint `footprint` wide there.
+inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, const Scene& scene, float footprint = 0) {
   ShadingPoint sp;
   sp.p = hit.p;
   sp.wo = -dir;
@@ -28,6 +30,7 @@ inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, con
   sp.spawn = offsetRayOrigin(hit.p, sp.ng);
   sp.material = &scene.materials[hit.material];
   sp.hit = hit;
+  sp.footprint = footprint;
   return sp;
 }
 

@@ -5,8 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "materials/texture.h"
+#include "scene/mesh_import.h"
 
 namespace ct {
 namespace {
@@ -26,9 +31,19 @@ std::optional<float> readFloat(const aiMaterial& m, const char* key, unsigned ty
   return v;
 }
 
-void noteIgnored(const aiMaterial& m, std::set<std::string>& ignored) {
-  for (int t = aiTextureType_DIFFUSE; t <= AI_TEXTURE_TYPE_MAX; ++t)
-    if (m.GetTextureCount(static_cast<aiTextureType>(t)) > 0) ignored.insert("textures");
+/// The diffuse texture's name (glTF baseColorTexture, which assimp also lists as the diffuse one; MTL map_Kd).
+std::optional<std::string> diffuseTextureName(const aiMaterial& m) {
+  aiString path;
+  if (m.GetTexture(aiTextureType_BASE_COLOR, 0, &path) == AI_SUCCESS || m.GetTexture(aiTextureType_DIFFUSE, 0, &path) == AI_SUCCESS)
+    return std::string(path.C_Str());
+  return std::nullopt;
+}
+
+void noteIgnored(const aiMaterial& m, bool texturesRead, std::set<std::string>& ignored) {
+  for (int t = aiTextureType_DIFFUSE; t <= AI_TEXTURE_TYPE_MAX; ++t) {
+    const bool read = texturesRead && (t == aiTextureType_DIFFUSE || t == aiTextureType_BASE_COLOR);
+    if (!read && m.GetTextureCount(static_cast<aiTextureType>(t)) > 0) ignored.insert("textures other than the diffuse one");
+  }
   if (auto o = readFloat(m, AI_MATKEY_OPACITY); o && *o < 1) ignored.insert("opacity");
   if (auto t = readFloat(m, AI_MATKEY_TRANSMISSION_FACTOR); t && *t > 0) ignored.insert("transmission");
 }
@@ -42,7 +57,8 @@ std::optional<float> phongExponentFromRoughness(float r) {
   return static_cast<float>(std::max(2.0 / (alpha * alpha) - 2.0, 1.0));
 }
 
-Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored) {
+Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored,
+                         const FileTextureResolver& texture) {
   Material out;
   aiString name;
   const bool named = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS;
@@ -65,8 +81,28 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
   }
   if (readColor(m, AI_MATKEY_COLOR_EMISSIVE, out.emission))
     out.emission *= std::max(readFloat(m, AI_MATKEY_EMISSIVE_INTENSITY).value_or(1.0f), 0.0f);
-  noteIgnored(m, ignored);
+  if (auto name = diffuseTextureName(m); name && texture) out.diffuseTexture = texture(*name);
+  noteIgnored(m, bool(texture), ignored);
   return out;
+}
+
+TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const std::string& name) {
+  TextureSource t;
+  if (const aiTexture* embedded = ai.GetEmbeddedTexture(name.c_str())) {
+    if (embedded->mHeight != 0 || embedded->pcData == nullptr)
+      throw std::runtime_error(fmt::format("texture '{}': only compressed (PNG, JPEG, ...) embedded images are read", name));
+    t.path = fmt::format("{}: embedded image '{}'", meshPath, name);
+    t.bytes = std::make_shared<const std::string>(reinterpret_cast<const char*>(embedded->pcData), embedded->mWidth);
+    t.format = embedded->achFormatHint[0] ? embedded->achFormatHint : "png";
+  } else {
+    const std::filesystem::path folder = std::filesystem::path(meshPath).parent_path();
+    t.path = (folder / name).lexically_normal().string();
+    if (std::string why = pathOutsideFolder(meshPath, t.path); !why.empty())
+      throw std::runtime_error(fmt::format("texture '{}': {}", name, why));
+  }
+  if (std::string why = textureProblem(t); !why.empty())
+    throw std::runtime_error(fmt::format("texture '{}': '{}' {}", name, t.path, why));
+  return t;
 }
 
 void noteIgnoredGeometry(const aiScene& ai, std::set<std::string>& ignored) {
@@ -105,6 +141,7 @@ std::vector<std::pair<uint32_t, Mesh>> splitByMaterial(const Mesh& merged,
           remap[v] = static_cast<uint32_t>(part.positions.size());
           part.positions.push_back(merged.positions[v]);
           if (!merged.normals.empty()) part.normals.push_back(merged.normals[v]);
+          if (!merged.uvs.empty()) part.uvs.push_back(merged.uvs[v]);
         }
         tri[k] = remap[v];
       }
@@ -127,11 +164,15 @@ Material fileDefaultMaterial() {
 }  // namespace
 
 void addMeshWithFileMaterials(Scene& scene, const Mesh& merged, const std::vector<uint32_t>& triangleMaterial,
-                              const std::vector<Material>& fileMaterials, int objectIndex) {
+                              const std::vector<Material>& fileMaterials, const std::vector<TextureSource>& fileTextures,
+                              int objectIndex) {
+  const auto textureBase = static_cast<uint32_t>(scene.textures.size());
+  scene.textures.insert(scene.textures.end(), fileTextures.begin(), fileTextures.end());
   for (auto& [material, part] : splitByMaterial(merged, triangleMaterial)) {
     part.material = static_cast<uint32_t>(scene.materials.size());
     part.objectIndex = objectIndex;
     scene.materials.push_back(material < fileMaterials.size() ? fileMaterials[material] : fileDefaultMaterial());
+    if (auto& t = scene.materials.back().diffuseTexture) *t += textureBase;
     scene.meshes.push_back(std::move(part));
   }
 }

@@ -227,7 +227,7 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLigh
   contents.inspect = [&nodes](const aiScene& ai) { nodes = readNodes(ai); };
   try {
     const Mesh merged = importMesh(path, MeshTransform{}, &contents);
-    addMeshWithFileMaterials(scene, merged, contents.triangleMaterial, contents.materials, 0);
+    addMeshWithFileMaterials(scene, merged, contents.triangleMaterial, contents.materials, contents.textures, 0);
   } catch (const std::exception& e) {
     throw SceneError(fmt::format("{}: {}", path, e.what()));
   }

@@ -88,7 +88,7 @@ struct TransformMatrices {
 
 /// Exact-value vertex key; -0 and +0 compare equal (adding +0.0f canonicalises the sign of zero).
 struct VertexKey {
-  std::array<float, 6> v;
+  std::array<float, 8> v;
   bool operator==(const VertexKey& o) const { return v == o.v; }
 };
 struct VertexKeyHash {
@@ -103,12 +103,27 @@ struct VertexKeyHash {
 };
 
 
+std::string outsideFolder(const std::filesystem::path& root, const std::string& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(file), ec);
+  const fs::path relative = resolved.lexically_relative(root);
+  if (ec || relative.empty() || *relative.begin() == "..")
+    return fmt::format("it refers to '{}', outside the mesh's folder '{}'", file, root.string());
+  return {};
+}
+
+/// The folder a mesh file's references must stay in.
+std::filesystem::path meshFolder(const std::string& meshPath) {
+  return std::filesystem::weakly_canonical(std::filesystem::absolute(meshPath)).parent_path();
+}
+
 /// Files assimp opens (the mesh, and the buffers, images and MTL files it names) must lie inside the mesh's
 /// folder and be regular files within the size limit; anything else is refused and remembered for the message.
 class ConfinedIOSystem : public Assimp::DefaultIOSystem {
  public:
   explicit ConfinedIOSystem(const std::string& meshPath)
-      : m_root(std::filesystem::weakly_canonical(std::filesystem::absolute(meshPath)).parent_path()) {}
+      : m_root(meshFolder(meshPath)) {}
   bool Exists(const char* file) const override { return problem(file).empty(); }
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     if (std::strchr(mode, 'w') || std::strchr(mode, 'a') || std::strchr(mode, '+')) {
@@ -125,12 +140,7 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
 
  private:
   std::string problem(const char* file) const {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path resolved = fs::weakly_canonical(fs::absolute(file), ec);
-    const fs::path relative = resolved.lexically_relative(m_root);
-    if (ec || relative.empty() || *relative.begin() == "..")
-      return fmt::format("it refers to '{}', outside the mesh's folder '{}'", file, m_root.string());
+    if (std::string why = outsideFolder(m_root, file); !why.empty()) return why;
     if (std::string why = inputFileProblem(file, kMaxMeshFileBytes); !why.empty())
       return why == "no such file" ? kMissing : fmt::format("'{}' {}", file, why);
     return {};
@@ -182,16 +192,18 @@ RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFile
   if (ai == nullptr || (ai->mNumMeshes > 0 && ai->mMeshes == nullptr)) throw fail(importer.GetErrorString());
 
   RawMesh raw;
-  bool hasNormals = true;
+  bool hasNormals = true, hasUvs = true;
   for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
     const aiMesh* am = ai->mMeshes[m];
     checkAssimpMesh(path, am);
     if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // point and line meshes
     hasNormals = hasNormals && am->HasNormals();
+    hasUvs = hasUvs && am->HasTextureCoords(0);  // glTF TEXCOORD_0; assimp flips v to OpenGL's convention
     const auto base = static_cast<uint32_t>(raw.positions.size());
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       raw.positions.push_back({am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z});
       if (hasNormals) raw.normals.push_back({am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z});
+      if (hasUvs) raw.uvs.push_back({am->mTextureCoords[0][v].x, 1 - am->mTextureCoords[0][v].y});
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
@@ -205,9 +217,20 @@ RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFile
     }
   }
   if (!hasNormals) raw.normals.clear();
-  if (contents)
+  if (!hasUvs) raw.uvs.clear();
+  if (contents) {
+    auto texture = [&](const std::string& name) {
+      try {
+        contents->textures.push_back(fileTexture(*ai, path, name));
+      } catch (const std::runtime_error& e) {
+        throw fail(e.what());
+      }
+      return static_cast<uint32_t>(contents->textures.size() - 1);
+    };
     for (unsigned m = 0; m < ai->mNumMaterials; ++m)
-      contents->materials.push_back(mapFileMaterial(*ai->mMaterials[m], contents->materialPrefix, contents->ignored));
+      contents->materials.push_back(
+          mapFileMaterial(*ai->mMaterials[m], contents->materialPrefix, contents->ignored, texture));
+  }
   return raw;
 }
 
@@ -225,6 +248,9 @@ void validateRawMesh(const std::string& path, RawMesh& raw) {
   bool usable = raw.normals.size() == raw.positions.size();
   for (const Vec3& n : raw.normals) usable = usable && isFinite(n) && lengthSquared(n) > 0;
   if (!usable) raw.normals.clear();
+  bool uvsUsable = raw.uvs.size() == raw.positions.size();
+  for (const Vec2& uv : raw.uvs) uvsUsable = uvsUsable && std::isfinite(uv.x) && std::isfinite(uv.y);
+  if (!uvsUsable) raw.uvs.clear();
 }
 
 /// True when an OBJ file names a material library (`mtllib`), whose colours only assimp's importer reads.
@@ -272,6 +298,10 @@ RawMesh readRawMesh(const std::string& path, MeshFileContents* contents) {
 
 }  // namespace
 
+std::string pathOutsideFolder(const std::string& meshPath, const std::string& file) {
+  return outsideFolder(meshFolder(meshPath), file);
+}
+
 Vec3 applyTransform(const MeshTransform& t, const Vec3& p) { return TransformMatrices(t).applyPoint(p); }
 
 Vec3 applyNormalTransform(const MeshTransform& t, const Vec3& n) {
@@ -289,21 +319,25 @@ Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContent
   const std::vector<Vec3>& rawPositions = raw.positions;
   const bool normalsUsable = !raw.normals.empty();
 
-  // Step 3: join vertices with identical values (position, plus normal when normals are kept), keeping the
-  // first occurrence's order; drop triangles the join collapsed.
+  // Step 3: join vertices with identical values (position, plus normal and texture coordinates when kept),
+  // keeping the first occurrence's order; drop triangles the join collapsed.
   Mesh mesh;
   mesh.source = path;
   std::vector<Vec3> normals;
+  const bool uvsUsable = !raw.uvs.empty();
   std::vector<uint32_t> remap(rawPositions.size());
   std::unordered_map<VertexKey, uint32_t, VertexKeyHash> joined;
   for (size_t v = 0; v < rawPositions.size(); ++v) {
     const Vec3& p = rawPositions[v];
     const Vec3 n = normalsUsable ? raw.normals[v] : Vec3{};
-    const VertexKey key{{p.x + 0.0f, p.y + 0.0f, p.z + 0.0f, n.x + 0.0f, n.y + 0.0f, n.z + 0.0f}};
+    const Vec2 uv = uvsUsable ? raw.uvs[v] : Vec2{};
+    const VertexKey key{
+        {p.x + 0.0f, p.y + 0.0f, p.z + 0.0f, n.x + 0.0f, n.y + 0.0f, n.z + 0.0f, uv.x + 0.0f, uv.y + 0.0f}};
     const auto [it, inserted] = joined.try_emplace(key, static_cast<uint32_t>(mesh.positions.size()));
     if (inserted) {
       mesh.positions.push_back(p);
       if (normalsUsable) normals.push_back(n);
+      if (uvsUsable) mesh.uvs.push_back(uv);
     }
     remap[v] = it->second;
   }

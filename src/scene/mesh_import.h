@@ -39,8 +39,13 @@ struct MeshFileContents {
   std::function<void(const aiScene&)> inspect;  ///< in, optional: sees the file as read, node hierarchy intact
   std::vector<uint32_t> triangleMaterial;  ///< file material index of each kept triangle, parallel to Mesh::triangles
   std::vector<Material> materials;         ///< the file's materials (mapFileMaterial), by file index
+  std::vector<TextureSource> textures;     ///< the textures they name (Material::diffuseTexture indexes this)
   std::set<std::string> ignored;           ///< what those materials hold that is not used
 };
+
+/// Why `file` may not be read on behalf of the mesh file `meshPath`: "" when it lies inside the mesh's folder, else
+/// "it refers to '<file>', outside the mesh's folder '<folder>'" (symbolic links and ".." resolved first).
+std::string pathOutsideFolder(const std::string& meshPath, const std::string& file);
 
 /// Loads every mesh of a file (PLY and OBJ by our own readers, glTF/GLB by assimp with node transforms baked in; any
 /// other extension is refused; all meshes merged into one), applies

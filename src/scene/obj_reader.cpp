@@ -14,6 +14,7 @@ namespace {
 
 struct Corner {
   uint32_t position;
+  std::optional<uint32_t> uv;
   std::optional<uint32_t> normal;
 };
 
@@ -29,17 +30,13 @@ class LineParser {
     return m_line.substr(start, m_pos - start);
   }
   /// Three numbers (a fourth, `w`, is ignored).
-  Vec3 vector() {
-    float v[3];
-    for (float& x : v) {
-      const std::string_view w = word();
-      double d = 0;
-      const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), d);
-      if (w.empty() || ec != std::errc() || end != w.data() + w.size())
-        fail(fmt::format("expected 3 numbers, got '{}'", w.substr(0, 40)));
-      x = static_cast<float>(std::fmax(-1e300, std::fmin(1e300, d)));  // NaN stays NaN: refused by importMesh
-    }
-    return {v[0], v[1], v[2]};
+  Vec3 vector() { return {number(3), number(3), number(3)}; }
+  /// A texture coordinate `u [v [w]]` (v defaults to 0, w is ignored) as (s, t) = (u, 1 - v).
+  Vec2 textureCoordinate() {
+    const float u = number(1);
+    const std::string_view rest = m_line.substr(m_pos);
+    const bool hasV = rest.find_first_not_of(" \t") != std::string_view::npos;
+    return {u, 1 - (hasV ? number(1) : 0.0f)};
   }
   /// A 1-based (or negative, relative) index into a list of `count` items, as a 0-based index.
   uint32_t index(std::string_view text, size_t count, const char* what) const {
@@ -52,6 +49,15 @@ class LineParser {
       fail(fmt::format("{} index {} out of range ({} defined before this line)", what, i, count));
     return static_cast<uint32_t>(resolved);
   }
+  /// The next word as a number (one of `expected` the statement needs, for the message).
+  float number(int expected) {
+    const std::string_view w = word();
+    double d = 0;
+    const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), d);
+    if (w.empty() || ec != std::errc() || end != w.data() + w.size())
+      fail(fmt::format("expected {} number{}, got '{}'", expected, expected > 1 ? "s" : "", w.substr(0, 40)));
+    return static_cast<float>(std::fmax(-1e300, std::fmin(1e300, d)));  // NaN stays NaN: refused by importMesh
+  }
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error(fmt::format("line {}: {}", m_no, what));
   }
@@ -63,11 +69,14 @@ class LineParser {
 };
 
 /// "v", "v/vt", "v//vn" or "v/vt/vn".
-Corner parseCorner(const LineParser& p, std::string_view word, size_t positions, size_t normals) {
+Corner parseCorner(const LineParser& p, std::string_view word, size_t positions, size_t uvs, size_t normals) {
   const size_t slash = word.find('/');
-  Corner c{p.index(word.substr(0, slash), positions, "vertex"), std::nullopt};
+  Corner c{p.index(word.substr(0, slash), positions, "vertex"), std::nullopt, std::nullopt};
   if (slash == std::string_view::npos) return c;
   const size_t second = word.find('/', slash + 1);
+  const std::string_view uv = word.substr(slash + 1, second == std::string_view::npos ? std::string_view::npos
+                                                                                      : second - slash - 1);
+  if (!uv.empty()) c.uv = p.index(uv, uvs, "texture coordinate");
   if (second != std::string_view::npos && second + 1 < word.size())
     c.normal = p.index(word.substr(second + 1), normals, "normal");
   return c;
@@ -77,6 +86,7 @@ Corner parseCorner(const LineParser& p, std::string_view word, size_t positions,
 
 RawMesh parseObj(std::string_view data) {
   std::vector<Vec3> positions, normals;
+  std::vector<Vec2> uvs;
   std::vector<Corner> corners;  // three per triangle
   std::vector<Corner> polygon;
   size_t pos = 0;
@@ -92,20 +102,26 @@ RawMesh parseObj(std::string_view data) {
       positions.push_back(p.vector());
     } else if (keyword == "vn") {
       normals.push_back(p.vector());
+    } else if (keyword == "vt") {
+      uvs.push_back(p.textureCoordinate());
     } else if (keyword == "f") {
       polygon.clear();
       for (std::string_view w = p.word(); !w.empty(); w = p.word())
-        polygon.push_back(parseCorner(p, w, positions.size(), normals.size()));
+        polygon.push_back(parseCorner(p, w, positions.size(), uvs.size(), normals.size()));
       for (size_t k = 2; k < polygon.size(); ++k) corners.insert(corners.end(), {polygon[0], polygon[k - 1], polygon[k]});
     }
   }
   RawMesh mesh;
-  bool withNormals = !corners.empty();
-  for (const Corner& c : corners) withNormals = withNormals && c.normal.has_value();
+  bool withNormals = !corners.empty(), withUvs = !corners.empty();
+  for (const Corner& c : corners) {
+    withNormals = withNormals && c.normal.has_value();
+    withUvs = withUvs && c.uv.has_value();
+  }
   mesh.positions.reserve(corners.size());
   for (size_t i = 0; i < corners.size(); ++i) {
     mesh.positions.push_back(positions[corners[i].position]);
     if (withNormals) mesh.normals.push_back(normals[*corners[i].normal]);
+    if (withUvs) mesh.uvs.push_back(uvs[*corners[i].uv]);
     if (i % 3 == 2) mesh.triangles.push_back({uint32_t(i - 2), uint32_t(i - 1), uint32_t(i)});
   }
   return mesh;

@@ -246,14 +246,16 @@ void readList(Reader& in, const Property& p, std::vector<uint32_t>* items) {
 
 template <class Reader>
 void readVertices(const Element& e, Reader& in, RawMesh& mesh) {
-  std::optional<size_t> at[6];
-  const char* names[6] = {"x", "y", "z", "nx", "ny", "nz"};
-  for (int k = 0; k < 6; ++k) at[k] = e.find(names[k], false);
+  std::optional<size_t> at[8];
+  const char* names[8] = {"x", "y", "z", "nx", "ny", "nz", "u", "v"};
+  for (int k = 0; k < 8; ++k) at[k] = e.find(names[k], false);
+  if (!at[6] || !at[7]) at[6] = e.find("s", false), at[7] = e.find("t", false);
   for (int k = 0; k < 3; ++k)
     if (!at[k]) fail(fmt::format("element 'vertex' has no property '{}'", names[k]));
   const bool normals = at[3] && at[4] && at[5] && mesh.positions.empty();  // a second vertex element: none
+  const bool uvs = at[6] && at[7] && mesh.positions.empty();
   mesh.positions.reserve(mesh.positions.size() + e.count);
-  double value[6] = {};
+  double value[8] = {};
   for (uint64_t v = 0; v < e.count; ++v) {
     for (size_t p = 0; p < e.properties.size(); ++p) {
       if (e.properties[p].countType) {
@@ -261,12 +263,13 @@ void readVertices(const Element& e, Reader& in, RawMesh& mesh) {
         continue;
       }
       const double x = in.scalar(e.properties[p].type);
-      for (int k = 0; k < 6; ++k)
+      for (int k = 0; k < 8; ++k)
         if (at[k] == p) value[k] = x;
     }
     auto f = [](double d) { return static_cast<float>(std::clamp(d, -1e300, 1e300)); };  // NaN stays NaN
     mesh.positions.push_back({f(value[0]), f(value[1]), f(value[2])});
     if (normals) mesh.normals.push_back({f(value[3]), f(value[4]), f(value[5])});
+    if (uvs) mesh.uvs.push_back({f(value[6]), 1 - f(value[7])});
   }
 }
 

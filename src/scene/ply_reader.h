@@ -17,12 +17,13 @@ namespace ct {
 struct RawMesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;  ///< one per position when the file has nx, ny, nz; else empty
+  std::vector<Vec2> uvs;      ///< one (s, t) per position when the file has texture coordinates; else empty
   std::vector<std::array<uint32_t, 3>> triangles;  ///< polygons fan-triangulated; indices not yet range-checked
   std::vector<uint32_t> triangleMaterials;  ///< the file's material index per triangle, or empty (one material)
 };
 
 /// Parses a whole PLY file held in memory. The `vertex` element must have x, y, z properties (nx, ny, nz are
-/// read when all three are present); the `face` element's `vertex_indices` (or `vertex_index`) list gives
+/// read when all three are present, and texture coordinates u, v or s, t as (s, t) = (u, 1 - v)); the `face` element's `vertex_indices` (or `vertex_index`) list gives
 /// polygons, fan-triangulated (faces with fewer than 3 indices are skipped). Other elements and properties
 /// are skipped. Throws std::runtime_error with the reason, located by header line ("line 3: ...") or, in the
 /// data, by line (ascii) or byte offset (binary); a header count larger than the file can hold reads

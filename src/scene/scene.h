@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,12 +66,20 @@ struct Camera {
   float fovDeg = 40;  ///< vertical field of view, degrees, in (0, 180)
 };
 
+/// An image a material reads: a file, or the encoded bytes of an image embedded in a model file (a .glb buffer).
+struct TextureSource {
+  std::string path;  ///< the file; for embedded images a name for messages ("model.glb: image 0")
+  std::shared_ptr<const std::string> bytes;  ///< the encoded image (PNG, JPEG, ...) when embedded; else null
+  std::string format;  ///< embedded images: the format's file extension ("png", "jpg"), which picks the decoder
+};
+
 struct Material {
   std::string name;
-  Color diffuse;                  ///< kd
+  Color diffuse;                  ///< kd; with a diffuse texture, the factor its texels are multiplied by
   Color specular;                 ///< ks
   std::optional<float> exponent;  ///< Phong exponent e; none = perfect mirror
   Color emission;                 ///< radiance the surface emits (file materials); seen, but lights nothing
+  std::optional<uint32_t> diffuseTexture;  ///< index in Scene::textures, looked up at the hit's texture coordinates
   bool isSpecular() const { return !specular.isBlack(); }
   bool isGlossy() const { return isSpecular() && exponent.has_value(); }
 };
@@ -104,6 +113,9 @@ struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;  ///< per-vertex shading normals (unit), or empty for face normals
   std::vector<std::array<uint32_t, 3>> triangles;
+  /// Per-vertex texture coordinates (s, t), or empty: s runs left to right and t top to bottom of an image, as in
+  /// glTF (an OBJ's or PLY's v is stored as t = 1 - v).
+  std::vector<Vec2> uvs;
   uint32_t material = 0;
   int objectIndex = 0;
   std::string source;  ///< "quad", "triangles" or the mesh file path, for messages
@@ -129,6 +141,7 @@ struct Scene {
   Color background;
   Color ambient;
   std::vector<Material> materials;
+  std::vector<TextureSource> textures;  ///< the images materials name, each checked by textureProblem
   std::vector<Light> lights;  ///< in file order: lights[0] is "light 0" of the visibility AOV
   std::vector<Sphere> spheres;
   std::vector<Plane> planes;

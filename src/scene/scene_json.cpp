@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "materials/texture.h"
 #include "scene/file_materials.h"
 #include "scene/gltf_scene.h"
 #include "io/input_file.h"
@@ -399,16 +400,30 @@ void parseRender(const Node& root, RenderSettings& r, Look& look, bool imageOpti
   if (auto v = n->optional("seed")) r.seed = v->unsignedInteger();
 }
 
-std::vector<Material> parseMaterials(const Node& root) {
+/// `diffuse_texture`: an image file relative to the scene file, added to scene.textures once checked.
+uint32_t parseTexture(const Node& n, const std::string& baseDir, Scene& scene) {
+  const std::string name = n.string();
+  if (name.empty()) n.fail("must not be empty");
+  TextureSource t{(std::filesystem::path(baseDir) / name).lexically_normal().string(), nullptr, {}};
+  if (const std::string why = textureProblem(t); !why.empty()) n.fail(fmt::format("'{}': {}", t.path, why));
+  scene.textures.push_back(std::move(t));
+  return static_cast<uint32_t>(scene.textures.size() - 1);
+}
+
+std::vector<Material> parseMaterials(const Node& root, const std::string& baseDir, Scene& scene) {
   std::vector<Material> out;
   const auto n = root.optional("materials");
   if (!n) return out;
   n->requireObject();
   for (const auto& item : n->json().items()) {
     const Node m = n->child(item.key());
-    m.allowKeys({"diffuse", "specular", "exponent"});
+    m.allowKeys({"diffuse", "specular", "exponent", "diffuse_texture"});
     Material mat;
     mat.name = item.key();
+    if (auto v = m.optional("diffuse_texture")) {
+      mat.diffuseTexture = parseTexture(*v, baseDir, scene);
+      mat.diffuse = Color(1);  // the texture alone, unless `diffuse` scales it
+    }
     if (auto v = m.optional("diffuse")) mat.diffuse = v->color(kMaxMaterialValue);
     if (auto v = m.optional("specular")) mat.specular = v->color(kMaxMaterialValue);
     if (auto v = m.optional("exponent")) mat.exponent = v->realAbove(0);
@@ -508,6 +523,7 @@ Mesh parseQuad(const Node& o) {
   mesh.source = "quad";
   mesh.positions = {origin, origin + e1, origin + e1 + e2, origin + e2};
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  mesh.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};  // s along edge1, t = 1 - (fraction along edge2): an upright image
   for (const Vec3& p : mesh.positions)
     for (int i = 0; i < 3; ++i)
       if (!(std::fabs(p[i]) <= kMaxCoordinate))
@@ -597,7 +613,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         if (auto smooth = o.optional("smooth_normals"))
           if (const float crease = smoothingCrease(*smooth); crease > 0) computeSmoothNormals(mesh, crease);
         if (!o.has("material")) {
-          addMeshWithFileMaterials(scene, mesh, contents.triangleMaterial, contents.materials, index);
+          addMeshWithFileMaterials(scene, mesh, contents.triangleMaterial, contents.materials, contents.textures, index);
           if (std::string w = ignoredWarning(resolved, contents.ignored); !w.empty())
             scene.warnings.push_back(fmt::format("{}: {}", file.path(), w));
           continue;
@@ -658,7 +674,7 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   if (root.has("image")) scene.sizeAspect = 0;  // the JSON's own size: flags then change one side only
   if (auto v = root.optional("background")) scene.background = v->color(kMaxLightValue);
   if (auto v = root.optional("ambient")) scene.ambient = v->color(kMaxLightValue);
-  for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
+  for (Material& m : parseMaterials(root, baseDir, scene)) scene.materials.push_back(std::move(m));
   for (const Light& l : parseLights(root)) scene.lights.push_back(l);
   if (imported && scene.lights.empty())
     scene.warnings.push_back(root.child("import").path() + ": " + noLightsWarning(importedFile));

@@ -96,6 +96,7 @@ void computeSmoothNormals(Mesh& mesh, float creaseDeg) {
       if (target == UINT32_MAX) {
         target = static_cast<uint32_t>(mesh.positions.size());
         mesh.positions.push_back(mesh.positions[v]);
+        if (!mesh.uvs.empty()) mesh.uvs.push_back(mesh.uvs[v]);
         mesh.normals.push_back(n);
         copies[v].push_back(target);
       }
