@@ -6,6 +6,7 @@
 #include "io/image_io.h"
 #include "materials/texture.h"
 #include "render/renderer.h"
+#include "scene/scene_json.h"
 #include "test_scenes.h"
 
 using namespace ct;
@@ -127,4 +128,122 @@ TEST_F(TextureTest, BadTexturesGiveLocatedMessagesAndExit2) {
   writeChecker(file("good.png"), 8);
   r = scene("good.png");
   EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
+namespace {
+
+/// A 4 x 4 PNG of one colour.
+void writeSolid(const std::string& path, Color c) { writeImage(path, Image(4, 4, c)); }
+
+std::string base64(const std::string& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  auto byte = [&](size_t i) { return i < in.size() ? uint32_t(uint8_t(in[i])) : 0u; };
+  std::string out;
+  for (size_t i = 0; i < in.size(); i += 3) {
+    const uint32_t v = byte(i) << 16 | byte(i + 1) << 8 | byte(i + 2);
+    const size_t chars = std::min<size_t>(in.size() - i, 3) + 1;
+    for (size_t c = 0; c < 4; ++c) out += c < chars ? k[(v >> (18 - 6 * c)) & 63] : '=';
+  }
+  return out;
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// A scene lit by ambient 1 alone, looking at the two unit quads x in [-1, 0] and [0, 1] (y in [-0.5, 0.5]) of `mesh`.
+std::string ambientMeshScene(const std::string& mesh) {
+  return std::string(R"({
+  "camera": {"eye": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40}, "image": {"width": 8, "height": 4},
+  "render": {"spp": 1}, "ambient": [1, 1, 1],
+  "objects": [{"type": "mesh", "file": ")") + mesh + R"("}]
+})";
+}
+
+/// The two quads as 8 positions with texture coordinates and 4 triangles.
+const float kQuadPositions[8][3] = {{-1, -0.5f, 0}, {0, -0.5f, 0}, {0, 0.5f, 0}, {-1, 0.5f, 0},
+                                    {0, -0.5f, 0},  {1, -0.5f, 0}, {1, 0.5f, 0}, {0, 0.5f, 0}};
+
+}  // namespace
+
+// Per-group colours from the MTL (Kd) and the map_Kd texture (times Kd) of the other group.
+TEST_F(TextureTest, ObjWithMtlGetsGroupColoursAndItsTexture) {
+  writeSolid(file("green.png"), Color(0, 1, 0));
+  std::ofstream(file("m.mtl")) << "newmtl red\nKd 1 0 0\nnewmtl tex\nKd 0.5 0.5 0.5\nmap_Kd green.png\n";
+  std::ofstream obj(file("m.obj"));
+  obj << "mtllib m.mtl\n";
+  for (const auto& p : kQuadPositions) obj << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+  obj << "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+  obj << "g left\nusemtl red\nf 1/1 2/2 3/3 4/4\ng right\nusemtl tex\nf 5/1 6/2 7/3 8/4\n";
+  obj.close();
+  std::ofstream(file("s.json")) << ambientMeshScene("m.obj");
+  const Scene s = loadSceneFile(file("s.json"));
+  ASSERT_EQ(s.textures.size(), 1u);
+  const Image img = renderScene(s, RenderOptions{}).image;
+  const Color left = img.at(3, 2), right = img.at(4, 2);
+  EXPECT_NEAR(left.r, 1, 1e-4);
+  EXPECT_NEAR(left.g, 0, 1e-4);
+  EXPECT_NEAR(right.r, 0, 1e-3);
+  EXPECT_NEAR(right.g, 0.5, 1e-3);
+}
+
+// A glTF file with two materials: a base colour factor, and a base colour texture embedded as a data URI (read
+// from memory). metallic 0: kd is the base colour.
+TEST_F(TextureTest, GltfMaterialsRenderWithTheirColoursAndEmbeddedTexture) {
+  writeSolid(file("green.png"), Color(0, 1, 0));
+  std::string buffer;
+  auto put = [&](const void* p, size_t n) { buffer.append(static_cast<const char*>(p), n); };
+  put(kQuadPositions, sizeof kQuadPositions);
+  const float uvs[8][2] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}, {0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  put(uvs, sizeof uvs);
+  const uint16_t indices[6] = {0, 1, 2, 0, 2, 3};
+  put(indices, sizeof indices);
+  std::ofstream(file("m.gltf")) << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+  "nodes": [{"mesh": 0}, {"mesh": 1}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 2}, "indices": 4, "material": 0}]},
+             {"primitives": [{"attributes": {"POSITION": 1, "TEXCOORD_0": 3}, "indices": 4, "material": 1}]}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 1, 1], "metallicFactor": 0}},
+                {"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1], "metallicFactor": 0,
+                                          "baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0}],
+  "images": [{"uri": "data:image/png;base64,)" << base64(readAll(file("green.png"))) << R"("}],
+  "buffers": [{"byteLength": )" << buffer.size() << R"(, "uri": "data:application/octet-stream;base64,)"
+                                << base64(buffer) << R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 64},
+                  {"buffer": 0, "byteOffset": 160, "byteLength": 12}],
+  "accessors": [
+    {"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -0.5, 0], "max": [0, 0.5, 0]},
+    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, -0.5, 0], "max": [1, 0.5, 0]},
+    {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC2"},
+    {"bufferView": 1, "byteOffset": 32, "componentType": 5126, "count": 4, "type": "VEC2"},
+    {"bufferView": 2, "byteOffset": 0, "componentType": 5123, "count": 6, "type": "SCALAR"}]
+})";
+  std::ofstream(file("s.json")) << ambientMeshScene("m.gltf");
+  const Scene s = loadSceneFile(file("s.json"));
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_TRUE(s.textures[0].bytes != nullptr);
+  const Image img = renderScene(s, RenderOptions{}).image;
+  const Color left = img.at(3, 2), right = img.at(4, 2);
+  EXPECT_NEAR(left.b, 1, 1e-4);
+  EXPECT_NEAR(left.g, 0, 1e-4);
+  EXPECT_NEAR(right.b, 0, 1e-3);
+  EXPECT_NEAR(right.g, 0.5, 1e-3);
+}
+
+// A texture an OBJ's MTL names outside the mesh's folder is refused; a missing one is named.
+TEST_F(TextureTest, MeshTexturesStayInTheMeshFolder) {
+  fs::create_directories(m_dir / "mesh");
+  writeSolid(file("outside.png"), Color(1));
+  std::ofstream(file("mesh/m.mtl")) << "newmtl a\nKd 1 1 1\nmap_Kd ../outside.png\nnewmtl b\nmap_Kd gone.png\n";
+  std::ofstream(file("mesh/m.obj")) << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+  std::ofstream(file("s.json")) << ambientMeshScene("mesh/m.obj");
+  RunResult r = run("render " + quoted(file("s.json")) + " -o " + quoted(file("out.png")) + " --quiet");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("objects[0].file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside the mesh's folder"), std::string::npos) << r.err;
+  std::ofstream(file("mesh/m.mtl")) << "newmtl a\nKd 1 1 1\nmap_Kd gone.png\n";
+  r = run("render " + quoted(file("s.json")) + " -o " + quoted(file("out.png")) + " --quiet");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("gone.png' no such file"), std::string::npos) << r.err;
 }
