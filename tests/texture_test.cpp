@@ -247,3 +247,52 @@ TEST_F(TextureTest, MeshTexturesStayInTheMeshFolder) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("gone.png' no such file"), std::string::npos) << r.err;
 }
+
+namespace {
+
+/// A checkerboard wall (lit by ambient 1 alone) seen in a glossy floor (ks 1, exponent 200) from a grazing camera.
+Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
+  Scene s;
+  s.camera = Camera{{0, 0.5f, 3}, {0, 0.3f, 0}, {0, 1, 0}, 30};
+  s.render.width = 12;
+  s.render.height = 8;
+  s.render.spp = 1;
+  s.render.reflections = mode;
+  s.render.glossySamples = mode == ReflectionMode::Rays ? 1024 : 16;
+  s.render.maxDepth = 1;
+  s.ambient = Color(1);
+  s.textures.push_back({png, nullptr, {}});
+  const uint32_t wall = addMaterial(s, "checker", Color(1));
+  s.materials[wall].diffuseTexture = 0;
+  addQuad(s, {-2, 0, -1}, {4, 0, 0}, {0, 2, 0}, wall);
+  const uint32_t floor = addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
+  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, floor);
+  return s;
+}
+
+}  // namespace
+
+// The floor's reflection of the checkerboard: the cone estimator filters the texture over its shading cells, the
+// rays reference point-samples it with many rays; both converge to the lobe's integral of the texture, so the images
+// agree, and both keep the blurred checks (neither averages the texture away to its mean).
+TEST_F(TextureTest, CheckerboardInAGlossyFloorIsBlurredAsTheRaysReferenceBlursIt) {
+  const std::string png = file("checker.png");
+  writeChecker(png, 64, 16);  // 4 x 4 checks
+  const Image cone = renderScene(checkerInGlossyFloor(png, ReflectionMode::Cone), RenderOptions{}).image;
+  const Image rays = renderScene(checkerInGlossyFloor(png, ReflectionMode::Rays), RenderOptions{}).image;
+  std::vector<float> c, r;
+  for (int y = cone.height / 2 + 1; y < cone.height; ++y)  // the floor
+    for (int x = 0; x < cone.width; ++x) c.push_back(cone.at(x, y).r), r.push_back(rays.at(x, y).r);
+  auto contrast = [](const std::vector<float>& v) {  // standard deviation over the floor
+    double mean = 0, var = 0;
+    for (float x : v) mean += x / v.size();
+    for (float x : v) var += (x - mean) * (x - mean) / v.size();
+    return std::sqrt(var);
+  };
+  double err = 0;
+  for (size_t i = 0; i < c.size(); ++i) err += (c[i] - r[i]) * (c[i] - r[i]) / c.size();
+  // Measured: 0.025 filtered per shading cell; 0.084 unfiltered, 0.166 filtered over the whole cone's width.
+  EXPECT_LT(std::sqrt(err), 0.04);
+  EXPECT_GT(contrast(r), 0.1);  // the reflection still shows the checks
+  EXPECT_NEAR(contrast(c), contrast(r), 0.1 * contrast(r));
+}

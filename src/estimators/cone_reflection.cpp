@@ -461,12 +461,15 @@ void ConeReflectionEstimator::mapItems(ReflectionConeScratch& L) const {
   L.lightWeight.assign(m_access.scene.lights.size(), 0.0);
 }
 
-void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
+void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L, int M) const {
   const ConeView& view = L.buffer.view();
   for (ReflectionConeScratch::Entry& en : L.entries) {
     SurfaceHit hit;
     en.valid = en.pi >= 0 && pixelHit(L.buffer, en.pi, en.pj, hit);
-    if (en.valid) en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), m_access.scene);
+    if (!en.valid) continue;
+    // Textures are filtered over the entry's cell: the cone's width at the hit's depth over the M cells a side.
+    const float cellWidth = float(2 * view.spread() * view.toLocal(hit.p).z / M);
+    en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), m_access.scene, cellWidth);
   }
 }
 
@@ -620,7 +623,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // Weights are summed unscaled; the horizon's scale multiplies the result (every term is linear in them).
   const int M = std::clamp(g.cells, 1, N);
   L.sumCells(g.lobe, M, h.aboveTotal);
-  makeShadePoints(L);
+  makeShadePoints(L, M);
   Color sum = scene.background * float(std::max(0.0, L.backgroundWeight));
   // A secondary cone's lights are left out (drawn: they hide what is behind them): Integrator::shade adds each
   // light's exact highlight at every shade point its result is preset for.

@@ -183,8 +183,9 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   void draw(const Gather& g, SurfaceBuffer& B, ThreadScratch& scratch) const;
   /// The buffer's items -> object index, or kLightItem + light index; zeroes the lights' weights.
   void mapItems(ReflectionConeScratch& L) const;
-  /// The shading point of each entry's chosen pixel (valid = false where it has none).
-  void makeShadePoints(ReflectionConeScratch& L) const;
+  /// The shading point of each entry's chosen pixel (valid = false where it has none), its footprint the width of
+  /// one of the M x M shading cells at the hit.
+  void makeShadePoints(ReflectionConeScratch& L, int M) const;
   /// §5.1 One secondary cone per glossy object seen: regionIncoming / regionOf for shadeEntries.
   void secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
                       const PathContext& path, ThreadScratch& scratch, Debug* debug) const;

@@ -64,6 +64,10 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
   const Frame lobe = Frame::fromZ(mirrorDirection(sp));
   Vec2 single;
   const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
+  // Each ray's texture footprint is its share of the lobe: the solid angle 2 pi / (e + 1) (one over the lobe's peak
+  // pdf) split among the m rays, so the filtering vanishes as m grows and the estimate converges to the lobe's
+  // integral of the unfiltered texture, as the cone estimator's filtering over its shading cells does.
+  const float spread = std::sqrt(kTwoPi / ((e + 1) * float(m)));
   Color sum;
   for (int i = 0; i < m; ++i) {
     const Vec3 local = samplePhongLobe(e, u[i]);
@@ -71,13 +75,15 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
     if (dot(w, sp.ng) <= 0) continue;  // below the surface: brings 0
     ++scratch.counters.reflectionRays;
     SurfaceHit hit;
-    const bool found = m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit);
+    const Ray ray{sp.spawn, w, 0.0f, INFINITY, sp.footprint, spread};
+    const bool found = m_access.rays.intersect(ray, hit);
     if (found && hit.kind == SurfaceHit::Kind::Light) {
       const Light& light = m_access.scene.lights[hit.geom];
       sum += light.power * powerWeight(phongLobePdf(e, local), sphereLightCapPdf(sp.spawn, light));
       continue;
     }
-    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch);
+    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch, nullptr,
+                                    found ? ray.widthAt(hit.t) : 0);
   }
   return sum;
 }
