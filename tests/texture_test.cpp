@@ -165,6 +165,16 @@ std::string ambientMeshScene(const std::string& mesh) {
 const float kQuadPositions[8][3] = {{-1, -0.5f, 0}, {0, -0.5f, 0}, {0, 0.5f, 0}, {-1, 0.5f, 0},
                                     {0, -0.5f, 0},  {1, -0.5f, 0}, {1, 0.5f, 0}, {0, 0.5f, 0}};
 
+/// The rendered colours of the left and right quad of a scene made by ambientMeshScene.
+void expectQuadColours(const Scene& s, Color left, Color right) {
+  const Image img = renderScene(s, RenderOptions{}).image;
+  for (const auto& [seen, expected] : {std::pair{img.at(3, 2), left}, std::pair{img.at(4, 2), right}}) {
+    EXPECT_NEAR(seen.r, expected.r, 1e-3);
+    EXPECT_NEAR(seen.g, expected.g, 1e-3);
+    EXPECT_NEAR(seen.b, expected.b, 1e-3);
+  }
+}
+
 }  // namespace
 
 // Per-group colours from the MTL (Kd) and the map_Kd texture (times Kd) of the other group.
@@ -180,12 +190,7 @@ TEST_F(TextureTest, ObjWithMtlGetsGroupColoursAndItsTexture) {
   std::ofstream(file("s.json")) << ambientMeshScene("m.obj");
   const Scene s = loadSceneFile(file("s.json"));
   ASSERT_EQ(s.textures.size(), 1u);
-  const Image img = renderScene(s, RenderOptions{}).image;
-  const Color left = img.at(3, 2), right = img.at(4, 2);
-  EXPECT_NEAR(left.r, 1, 1e-4);
-  EXPECT_NEAR(left.g, 0, 1e-4);
-  EXPECT_NEAR(right.r, 0, 1e-3);
-  EXPECT_NEAR(right.g, 0.5, 1e-3);
+  expectQuadColours(s, Color(1, 0, 0), Color(0, 0.5f, 0));
 }
 
 // A glTF file with two materials: a base colour factor, and a base colour texture embedded as a data URI (read
@@ -223,12 +228,7 @@ TEST_F(TextureTest, GltfMaterialsRenderWithTheirColoursAndEmbeddedTexture) {
   const Scene s = loadSceneFile(file("s.json"));
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_TRUE(s.textures[0].bytes != nullptr);
-  const Image img = renderScene(s, RenderOptions{}).image;
-  const Color left = img.at(3, 2), right = img.at(4, 2);
-  EXPECT_NEAR(left.b, 1, 1e-4);
-  EXPECT_NEAR(left.g, 0, 1e-4);
-  EXPECT_NEAR(right.b, 0, 1e-3);
-  EXPECT_NEAR(right.g, 0.5, 1e-3);
+  expectQuadColours(s, Color(0, 0, 1), Color(0, 0.5f, 0));
 }
 
 // A texture an OBJ's MTL names outside the mesh's folder is refused; a missing one is named.
