@@ -6,6 +6,7 @@
 #include "io/image_io.h"
 #include "materials/texture.h"
 #include "render/renderer.h"
+#include "scene/obj_reader.h"
 #include "scene/scene_json.h"
 #include "test_scenes.h"
 
@@ -295,4 +296,36 @@ TEST_F(TextureTest, CheckerboardInAGlossyFloorIsBlurredAsTheRaysReferenceBlursIt
   EXPECT_LT(std::sqrt(err), 0.04);
   EXPECT_GT(contrast(r), 0.1);  // the reflection still shows the checks
   EXPECT_NEAR(contrast(c), contrast(r), 0.1 * contrast(r));
+}
+
+TEST(TextureCoordinates, PlyUvAndStAreReadAsSAndOneMinusT) {
+  for (const char* names : {"u v", "s t"}) {
+    const std::string n(names);
+    const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty float " + n.substr(0, 1) + "\nproperty float " + n.substr(2) +
+                            "\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                            "0 0 0 0.25 0\n1 0 0 1 0.25\n0 1 0 0 1\n3 0 1 2\n";
+    const RawMesh m = parsePly(ply);
+    ASSERT_EQ(m.uvs.size(), 3u) << names;
+    EXPECT_FLOAT_EQ(m.uvs[0].x, 0.25f);
+    EXPECT_FLOAT_EQ(m.uvs[0].y, 1.0f);
+    EXPECT_FLOAT_EQ(m.uvs[1].y, 0.75f);
+    EXPECT_FLOAT_EQ(m.uvs[2].y, 0.0f);
+  }
+}
+
+TEST(TextureCoordinates, ObjVtIsReadPerCornerAndABadIndexIsLocated) {
+  const RawMesh m = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5 0.25\nvt 1\nf 1/1 2/2 3/1\n");
+  ASSERT_EQ(m.uvs.size(), 3u);
+  EXPECT_FLOAT_EQ(m.uvs[0].x, 0.5f);
+  EXPECT_FLOAT_EQ(m.uvs[0].y, 0.75f);
+  EXPECT_FLOAT_EQ(m.uvs[1].x, 1.0f);
+  EXPECT_FLOAT_EQ(m.uvs[1].y, 1.0f);  // v defaults to 0
+  EXPECT_TRUE(parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3\n").uvs.empty());  // not every corner has one
+  try {
+    parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2/1 3/1\n");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "line 5: texture coordinate index 2 out of range (1 defined before this line)");
+  }
 }
