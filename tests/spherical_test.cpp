@@ -325,7 +325,8 @@ TEST(Spherical, PhongLobeOverCapGaussExactCases) {
     for (double a : {0.01, 0.1, 0.5, 1.2}) {
       const double exact = -std::expm1((e + 1.0) * std::log(std::cos(a)));  // 1 - cos^(e+1) a
       EXPECT_NEAR(phongLobeOverCapGauss(z, e, z, a, z), exact, 1e-12) << "e " << e << " a " << a;
-      EXPECT_NEAR(phongLobeOverCapGauss(z, e, z, a, xAxis), 0.5 * exact, 1e-12) << "e " << e << " a " << a;
+      // The horizon halves the cap: its arc's arccos comes from the 2e-8 rad polynomial (a share error < 1e-8).
+      EXPECT_NEAR(phongLobeOverCapGauss(z, e, z, a, xAxis), 0.5 * exact, 1e-8 * exact) << "e " << e << " a " << a;
     }
   const double down[3] = {0, 0, -1};
   EXPECT_EQ(phongLobeOverCapGauss(z, 10.0, down, 0.3, z), 0.0);

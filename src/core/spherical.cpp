@@ -97,10 +97,22 @@ double arcOverlap(double h1, double h2, double d) {
   return std::min(sum, 2.0 * kPi64);
 }
 
-/// Half-width in [0, pi] of the azimuth arc where A + B cos(phi) >= t (B >= 0).
+/// arccos(x) for x in [-1, 1] to 2e-8 absolute: sqrt(1 - |x|) times a degree-7 polynomial (Abramowitz & Stegun
+/// 1964, 4.4.46), reflected for x < 0. One sqrt and eight multiply-adds instead of libm's acos.
+double acosPoly(double x) {
+  const double t = std::fabs(x);
+  const double p = 1.5707963050 + t * (-0.2145988016 + t * (0.0889789874 + t * (-0.0501743046 + t * (0.0308918810 +
+                   t * (-0.0170881256 + t * (0.0066700901 + t * -0.0012624911))))));
+  const double v = std::sqrt(1.0 - t) * p;
+  return x >= 0.0 ? v : kPi64 - v;
+}
+
+/// Half-width in [0, pi] of the azimuth arc where A + B cos(phi) >= t (B >= 0); kPoly: arccos by acosPoly.
+template <bool kPoly>
 double arcHalfWidth(double A, double B, double t) {
   if (B < 1e-300) return A >= t ? kPi64 : 0.0;
-  return std::acos(clampd((t - A) / B, -1.0, 1.0));
+  const double x = clampd((t - A) / B, -1.0, 1.0);
+  return kPoly ? acosPoly(x) : std::acos(x);
 }
 
 }  // namespace
@@ -187,7 +199,7 @@ struct LobeCap {
         a(halfAngle) {
     gl = angleBetween(R, L);
     cgl = std::cos(gl), sgl = std::sin(gl);
-    capAbove = angleBetween(L, N) + a < kHalfPi64;
+    capAbove = a < kHalfPi64 && dot(L, N) > std::sin(a);  // angle(L, N) < pi / 2 - a, as cosines
     if (!capAbove) {  // the normal enters only through the horizon arc
       gn = angleBetween(R, N);
       cgn = std::cos(gn), sgn = std::sin(gn);
@@ -197,12 +209,14 @@ struct LobeCap {
   }
 
   /// Share in [0, 1] of the circle of directions at polar angle theta (cos ct, sin st) about the lobe axis that is
-  /// both inside the cap and above the horizon (closed form per circle).
+  /// both inside the cap and above the horizon (closed form per circle); kPoly: arccos by acosPoly (2e-8 rad, a
+  /// share error below 1e-8).
+  template <bool kPoly = false>
   double fraction(double ct, double st) const {
     if (ct <= 0.0) return 0.0;
-    const double hl = arcHalfWidth(ct * cgl, st * sgl, cosA);
+    const double hl = arcHalfWidth<kPoly>(ct * cgl, st * sgl, cosA);
     if (hl <= 0.0) return 0.0;
-    const double phi = capAbove ? 2.0 * hl : arcOverlap(hl, arcHalfWidth(ct * cgn, st * sgn, 0.0), delta);
+    const double phi = capAbove ? 2.0 * hl : arcOverlap(hl, arcHalfWidth<kPoly>(ct * cgn, st * sgn, 0.0), delta);
     return phi / (2.0 * kPi64);
   }
 
@@ -307,14 +321,14 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
       // analytic in theta about theta = 0 (q ~ theta sqrt((e+1)/2)), where 1 - cos^(e+1) alone has a square root.
       return smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
         const double omc = -std::expm1(std::log1p(-q * q) * inv), ct = 1.0 - omc;  // 1 - cos theta, cos theta
-        return 2.0 * q * g.fraction(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
+        return 2.0 * q * g.fraction<true>(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
       });
     }
     // The piece up to the lobe's horizon in theta itself: theta(q) has a branch point at q = 1 (theta = pi/2),
     // where the lobe's weight vanishes smoothly.
     return smoothGauss(lo, hi, [&](double theta) {
       const double ct = std::cos(theta), st = std::sin(theta);
-      return ct <= 0.0 ? 0.0 : (e + 1.0) * std::pow(ct, e) * st * g.fraction(ct, st);
+      return ct <= 0.0 ? 0.0 : (e + 1.0) * std::pow(ct, e) * st * g.fraction<true>(ct, st);
     });
   };
   if (g.capAbove) {
