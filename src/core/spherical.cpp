@@ -320,7 +320,9 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
       // q = sqrt(1 - cos^(e+1) theta): the lobe's measure is d(q^2) = 2 q dq, flat for every exponent, and q is
       // analytic in theta about theta = 0 (q ~ theta sqrt((e+1)/2)), where 1 - cos^(e+1) alone has a square root.
       return smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
-        const double omc = -std::expm1(std::log1p(-q * q) * inv), ct = 1.0 - omc;  // 1 - cos theta, cos theta
+        // cos theta = (1 - q^2)^(1/(e+1)) by libm's exp and log (twice as fast as expm1 / log1p): 1 - cos theta
+        // then carries an absolute error ~1e-16, negligible against the rule's.
+        const double ct = std::exp(std::log(1.0 - q * q) * inv), omc = 1.0 - ct;
         return 2.0 * q * g.fraction<true>(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
       });
     }
