@@ -197,12 +197,13 @@ struct LobeCap {
         L(normalize(Vec3d{toLight[0], toLight[1], toLight[2]})),
         N(normalize(Vec3d{n[0], n[1], n[2]})),
         a(halfAngle) {
-    gl = angleBetween(R, L);
-    cgl = std::cos(gl), sgl = std::sin(gl);
+    // Cosine and sine of an angle between unit vectors are their dot product and the length of their cross.
+    cgl = dot(R, L), sgl = length(cross(R, L));
+    gl = std::atan2(sgl, cgl);
     capAbove = a < kHalfPi64 && dot(L, N) > std::sin(a);  // angle(L, N) < pi / 2 - a, as cosines
     if (!capAbove) {  // the normal enters only through the horizon arc
-      gn = angleBetween(R, N);
-      cgn = std::cos(gn), sgn = std::sin(gn);
+      cgn = dot(R, N), sgn = length(cross(R, N));
+      gn = std::atan2(sgn, cgn);
       const Vec3d lp = L - R * dot(R, L), np = N - R * dot(R, N);
       delta = (length(lp) > 1e-12 && length(np) > 1e-12) ? angleBetween(lp, np) : 0.0;
     }
