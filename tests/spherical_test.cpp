@@ -39,6 +39,22 @@ Vec3d randomUnit(Rng& rng) {
   return {s * std::cos(phi), s * std::sin(phi), z};
 }
 
+/// A random lobe axis r with its frame (s, t), the lobe's half-mass angle `width` for exponent e, and a cap axis l up
+/// to `maxOff` widths from r.
+struct LobeCase {
+  Vec3d r, s, t, l;
+  double width;
+};
+LobeCase randomLobeCase(Rng& rng, double e, double maxOff) {
+  LobeCase c;
+  c.r = randomUnit(rng);
+  c.width = std::acos(std::pow(0.5, 1.0 / (e + 1.0)));
+  frameFor(c.r, &c.s, &c.t);
+  const double off = maxOff * c.width * rng.nextDouble(), ang = 2 * kPi64 * rng.nextDouble();
+  c.l = tiltedFrom(c.r, c.s, c.t, off, ang);
+  return c;
+}
+
 /// Monte Carlo estimate of the overlap of caps (a1 about +z, a2 about an axis gamma away) and its standard error.
 void overlapMonteCarlo(double a1, double a2, double gamma, int n, uint64_t seed, double* est, double* se) {
   Rng rng(seed);
@@ -250,13 +266,8 @@ TEST(Spherical, PhongLobeOverCapMatchesMonteCarlo) {
   const int n = 2000000;
   for (int i = 0; i < 12; ++i) {
     const double e = i % 4 == 0 ? 1.0 : (i % 4 == 1 ? 10.0 : (i % 4 == 2 ? 60.0 : 400.0));
-    const Vec3d rv = randomUnit(rng);
     // Light axis within a few lobe widths of r, so the answer is not negligible; normal random near r.
-    const double width = std::acos(std::pow(0.5, 1.0 / (e + 1.0)));
-    Vec3d s, t;
-    frameFor(rv, &s, &t);
-    const double off = 2.0 * width * rng.nextDouble(), ang = 2 * kPi64 * rng.nextDouble();
-    const Vec3d lv = tiltedFrom(rv, s, t, off, ang);
+    const auto [rv, s, t, lv, width] = randomLobeCase(rng, e, 2.0);
     const double a = (0.3 + 1.5 * rng.nextDouble()) * width;
     const double tilt = (i % 3 == 0 ? 1.4 : 0.6) * rng.nextDouble() + (i % 3 == 0 ? 0.3 : 0.0);
     const Vec3d nv = tiltedFrom(rv, s, t, tilt, 2 * kPi64 * rng.nextDouble());
@@ -292,12 +303,7 @@ TEST(Spherical, PhongLobeOverCapGaussConvergesToAdaptive) {
   int cut = 0;
   for (int i = 0; i < 400; ++i) {
     const double e = std::pow(10.0, 3.0 * rng.nextDouble());  // 1 to 1000
-    const Vec3d rv = randomUnit(rng);
-    const double width = std::acos(std::pow(0.5, 1.0 / (e + 1.0)));
-    Vec3d s, t;
-    frameFor(rv, &s, &t);
-    const double off = 3.0 * width * rng.nextDouble(), ang = 2 * kPi64 * rng.nextDouble();
-    const Vec3d lv = tiltedFrom(rv, s, t, off, ang);
+    const auto [rv, s, t, lv, width] = randomLobeCase(rng, e, 3.0);
     const double a = std::min(1.5, (0.05 + 3.0 * rng.nextDouble()) * width);
     const double tilt = 1.6 * rng.nextDouble();
     const Vec3d nv = tiltedFrom(rv, s, t, tilt, 2 * kPi64 * rng.nextDouble());
