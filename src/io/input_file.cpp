@@ -6,12 +6,24 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 namespace ct {
 namespace {
+
+namespace fs = std::filesystem;
+
+/// `path` made absolute, with `..` and symbolic links resolved as far as it exists.
+fs::path resolvedPath(const std::string& path, std::error_code& ec) { return fs::weakly_canonical(fs::absolute(path), ec); }
+
+/// True when `file` (resolved) lies inside `folder` (resolved).
+bool isInside(const fs::path& file, const fs::path& folder) {
+  const fs::path relative = file.lexically_relative(folder);
+  return !relative.empty() && *relative.begin() != "..";
+}
 
 /// The problem of an opened file (by its fstat), or "".
 std::string statProblem(const struct stat& st, std::uintmax_t maxBytes) {
@@ -73,6 +85,25 @@ std::string readInputFile(const std::string& path, std::uintmax_t maxBytes) {
   ::close(fd);
   if (!problem.empty()) throw std::runtime_error(problem);
   return data;
+}
+
+ReferencedFileCheck checkReferencedFile(const std::string& path, const std::string& meshPath,
+                                        const std::vector<std::string>& extraFolders) {
+  std::error_code ec;
+  const fs::path file = resolvedPath(path, ec);
+  const fs::path meshFolder = resolvedPath(meshPath, ec).parent_path();
+  bool allowed = !ec && isInside(file, meshFolder);
+  for (const std::string& folder : extraFolders) {
+    std::error_code folderEc;
+    const fs::path resolved = resolvedPath(folder, folderEc);
+    allowed = allowed || (!ec && !folderEc && isInside(file, resolved));
+  }
+  if (!allowed)
+    return {fmt::format("it refers to '{}', outside the mesh's folder '{}'{}", path, meshFolder.string(),
+                        extraFolders.empty() ? "" : " and the scene's referenced_folders"), false};
+  const std::string problem = inputFileProblem(path, kMaxMeshFileBytes);
+  if (problem == "no such file") return {fmt::format("it refers to '{}', which does not exist", path), true};
+  return {problem.empty() ? "" : fmt::format("'{}' {}", path, problem), false};
 }
 
 }  // namespace ct

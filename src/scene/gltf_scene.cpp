@@ -218,7 +218,8 @@ void applyImageSize(const GltfImageSize& size, Scene& scene) {
 
 std::string noLightsWarning(const std::string& path) { return fmt::format("'{}' holds no point lights", path); }
 
-Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLightWarning lightWarning) {
+Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLightWarning lightWarning,
+                    const std::vector<std::string>& referencedFolders) {
   Scene scene;
   scene.sourcePath = path;
   MeshFileContents contents;
@@ -226,7 +227,7 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLigh
   FileNodes nodes;
   contents.inspect = [&nodes](const aiScene& ai) { nodes = readNodes(ai); };
   try {
-    const Mesh merged = importMesh(path, MeshTransform{}, &contents);
+    const Mesh merged = importMesh(path, MeshTransform{}, &contents, referencedFolders);
     addMeshWithFileMaterials(scene, merged, contents.triangleMaterial, contents.materials, 0);
   } catch (const std::exception& e) {
     throw SceneError(fmt::format("{}: {}", path, e.what()));

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -30,10 +31,12 @@ void applyImageSize(const GltfImageSize& size, Scene& scene);
 /// KHR_lights_punctual point light as a sphere light of the same intensity (radius kGltfLightRadiusFraction of
 /// the bounds' diagonal, radiance I / (pi r^2)). What the file holds that is ignored goes to Scene::warnings,
 /// one line per kind, and noLightsWarning when it has no lights unless `lightWarning` leaves that to the caller
-/// (a JSON import, whose own lights count too). Throws SceneError ("<file>: <problem>").
+/// (a JSON import, whose own lights count too). Files the glTF refers to may also come from `referencedFolders`
+/// (a JSON import's `referenced_folders`, mesh_import.h). Throws SceneError ("<file>: <problem>").
 enum class GltfLightWarning { IfNone, ByCaller };
 Scene loadGltfScene(const std::string& path, const GltfImageSize& size,
-                    GltfLightWarning lightWarning = GltfLightWarning::IfNone);
+                    GltfLightWarning lightWarning = GltfLightWarning::IfNone,
+                    const std::vector<std::string>& referencedFolders = {});
 
 /// The warning for a scene from glTF file `path` that ends up without lights.
 std::string noLightsWarning(const std::string& path);

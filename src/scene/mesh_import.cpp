@@ -12,7 +12,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -103,20 +102,21 @@ struct VertexKeyHash {
 };
 
 
-/// Files assimp opens (the mesh, and the buffers, images and MTL files it names) must lie inside the mesh's
-/// folder and be regular files within the size limit; anything else is refused and remembered for the message.
+/// Files assimp opens (the mesh, and the buffers, images and MTL files it names) must be ones checkReferencedFile
+/// allows (inside the mesh's folder or the scene's referenced_folders, regular, within the size limit); anything
+/// else is refused and remembered for the message.
 class ConfinedIOSystem : public Assimp::DefaultIOSystem {
  public:
-  explicit ConfinedIOSystem(const std::string& meshPath)
-      : m_root(std::filesystem::weakly_canonical(std::filesystem::absolute(meshPath)).parent_path()) {}
-  bool Exists(const char* file) const override { return problem(file).empty(); }
+  ConfinedIOSystem(const std::string& meshPath, const std::vector<std::string>& referencedFolders)
+      : m_meshPath(meshPath), m_folders(referencedFolders) {}
+  bool Exists(const char* file) const override { return checkReferencedFile(file, m_meshPath, m_folders).problem.empty(); }
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     if (std::strchr(mode, 'w') || std::strchr(mode, 'a') || std::strchr(mode, '+')) {
       m_refusal = fmt::format("refused to open '{}' for writing", file);
       return nullptr;
     }
-    if (std::string why = problem(file); !why.empty()) {
-      if (why != kMissing) m_refusal = std::move(why);  // a missing file is assimp's to report (or to do without)
+    if (ReferencedFileCheck check = checkReferencedFile(file, m_meshPath, m_folders); !check.problem.empty()) {
+      if (!check.missing) m_refusal = std::move(check.problem);  // a missing file is assimp's to report (or to do without)
       return nullptr;
     }
     return Assimp::DefaultIOSystem::Open(file, mode);
@@ -124,19 +124,8 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
   const std::string& refusal() const { return m_refusal; }
 
  private:
-  std::string problem(const char* file) const {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path resolved = fs::weakly_canonical(fs::absolute(file), ec);
-    const fs::path relative = resolved.lexically_relative(m_root);
-    if (ec || relative.empty() || *relative.begin() == "..")
-      return fmt::format("it refers to '{}', outside the mesh's folder '{}'", file, m_root.string());
-    if (std::string why = inputFileProblem(file, kMaxMeshFileBytes); !why.empty())
-      return why == "no such file" ? kMissing : fmt::format("'{}' {}", file, why);
-    return {};
-  }
-  static constexpr const char* kMissing = "missing";
-  std::filesystem::path m_root;
+  std::string m_meshPath;
+  std::vector<std::string> m_folders;
   std::string m_refusal;
 };
 
@@ -164,10 +153,11 @@ void checkAssimpMesh(const std::string& path, const aiMesh* am) {
 
 /// Reads a glTF file (or a checked OBJ) with assimp: node transforms baked in, polygons triangulated, points and
 /// lines skipped. `contents`, when given, sees the file before its hierarchy is flattened and gets its materials.
-RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFileContents* contents) {
+RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFileContents* contents,
+                       const std::vector<std::string>& referencedFolders) {
   Assimp::Importer importer;
   restrictImporters(importer, ext);
-  auto* io = new ConfinedIOSystem(path);
+  auto* io = new ConfinedIOSystem(path, referencedFolders);
   importer.SetIOHandler(io);  // the importer owns and deletes it
   auto fail = [&](const std::string& assimpMessage) -> std::runtime_error {
     return std::runtime_error(
@@ -244,7 +234,7 @@ bool objNamesMaterials(const std::string& data) {
 /// content, reaches an importer that is not fuzzed. The one exception: an OBJ whose materials are wanted (its MTL
 /// colours and groups), which assimp reads only after our reader has accepted the whole file (every index in range,
 /// every number finite); "cannot read '<path>': <reason>" on any problem.
-RawMesh readRawMesh(const std::string& path, MeshFileContents* contents) {
+RawMesh readRawMesh(const std::string& path, MeshFileContents* contents, const std::vector<std::string>& referencedFolders) {
   if (const std::string problem = inputFileProblem(path, kMaxMeshFileBytes); !problem.empty())
     throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
   const std::string ext = lowerExtension(path);
@@ -265,7 +255,7 @@ RawMesh readRawMesh(const std::string& path, MeshFileContents* contents) {
     validateRawMesh(path, raw);
   }
   if (!materialsByAssimp) return raw;
-  raw = readWithAssimp(path, ext, contents);
+  raw = readWithAssimp(path, ext, contents, referencedFolders);
   validateRawMesh(path, raw);
   return raw;
 }
@@ -282,9 +272,10 @@ bool transformMirrors(const MeshTransform& t) {
   return (t.scale.x < 0) != ((t.scale.y < 0) != (t.scale.z < 0));
 }
 
-Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents) {
+Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents,
+                const std::vector<std::string>& referencedFolders) {
   // Steps 1 and 2: read into one vertex list (file order) and one triangle list, and validate it.
-  RawMesh raw = readRawMesh(path, contents);
+  RawMesh raw = readRawMesh(path, contents, referencedFolders);
   if (raw.triangles.empty()) throw std::runtime_error(fmt::format("'{}' contains no triangles", path));
   const std::vector<Vec3>& rawPositions = raw.positions;
   const bool normalsUsable = !raw.normals.empty();

@@ -50,12 +50,14 @@ struct MeshFileContents {
 /// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
 /// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
 /// The file and every file it refers to (glTF buffers and images, an OBJ's MTL library) must be regular files of at
-/// most kMaxMeshFileBytes, the referenced ones inside the mesh's folder; assimp's output is validated (arrays
+/// most kMaxMeshFileBytes, the referenced ones inside the mesh's folder or one of `referencedFolders` (the scene's
+/// `referenced_folders`; io/input_file.h checkReferencedFile); assimp's output is validated (arrays
 /// present, indices in range, positions finite) before use.
 /// `contents`, when given, receives the file's materials and each kept triangle's material (an OBJ naming an MTL
 /// library is then read again by assimp, after our reader accepted it, for its materials and groups).
 /// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing, unreadable or malformed file,
 /// "'<path>' contains no triangles", "'<path>': vertex <i> is not finite (x, y, z)".
-Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr);
+Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr,
+                const std::vector<std::string>& referencedFolders = {});
 
 }  // namespace ct

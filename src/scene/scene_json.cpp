@@ -554,7 +554,26 @@ float smoothingCrease(const Node& n) {
   return deg;
 }
 
-void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
+/// `referenced_folders`: folders (relative to the scene file's folder, or absolute) that the files meshes refer to may
+/// also come from, besides each mesh's own folder; each must be an existing folder.
+std::vector<std::string> parseReferencedFolders(const Node& root, const std::string& baseDir) {
+  std::vector<std::string> folders;
+  const auto n = root.optional("referenced_folders");
+  if (!n) return folders;
+  for (size_t i = 0, count = n->arraySize(); i < count; ++i) {
+    const Node e = n->element(i);
+    const std::string name = e.string();
+    if (name.empty()) e.fail("must not be empty");
+    const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(resolved, ec)) e.fail(fmt::format("'{}' is not a folder", resolved));
+    folders.push_back(resolved);
+  }
+  return folders;
+}
+
+void parseObjects(const Node& root, const std::string& baseDir, const std::vector<std::string>& referencedFolders,
+                  Scene& scene) {
   const Node n = root.child("objects");
   const size_t count = n.arraySize();
   for (size_t i = 0; i < count; ++i) {
@@ -589,7 +608,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         contents.materialPrefix = name + ":";
         contents.inspect = [&contents](const aiScene& ai) { noteIgnoredSceneContent(ai, contents.ignored); };
         try {
-          mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents);
+          mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents, referencedFolders);
         } catch (const std::exception& e) {
           file.fail(e.what());
         }
@@ -612,13 +631,13 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
 
 /// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to; its
 /// sourcePath is the resolved file. Whether it ends up without lights is checked after the JSON's own lights.
-Scene importGltf(const Node& n, const std::string& baseDir) {
+Scene importGltf(const Node& n, const std::string& baseDir, const std::vector<std::string>& referencedFolders) {
   const std::string name = n.string();
   if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
   const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
   Scene scene;
   try {
-    scene = loadGltfScene(resolved, {}, GltfLightWarning::ByCaller);
+    scene = loadGltfScene(resolved, {}, GltfLightWarning::ByCaller, referencedFolders);
   } catch (const SceneError& e) {
     n.fail(e.what());
   }
@@ -646,11 +665,13 @@ size_t editDistance(const std::string& a, const std::string& b) {
 Scene parseSceneText(const std::string& text, const std::string& sourceName, const std::string& baseDir) {
   const Json doc = parseDocument(text, sourceName);
   const Node root(doc, "", sourceName);
-  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects", "import"});
+  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects", "import",
+                  "referenced_folders"});
+  const std::vector<std::string> referencedFolders = parseReferencedFolders(root, baseDir);
 
   // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
   const bool imported = root.has("import");
-  Scene scene = imported ? importGltf(root.child("import"), baseDir) : Scene{};
+  Scene scene = imported ? importGltf(root.child("import"), baseDir, referencedFolders) : Scene{};
   const std::string importedFile = scene.sourcePath;
   scene.sourcePath = sourceName;
   if (!imported || root.has("camera")) scene.camera = parseCamera(root);
@@ -662,7 +683,7 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
   for (const Light& l : parseLights(root)) scene.lights.push_back(l);
   if (imported && scene.lights.empty())
     scene.warnings.push_back(root.child("import").path() + ": " + noLightsWarning(importedFile));
-  if (!imported || root.has("objects")) parseObjects(root, baseDir, scene);
+  if (!imported || root.has("objects")) parseObjects(root, baseDir, referencedFolders, scene);
   return scene;
 }
 
