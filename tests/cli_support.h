@@ -5,11 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace ct::test {
 
@@ -40,6 +43,10 @@ inline const char* kTinyScene = R"({
   ]
 })";
 
+/// A shell prefix for run(): a file-size limit of 512 bytes (ulimit -f counts 512-byte blocks) with SIGXFSZ ignored,
+/// so that every write beyond it fails with EFBIG, as writes on a full disk fail with ENOSPC.
+inline const std::string kSmallDisk = "trap '' XFSZ; ulimit -f 1; ";
+
 /// Base fixture: m_dir is a fresh folder removed after the test; run() executes the binary.
 class CliTest : public ::testing::Test {
  protected:
@@ -55,6 +62,22 @@ class CliTest : public ::testing::Test {
     fs::remove_all(m_dir, ec);
   }
   std::string file(const std::string& name) const { return (m_dir / name).string(); }
+
+  /// Writes an input of the test (a scene) into the test folder and returns its path; outputs() leaves it out.
+  std::string writeScene(const std::string& name, const std::string& text) {
+    m_inputs.insert(name);
+    const std::string path = file(name);
+    std::ofstream(path) << text;
+    return path;
+  }
+  /// The sorted names in the test folder other than the inputs and the captured stderr: outputs and temporaries.
+  std::vector<std::string> outputs() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(m_dir))
+      if (const std::string n = e.path().filename().string(); n != "stderr.txt" && !m_inputs.count(n)) names.push_back(n);
+    std::sort(names.begin(), names.end());
+    return names;
+  }
 
   /// Runs `conetrace <args>` (args already quoted), capturing stdout and stderr and the exit code. `shellPrefix`
   /// runs first in the same shell (e.g. "ulimit -f 1; "), which then execs the binary.
@@ -77,6 +100,7 @@ class CliTest : public ::testing::Test {
   }
 
   fs::path m_dir;
+  std::set<std::string> m_inputs;
 };
 
 }  // namespace ct::test

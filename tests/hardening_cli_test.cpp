@@ -16,27 +16,7 @@ extern char** environ;
 
 namespace {
 
-/// A file-size limit of 512 bytes (ulimit -f counts 512-byte blocks) with SIGXFSZ ignored: every write beyond it
-/// fails with EFBIG, as writes on a full disk fail with ENOSPC.
-const std::string kSmallDisk = "trap '' XFSZ; ulimit -f 1; ";
-
-class HardeningCli : public CliTest {
- protected:
-  std::string scene() const {
-    const std::string path = file("scene.json");
-    std::ofstream(path) << kTinyScene;
-    return path;
-  }
-  /// Every entry of the test folder except the scene and the captured stderr (outputs and temporaries).
-  std::vector<std::string> leftovers() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(m_dir)) {
-      const std::string n = e.path().filename().string();
-      if (n != "stderr.txt" && n != "scene.json") out.push_back(n);
-    }
-    return out;
-  }
-};
+using HardeningCli = CliTest;
 
 }  // namespace
 
@@ -44,11 +24,11 @@ class HardeningCli : public CliTest {
 TEST_F(HardeningCli, FullDiskGivesExit1AndNoOutput) {
   for (const char* name : {"out.png", "out.exr"}) {
     SCOPED_TRACE(name);
-    const std::string args = "render " + quoted(scene()) + " -q --width 64 --height 48 -o " + quoted(file(name));
+    const std::string args = "render " + quoted(writeScene("scene.json", kTinyScene)) + " -q --width 64 --height 48 -o " + quoted(file(name));
     const RunResult r = run(args, kSmallDisk);
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_NE(r.err.find("cannot write '" + file(name) + "': File too large"), std::string::npos) << r.err;
-    EXPECT_EQ(leftovers(), std::vector<std::string>{});
+    EXPECT_EQ(outputs(), std::vector<std::string>{});
     // Without the limit the same command succeeds, and the file is larger than the limit (the test can fail).
     ASSERT_EQ(run(args).exitCode, 0);
     EXPECT_GT(fs::file_size(file(name)), 512u);
@@ -58,12 +38,12 @@ TEST_F(HardeningCli, FullDiskGivesExit1AndNoOutput) {
 
 // --stats-json failing on a full disk left the image behind (written first), with exit 1.
 TEST_F(HardeningCli, FailingStatisticsLeaveNoImage) {
-  const std::string args = "render " + quoted(scene()) + " -q --width 4 --height 4 -o " + quoted(file("i.png")) +
+  const std::string args = "render " + quoted(writeScene("scene.json", kTinyScene)) + " -q --width 4 --height 4 -o " + quoted(file("i.png")) +
                            " --stats-json " + quoted(file("s.json"));
   const RunResult r = run(args, kSmallDisk);
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_NE(r.err.find("cannot write '" + file("s.json") + "': File too large"), std::string::npos) << r.err;
-  EXPECT_EQ(leftovers(), std::vector<std::string>{});
+  EXPECT_EQ(outputs(), std::vector<std::string>{});
   ASSERT_EQ(run(args).exitCode, 0);
   EXPECT_LT(fs::file_size(file("i.png")), 512u);  // the image alone fits: the statistics are what fails
   EXPECT_GT(fs::file_size(file("s.json")), 512u);
@@ -72,19 +52,19 @@ TEST_F(HardeningCli, FailingStatisticsLeaveNoImage) {
 // `-o x.png --stats-json x.png`: the image was overwritten by the JSON, exit 0.
 TEST_F(HardeningCli, ImageAndStatisticsOnTheSameFileAreRefused) {
   fs::create_directory(file("d"));
-  const RunResult r = run("render " + quoted(scene()) + " -q -o " + quoted(file("x.png")) + " --stats-json " +
+  const RunResult r = run("render " + quoted(writeScene("scene.json", kTinyScene)) + " -q -o " + quoted(file("x.png")) + " --stats-json " +
                           quoted(file("d/../x.png")));
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("is the same file as the image"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
-  EXPECT_EQ(leftovers(), std::vector<std::string>{"d"});
+  EXPECT_EQ(outputs(), std::vector<std::string>{"d"});
 }
 
 // A FIFO named *.png as the output was replaced by a regular file, exit 0.
 TEST_F(HardeningCli, NonRegularOutputIsNotReplaced) {
   const std::string fifo = file("pipe.png");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const RunResult r = run("render " + quoted(scene()) + " -q -o " + quoted(fifo));
+  const RunResult r = run("render " + quoted(writeScene("scene.json", kTinyScene)) + " -q -o " + quoted(fifo));
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.err.find("is not a regular file"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::is_fifo(fifo));
@@ -92,7 +72,7 @@ TEST_F(HardeningCli, NonRegularOutputIsNotReplaced) {
 
 // SIGINT/SIGTERM during a render end it by the signal, leaving no output and no temporary file.
 TEST_F(HardeningCli, SignalStopsARenderAndLeavesNothing) {
-  const std::string sceneFile = scene();
+  const std::string sceneFile = writeScene("scene.json", kTinyScene);
   for (int sig : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(sig);
     // Far too long to finish (hours): the signal always arrives mid-render.
@@ -115,7 +95,7 @@ TEST_F(HardeningCli, SignalStopsARenderAndLeavesNothing) {
     if (done == 0) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
     ASSERT_NE(done, 0) << "the render did not stop";
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << status;
-    EXPECT_EQ(leftovers(), std::vector<std::string>{});
+    EXPECT_EQ(outputs(), std::vector<std::string>{});
   }
 }
 

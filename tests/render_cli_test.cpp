@@ -9,23 +9,7 @@ using namespace ct::test;
 
 namespace {
 
-class RenderCli : public CliTest {
- protected:
-  std::string writeScene(const std::string& name, const std::string& text) const {
-    const std::string path = file(name);
-    std::ofstream(path) << text;
-    return path;
-  }
-  /// Files in the test folder other than the scene files and the captured stderr.
-  std::vector<std::string> outputs() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(m_dir)) {
-      const std::string n = e.path().filename().string();
-      if (n != "stderr.txt" && e.path().extension() != ".json") out.push_back(n);
-    }
-    return out;
-  }
-};
+using RenderCli = CliTest;
 
 }  // namespace
 
