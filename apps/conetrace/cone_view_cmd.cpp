@@ -11,6 +11,7 @@
 #include "estimators/cone_reflection.h"
 #include "estimators/cone_shadow.h"
 #include "render/integrator.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "render/camera.h"
 #include "scene/scene_json.h"
@@ -38,8 +39,9 @@ std::string sibling(const std::string& out, const std::string& tag) {
 
 /// The reflection cone buffer of a glossy primary hit: colour (what each pixel brings, dimmed where the lobe
 /// weight is 0 below the surface) and depth (near white to far dark, background black), plus the secondary cones.
-int writeReflectionViews(const Scene& scene, const SceneAccess& access, const ShadingPoint& sp, int resolution,
-                         int magnify, const std::string& output) {
+/// Both images are added to `outputs`; returns the line to print once they are written.
+std::string addReflectionViews(const Scene& scene, const SceneAccess& access, const ShadingPoint& sp, int resolution,
+                               int magnify, const std::string& output, OutputFiles& outputs) {
   RenderSettings settings = scene.render;
   settings.reflections = ReflectionMode::Cone;
   const Integrator integrator(access, settings);
@@ -103,9 +105,37 @@ int writeReflectionViews(const Scene& scene, const SceneAccess& access, const Sh
     }
   }
   const std::string cPath = sibling(output, "reflection"), dPath = sibling(output, "depth");
-  writeImage(cPath, colour);
-  writeImage(dPath, depth);
-  fmt::print("wrote {} and {} (depth {:.4g} .. {:.4g}, log scale)\n", cPath, dPath, zMin, zMax);
+  outputs.add(cPath, encodeImage(cPath, colour));
+  outputs.add(dPath, encodeImage(dPath, depth));
+  return fmt::format("wrote {} and {} (depth {:.4g} .. {:.4g}, log scale)", cPath, dPath, zMin, zMax);
+}
+
+/// Writes OUT (the shadow buffer), OUT-silhouettes (its silhouette edges in red, when any were drawn) and, for a
+/// glossy hit, the reflection views, all or none (one OutputFiles set); exit 1 with the reason when any fails.
+int writeConeViews(const ConeViewArgs& a, const ConeBuffer& buffer,
+                   const std::vector<ConeShadowEstimator::DrawnPrimitive>& drawn, const Scene& scene,
+                   const SceneAccess& access, const ShadingPoint& sp, int resolution) {
+  try {
+    OutputFiles outputs;
+    std::vector<std::string> wrote;
+    Image img = shadowBufferImage(buffer, a.magnify);
+    outputs.add(a.output, encodeImage(a.output, img));
+    wrote.push_back(fmt::format("wrote {} ({}x magnified)", a.output, a.magnify));
+    if (std::any_of(drawn.begin(), drawn.end(), [](const auto& d) { return d.isEdge; })) {
+      for (const auto& d : drawn)
+        if (d.isEdge) drawViewSegment(img, buffer.view(), a.magnify, d.a, d.b, Color(1.0f, 0.15f, 0.1f));
+      const std::string silhouettePath = sibling(a.output, "silhouettes");
+      outputs.add(silhouettePath, encodeImage(silhouettePath, img));
+      wrote.push_back(fmt::format("wrote {} (the silhouette edges drawn, in red)", silhouettePath));
+    }
+    if (sp.material->isGlossy())
+      wrote.push_back(addReflectionViews(scene, access, sp, std::max(8, resolution / 2), a.magnify, a.output, outputs));
+    outputs.commit();
+    for (const std::string& line : wrote) fmt::print("{}\n", line);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
+    return kExitFailure;
+  }
   return kExitOk;
 }
 
@@ -177,30 +207,7 @@ int runConeView(const ConeViewArgs& a) {
     fmt::print("  {}{}\n", d.what, d.covered ? "" : d.isEdge ? "  (the edges' fill covered nothing new)" : "  (covered nothing new)");
   fmt::print("visible fraction {:.6f}; cosine-weighted visible share {:.6f}{}\n", r.visibleFraction,
              r.visibleCosine, r.horizonCut ? " (the receiver's horizon cuts the light)" : "");
-  Image img = shadowBufferImage(buffer, a.magnify);
-  const std::string silhouettePath = sibling(a.output, "silhouettes");
-  try {
-    writeImage(a.output, img);
-    fmt::print("wrote {} ({}x magnified)\n", a.output, a.magnify);
-    if (edges > 0) {  // the silhouette edges over the same buffer image, in red
-      for (const auto& d : drawn)
-        if (d.isEdge) drawViewSegment(img, buffer.view(), a.magnify, d.a, d.b, Color(1.0f, 0.15f, 0.1f));
-      writeImage(silhouettePath, img);
-      fmt::print("wrote {} (the silhouette edges drawn, in red)\n", silhouettePath);
-    }
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
-    return kExitFailure;
-  }
-  if (sp.material->isGlossy()) {
-    try {
-      return writeReflectionViews(scene, access, sp, std::max(8, resolution / 2), a.magnify, a.output);
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "conetrace cone-view: {}\n", e.what());
-      return kExitFailure;
-    }
-  }
-  return kExitOk;
+  return writeConeViews(a, buffer, drawn, scene, access, sp, resolution);
 }
 
 }  // namespace
