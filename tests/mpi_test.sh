@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # MPI rendering against one process: `mpirun -np N conetrace render` must write the same EXR bytes for every
 # shadow and reflection mode and spp > 1, sum the work of all ranks in --stats-json, exit 2 with one message for
-# a bad scene, and end the job without an image when a rank dies. Usage: mpi_test.sh CONETRACE SCENES_DIR NP
+# a bad scene, and end the job without an image when a rank throws (exit 1) or dies. Usage: mpi_test.sh CONETRACE SCENES_DIR NP
 set -euo pipefail
 bin=$1 scenes=$2 np=$3
 work=$(mktemp -d)
@@ -50,6 +50,22 @@ set -e
 [[ $code -eq 2 ]] || { cat bad.err >&2; fail "bad scene: mpirun exited $code, expected 2"; }
 [[ $(grep -c "objects\[0\].radius" bad.err) -eq 1 ]] || { cat bad.err >&2; fail "bad scene: not exactly one message"; }
 [[ ! -e bad.png ]] || fail "bad scene: an image was written"
+
+# An exception on any rank (injected: CONETRACE_MPI_FAIL_RANK=R throws on rank R after its first tile) ends the
+# whole job with exit 1, a message naming the rank, and neither image nor statistics. The frame is large enough
+# (900 tiles) that every rank gets tiles before the others could finish it; the job ends at the first tile.
+ranks=(1 0)
+((np > 2)) && ranks+=($((np - 1)))
+for rank in "${ranks[@]}"; do
+  set +e
+  CONETRACE_MPI_FAIL_RANK=$rank "${mpi[@]}" -x CONETRACE_MPI_FAIL_RANK "$bin" render "$scenes/glossy.json" \
+    --width 640 --height 360 --spp 4 --threads 1 -o failed.png --stats-json failed.json 2>failed.err
+  code=$?
+  set -e
+  [[ $code -eq 1 ]] || { cat failed.err >&2; fail "failure on rank $rank: mpirun exited $code, expected 1"; }
+  grep -q "rank $rank on .* failed: injected failure" failed.err || { cat failed.err >&2; fail "failure on rank $rank: no message"; }
+  [[ -z $(ls -A | grep 'failed' | grep -v '^failed.err$') ]] || fail "failure on rank $rank: an output was written"
+done
 
 # A rank that dies mid-render ends the whole job, and no image is written.
 "${mpi[@]}" "$bin" render "$scenes/glossy.json" -o killed.png --width 1280 --height 720 --spp 64 --threads 1 \

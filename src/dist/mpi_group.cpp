@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <optional>
@@ -15,12 +16,11 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/duration.h"
 #include "render/progress.h"
 
 namespace ct {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 enum Tag : int { kRequest = 1, kChunk = 2, kResult = 3, kMessage = 4 };
 
@@ -28,8 +28,6 @@ enum Tag : int { kRequest = 1, kChunk = 2, kResult = 3, kMessage = 4 };
 struct Chunk {
   int first = 0, count = 0;
 };
-
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string hostName() {
   char name[MPI_MAX_PROCESSOR_NAME];
@@ -46,23 +44,74 @@ std::string hostName() {
   std::abort();  // MPI_Abort does not return
 }
 
-/// A chunk's pixels for rank 0: the chunk, then each tile's rectangle row by row.
-std::vector<std::byte> packTiles(const TileRenderer& tiles, const Image& image, Chunk c) {
-  std::vector<std::byte> out(sizeof(Chunk));
-  std::memcpy(out.data(), &c, sizeof(Chunk));
-  for (int t = c.first; t < c.first + c.count; ++t) {
-    const TileRect r = tiles.tileRect(t);
-    const size_t row = static_cast<size_t>(r.x1 - r.x0) * sizeof(Color);
-    for (int y = r.y0; y < r.y1; ++y) {
-      const size_t at = out.size();
-      out.resize(at + row);
-      std::memcpy(out.data() + at, &image.at(r.x0, y), row);
-    }
+/// Runs `f`; any exception it throws ends the whole job (abortJob), but std::invalid_argument (bad settings, thrown
+/// on every rank alike) passes when `passBadSettings`, to be reported by every rank through agree().
+template <class F>
+void endJobOnFailure(int rank, bool passBadSettings, F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    if (passBadSettings) throw;
+    abortJob(rank, e.what());
+  } catch (const std::exception& e) {
+    abortJob(rank, e.what());
+  } catch (...) {
+    abortJob(rank, "unknown error");
   }
-  return out;
 }
 
-/// Copies a packed chunk into the image; returns its tile count. Throws on a malformed message.
+/// The test hook CONETRACE_MPI_FAIL_RANK=R (tests/mpi_test.sh): rank R throws after rendering its first tile, so
+/// that a failure on any rank is seen to end the whole job. Read here only.
+class InjectedFailure {
+ public:
+  explicit InjectedFailure(int rank) {
+    const char* value = std::getenv("CONETRACE_MPI_FAIL_RANK");
+    m_armed = value != nullptr && std::to_string(rank) == value;
+  }
+  void tileDone() const {
+    if (m_armed) throw std::runtime_error("injected failure after the first tile (CONETRACE_MPI_FAIL_RANK)");
+  }
+
+ private:
+  bool m_armed = false;
+};
+
+/// The pixels of one chunk as a worker renders them and rank 0 unpacks them: tile after tile, each tile's rectangle
+/// row by row. A worker holds only these, never a whole frame.
+class ChunkPixels {
+ public:
+  ChunkPixels(const TileRenderer& tiles, Chunk c) : m_tiles(tiles), m_chunk(c) {
+    size_t n = 0;
+    for (int t = c.first; t < c.first + c.count; ++t) {
+      const TileRect r = tiles.tileRect(t);
+      m_tileStart.push_back(n);
+      n += static_cast<size_t>(r.x1 - r.x0) * static_cast<size_t>(r.y1 - r.y0);
+    }
+    m_pixels.resize(n);
+  }
+  /// Pixel (rect.x0, y) of `tile`, as TileRenderer::TileRows wants it.
+  Color* row(int tile, int y) {
+    const TileRect r = m_tiles.tileRect(tile);
+    return m_pixels.data() + m_tileStart[static_cast<size_t>(tile - m_chunk.first)] +
+           static_cast<size_t>(y - r.y0) * static_cast<size_t>(r.x1 - r.x0);
+  }
+  /// The message for rank 0: the chunk, then the pixels.
+  std::vector<std::byte> message() const {
+    std::vector<std::byte> out(sizeof(Chunk) + m_pixels.size() * sizeof(Color));
+    std::memcpy(out.data(), &m_chunk, sizeof(Chunk));
+    std::memcpy(out.data() + sizeof(Chunk), m_pixels.data(), m_pixels.size() * sizeof(Color));
+    return out;
+  }
+
+ private:
+  const TileRenderer& m_tiles;
+  Chunk m_chunk;
+  std::vector<size_t> m_tileStart;
+  std::vector<Color> m_pixels;
+};
+
+/// Copies a chunk's message (ChunkPixels::message) into the image; returns its tile count. Throws on a malformed
+/// message.
 int unpackTiles(const TileRenderer& tiles, const std::vector<std::byte>& in, Image& image) {
   Chunk c;
   if (in.size() < sizeof(Chunk)) throw std::runtime_error("truncated tile message");
@@ -91,6 +140,7 @@ class Dealer {
  public:
   Dealer(TileRenderer& tiles, const RenderOptions& options, int totalThreads, int ranks, Image& image)
       : m_tiles(tiles),
+        m_failure(0),
         m_image(image),
         m_total(tiles.tileCount()),
         m_progress(options.progress, options.estimate, m_total, totalThreads),
@@ -123,12 +173,10 @@ class Dealer {
 
   void renderLocally() {
     try {
-      m_tiles.render([this]() -> std::optional<int> {
-        const Chunk c = take(m_next, m_total, 1);
-        return c.count ? std::optional<int>(c.first) : std::nullopt;
-      }, m_image, [this](int) {
+      m_tiles.render(TileRenderer::countingUpTo(m_next, m_total), m_image, [this](int) {
         ++m_localTiles;
         m_progress.tilesDone(1);
+        m_failure.tileDone();
       });
     } catch (...) {
       m_localError = std::current_exception();
@@ -160,7 +208,7 @@ class Dealer {
       else
         w.toldDone = true;
     } else if (st.MPI_TAG == kResult) {
-      const auto t0 = Clock::now();
+      const auto t0 = SteadyClock::now();
       const int got = unpackTiles(m_tiles, m_buffer, m_image);
       m_assemblySeconds += secondsSince(t0);
       m_progress.tilesDone(got);
@@ -174,6 +222,7 @@ class Dealer {
   }
 
   TileRenderer& m_tiles;
+  const InjectedFailure m_failure;
   Image& m_image;
   int m_total;
   RenderProgress m_progress;
@@ -189,8 +238,8 @@ class Dealer {
 };
 
 /// Every other rank: asks rank 0 for chunks of two tiles per thread and sends their pixels back.
-void workForRoot(TileRenderer& tiles, int width, int height) {
-  Image local(width, height);
+void workForRoot(TileRenderer& tiles, int rank) {
+  const InjectedFailure failure(rank);
   const int want = 2 * tiles.threads();
   const auto request = [&] { MPI_Send(&want, 1, MPI_INT, 0, kRequest, MPI_COMM_WORLD); };
   const auto receive = [] {
@@ -201,12 +250,11 @@ void workForRoot(TileRenderer& tiles, int width, int height) {
   request();
   for (Chunk current = receive(); current.count > 0; current = receive()) {
     request();  // the next chunk is dealt while this one renders
-    std::atomic<int> i{0};
-    tiles.render([&]() -> std::optional<int> {
-      const int k = i++;
-      return k < current.count ? std::optional<int>(current.first + k) : std::nullopt;
-    }, local, [](int) {});
-    const std::vector<std::byte> packed = packTiles(tiles, local, current);
+    ChunkPixels pixels(tiles, current);
+    std::atomic<int> next{current.first};
+    tiles.render(TileRenderer::countingUpTo(next, current.first + current.count),
+                 [&pixels](int tile, int y) { return pixels.row(tile, y); }, [&failure](int) { failure.tileDone(); });
+    const std::vector<std::byte> packed = pixels.message();
     MPI_Send(packed.data(), static_cast<int>(packed.size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
   }
 }
@@ -267,29 +315,21 @@ class MpiGroup final : public ProcessGroup {
     // Bad settings throw std::invalid_argument here on every rank alike, before any message is exchanged, so
     // every rank reports them through agree; any other failure is one rank's own and ends the job.
     std::optional<TileRenderer> built;
-    try {
-      built.emplace(scene, options);
-    } catch (const std::invalid_argument&) {
-      throw;
-    } catch (const std::exception& e) {
-      abortJob(m_rank, e.what());
-    } catch (...) {
-      abortJob(m_rank, "unknown error");
-    }
+    endJobOnFailure(m_rank, true, [&] { built.emplace(scene, options); });
     TileRenderer& tiles = *built;
     RenderResult result;
     result.ranks = m_size;
-    try {
+    endJobOnFailure(m_rank, false, [&] {
       int threads = tiles.threads();
       MPI_Allreduce(MPI_IN_PLACE, &threads, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-      const auto start = Clock::now();
+      const auto start = SteadyClock::now();
       if (m_rank == 0) {
         result.image = Image(scene.render.width, scene.render.height);
         Dealer dealer(tiles, options, threads, m_size, result.image);
         result.assemblySeconds = dealer.run();
         result.rankTiles = dealer.rankTiles();
       } else {
-        workForRoot(tiles, scene.render.width, scene.render.height);
+        workForRoot(tiles, m_rank);
       }
       result.renderSeconds = secondsSince(start);
       result.counters = sumCounters(tiles.counters());
@@ -297,11 +337,7 @@ class MpiGroup final : public ProcessGroup {
       MPI_Reduce(m_rank == 0 ? MPI_IN_PLACE : &setup, &setup, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
       result.setupSeconds = setup;
       result.threads = threads;
-    } catch (const std::exception& e) {
-      abortJob(m_rank, e.what());
-    } catch (...) {
-      abortJob(m_rank, "unknown error");
-    }
+    });
     return result;
   }
 

@@ -18,7 +18,7 @@ RenderProgress::RenderProgress(bool line, bool estimate, int totalTiles, int wor
       m_estimateAfter(std::max(2 * std::max(1, workers), (totalTiles + 49) / 50)),
       m_timing(timing),
       m_out(out),
-      m_start(std::chrono::steady_clock::now()) {}
+      m_start(SteadyClock::now()) {}
 
 RenderProgress::~RenderProgress() {
   if (m_printed) fmt::print(m_out, "\r{:60}\r", "");
@@ -27,7 +27,7 @@ RenderProgress::~RenderProgress() {
 void RenderProgress::tilesDone(int n) {
   const int done = m_done += n;
   if (!m_line && !m_estimate) return;
-  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+  const double t = secondsSince(m_start);
   std::unique_lock lock(m_print, std::try_to_lock);
   if (!lock.owns_lock()) return;  // another worker is printing; the next tile will update
   maybeEstimate(done, t);

@@ -6,10 +6,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <numeric>
 
 #include "accel/cone_bvh.h"
+#include "core/duration.h"
 #include "core/point_sets.h"
 #include "render/camera.h"
 #include "render/integrator.h"
@@ -17,12 +17,6 @@
 
 namespace ct {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// A stride near n / golden ratio that is coprime with n: i -> i * stride mod n visits every tile once, each
 /// step far from the last.
@@ -60,7 +54,7 @@ struct TileRenderer::Impl {
         tilesY((s.render.height + kTileSize - 1) / kTileSize),
         stride(scatterStride(tilesX * tilesY)) {}
 
-  void renderPixel(int x, int y, ThreadScratch& scratch, Image& image) const;
+  Color renderPixel(int x, int y, ThreadScratch& scratch) const;
 };
 
 TileRenderer::TileRenderer(const Scene& scene, const RenderOptions& options) {
@@ -69,7 +63,7 @@ TileRenderer::TileRenderer(const Scene& scene, const RenderOptions& options) {
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   m_impl = std::make_unique<Impl>(scene, options, threads);
   Impl& m = *m_impl;
-  const auto setupStart = Clock::now();
+  const auto setupStart = SteadyClock::now();
   const RenderSettings& rs = scene.render;
   m.arena.execute([&] {
     m.rays.emplace(scene);
@@ -92,7 +86,7 @@ TileRect TileRenderer::tileRect(int tile) const {
   return {x0, y0, std::min(x0 + kTileSize, m.scene.render.width), std::min(y0 + kTileSize, m.scene.render.height)};
 }
 
-void TileRenderer::Impl::renderPixel(int x, int y, ThreadScratch& scratch, Image& image) const {
+Color TileRenderer::Impl::renderPixel(int x, int y, ThreadScratch& scratch) const {
   const RenderSettings& rs = scene.render;
   const int spp = rs.spp;
   // Pixel positions: the centre at spp 1, else one jittered point per stratum of the pixel.
@@ -113,11 +107,14 @@ void TileRenderer::Impl::renderPixel(int x, int y, ThreadScratch& scratch, Image
     sum += integrator->radiance(ray, path, scratch, options.aov == Aov::Visibility ? &visibility : nullptr);
     visibilitySum += visibility;
   }
-  image.at(x, y) = options.aov == Aov::Visibility ? Color(static_cast<float>(visibilitySum / spp))
-                                                  : sum / static_cast<float>(spp);
+  return options.aov == Aov::Visibility ? Color(static_cast<float>(visibilitySum / spp)) : sum / static_cast<float>(spp);
 }
 
 void TileRenderer::render(const TileSource& next, Image& image, const std::function<void(int)>& done) {
+  render(next, [&](int tile, int y) { return &image.at(tileRect(tile).x0, y); }, done);
+}
+
+void TileRenderer::render(const TileSource& next, const TileRows& rows, const std::function<void(int)>& done) {
   Impl& m = *m_impl;
   const size_t spp = static_cast<size_t>(m.scene.render.spp);
   std::atomic<bool> cancelled{false};
@@ -134,13 +131,22 @@ void TileRenderer::render(const TileSource& next, Image& image, const std::funct
         const std::optional<int> tile = next();
         if (!tile) break;
         const TileRect r = tileRect(*tile);
-        for (int y = r.y0; y < r.y1; ++y)
-          for (int x = r.x0; x < r.x1; ++x) m.renderPixel(x, y, scratch, image);
+        for (int y = r.y0; y < r.y1; ++y) {
+          Color* row = rows(*tile, y);
+          for (int x = r.x0; x < r.x1; ++x) row[x - r.x0] = m.renderPixel(x, y, scratch);
+        }
         done(*tile);
       }
     });
   });
   if (cancelled) throw RenderCancelled();
+}
+
+TileRenderer::TileSource TileRenderer::countingUpTo(std::atomic<int>& next, int end) {
+  return [&next, end]() -> std::optional<int> {
+    const int t = next++;
+    return t < end ? std::optional<int>(t) : std::nullopt;
+  };
 }
 
 RenderCounters TileRenderer::counters() const {
@@ -158,13 +164,8 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
   const int n = tiles.tileCount();
   RenderProgress progress(options.progress, options.estimate, n, tiles.threads());
   std::atomic<int> nextTile{0};
-  const auto renderStart = Clock::now();
-  tiles.render(
-      [&]() -> std::optional<int> {
-        const int t = nextTile++;
-        return t < n ? std::optional<int>(t) : std::nullopt;
-      },
-      result.image, [&](int) { progress.tilesDone(1); });
+  const auto renderStart = SteadyClock::now();
+  tiles.render(TileRenderer::countingUpTo(nextTile, n), result.image, [&](int) { progress.tilesDone(1); });
   result.renderSeconds = secondsSince(renderStart);
   result.counters = tiles.counters();
   return result;

@@ -64,9 +64,15 @@ class TileRenderer {
 
   /// Hands out the next tile to render, or nullopt when there is none; called concurrently by the workers.
   using TileSource = std::function<std::optional<int>()>;
+  /// The TileSource handing out `next`, `next` + 1, ... while below `end`; `next` is shared by its callers.
+  static TileSource countingUpTo(std::atomic<int>& next, int end);
   /// Renders tiles from `next` on all threads into `image` (scene size), calling `done(tile)` after each.
   /// Throws RenderCancelled when options.cancel turned true.
   void render(const TileSource& next, Image& image, const std::function<void(int)>& done);
+  /// Where row `y` of tile `tile` goes: the address of its pixel (rect.x0, y), the rest of the row following it.
+  using TileRows = std::function<Color*(int tile, int y)>;
+  /// As above, each tile's rows into `rows` (an MPI worker holds only the tiles it renders).
+  void render(const TileSource& next, const TileRows& rows, const std::function<void(int)>& done);
 
   /// Work counters summed over every render() call so far.
   RenderCounters counters() const;
