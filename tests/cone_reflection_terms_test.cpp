@@ -1,10 +1,10 @@
 // The reflection cone tracer's terms one at a time against distributed rays with MIS (issue 10): the highlight
 // of the light in a glossy sphere seen in a glossy floor, a diffuse sphere seen in a glossy floor, a glossy
 // sphere seen in a glossy sphere; and the convergence of the first as the reflection buffer and its shading
-// grid grow. Errors are the bias figures of bench_math's structuredError (noise averages out of them).
+// grid grow. Errors are the bias figures of image_compare's structuredError (noise averages out of them).
 #include <gtest/gtest.h>
 
-#include "bench/bench_math.h"
+#include "io/image_compare.h"
 #include "render/renderer.h"
 #include "test_scenes.h"
 

@@ -217,3 +217,20 @@ TEST(ImageCompare, HeatmapAutoScaleIgnoresFireflies) {
   const Image hm = errorHeatmap(test, ref, 100.0);
   EXPECT_LT(hm.at(0, 0).maxComponent(), 0.01f);
 }
+
+// A uniform 10 % excess in one 8x8 block is a structured error: blocks see it whole and the blur keeps it;
+// pixel noise of mean zero averages out of the blocks and mostly out of the blur.
+TEST(ImageCompare, StructuredErrorSeesBiasNotNoise) {
+  Image ref(32, 16, Color(0.5f)), biased = ref, noisy = ref;
+  for (int y = 8; y < 16; ++y)
+    for (int x = 8; x < 16; ++x) biased.at(x, y) = Color(0.55f);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 32; ++x) noisy.at(x, y) = Color((x + y) % 2 ? 0.6f : 0.4f);
+  const StructuredError b = structuredError(biased, ref), n = structuredError(noisy, ref);
+  EXPECT_NEAR(b.blockMax, 0.05 / 0.51, 1e-5);
+  EXPECT_NEAR(b.blockP99, b.blockMax, 1e-9);  // 8 blocks: the 99th percentile is the worst
+  EXPECT_GT(b.blurredRmse, 0.01);
+  EXPECT_LT(n.blockMax, 1e-6);
+  EXPECT_LT(n.blurredRmse, 0.02 * 0.1);  // the checkerboard's RMSE is 0.1
+  EXPECT_THROW(structuredError(Image(4, 4), ref), std::invalid_argument);
+}

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "bench/bench_math.h"
 #include "commands.h"
 #include "io/image_compare.h"
 #include "io/image_io.h"

@@ -77,7 +77,7 @@ struct BenchRun {
   bool cached = false;         ///< a reference reused from the cache (seconds are from when it was made)
   bool scored = true;          ///< rmse/ssim are meaningful (false for scaling runs: no reference)
   double rmse = 0, ssim = 1;   ///< against the reference (0 and 1 for the reference itself)
-  /// Blurred RMSE and 8x8-block relative errors against the reference (bench_math's structuredError).
+  /// Blurred RMSE and 8x8-block relative errors against the reference (image_compare's structuredError).
   double blurredRmse = 0, blockP99 = 0, blockMax = 0;
   double conesPerPixel = 0;     ///< shadow and reflection cones traced, per pixel
   double primitivesPerCone = 0; ///< primitives drawn into cone buffers, per cone

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "core/duration.h"
-#include "io/image.h"
 
 namespace ct {
 
@@ -45,19 +44,6 @@ Interpolated rmseAtTime(const std::vector<SweepPoint>& sweep, double at);
 /// The ray count whose time would be `at`, interpolated log-log in (seconds, samples) as rmseAtTime, rounded
 /// and clamped to [1, maxSamples]. Throws std::invalid_argument for an empty sweep or at <= 0.
 int samplesAtTime(const std::vector<SweepPoint>& sweep, double at, int maxSamples);
-
-/// Error figures that noise averages away and bias does not (issue 10), of a test image against a reference.
-struct StructuredError {
-  double blurredRmse = 0;  ///< RMSE (all channels) after a Gaussian blur of sigma `sigma` px of both images
-  double blockP99 = 0;     ///< 99th percentile over blocks of their relative error
-  double blockMax = 0;     ///< the worst block
-};
-
-/// Blocks of `block` x `block` pixels (partial ones at the right and bottom edges included); a block's relative
-/// error is |mean lum(test) - mean lum(ref)| / (mean lum(ref) + 0.01), lum the Rec. 709 luminance, the 0.01 as in
-/// ImageMetrics::meanRelError. The blur is separable, truncated at 3 sigma, its weights renormalised at the
-/// borders. Throws std::invalid_argument when the sizes differ or the images are empty.
-StructuredError structuredError(const Image& test, const Image& ref, int block = 8, double sigma = 2.0);
 
 /// 64-bit FNV-1a of `bytes`, continuing from `h` (start with kFnvOffset). Order-sensitive.
 inline constexpr uint64_t kFnvOffset = 14695981039346656037ull;

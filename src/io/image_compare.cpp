@@ -1,4 +1,4 @@
-// Image metrics: RMSE, PSNR, mean relative luminance error, SSIM (Wang et al. 2004); error heatmap.
+// Image metrics: RMSE, PSNR, mean relative luminance error, SSIM (Wang et al. 2004), structured error; error heatmap.
 #include "io/image_compare.h"
 
 #include <algorithm>
@@ -27,32 +27,32 @@ void requireSameSize(const Image& a, const Image& b) {
 
 double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
-// SSIM window (Wang et al. 2004, §III-C): 11x11 circular-symmetric Gaussian, sigma 1.5, separable.
-constexpr int kSsimRadius = 5;
+// SSIM window (Wang et al. 2004, §III-C): 11x11 circular-symmetric Gaussian, sigma 1.5 (radius 3 sigma = 5).
 constexpr double kSsimSigma = 1.5;
 
-/// Separable Gaussian blur of a w x h field with the window truncated at the borders and renormalised:
-/// the truncated 2D kernel is the product of the truncated 1D kernels, so normalising each pass normalises it.
-std::vector<double> gaussianBlur(const std::vector<double>& src, int w, int h) {
-  std::array<double, 2 * kSsimRadius + 1> k{};
-  for (int i = -kSsimRadius; i <= kSsimRadius; ++i)
-    k[i + kSsimRadius] = std::exp(-(i * i) / (2 * kSsimSigma * kSsimSigma));
+/// Separable Gaussian blur of sigma `sigma` px of a w x h field, truncated at 3 sigma (at least 1 px), the window
+/// truncated at the borders and renormalised: the truncated 2D kernel is the product of the truncated 1D kernels,
+/// so normalising each pass normalises it.
+std::vector<double> gaussianBlur(const std::vector<double>& src, int w, int h, double sigma) {
+  const int r = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
+  std::vector<double> k(2 * static_cast<std::size_t>(r) + 1);
+  for (int i = -r; i <= r; ++i) k[i + r] = std::exp(-(i * i) / (2 * sigma * sigma));
   std::vector<double> tmp(src.size()), dst(src.size());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       double sum = 0, wsum = 0;
-      for (int i = std::max(-kSsimRadius, -x); i <= std::min(kSsimRadius, w - 1 - x); ++i) {
-        sum += k[i + kSsimRadius] * src[std::size_t(y) * w + (x + i)];
-        wsum += k[i + kSsimRadius];
+      for (int i = std::max(-r, -x); i <= std::min(r, w - 1 - x); ++i) {
+        sum += k[i + r] * src[std::size_t(y) * w + (x + i)];
+        wsum += k[i + r];
       }
       tmp[std::size_t(y) * w + x] = sum / wsum;
     }
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       double sum = 0, wsum = 0;
-      for (int i = std::max(-kSsimRadius, -y); i <= std::min(kSsimRadius, h - 1 - y); ++i) {
-        sum += k[i + kSsimRadius] * tmp[std::size_t(y + i) * w + x];
-        wsum += k[i + kSsimRadius];
+      for (int i = std::max(-r, -y); i <= std::min(r, h - 1 - y); ++i) {
+        sum += k[i + r] * tmp[std::size_t(y + i) * w + x];
+        wsum += k[i + r];
       }
       dst[std::size_t(y) * w + x] = sum / wsum;
     }
@@ -69,9 +69,9 @@ double meanSsim(const std::vector<double>& la, const std::vector<double>& lb, in
     bb[i] = lb[i] * lb[i];
     ab[i] = la[i] * lb[i];
   }
-  const std::vector<double> muA = gaussianBlur(la, w, h), muB = gaussianBlur(lb, w, h);
-  const std::vector<double> eAA = gaussianBlur(aa, w, h), eBB = gaussianBlur(bb, w, h),
-                            eAB = gaussianBlur(ab, w, h);
+  const auto blur = [&](const std::vector<double>& field) { return gaussianBlur(field, w, h, kSsimSigma); };
+  const std::vector<double> muA = blur(la), muB = blur(lb);
+  const std::vector<double> eAA = blur(aa), eBB = blur(bb), eAB = blur(ab);
   double sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // Eq. (13): local means, variances and covariance from the weighted moments (eqs. 14-16).
@@ -121,6 +121,38 @@ ImageMetrics compareImages(const Image& a, const Image& b) {
   m.meanRelError = rel / double(n);
   m.ssim = meanSsim(la, lb, a.width, a.height);
   return m;
+}
+
+StructuredError structuredError(const Image& test, const Image& ref, int block, double sigma) {
+  requireSameSize(test, ref);
+  if (test.pixels.empty()) throw std::invalid_argument("cannot compare empty images");
+  StructuredError out;
+  const std::size_t n = test.pixels.size();
+  double se = 0;
+  for (float Color::*channel : {&Color::r, &Color::g, &Color::b}) {
+    std::vector<double> a(n), b(n);
+    for (std::size_t i = 0; i < n; ++i) a[i] = test.pixels[i].*channel, b[i] = ref.pixels[i].*channel;
+    a = gaussianBlur(a, test.width, test.height, sigma);
+    b = gaussianBlur(b, test.width, test.height, sigma);
+    for (std::size_t i = 0; i < n; ++i) se += (a[i] - b[i]) * (a[i] - b[i]);
+  }
+  out.blurredRmse = std::sqrt(se / (3.0 * double(n)));
+  std::vector<double> errors;
+  for (int y0 = 0; y0 < ref.height; y0 += block)
+    for (int x0 = 0; x0 < ref.width; x0 += block) {
+      double st = 0, sr = 0;
+      int count = 0;
+      for (int y = y0; y < std::min(ref.height, y0 + block); ++y)
+        for (int x = x0; x < std::min(ref.width, x0 + block); ++x, ++count) {
+          st += test.at(x, y).luminance();
+          sr += ref.at(x, y).luminance();
+        }
+      errors.push_back(std::fabs(st - sr) / count / (sr / count + 0.01));
+    }
+  std::sort(errors.begin(), errors.end());
+  out.blockMax = errors.back();
+  out.blockP99 = errors[std::min(errors.size() - 1, std::size_t(std::ceil(0.99 * double(errors.size()))) - 1)];
+  return out;
 }
 
 Image errorHeatmap(const Image& a, const Image& b, double scale) {

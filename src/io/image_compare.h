@@ -27,6 +27,20 @@ struct ImageMetrics {
 /// ("sizes differ: 64x32 vs 32x32", a's size first) or when the images are empty.
 ImageMetrics compareImages(const Image& a, const Image& b);
 
+/// Error figures that noise averages away and bias does not (issue 10), of a test image against a reference.
+struct StructuredError {
+  double blurredRmse = 0;  ///< RMSE (all channels) after a Gaussian blur of sigma `sigma` px of both images
+  double blockP99 = 0;     ///< 99th percentile over blocks of their relative error
+  double blockMax = 0;     ///< the worst block
+};
+
+/// Blocks of `block` x `block` pixels (partial ones at the right and bottom edges included); a block's relative
+/// error is |mean lum(test) - mean lum(ref)| / (mean lum(ref) + 0.01), lum the Rec. 709 luminance, the 0.01 as in
+/// ImageMetrics::meanRelError. The blur is separable, truncated at 3 sigma, its weights renormalised at the
+/// borders (the blur of the SSIM window). Throws std::invalid_argument when the sizes differ or the images are
+/// empty, as compareImages.
+StructuredError structuredError(const Image& test, const Image& ref, int block = 8, double sigma = 2.0);
+
 /// Per-pixel luminance error |lum(a) - lum(b)| as a false-colour image of the same size, colour ramp
 /// black -> blue -> green -> yellow -> red (evenly spaced in sRGB display values, returned as linear values so
 /// writeImage to PNG shows the ramp). Zero error is black (the cold colour). `scale` is the error shown as
