@@ -244,6 +244,13 @@ void readList(Reader& in, const Property& p, std::vector<uint32_t>* items) {
   }
 }
 
+/// Reads past one property whose values are not used.
+template <class Reader>
+void skipProperty(Reader& in, const Property& p) {
+  if (p.countType) readList(in, p, nullptr);
+  else in.scalar(p.type);
+}
+
 template <class Reader>
 void readVertices(const Element& e, Reader& in, RawMesh& mesh) {
   std::optional<size_t> at[6];
@@ -257,7 +264,7 @@ void readVertices(const Element& e, Reader& in, RawMesh& mesh) {
   for (uint64_t v = 0; v < e.count; ++v) {
     for (size_t p = 0; p < e.properties.size(); ++p) {
       if (e.properties[p].countType) {
-        readList(in, e.properties[p], nullptr);
+        skipProperty(in, e.properties[p]);  // no vertex list is used
         continue;
       }
       const double x = in.scalar(e.properties[p].type);
@@ -278,10 +285,8 @@ void readFaces(const Element& e, Reader& in, RawMesh& mesh) {
   std::vector<uint32_t> polygon;
   for (uint64_t f = 0; f < e.count; ++f) {
     for (size_t p = 0; p < e.properties.size(); ++p) {
-      const Property& prop = e.properties[p];
-      if (p == *list) readList(in, prop, &polygon);
-      else if (prop.countType) readList(in, prop, nullptr);
-      else in.scalar(prop.type);
+      if (p == *list) readList(in, e.properties[p], &polygon);
+      else skipProperty(in, e.properties[p]);
     }
     for (size_t k = 2; k < polygon.size(); ++k) mesh.triangles.push_back({polygon[0], polygon[k - 1], polygon[k]});
     polygon.clear();
@@ -298,10 +303,7 @@ RawMesh readBody(const Header& h, Reader& in) {
       readFaces(e, in, mesh);
     } else {
       for (uint64_t i = 0; i < e.count; ++i)
-        for (const Property& p : e.properties) {
-          if (p.countType) readList(in, p, nullptr);
-          else in.scalar(p.type);
-        }
+        for (const Property& p : e.properties) skipProperty(in, p);
     }
   }
   return mesh;
