@@ -32,6 +32,12 @@ constexpr float kMaxLightValue = 1e12f;
 constexpr float kMaxMaterialValue = 1.0f;
 constexpr float kMinFovDeg = 1e-3f;
 
+/// True when `x` (or a component of `p`) lies beyond +-kMaxCoordinate, or is NaN.
+bool beyondCoordinateLimit(double x) { return !(std::fabs(x) <= kMaxCoordinate); }
+bool beyondCoordinateLimit(const Vec3& p) {
+  return beyondCoordinateLimit(p.x) || beyondCoordinateLimit(p.y) || beyondCoordinateLimit(p.z);
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // "Did you mean" hints.
 
@@ -185,7 +191,7 @@ class Node {
   Vec3 position() const {
     const Vec3 v = vec3();
     for (int i = 0; i < 3; ++i)
-      if (std::fabs(v[i]) > kMaxCoordinate)
+      if (beyondCoordinateLimit(v[i]))
         element(i).fail(fmt::format("{} is beyond the coordinate limit of +-{:g}", (*m_j)[i].dump(), kMaxCoordinate));
     return v;
   }
@@ -429,7 +435,7 @@ std::string typeOf(const Node& n, const std::vector<std::string>& types, const c
 /// A sphere's bounds (centre +- radius) must stay within the coordinate limit.
 void requireBoundedExtent(const Node& radiusNode, const Vec3& center, float radius) {
   for (int i = 0; i < 3; ++i)
-    if (!(std::fabs(double(center[i])) + radius <= kMaxCoordinate))
+    if (beyondCoordinateLimit(std::fabs(double(center[i])) + radius))
       radiusNode.fail(fmt::format("center +- radius is beyond the coordinate limit (|center[{}]| + radius > {:g})", i,
                                   kMaxCoordinate));
 }
@@ -509,9 +515,8 @@ Mesh parseQuad(const Node& o) {
   mesh.positions = {origin, origin + e1, origin + e1 + e2, origin + e2};
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
   for (const Vec3& p : mesh.positions)
-    for (int i = 0; i < 3; ++i)
-      if (!(std::fabs(p[i]) <= kMaxCoordinate))
-        edge2.fail(fmt::format("a corner of the quad is beyond the coordinate limit of +-{:g}", kMaxCoordinate));
+    if (beyondCoordinateLimit(p))
+      edge2.fail(fmt::format("a corner of the quad is beyond the coordinate limit of +-{:g}", kMaxCoordinate));
   return mesh;
 }
 
@@ -519,7 +524,7 @@ Mesh parseQuad(const Node& o) {
 void requireBoundedVertices(const Node& file, const Mesh& mesh) {
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     const Vec3& p = mesh.positions[v];
-    if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate || std::fabs(p.z) > kMaxCoordinate)
+    if (beyondCoordinateLimit(p))
       file.fail(fmt::format("'{}': vertex {} ({:g}, {:g}, {:g}) is beyond the coordinate limit of +-{:g} after the "
                             "transform", mesh.source, v, p.x, p.y, p.z, kMaxCoordinate));
   }
