@@ -161,8 +161,9 @@ def test_dict_with_a_mesh_resolves_it_from_base_dir_also_after_overrides():
         conetrace.load_scene(bunny, base_dir=os.path.join(SCENES, "no-such-folder"))
 
 
-def write_gltf(folder):
-    """A glTF file: a floor quad (two triangles, grey) seen from a camera above, lit by one point light."""
+def write_gltf(folder, camera=True):
+    """A glTF file: a floor quad (two triangles, grey) seen from a camera above (unless not `camera`: then the
+    loader frames the bounds), lit by one point light."""
     import struct
     positions = [-2, 0, -2, 2, 0, -2, 2, 0, 2, -2, 0, 2]
     indices = [0, 3, 2, 0, 2, 1]
@@ -186,7 +187,9 @@ def write_gltf(folder):
                       {"bufferView": 1, "count": 6, "componentType": 5123, "type": "SCALAR"}],
         "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 5}]}},
     }
-    path = folder / "floor.gltf"
+    if not camera:
+        del gltf["cameras"], gltf["nodes"][1]["camera"]
+    path = folder / ("floor.gltf" if camera else "floor-nocam.gltf")
     path.write_text(json.dumps(gltf))
     return path
 
@@ -200,3 +203,22 @@ def test_gltf_file_loads_and_renders_like_the_cli(tmp_path):
     small, _ = conetrace.render(path, width=40, height=20, spp=1)
     assert small.shape == (20, 40, 3)
     assert np.array_equal(small, cli_render(tmp_path, path, "--width", "40", "--height", "20", "--spp", "1"))
+
+
+def test_gltf_with_one_side_takes_the_other_from_its_aspect_ratio(tmp_path):
+    # Issue 11: render("x.glb", width=W) failed because the JSON import needed both sides. The file's camera
+    # (aspect ratio 2) fills in the other side, as `conetrace render x.gltf --width W` does.
+    path = write_gltf(tmp_path)
+    wide, _ = conetrace.render(path, width=40, spp=1)
+    assert wide.shape == (20, 40, 3)
+    assert np.array_equal(wide, cli_render(tmp_path, path, "--width", "40", "--spp", "1"))
+    tall, _ = conetrace.render(path, height=15, spp=1)
+    assert tall.shape == (15, 30, 3)
+    assert np.array_equal(tall, cli_render(tmp_path, path, "--height", "15", "--spp", "1"))
+    # Without a camera the view framing the bounds is chosen for the size asked for, as in the CLI.
+    framed = write_gltf(tmp_path, camera=False)
+    for size in (("width", 30), ("height", 30)):
+        image, _ = conetrace.render(framed, spp=1, **dict([size]))
+        assert np.array_equal(image, cli_render(tmp_path, framed, "--" + size[0], str(size[1]), "--spp", "1"))
+    both, _ = conetrace.render(framed, width=24, height=24, spp=1)
+    assert np.array_equal(both, cli_render(tmp_path, framed, "--width", "24", "--height", "24", "--spp", "1"))

@@ -372,8 +372,9 @@ void parseRender(const Node& root, RenderSettings& r, Look& look, bool imageOpti
   if (!imageOptional || root.has("image")) {
     const Node image = root.child("image");
     image.allowKeys({"width", "height", "exposure", "tonemap"});
-    r.width = static_cast<int>(image.child("width").integer(1, 16384));
-    r.height = static_cast<int>(image.child("height").integer(1, 16384));
+    // With `import` a side may be left out: importedImageSize gave it to the glTF loader, which set both.
+    if (!imageOptional || image.has("width")) r.width = static_cast<int>(image.child("width").integer(1, 16384));
+    if (!imageOptional || image.has("height")) r.height = static_cast<int>(image.child("height").integer(1, 16384));
     parseLook(image, look);
   }
 
@@ -634,15 +635,27 @@ void parseObjects(const Node& root, const std::string& baseDir, const std::vecto
   }
 }
 
+/// With `import`, the sides `image` gives are handed to the glTF loader as the CLI's size flags are: the file's camera
+/// (or the view framing its bounds) is set up for them, and its aspect ratio fills in a side left out.
+GltfImageSize importedImageSize(const Node& root) {
+  GltfImageSize size;
+  const auto image = root.optional("image");
+  if (!image) return size;
+  if (auto w = image->optional("width")) size.width = static_cast<int>(w->integer(1, 16384));
+  if (auto h = image->optional("height")) size.height = static_cast<int>(h->integer(1, 16384));
+  return size;
+}
+
 /// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to; its
 /// sourcePath is the resolved file. Whether it ends up without lights is checked after the JSON's own lights.
-Scene importGltf(const Node& n, const std::string& baseDir, const std::vector<std::string>& referencedFolders) {
+Scene importGltf(const Node& n, const std::string& baseDir, const std::vector<std::string>& referencedFolders,
+                 const GltfImageSize& size) {
   const std::string name = n.string();
   if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
   const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
   Scene scene;
   try {
-    scene = loadGltfScene(resolved, {}, GltfLightWarning::ByCaller, referencedFolders);
+    scene = loadGltfScene(resolved, size, GltfLightWarning::ByCaller, referencedFolders);
   } catch (const SceneError& e) {
     n.fail(e.what());
   }
@@ -676,12 +689,13 @@ Scene parseSceneText(const std::string& text, const std::string& sourceName, con
 
   // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
   const bool imported = root.has("import");
-  Scene scene = imported ? importGltf(root.child("import"), baseDir, referencedFolders) : Scene{};
+  const GltfImageSize importSize = imported ? importedImageSize(root) : GltfImageSize{};
+  Scene scene = imported ? importGltf(root.child("import"), baseDir, referencedFolders, importSize) : Scene{};
   const std::string importedFile = scene.sourcePath;
   scene.sourcePath = sourceName;
   if (!imported || root.has("camera")) scene.camera = parseCamera(root);
   parseRender(root, scene.render, scene.look, imported);
-  if (root.has("image")) scene.sizeAspect = 0;  // the JSON's own size: flags then change one side only
+  if (importSize.width && importSize.height) scene.sizeAspect = 0;  // the JSON's own size: flags change one side only
   if (auto v = root.optional("background")) scene.background = v->color(kMaxLightValue);
   if (auto v = root.optional("ambient")) scene.ambient = v->color(kMaxLightValue);
   for (Material& m : parseMaterials(root)) scene.materials.push_back(std::move(m));
