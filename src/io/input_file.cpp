@@ -89,14 +89,14 @@ std::string readInputFile(const std::string& path, std::uintmax_t maxBytes) {
 
 ReferencedFileCheck checkReferencedFile(const std::string& path, const std::string& meshPath,
                                         const std::vector<std::string>& extraFolders) {
-  std::error_code ec;
-  const fs::path file = resolvedPath(path, ec);
-  const fs::path meshFolder = resolvedPath(meshPath, ec).parent_path();
-  bool allowed = !ec && isInside(file, meshFolder);
+  std::error_code fileEc, meshEc;
+  const fs::path file = resolvedPath(path, fileEc);
+  const fs::path meshFolder = resolvedPath(meshPath, meshEc).parent_path();
+  bool allowed = !fileEc && !meshEc && isInside(file, meshFolder);
   for (const std::string& folder : extraFolders) {
     std::error_code folderEc;
     const fs::path resolved = resolvedPath(folder, folderEc);
-    allowed = allowed || (!ec && !folderEc && isInside(file, resolved));
+    allowed = allowed || (!fileEc && !folderEc && isInside(file, resolved));
   }
   if (!allowed)
     return {fmt::format("it refers to '{}', outside the mesh's folder '{}'{}", path, meshFolder.string(),
