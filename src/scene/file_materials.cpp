@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "io/input_file.h"
 #include "materials/texture.h"
 #include "scene/mesh_import.h"
 
@@ -86,7 +87,8 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
   return out;
 }
 
-TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const std::string& name) {
+TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const std::string& name,
+                          const std::vector<std::string>& referencedFolders) {
   TextureSource t;
   if (const aiTexture* embedded = ai.GetEmbeddedTexture(name.c_str())) {
     if (embedded->mHeight != 0 || embedded->pcData == nullptr)
@@ -97,8 +99,9 @@ TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const 
   } else {
     const std::filesystem::path folder = std::filesystem::path(meshPath).parent_path();
     t.path = (folder / name).lexically_normal().string();
-    if (std::string why = pathOutsideFolder(meshPath, t.path); !why.empty())
-      throw std::runtime_error(fmt::format("texture '{}': {}", name, why));
+    if (const ReferencedFileCheck check = checkReferencedFile(t.path, meshPath, referencedFolders);
+        !check.problem.empty())
+      throw std::runtime_error(fmt::format("texture '{}': {}", name, check.problem));
   }
   if (std::string why = textureProblem(t); !why.empty())
     throw std::runtime_error(fmt::format("texture '{}': '{}' {}", name, t.path, why));

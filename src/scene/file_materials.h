@@ -36,9 +36,10 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
                          const FileTextureResolver& texture = {});
 
 /// The texture a mesh file names: an image embedded in `ai` ("*N", or a name assimp matches to one), else a file
-/// relative to the folder `meshFolder` that must lie inside it. Checked by textureProblem; throws
-/// std::runtime_error "texture '<name>': <reason>".
-TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const std::string& name);
+/// relative to the mesh's folder that checkReferencedFile allows (inside that folder or `referencedFolders`).
+/// Checked by textureProblem; throws std::runtime_error "texture '<name>': <reason>".
+TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const std::string& name,
+                          const std::vector<std::string>& referencedFolders);
 
 /// Adds to `ignored` what a file's meshes hold that is not rendered: animations, skins, morph targets, points and lines.
 void noteIgnoredGeometry(const aiScene& ai, std::set<std::string>& ignored);

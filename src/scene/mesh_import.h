@@ -43,10 +43,6 @@ struct MeshFileContents {
   std::set<std::string> ignored;           ///< what those materials hold that is not used
 };
 
-/// Why `file` may not be read on behalf of the mesh file `meshPath`: "" when it lies inside the mesh's folder, else
-/// "it refers to '<file>', outside the mesh's folder '<folder>'" (symbolic links and ".." resolved first).
-std::string pathOutsideFolder(const std::string& meshPath, const std::string& file);
-
 /// Loads every mesh of a file (PLY and OBJ by our own readers, glTF/GLB by assimp with node transforms baked in; any
 /// other extension is refused; all meshes merged into one), applies
 /// `t`, keeps per-vertex normals when every mesh in the file has them (all unit after transform; if any
@@ -55,12 +51,14 @@ std::string pathOutsideFolder(const std::string& meshPath, const std::string& fi
 /// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
 /// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
 /// The file and every file it refers to (glTF buffers and images, an OBJ's MTL library) must be regular files of at
-/// most kMaxMeshFileBytes, the referenced ones inside the mesh's folder; assimp's output is validated (arrays
+/// most kMaxMeshFileBytes, the referenced ones inside the mesh's folder or one of `referencedFolders` (the scene's
+/// `referenced_folders`; io/input_file.h checkReferencedFile); assimp's output is validated (arrays
 /// present, indices in range, positions finite) before use.
 /// `contents`, when given, receives the file's materials and each kept triangle's material (an OBJ naming an MTL
 /// library is then read again by assimp, after our reader accepted it, for its materials and groups).
 /// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing, unreadable or malformed file,
 /// "'<path>' contains no triangles", "'<path>': vertex <i> is not finite (x, y, z)".
-Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr);
+Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr,
+                const std::vector<std::string>& referencedFolders = {});
 
 }  // namespace ct

@@ -33,6 +33,12 @@ constexpr float kMaxLightValue = 1e12f;
 constexpr float kMaxMaterialValue = 1.0f;
 constexpr float kMinFovDeg = 1e-3f;
 
+/// True when `x` (or a component of `p`) lies beyond +-kMaxCoordinate, or is NaN.
+bool beyondCoordinateLimit(double x) { return !(std::fabs(x) <= kMaxCoordinate); }
+bool beyondCoordinateLimit(const Vec3& p) {
+  return beyondCoordinateLimit(p.x) || beyondCoordinateLimit(p.y) || beyondCoordinateLimit(p.z);
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // "Did you mean" hints.
 
@@ -186,7 +192,7 @@ class Node {
   Vec3 position() const {
     const Vec3 v = vec3();
     for (int i = 0; i < 3; ++i)
-      if (std::fabs(v[i]) > kMaxCoordinate)
+      if (beyondCoordinateLimit(v[i]))
         element(i).fail(fmt::format("{} is beyond the coordinate limit of +-{:g}", (*m_j)[i].dump(), kMaxCoordinate));
     return v;
   }
@@ -367,8 +373,9 @@ void parseRender(const Node& root, RenderSettings& r, Look& look, bool imageOpti
   if (!imageOptional || root.has("image")) {
     const Node image = root.child("image");
     image.allowKeys({"width", "height", "exposure", "tonemap"});
-    r.width = static_cast<int>(image.child("width").integer(1, 16384));
-    r.height = static_cast<int>(image.child("height").integer(1, 16384));
+    // With `import` a side may be left out: importedImageSize gave it to the glTF loader, which set both.
+    if (!imageOptional || image.has("width")) r.width = static_cast<int>(image.child("width").integer(1, 16384));
+    if (!imageOptional || image.has("height")) r.height = static_cast<int>(image.child("height").integer(1, 16384));
     parseLook(image, look);
   }
 
@@ -444,7 +451,7 @@ std::string typeOf(const Node& n, const std::vector<std::string>& types, const c
 /// A sphere's bounds (centre +- radius) must stay within the coordinate limit.
 void requireBoundedExtent(const Node& radiusNode, const Vec3& center, float radius) {
   for (int i = 0; i < 3; ++i)
-    if (!(std::fabs(double(center[i])) + radius <= kMaxCoordinate))
+    if (beyondCoordinateLimit(std::fabs(double(center[i])) + radius))
       radiusNode.fail(fmt::format("center +- radius is beyond the coordinate limit (|center[{}]| + radius > {:g})", i,
                                   kMaxCoordinate));
 }
@@ -525,9 +532,8 @@ Mesh parseQuad(const Node& o) {
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
   mesh.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};  // s along edge1, t = 1 - (fraction along edge2): an upright image
   for (const Vec3& p : mesh.positions)
-    for (int i = 0; i < 3; ++i)
-      if (!(std::fabs(p[i]) <= kMaxCoordinate))
-        edge2.fail(fmt::format("a corner of the quad is beyond the coordinate limit of +-{:g}", kMaxCoordinate));
+    if (beyondCoordinateLimit(p))
+      edge2.fail(fmt::format("a corner of the quad is beyond the coordinate limit of +-{:g}", kMaxCoordinate));
   return mesh;
 }
 
@@ -535,7 +541,7 @@ Mesh parseQuad(const Node& o) {
 void requireBoundedVertices(const Node& file, const Mesh& mesh) {
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     const Vec3& p = mesh.positions[v];
-    if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate || std::fabs(p.z) > kMaxCoordinate)
+    if (beyondCoordinateLimit(p))
       file.fail(fmt::format("'{}': vertex {} ({:g}, {:g}, {:g}) is beyond the coordinate limit of +-{:g} after the "
                             "transform", mesh.source, v, p.x, p.y, p.z, kMaxCoordinate));
   }
@@ -570,7 +576,26 @@ float smoothingCrease(const Node& n) {
   return deg;
 }
 
-void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
+/// `referenced_folders`: folders (relative to the scene file's folder, or absolute) that the files meshes refer to may
+/// also come from, besides each mesh's own folder; each must be an existing folder.
+std::vector<std::string> parseReferencedFolders(const Node& root, const std::string& baseDir) {
+  std::vector<std::string> folders;
+  const auto n = root.optional("referenced_folders");
+  if (!n) return folders;
+  for (size_t i = 0, count = n->arraySize(); i < count; ++i) {
+    const Node e = n->element(i);
+    const std::string name = e.string();
+    if (name.empty()) e.fail("must not be empty");
+    const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(resolved, ec)) e.fail(fmt::format("'{}' is not a folder", resolved));
+    folders.push_back(resolved);
+  }
+  return folders;
+}
+
+void parseObjects(const Node& root, const std::string& baseDir, const std::vector<std::string>& referencedFolders,
+                  Scene& scene) {
   const Node n = root.child("objects");
   const size_t count = n.arraySize();
   for (size_t i = 0; i < count; ++i) {
@@ -605,7 +630,7 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
         contents.materialPrefix = name + ":";
         contents.inspect = [&contents](const aiScene& ai) { noteIgnoredSceneContent(ai, contents.ignored); };
         try {
-          mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents);
+          mesh = importMesh(resolved, t, o.has("material") ? nullptr : &contents, referencedFolders);
         } catch (const std::exception& e) {
           file.fail(e.what());
         }
@@ -626,15 +651,27 @@ void parseObjects(const Node& root, const std::string& baseDir, Scene& scene) {
   }
 }
 
+/// With `import`, the sides `image` gives are handed to the glTF loader as the CLI's size flags are: the file's camera
+/// (or the view framing its bounds) is set up for them, and its aspect ratio fills in a side left out.
+GltfImageSize importedImageSize(const Node& root) {
+  GltfImageSize size;
+  const auto image = root.optional("image");
+  if (!image) return size;
+  if (auto w = image->optional("width")) size.width = static_cast<int>(w->integer(1, 16384));
+  if (auto h = image->optional("height")) size.height = static_cast<int>(h->integer(1, 16384));
+  return size;
+}
+
 /// `import`: a glTF file (loadGltfScene, resolved like mesh files) whose scene the JSON's keys add to; its
 /// sourcePath is the resolved file. Whether it ends up without lights is checked after the JSON's own lights.
-Scene importGltf(const Node& n, const std::string& baseDir) {
+Scene importGltf(const Node& n, const std::string& baseDir, const std::vector<std::string>& referencedFolders,
+                 const GltfImageSize& size) {
   const std::string name = n.string();
   if (!isGltfPath(name)) n.fail(fmt::format("'{}' is not a glTF file (.gltf or .glb)", name));
   const std::string resolved = (std::filesystem::path(baseDir) / name).lexically_normal().string();
   Scene scene;
   try {
-    scene = loadGltfScene(resolved, {}, GltfLightWarning::ByCaller);
+    scene = loadGltfScene(resolved, size, GltfLightWarning::ByCaller, referencedFolders);
   } catch (const SceneError& e) {
     n.fail(e.what());
   }
@@ -662,23 +699,26 @@ size_t editDistance(const std::string& a, const std::string& b) {
 Scene parseSceneText(const std::string& text, const std::string& sourceName, const std::string& baseDir) {
   const Json doc = parseDocument(text, sourceName);
   const Node root(doc, "", sourceName);
-  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects", "import"});
+  root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights", "objects", "import",
+                  "referenced_folders"});
+  const std::vector<std::string> referencedFolders = parseReferencedFolders(root, baseDir);
 
   // With `import`, the glTF file's scene comes first and camera, image and objects become optional.
   const bool imported = root.has("import");
-  Scene scene = imported ? importGltf(root.child("import"), baseDir) : Scene{};
+  const GltfImageSize importSize = imported ? importedImageSize(root) : GltfImageSize{};
+  Scene scene = imported ? importGltf(root.child("import"), baseDir, referencedFolders, importSize) : Scene{};
   const std::string importedFile = scene.sourcePath;
   scene.sourcePath = sourceName;
   if (!imported || root.has("camera")) scene.camera = parseCamera(root);
   parseRender(root, scene.render, scene.look, imported);
-  if (root.has("image")) scene.sizeAspect = 0;  // the JSON's own size: flags then change one side only
+  if (importSize.width && importSize.height) scene.sizeAspect = 0;  // the JSON's own size: flags change one side only
   if (auto v = root.optional("background")) scene.background = v->color(kMaxLightValue);
   if (auto v = root.optional("ambient")) scene.ambient = v->color(kMaxLightValue);
   for (Material& m : parseMaterials(root, baseDir, scene)) scene.materials.push_back(std::move(m));
   for (const Light& l : parseLights(root)) scene.lights.push_back(l);
   if (imported && scene.lights.empty())
     scene.warnings.push_back(root.child("import").path() + ": " + noLightsWarning(importedFile));
-  if (!imported || root.has("objects")) parseObjects(root, baseDir, scene);
+  if (!imported || root.has("objects")) parseObjects(root, baseDir, referencedFolders, scene);
   return scene;
 }
 
