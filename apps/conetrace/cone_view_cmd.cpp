@@ -81,7 +81,7 @@ int writeReflectionViews(const Scene& scene, const SceneAccess& access, const Sh
         } else {
           const SurfaceItem& it = b.item(id);
           if (it.kind == SurfaceItem::Kind::Light) {
-            c = scene.lights[it.geom].power;
+            c = access.light(it.geom).radiance();
           } else {
             const uint32_t cell = uint32_t((j * dbg.cells / n) * dbg.cells + i * dbg.cells / n);
             const uint32_t obj = estimator.objectOf(it);
@@ -123,9 +123,8 @@ int runConeView(const ConeViewArgs& a) {
     fmt::print(stderr, "conetrace cone-view: --pixel {} {} is outside the {}x{} image\n", px, py, W, H);
     return kExitBadInput;
   }
-  if (a.light < 0 || a.light >= static_cast<int>(scene.lights.size()) ||
-      scene.lights[a.light].type != Light::Type::Sphere) {
-    fmt::print(stderr, "conetrace cone-view: --light {}: the scene has no sphere light with that index\n", a.light);
+  if (a.light < 0 || a.light >= static_cast<int>(scene.lights.size()) || makeLight(scene.lights[a.light])->isDelta()) {
+    fmt::print(stderr, "conetrace cone-view: --light {}: the scene has no area light with that index\n", a.light);
     return kExitBadInput;
   }
   if (!isSupportedImageExtension(a.output)) {
@@ -150,10 +149,10 @@ int runConeView(const ConeViewArgs& a) {
     return kExitFailure;
   }
   const ShadingPoint sp = makeShadingPoint(hit, ray.dir, scene);
-  const Light& light = scene.lights[a.light];
+  const LightSource& light = access.light(a.light);
   fmt::print("pixel ({}, {}): hit at {} t = {:.5g}, geometric normal {}\n", px, py, vec(sp.p), hit.t, vec(sp.ng));
-  if (length(light.position - sp.spawn) <= light.radius) {
-    fmt::print(stderr, "conetrace cone-view: the shading point lies inside light {}\n", a.light);
+  if (light.contains(sp.spawn) || !light.boundingCone(sp.spawn)) {
+    fmt::print(stderr, "conetrace cone-view: the shading point lies inside light {} or no single cone holds it\n", a.light);
     return kExitFailure;
   }
 
@@ -163,7 +162,7 @@ int runConeView(const ConeViewArgs& a) {
   ConeBuffer buffer(resolution);
   std::vector<ConeShadowEstimator::DrawnPrimitive> drawn;
   const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, true, &drawn, nullptr);
-  const Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
+  const Cone cone = *light.boundingCone(sp.spawn);
   fmt::print("shadow cone to light {}: origin {}, axis {}, spread h = {:.6g} (half-angle {:.4g} deg), "
              "t in [{:.3g}, {:.5g}]\n",
              a.light, vec(cone.origin), vec(cone.axis), cone.spread, cone.halfAngle() * 180 / kPi,

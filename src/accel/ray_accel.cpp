@@ -92,7 +92,8 @@ struct RayAccel::Impl {
   }
 };
 
-RayAccel::RayAccel(const Scene& scene) : m_scene(scene), m_impl(std::make_unique<Impl>()) {
+RayAccel::RayAccel(const Scene& scene)
+    : m_scene(scene), m_lights(makeLights(scene)), m_impl(std::make_unique<Impl>()) {
   Impl& im = *m_impl;
   im.device = rtcNewDevice(nullptr);
   if (!im.device) throw std::runtime_error("cannot create the Embree device");
@@ -199,7 +200,7 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
       hit.material = mesh.material;
     }
   }
-  // Planes and sphere lights beside Embree: a nearer analytic hit replaces the current one.
+  // Planes and lights beside Embree: a nearer analytic hit replaces the current one.
   const auto acceptNearer = [&](double t, SurfaceHit::Kind kind, uint32_t geom) {
     if (t < 0 || (found && t >= tBest)) return false;
     found = true;
@@ -221,13 +222,11 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
     hit.ng = hit.ns = pl.normal;
     hit.material = pl.material;
   }
-  for (uint32_t i = 0; i < m_scene.lights.size(); ++i) {
-    const Light& l = m_scene.lights[i];
-    if (l.type != Light::Type::Sphere ||
-        !acceptNearer(intersectSphere(ray.origin, ray.dir, l.position, l.radius, ray.tMin, tBest),
-                      SurfaceHit::Kind::Light, i))
-      continue;
-    hit.ng = hit.ns = normalize(hit.p - l.position);
+  for (uint32_t i = 0; i < m_lights.size(); ++i) {
+    Ray bounded = ray;
+    bounded.tMax = float(tBest);
+    if (!acceptNearer(m_lights[i]->intersect(bounded), SurfaceHit::Kind::Light, i)) continue;
+    hit.ng = hit.ns = -ray.dir;  // an emitter faces the ray that sees it
     hit.material = 0;
   }
   return found;

@@ -1,4 +1,4 @@
-// Rays against the scene: Embree 3 for triangles and spheres, infinite planes and sphere lights beside it.
+// Rays against the scene: Embree 3 for triangles and spheres, infinite planes and the lights beside it.
 // The only place that includes Embree's rtcore for rays.
 #pragma once
 
@@ -7,6 +7,7 @@
 #include <utility>
 #include <memory>
 
+#include "lights/light.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 
@@ -45,19 +46,22 @@ class RayAccel {
   RayAccel(const RayAccel&) = delete;
   RayAccel& operator=(const RayAccel&) = delete;
 
-  /// Closest hit with t in (ray.tMin, ray.tMax], sphere lights included (as emitters). Thread-safe.
+  /// Closest hit with t in (ray.tMin, ray.tMax], lights included (as emitters; LightSource::intersect). Thread-safe.
   bool intersect(const Ray& ray, SurfaceHit& hit) const;
-  /// True when any surface blocks the ray within (ray.tMin, ray.tMax]. Sphere lights never block. Thread-safe.
+  /// True when any surface blocks the ray within (ray.tMin, ray.tMax]. Lights never block. Thread-safe.
   bool occluded(const Ray& ray) const;
   /// Batched occlusion: out[i] = occluded(rays[i]) for i in [0, n), the same answers, any n >= 0. Meant for
   /// the shadow rays of one shading point (one origin, directions in one cap). Thread-safe; allocates nothing.
   void occludedN(const Ray* rays, int n, bool* out, OcclusionBatching how = OcclusionBatching::Auto) const;
 
   const Scene& scene() const { return m_scene; }
+  /// The scene's lights as objects (made from scene().lights when the accelerator is built), in scene order.
+  const LightSource& light(uint32_t i) const { return *m_lights[i]; }
 
  private:
   struct Impl;
   const Scene& m_scene;
+  LightList m_lights;
   std::unique_ptr<Impl> m_impl;
 };
 

@@ -263,11 +263,8 @@ void ConeReflectionEstimator::draw(const Gather& g, SurfaceBuffer& B, ThreadScra
     }
     ++scratch.counters.conePrimitives;
   });
-  for (uint32_t k = 0; k < scene.lights.size(); ++k) {
-    const Light& l = scene.lights[k];
-    if (l.type != Light::Type::Sphere || !coneIntersectsSphere(g.cone, l.position, l.radius)) continue;
-    B.drawLight(l.position, l.radius, {SurfaceItem::Kind::Light, k, 0});
-  }
+  for (uint32_t k = 0; k < scene.lights.size(); ++k)
+    m_access.light(k).drawEmitter(g.cone, B, {SurfaceItem::Kind::Light, k, 0});
 }
 
 ReflectionConeScratch::Horizon ReflectionConeScratch::findHorizon(const float* lobe, const double* prefix,
@@ -492,15 +489,12 @@ GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L
       const Vec3 r = reflect(d, ns);
       const double w = W[size_t(j) * N + i];
       region.add(w, hit.p, r, ng);
-      for (size_t k = 0; k < scene.lights.size(); ++k)
-        if (scene.lights[k].type == Light::Type::Sphere)
-          lightMass[k] += w * lobeOverSphereLight(hit.p, r, ng, e, scene.lights[k]);
+      for (uint32_t k = 0; k < scene.lights.size(); ++k) lightMass[k] += w * m_access.light(k).lobeMass(hit.p, r, ng, e);
     }
   if (!(region.weight > 0)) {
     region.add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
-    for (size_t k = 0; k < scene.lights.size(); ++k)
-      if (scene.lights[k].type == Light::Type::Sphere)
-        lightMass[k] = lobeOverSphereLight(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e, scene.lights[k]);
+    for (uint32_t k = 0; k < scene.lights.size(); ++k)
+      lightMass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e);
     return region;
   }
   for (size_t k = 0; k < scene.lights.size(); ++k) lightMass[k] /= region.weight;
@@ -537,10 +531,8 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
       L.regionObject.push_back(en.object);
       continue;
     }
-    for (size_t k = 0; k < nLights; ++k)
-      if (scene.lights[k].type == Light::Type::Sphere)
-        mass[k] = lobeOverSphereLight(en.sp.p, mirrorDirection(en.sp), en.sp.ng, *en.sp.material->exponent,
-                                      scene.lights[k]);
+    for (uint32_t k = 0; k < nLights; ++k)
+      mass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, *en.sp.material->exponent);
     int& r = L.regionOf[en.object];
     if (r < 0) {
       r = int(L.regions.size());
@@ -626,7 +618,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // light's exact highlight at every shade point its result is preset for.
   if (!g.lightsApart)
     for (uint32_t k = 0; k < scene.lights.size(); ++k)
-      if (L.lightWeight[k] > 0) sum += scene.lights[k].power * float(L.lightWeight[k]);
+      if (L.lightWeight[k] > 0) sum += m_access.light(k).radiance() * float(L.lightWeight[k]);
 
   const bool deeper = path.depth + 1 < m_settings.maxDepth;
   L.regions.clear();

@@ -61,17 +61,38 @@ void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, 
   }
 }
 
-ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light,
+namespace {
+
+/// a / b clamped to [0, 1]: a share of the buffer relative to the light's own (masked) share of it.
+double shareOf(double a, double b) { return b > 0 ? std::clamp(a / b, 0.0, 1.0) : 0.0; }
+
+}  // namespace
+
+ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
                                                            ConeBuffer& buffer, bool wantVisibility,
                                                            std::vector<DrawnPrimitive>* drawn,
                                                            Counts* counts) const {
   Result result;
   const Scene& scene = m_access.scene;
-  Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
+  const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
+  if (!bounding) {
+    result.visibleCosine = 0;
+    return result;
+  }
+  Cone cone = *bounding;
   // Nothing nearer than a quarter of the spawn offset counts, so the receiver's own surface (an offset away) is
   // always in front of the near plane, however far the light.
   cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
+  // The light's outline: the buffer's pixels outside it are covered first, and the shares below are taken
+  // relative to what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover).
+  const Vec3d nLocal = buffer.view().dirToLocal(sp.ns);
+  double maskVisible = 1, maskCosine = 1;
+  if (light.maskOutside(buffer)) {
+    maskVisible = buffer.visibleFraction();
+    maskCosine = buffer.visibleCosineFraction(nLocal);
+    if (drawn) drawn->push_back({"the light's outline (pixels outside it covered first)", true});
+  }
   // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   for (const Plane& pl : m_bvh->planes()) {
     // §3.3 first: a plane that misses the cone solid (the receiving floor under a light above it) costs ~10 ns
@@ -110,12 +131,12 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   }
   if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
   // The visibility AOV: the unweighted share of the light the scene leaves open.
-  if (wantVisibility) result.visibleFraction = buffer.visibleFraction();
+  if (wantVisibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
 
-  // The horizon. Where the receiver's tangent plane cuts the light's cap, the part below it is hidden by the
+  // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
   const float cosToAxis = dot(sp.ng, cone.axis);
-  const float sinA = light.radius / length(light.position - sp.spawn);
+  const float sinA = cone.spread / std::sqrt(1.0f + cone.spread * cone.spread);
   if (cosToAxis <= -sinA) return result;  // wholly below: nothing of the light reaches the point
   if (cosToAxis < sinA) {
     result.horizonCut = true;
@@ -124,19 +145,24 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   }
   // The share that scales the unoccluded integral is weighted by the cosine as that integral is, so the product
   // converges to the integral of V(w) max(0, n.w) dw (the shading model) as the buffer grows.
-  result.visibleCosine = buffer.visibleCosineFraction(buffer.view().dirToLocal(sp.ns));
+  result.visibleCosine = shareOf(buffer.visibleCosineFraction(nLocal), maskCosine);
   return result;
 }
 
-LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, bool wantVisibility,
-                                            const PathContext& path, ThreadScratch& scratch) const {
-  const Light& light = m_access.scene.lights[lightIndex];
+LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples,
+                                            bool wantVisibility, const PathContext& path,
+                                            ThreadScratch& scratch) const {
+  const LightSource& light = m_access.light(lightIndex);
   LightEstimate e;
-  const double unoccluded = unoccludedCosineIntegral(sp.p, sp.ns, light);
-  if (length(light.position - sp.spawn) <= light.radius) {
+  const double unoccluded = light.unoccludedCosine(sp.p, sp.ns);
+  if (light.contains(sp.spawn)) {
     e.cosIntegral = unoccluded;
     return e;
   }
+  // A light no single cone holds (an area light wider than kMaxLightConeHalfAngle from here): distributed rays.
+  if (!light.boundingCone(sp.spawn))
+    return rayLightEstimate(sp, m_access, light, samples,
+                            path.sampler->streamSeed(SampleDim::Light, lightIndex, path.key), scratch);
   // Points seen in reflections use a quarter of the buffer resolution: the lobe averages their shadows over many
   // points, as distributed rays spend one shadow ray there instead of shadow_samples.
   const bool reflected = !path.primary();

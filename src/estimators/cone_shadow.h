@@ -14,9 +14,10 @@ class ConeBvh;
 class SilhouetteMesh;
 struct Cone;
 
-/// The shadow-occlusion cone tracer (paper §4, Figure 1): one cone from the shading point tangent to the sphere
-/// light; every occluder the cone BVH finds is drawn into the thread's cone buffer; the solid-angle-weighted
-/// uncovered share is the visible fraction. The light's term is the unoccluded integral times the cosine-weighted
+/// The shadow-occlusion cone tracer (paper §4, Figure 1): one cone from the shading point holding the light
+/// (LightSource::boundingCone: tangent to a sphere light); the pixels outside the light's outline are covered
+/// first (maskOutside), every occluder the cone BVH finds is drawn into the thread's cone buffer; the
+/// solid-angle-weighted uncovered share, relative to the outline's, is the visible fraction. The light's term is the unoccluded integral times the cosine-weighted
 /// uncovered share (which equals the visible fraction when the cosine is constant over the light).
 /// Meshes chosen by `silhouettes` (see ConeSilhouettes) are drawn by their silhouette edges (SilhouetteMesh) with
 /// the same coverage; they are left out of a cone BVH of the estimator's own, which holds the rest.
@@ -45,8 +46,8 @@ class ConeShadowEstimator final : public ShadowEstimator {
     double visibleCosine = 0;    ///< cosine-weighted unblocked share, horizon included: scales the unoccluded term
   };
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
-  /// estimate() and `conetrace cone-view`.
-  Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer, bool wantVisibility,
+  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives visibleCosine 0.
+  Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, bool wantVisibility,
                    std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
  private:

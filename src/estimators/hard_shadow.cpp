@@ -1,23 +1,21 @@
-// shadows: "hard" — one ray to the light's centre decides visibility (0 or 1) for the whole cap.
+// shadows: "hard" — one ray to the light's centre decides visibility (0 or 1) for the whole light.
 #include "estimators/hard_shadow.h"
 
 namespace ct {
 
 LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, bool,
                                             const PathContext&, ThreadScratch& scratch) const {
-  const Light& light = m_access.scene.lights[lightIndex];
-  const Vec3 toCenter = light.position - sp.spawn;
-  const float d = length(toCenter);
+  const LightSource& light = m_access.light(lightIndex);
   LightEstimate e;
-  if (d <= light.radius) {  // inside the light: nothing can be in between
-    e.cosIntegral = unoccludedCosineIntegral(sp.p, sp.ns, light);
+  const std::optional<LightSample> s = light.towardsCentre(sp.spawn);
+  if (!s) {  // inside the light: nothing can be in between; or no centre in view: nothing to see
+    e.cosIntegral = light.contains(sp.spawn) ? light.unoccludedCosine(sp.p, sp.ns) : 0.0;
     return e;
   }
   ++scratch.counters.shadowRays;
-  const Ray ray{sp.spawn, toCenter / d, 0.0f, d - light.radius};
-  const bool blocked = m_access.rays.occluded(ray);
+  const bool blocked = m_access.rays.occluded(Ray{sp.spawn, s->dir, 0.0f, s->distance});
   e.visibleFraction = blocked ? 0.0 : 1.0;
-  e.cosIntegral = blocked ? 0.0 : unoccludedCosineIntegral(sp.p, sp.ns, light);
+  e.cosIntegral = blocked ? 0.0 : light.unoccludedCosine(sp.p, sp.ns);
   return e;
 }
 

@@ -15,18 +15,6 @@ float powerWeight(float a, float b) {
   return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
 }
 
-/// Cone of sphere light `light` seen from p: the cosine of its half-angle and 1 - that cosine (precise for tiny
-/// caps). False when p is inside the light.
-bool lightCap(const Vec3& p, const Light& light, float& cosMax, float& oneMinusCos) {
-  const float d2 = lengthSquared(light.position - p);
-  const float r2 = light.radius * light.radius;
-  if (!(d2 > r2)) return false;
-  const float sin2 = r2 / d2;
-  cosMax = std::sqrt(1.0f - sin2);
-  oneMinusCos = sin2 / (1.0f + cosMax);
-  return true;
-}
-
 /// m stratified points from `seed`: in `pool` (grown as needed) when m > 1, else in `single`, so a deeper bounce
 /// (m == 1) never overwrites the set of the bounce above it.
 const Vec2* stratifiedSet(int m, uint64_t seed, std::vector<Vec2>& pool, Vec2& single) {
@@ -41,21 +29,14 @@ const Vec2* stratifiedSet(int m, uint64_t seed, std::vector<Vec2>& pool, Vec2& s
 
 }  // namespace
 
-float sphereLightCapPdf(const Vec3& p, const Light& light) {
-  float cosMax, oneMinusCos;
-  if (light.type != Light::Type::Sphere || !lightCap(p, light, cosMax, oneMinusCos)) return 0.0f;
-  return 1.0f / (kTwoPi * oneMinusCos);
-}
-
 Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                                        ThreadScratch& scratch) const {
   if (!sp.material->exponent) return mirrorIncoming(sp, integrator, path, scratch);
   const float e = *sp.material->exponent;
   const int m = path.primary() ? m_glossySamples : 1;
   Color sum = lobeSamples(sp, e, m, integrator, path, scratch);
-  const auto& lights = m_access.scene.lights;
-  for (uint32_t k = 0; k < lights.size(); ++k)
-    if (lights[k].type == Light::Type::Sphere) sum += lightSamples(sp, e, k, m, path, scratch);
+  for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
+    if (!m_access.light(k).isDelta()) sum += lightSamples(sp, e, k, m, path, scratch);
   return sum / static_cast<float>(m);
 }
 
@@ -73,8 +54,8 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
     SurfaceHit hit;
     const bool found = m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit);
     if (found && hit.kind == SurfaceHit::Kind::Light) {
-      const Light& light = m_access.scene.lights[hit.geom];
-      sum += light.power * powerWeight(phongLobePdf(e, local), sphereLightCapPdf(sp.spawn, light));
+      const LightSource& light = m_access.light(hit.geom);
+      sum += light.radiance() * powerWeight(phongLobePdf(e, local), float(light.pdf(sp.spawn, w)));
       continue;
     }
     sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch);
@@ -84,11 +65,8 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
 
 Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint32_t k, int m,
                                            const PathContext& path, ThreadScratch& scratch) const {
-  const Light& light = m_access.scene.lights[k];
-  float cosMax, oneMinusCos;
-  if (!lightCap(sp.spawn, light, cosMax, oneMinusCos)) return {};
-  const float pdfLight = 1.0f / (kTwoPi * oneMinusCos);
-  const Frame cap = Frame::fromZ(normalize(light.position - sp.spawn));
+  const LightSource& light = m_access.light(k);
+  if (light.contains(sp.spawn)) return {};
   const Frame lobe = Frame::fromZ(mirrorDirection(sp));
   // Only intersection rays below (no recursion), so the shared point array is safe to use.
   Vec2 single;
@@ -96,7 +74,10 @@ Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint
       stratifiedSet(m, path.sampler->streamSeed(SampleDim::GlossyLight, k, path.key), scratch.points, single);
   double weight = 0;
   for (int i = 0; i < m; ++i) {
-    const Vec3 w = cap.toWorld(sampleUniformCap(cosMax, u[i]));
+    const std::optional<LightSample> s = light.sample(sp.spawn, u[i]);
+    if (!s || !(s->pdf > 0)) continue;
+    const Vec3 w = s->dir;
+    const float pdfLight = float(s->pdf);
     if (dot(w, sp.ng) <= 0) continue;
     const float pdfLobe = phongLobePdf(e, lobe.toLocal(w));
     if (!(pdfLobe > 0)) continue;
@@ -105,9 +86,9 @@ Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint
     if (!m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit)) continue;
     if (hit.kind != SurfaceHit::Kind::Light || hit.geom != k) continue;  // what blocks the light is the lobe's
     // f / p_light * w_light = p_lobe L_e / p_light * p_light^2 / (p_lobe^2 + p_light^2)
-    weight += double(pdfLobe) / pdfLight * powerWeight(pdfLight, pdfLobe);
+    weight += double(pdfLobe) * s->weight / pdfLight * powerWeight(pdfLight, pdfLobe);
   }
-  return light.power * static_cast<float>(weight);
+  return light.radiance() * static_cast<float>(weight);
 }
 
 }  // namespace ct

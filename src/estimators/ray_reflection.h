@@ -29,8 +29,4 @@ class RayReflectionEstimator final : public ReflectionEstimator {
   int m_glossySamples;
 };
 
-/// Solid angle pdf of sampling sphere light `light` uniformly in its cap from p: 1 / (2 pi (1 - cos a)), or 0 when
-/// p is inside the light (no cap; the lobe strategy alone covers it).
-float sphereLightCapPdf(const Vec3& p, const Light& light);
-
 }  // namespace ct

@@ -4,9 +4,9 @@
 
 namespace ct {
 
-/// Distributed ray tracing (issue 3): N occlusion rays per shading point, directions uniform in solid angle over
-/// the light's cap and stratified (a k x k jittered grid when N = k^2, scrambled Sobol otherwise).
-/// Estimator: (cap solid angle / N) * sum of V(w_i) max(0, n.w_i).
+/// Distributed ray tracing (issue 3): N occlusion rays per shading point, directions from the light's own sampler
+/// (uniform in solid angle over a sphere's or the sun's cap, over a rectangle's spherical rectangle) fed with
+/// stratified points (a k x k jittered grid when N = k^2, scrambled Sobol otherwise); see rayLightEstimate.
 class RayShadowEstimator final : public ShadowEstimator {
  public:
   explicit RayShadowEstimator(const SceneAccess& access) : m_access(access) {}

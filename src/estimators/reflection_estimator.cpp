@@ -3,23 +3,11 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/spherical.h"
 #include "estimators/cone_reflection.h"
 #include "estimators/mirror_reflection.h"
 #include "estimators/ray_reflection.h"
 
 namespace ct {
-
-double lobeOverSphereLight(const Vec3& p, const Vec3& r, const Vec3& ng, double e, const Light& light) {
-  const Vec3 toLight = light.position - p;
-  const double d = length(toLight);
-  if (!(d > light.radius)) return 0;
-  const double a = std::asin(light.radius / d);
-  const double gap = std::acos(std::clamp(double(dot(r, toLight)) / d, -1.0, 1.0)) - a;
-  if (gap >= 0.5 * kPiD || (gap > 0 && (e + 1) * std::log(std::cos(gap)) < std::log(1e-6))) return 0;
-  const double r3[3] = {r.x, r.y, r.z}, l3[3] = {toLight.x, toLight.y, toLight.z}, n3[3] = {ng.x, ng.y, ng.z};
-  return phongLobeOverCap(r3, e, l3, a, n3, 1e-3);
-}
 
 std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode, const SceneAccess& access,
                                                              const RenderSettings& settings) {

@@ -26,12 +26,6 @@ std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode
 /// Mirror direction of wo about the shading normal.
 inline Vec3 mirrorDirection(const ShadingPoint& sp) { return reflect(-sp.wo, sp.ns); }
 
-/// Mass of the normalized Phong lobe of exponent e about the unit mirror direction r at p, above the unit
-/// geometric normal ng, over the cap of sphere light `light` (phongLobeOverCap to 1e-3); 0 without evaluating it when the
-/// bound cos(gamma - a)^(e+1) on the lobe's mass beyond the cap's nearest angle gamma - a is below 1e-6, or
-/// when p is inside the light.
-double lobeOverSphereLight(const Vec3& p, const Vec3& r, const Vec3& ng, double e, const Light& light);
-
 /// Radiance along the exact mirror direction (0 when it points below the geometric surface). Used by the mirror
 /// mode, and by every mode for materials without an exponent.
 Color mirrorIncoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,

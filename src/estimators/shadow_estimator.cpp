@@ -1,19 +1,52 @@
 #include "estimators/shadow_estimator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
-#include "core/spherical.h"
+#include "core/point_sets.h"
+#include "estimators/cone_shadow.h"
 #include "estimators/hard_shadow.h"
 #include "estimators/ray_shadow.h"
-#include "estimators/cone_shadow.h"
 
 namespace ct {
 
-double unoccludedCosineIntegral(const Vec3& p, const Vec3& n, const Light& light) {
-  const Vec3 v = light.position - p;
-  const double d = length(v);
-  if (d <= light.radius) return kPiD;  // inside the light: the whole hemisphere is the light
-  return sphereLightCosineIntegral(light.radius / d, dot(n, v) / d);
+LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,
+                               uint64_t seed, ThreadScratch& scratch) {
+  n = std::max(1, n);
+  if (scratch.points.size() < static_cast<size_t>(n)) scratch.points.resize(n);
+  Vec2* u = scratch.points.data();
+  stratifiedPoints2D(n, seed, u);
+
+  // The N rays share their origin and point towards one light: traced as coherent batches (RayAccel::occludedN),
+  // summed in sample order so the estimate is the same as one ray at a time.
+  constexpr int kBatch = 64;
+  Ray rays[kBatch];
+  double value[kBatch];
+  bool blocked[kBatch];
+  double sum = 0;
+  int visible = 0;
+  for (int i0 = 0; i0 < n; i0 += kBatch) {
+    const int m = std::min(kBatch, n - i0);
+    int traced = 0;
+    for (int k = 0; k < m; ++k) {
+      const std::optional<LightSample> s = light.sample(sp.spawn, u[i0 + k]);
+      if (!s || !(s->pdf > 0)) continue;  // a direction that misses the light counts as blocked
+      value[traced] = s->weight / s->pdf;
+      // The ray ends just before the emitter.
+      rays[traced++] = Ray{sp.spawn, s->dir, 0.0f, s->distance * (1.0f - 1e-5f)};
+    }
+    scratch.counters.shadowRays += traced;
+    access.rays.occludedN(rays, traced, blocked);
+    for (int k = 0; k < traced; ++k) {
+      if (blocked[k]) continue;
+      ++visible;
+      sum += value[k] * std::max(0.0f, dot(sp.ns, rays[k].dir));
+    }
+  }
+  LightEstimate e;
+  e.cosIntegral = sum / n;
+  e.visibleFraction = static_cast<double>(visible) / n;
+  return e;
 }
 
 std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution,

@@ -1,4 +1,4 @@
-// Shadow estimators: how much of a sphere light a shading point sees.
+// Shadow estimators: how much of a light a shading point sees.
 #pragma once
 
 #include <memory>
@@ -14,21 +14,23 @@ struct SceneAccess {
   const Scene& scene;
   const RayAccel& rays;
   const ConeBvh* cones = nullptr;  ///< present when a cone mode is used
+  /// Light i of the scene as an object (the ray accelerator holds them).
+  const LightSource& light(uint32_t i) const { return rays.light(i); }
 };
 
-/// Result for one sphere light at one shading point.
+/// Result for one area light at one shading point.
 struct LightEstimate {
-  /// Estimate of the integral over the light's cap of V(w) * max(0, ns.w) dw, in steradians. Multiply by
-  /// L_e * kd / pi for the light's reflected radiance.
+  /// Estimate of the integral over the light's directions of V(w) weight(w) max(0, ns.w) dw, in steradians (see
+  /// LightSource::unoccludedCosine). Multiply by radiance() * kd / pi for the light's reflected radiance.
   double cosIntegral = 0;
-  /// Fraction of the cap's solid angle not blocked (unweighted), in [0, 1].
+  /// Fraction of the light's solid angle not blocked (unweighted), in [0, 1].
   double visibleFraction = 1;
 };
 
 class ShadowEstimator {
  public:
   virtual ~ShadowEstimator() = default;
-  /// Estimate for sphere light `lightIndex` seen from sp. `samples` is the ray budget (the scene's
+  /// Estimate for area light `lightIndex` (not a delta light) seen from sp. `samples` is the ray budget (the scene's
   /// shadow_samples at the primary hit, 1 at deeper hits; ignored by hard and cone shadows). visibleFraction is
   /// only required to be filled when `wantVisibility` (the visibility AOV) asks for it.
   virtual LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
@@ -40,7 +42,10 @@ class ShadowEstimator {
 std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution,
                                                      ConeSilhouettes silhouettes = ConeSilhouettes::Auto);
 
-/// Unoccluded integral of max(0, n.w) over the cap of a sphere light, exact also where the horizon cuts the cap.
-double unoccludedCosineIntegral(const Vec3& p, const Vec3& n, const Light& light);
+/// Distributed-ray estimate of `light` from sp with n >= 1 stratified samples from `seed`: (1/n) sum of
+/// V(w_i) weight(w_i) max(0, ns.w_i) / pdf(w_i). The rays mode, and the cone mode's fallback for lights no
+/// single cone holds.
+LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,
+                               uint64_t seed, ThreadScratch& scratch);
 
 }  // namespace ct

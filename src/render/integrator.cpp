@@ -27,7 +27,7 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
   const SurfaceHit& hit = *found;
   if (hit.kind == SurfaceHit::Kind::Light) {
     if (visibility) *visibility = 1;
-    return m_access.scene.lights[hit.geom].power;
+    return m_access.light(hit.geom).radiance();
   }
   return shade(makeShadingPoint(hit, dir, m_access.scene), path, scratch, visibility);
 }
@@ -45,33 +45,31 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
   Color highlight;
   for (uint32_t i = 0; i < scene.lights.size(); ++i) {
     const bool wantVisibility = visibility && i == 0;
-    const Light& light = scene.lights[i];
-    const double lobeMass = highlights && light.type == Light::Type::Sphere ? preset->lightMass[i] : 0.0;
+    const LightSource& light = m_access.light(i);
+    const double lobeMass = highlights ? preset->lightMass[i] : 0.0;
     if (!diffuse && !wantVisibility && !(lobeMass > 0)) continue;
-    if (light.type == Light::Type::Point) {
+    if (light.isDelta()) {
       // Geometry from the surface point itself; only the occlusion ray starts from the offset origin.
-      const Vec3 v = light.position - sp.p;
-      const float d2 = lengthSquared(v);
-      if (!(d2 > 0)) continue;  // a point light exactly on the surface: no defined direction, no light
-      const Vec3 l = v / std::sqrt(d2);
-      const float cosTheta = dot(sp.ns, l);
-      if (cosTheta <= 0 && !wantVisibility) continue;
+      const std::optional<LightSample> s = light.towardsCentre(sp.p);
+      if (!s) continue;
+      const float cosTheta = dot(sp.ns, s->dir);
+      if ((cosTheta <= 0 || !(s->weight > 0)) && !wantVisibility) continue;
+      const std::optional<LightSample> ray = light.towardsCentre(sp.spawn);
+      if (!ray) continue;
       ++scratch.counters.shadowRays;
-      const Vec3 toLight = light.position - sp.spawn;
-      const float dSpawn = length(toLight);
-      const bool blocked = m_access.rays.occluded(Ray{sp.spawn, toLight / dSpawn, 0.0f, dSpawn});
+      const bool blocked = m_access.rays.occluded(Ray{sp.spawn, ray->dir, 0.0f, ray->distance});
       if (wantVisibility) *visibility = blocked ? 0.0 : 1.0;
-      if (!blocked && cosTheta > 0) L += mat.diffuse * light.power * (kInvPi * cosTheta / d2);
+      if (!blocked && cosTheta > 0) L += mat.diffuse * light.radiance() * float(kInvPi * cosTheta * s->weight);
       continue;
     }
-    // Sphere light: skip the estimator where the whole cap is below the horizon (the term is exactly 0).
-    if (!wantVisibility && !(lobeMass > 0) && unoccludedCosineIntegral(sp.p, sp.ns, light) <= 0) continue;
+    // Area light: skip the estimator where the whole light is below the horizon (the term is exactly 0).
+    if (!wantVisibility && !(lobeMass > 0) && light.unoccludedCosine(sp.p, sp.ns) <= 0) continue;
     const int samples = path.primary() ? m_settings.shadowSamples : 1;
     const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility || lobeMass > 0, path, scratch);
     if (wantVisibility) *visibility = e.visibleFraction;
-    if (diffuse) L += mat.diffuse * light.power * static_cast<float>(kInvPi * e.cosIntegral);
-    // The light's highlight: the lobe over its cap, exact, times the visible fraction the shadow mode measured.
-    highlight += light.power * static_cast<float>(lobeMass * e.visibleFraction);
+    if (diffuse) L += mat.diffuse * light.radiance() * static_cast<float>(kInvPi * e.cosIntegral);
+    // The light's highlight: the lobe over the light, exact, times the visible fraction the shadow mode measured.
+    highlight += light.radiance() * static_cast<float>(lobeMass * e.visibleFraction);
   }
 
   // L_spec, at most max_depth specular bounces.

@@ -75,12 +75,18 @@ struct Material {
   bool isGlossy() const { return isSpecular() && exponent.has_value(); }
 };
 
+/// A light as the scene file gives it (plain data; src/lights/ makes the objects that render it). Which fields a
+/// type uses, and their units, are listed per field; docs/scene-format.md has the keys.
 struct Light {
-  enum class Type { Point, Sphere };
+  enum class Type { Point, Sphere, Quad, Disk, Sun, Spot };
   Type type = Type::Point;
-  Vec3 position;   ///< point light position, or sphere light centre
-  float radius = 0;  ///< sphere lights only, > 0
-  Color power;     ///< point: intensity I; sphere: emitted radiance L_e
+  Vec3 position;     ///< point and spot position, sphere and disk centre, quad origin (a corner)
+  float radius = 0;  ///< sphere and disk radius (> 0); spot: radius of its emitting sphere (0: a point)
+  Color power;       ///< point, spot: intensity I (W/sr); sphere, quad, disk: radiance L_e; sun: irradiance E (W/m^2)
+  Vec3 edge1, edge2;           ///< quad: corners position + s edge1 + t edge2 for s, t in [0, 1]
+  Vec3 direction{0, -1, 0};    ///< unit: disk normal (its emitting side), sun direction of travel, spot axis
+  float angleDeg = 0.53f;      ///< sun: angular diameter; spot: cone_angle (half-angle of the lit cone), degrees
+  float falloffDeg = 0;        ///< spot: falloff_angle, the width of the smooth edge inside cone_angle, degrees
   int objectIndex = 0;  ///< index in the JSON `lights` array
 };
 

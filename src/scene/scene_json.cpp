@@ -434,28 +434,51 @@ void requireBoundedExtent(const Node& radiusNode, const Vec3& center, float radi
                                   kMaxCoordinate));
 }
 
+void parsePointLight(const Node& l, Light& light) {
+  l.allowKeys({"type", "position", "intensity"});
+  light.position = l.child("position").position();
+  light.power = l.child("intensity").color(kMaxLightValue);
+}
+
+void parseSphereLight(const Node& l, Light& light) {
+  l.allowKeys({"type", "center", "radius", "radiance"});
+  light.position = l.child("center").position();
+  light.radius = l.child("radius").realAbove(0);
+  requireBoundedExtent(l.child("radius"), light.position, light.radius);
+  light.power = l.child("radiance").color(kMaxLightValue);
+}
+
+/// The light types of the scene format: name, type, parser (each name written here only).
+struct LightKind {
+  const char* name;
+  Light::Type type;
+  void (*parse)(const Node&, Light&);
+};
+const std::vector<LightKind>& lightKinds() {
+  static const std::vector<LightKind> kinds = {
+      {"point", Light::Type::Point, parsePointLight},
+      {"sphere", Light::Type::Sphere, parseSphereLight},
+  };
+  return kinds;
+}
+
 std::vector<Light> parseLights(const Node& root) {
   std::vector<Light> out;
   const auto n = root.optional("lights");
   if (!n) return out;
+  std::vector<std::string> names;
+  for (const LightKind& k : lightKinds()) names.push_back(k.name);
   const size_t count = n->arraySize();
   for (size_t i = 0; i < count; ++i) {
     const Node l = n->element(i);
     Light light;
     light.objectIndex = static_cast<int>(i);
-    if (typeOf(l, {"point", "sphere"}, "light") == "point") {
-      l.allowKeys({"type", "position", "intensity"});
-      light.type = Light::Type::Point;
-      light.position = l.child("position").position();
-      light.power = l.child("intensity").color(kMaxLightValue);
-    } else {
-      l.allowKeys({"type", "center", "radius", "radiance"});
-      light.type = Light::Type::Sphere;
-      light.position = l.child("center").position();
-      light.radius = l.child("radius").realAbove(0);
-      requireBoundedExtent(l.child("radius"), light.position, light.radius);
-      light.power = l.child("radiance").color(kMaxLightValue);
-    }
+    const std::string type = typeOf(l, names, "light");
+    for (const LightKind& k : lightKinds())
+      if (type == k.name) {
+        light.type = k.type;
+        k.parse(l, light);
+      }
     out.push_back(light);
   }
   return out;

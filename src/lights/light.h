@@ -1,0 +1,88 @@
+// The light interface (issue 13): what every shadow and reflection mode asks of a light, after pbrt-v4's Light
+// (SampleLi / PDF_Li). One class per light type, one file each; the scene's Light structs are the plain data they
+// are made from (makeLights).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "cone/cone.h"
+#include "core/color.h"
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace ct {
+
+class ConeBuffer;
+class SurfaceBuffer;
+struct SurfaceItem;
+struct Ray;
+
+/// One direction from a point towards a light.
+struct LightSample {
+  Vec3 dir;               ///< unit, from the point towards the light
+  float distance = 0;     ///< to the emitter along dir (INFINITY for the sun): shadow rays end there
+  double pdf = 1;         ///< solid-angle density of dir (per steradian); 1 for delta lights (one direction)
+  double weight = 1;      ///< L(dir) / radiance(); for delta lights the falloff over distance^2 (1/m^2)
+};
+
+/// A light as the estimators see it. Every term is radiance() times a scalar integral in which the light's own
+/// radiance pattern is divided by radiance(), so a light's colour appears once.
+class LightSource {
+ public:
+  virtual ~LightSource() = default;
+
+  /// The colour every term scales: emitted radiance (sphere, quad, disk, sun: W m^-2 sr^-1) or intensity (point,
+  /// spot: W sr^-1).
+  virtual Color radiance() const = 0;
+  /// True for lights of a single direction per point (point, spot without radius): one shadow ray, no area for
+  /// cones or reflections.
+  virtual bool isDelta() const { return false; }
+  /// True when p lies inside the emitter: every direction of the hemisphere sees it, nothing can be in between.
+  virtual bool contains(const Vec3& /*p*/) const { return false; }
+  /// Cone from p holding every direction towards the emitter and ending at its nearest depth; none for delta
+  /// lights, for p inside, behind or in the plane of the emitter, or when it spans too wide an angle for one cone.
+  virtual std::optional<Cone> boundingCone(const Vec3& p) const = 0;
+  /// Exact integral over the light's directions of weight(w) max(0, n.w) dw (sr; for delta lights weight times
+  /// the cosine), clipped by the horizon of unit normal n.
+  virtual double unoccludedCosine(const Vec3& p, const Vec3& n) const = 0;
+  /// A direction towards the light from u in [0, 1)^2, with its solid-angle pdf; none when p sees none.
+  virtual std::optional<LightSample> sample(const Vec3& p, Vec2 u) const = 0;
+  /// Solid-angle pdf with which sample() gives unit direction w from p (0 outside the light).
+  virtual double pdf(const Vec3& p, const Vec3& w) const = 0;
+  /// The one ray of hard shadows: towards the light's centre; none when p sees nothing of the light.
+  virtual std::optional<LightSample> towardsCentre(const Vec3& p) const = 0;
+  /// Distance along the ray (unit dir) to the emitter's emitting side within (tMin, tMax], or -1. Camera and
+  /// reflection rays see lights; shadow rays never meet them. INFINITY for the sun.
+  virtual double intersect(const Ray& /*ray*/) const { return -1; }
+  /// Covers the pixels of `buffer` (reset with boundingCone) outside the light's outline, so the uncovered pixels
+  /// are the light's (the shadow mask). False when the outline is the cone's disc itself (sphere, sun).
+  virtual bool maskOutside(ConeBuffer& /*buffer*/) const { return false; }
+  /// Draws the emitter into a reflection colour buffer reset with `cone` (after every surface).
+  virtual void drawEmitter(const Cone& /*cone*/, SurfaceBuffer& /*buffer*/, const SurfaceItem& /*item*/) const {}
+  /// Mass of the normalized Phong lobe of exponent e about unit mirror direction r at p, above unit geometric
+  /// normal ng, over the light's directions (weighted as unoccludedCosine weighs them); 0 for delta lights.
+  virtual double lobeMass(const Vec3& /*p*/, const Vec3& /*r*/, const Vec3& /*ng*/, double /*e*/) const { return 0; }
+};
+
+using LightList = std::vector<std::unique_ptr<LightSource>>;
+
+/// The name -> constructor table: the light object of one scene light.
+std::unique_ptr<LightSource> makeLight(const Light& light);
+/// The scene's lights as objects, in scene order (index i is scene.lights[i]).
+LightList makeLights(const Scene& scene);
+
+/// The constructors makeLight dispatches to, one per file.
+std::unique_ptr<LightSource> makePointLight(const Light& light);
+std::unique_ptr<LightSource> makeSphereLight(const Light& light);
+
+/// True when the lobe of exponent e about unit r carries less than 1e-6 of its mass within the cone of half-angle
+/// a about unit `axis` (the bound cos(gamma - a)^(e+1) on the mass beyond the cone's nearest angle gamma - a).
+bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double a);
+/// Mass of the normalized Phong lobe of exponent e about unit r, above unit ng, over the cap of half-angle a about
+/// direction `toCap` (any length > 0): phongLobeOverCap to 1e-3; 0 without evaluating it when the bound
+/// cos(gamma - a)^(e+1) on the lobe's mass beyond the cap's nearest angle gamma - a is below 1e-6.
+double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, double a);
+
+}  // namespace ct
