@@ -55,7 +55,7 @@ Json quatX(double deg) { return {std::sin(deg * kDeg / 2), 0, 0, std::cos(deg * 
 /// The test file: floor (y = 0, red), wall (z = -3 via a parent node, green, emissive), a gold chip out of view
 /// (an unnamed material: assimp gives it no name property);
 /// camera at (0, 2, 6) pitched down 15 degrees (a child of a node at (0, 1, 0)); a point light at (0, 3, -1)
-/// (same parent); a directional and a spot light that are not supported.
+/// (same parent); a directional light (node rotated -60 degrees about x) and a spot light at (1, 3, 0).
 void writeTestGltf(const fs::path& dir, bool withCamera) {
   BufferBuilder b;
   Json meshes = Json::array();
@@ -139,17 +139,30 @@ TEST_F(GltfScene, TakesTheFilesCameraLightsAndMaterials) {
   EXPECT_EQ(s.render.width, 640);
   EXPECT_EQ(s.render.height, 427);  // 640 / 1.5
 
-  // The point light, as a small sphere light of the same intensity; the others are named in one warning (assimp
-  // names lights after their nodes).
-  ASSERT_EQ(s.lights.size(), 1u);
+  // The point light, as a small sphere light of the same intensity; the directional light as a sun, the spot as a
+  // spot of the same radius (assimp names lights after their nodes).
+  ASSERT_EQ(s.lights.size(), 3u);
   const Light& l = s.lights[0];
   EXPECT_EQ(l.type, Light::Type::Sphere);
   EXPECT_NEAR(l.position.y, 3, 1e-5);
   EXPECT_NEAR(l.position.z, -1, 1e-5);
   EXPECT_NEAR(l.power.r * kPi * l.radius * l.radius, 20, 1e-3);
   EXPECT_NEAR(l.power.b * kPi * l.radius * l.radius, 5, 1e-3);
-  ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_NE(s.warnings[0].find("lights other than point lights: 1 directional ('sunNode'), 1 spot ('spotNode')"), std::string::npos) << s.warnings[0];
+  const Light& sun = s.lights[1];
+  EXPECT_EQ(sun.type, Light::Type::Sun);
+  EXPECT_NEAR(sun.direction.y, -std::sin(60 * kDeg), 1e-5);  // glTF's -z turned by the node
+  EXPECT_NEAR(sun.direction.z, -std::cos(60 * kDeg), 1e-5);
+  EXPECT_EQ(sun.angleDeg, kGltfSunAngularDiameterDeg);
+  EXPECT_NEAR(sun.power.g, 3, 1e-5);
+  const Light& spot = s.lights[2];
+  EXPECT_EQ(spot.type, Light::Type::Spot);
+  EXPECT_NEAR(spot.position.x, 1, 1e-5);
+  EXPECT_NEAR(spot.direction.z, -1, 1e-5);
+  EXPECT_NEAR(spot.angleDeg, 0.6 / kDeg, 1e-3);
+  EXPECT_NEAR(spot.falloffDeg, 0.6 / kDeg, 1e-3);  // innerConeAngle 0: the falloff spans the whole cone
+  EXPECT_EQ(spot.radius, l.radius);
+  EXPECT_NEAR(spot.power.r, 5, 1e-4);
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
 
   // Materials, one object per material; the wall is moved by its parent node.
   ASSERT_EQ(s.meshes.size(), 3u);
@@ -171,6 +184,8 @@ TEST_F(GltfScene, RendersWithTheFilesCameraLightAndColours) {
   Scene s = loadGltfScene(file("scene.gltf"), {99, std::nullopt});
   ASSERT_EQ(s.render.height, 66);
   s.render.spp = 4;
+  ASSERT_EQ(s.lights.size(), 3u);
+  s.lights.resize(1);  // the point light alone: the file's sun and spot (lights 1, 2) are checked as data above
   const PinholeCamera cam(s.camera, s.render.width, s.render.height);
   // The centre pixel's ray meets the floor; a pixel higher up meets the wall (z = -3).
   const Ray toFloor = cam.generateRay(49.5f, 33.5f);
@@ -221,13 +236,19 @@ TEST_F(GltfScene, SizeFlagsKeepTheCamerasAspectAlsoThroughAJsonImport) {
 
 TEST_F(GltfScene, RenderCommandTakesGltfAndWarnsOnce) {
   writeTestGltf(m_dir, true);
+  {  // an extension we do not read, for the warning
+    std::ifstream in(file("scene.gltf"));
+    Json g = Json::parse(in);
+    g["extensionsUsed"].push_back("KHR_xmp_json_ld");
+    std::ofstream(file("scene.gltf")) << g.dump(1);
+  }
   const RunResult r = run("render " + quoted(file("scene.gltf")) + " --width 60 --spp 1 -o " + quoted(file("out.png")));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const Image img = readImage(file("out.png"));
   EXPECT_EQ(img.width, 60);
   EXPECT_EQ(img.height, 40);  // the camera's aspect ratio 1.5
   EXPECT_NE(r.err.find("warning: '"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("1 directional ('sunNode')"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("KHR_xmp_json_ld"), std::string::npos) << r.err;
   const RunResult quiet = run("render " + quoted(file("scene.gltf")) + " --width 60 -q --spp 1 -o " + quoted(file("q.png")));
   ASSERT_EQ(quiet.exitCode, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");  // --quiet prints nothing but errors, warnings included
@@ -241,14 +262,13 @@ TEST_F(GltfScene, RenderCommandTakesGltfAndWarnsOnce) {
 
 TEST_F(GltfScene, JsonImportStartsFromTheFilesSceneAndAddsItsOwnKeys) {
   writeTestGltf(m_dir, true);
-  // Only the import: the file's camera, size from its aspect ratio, its meshes and light.
+  // Only the import: the file's camera, size from its aspect ratio, its meshes and lights.
   const Scene only = parseSceneText(R"({"import": "scene.gltf"})", "s.json", m_dir.string());
   EXPECT_NEAR(only.camera.eye.y, 2, 1e-5);
   EXPECT_EQ(only.render.height, 427);
   EXPECT_EQ(only.meshes.size(), 3u);
-  ASSERT_EQ(only.lights.size(), 1u);
-  ASSERT_EQ(only.warnings.size(), 1u);
-  EXPECT_EQ(only.warnings[0].rfind("import: ", 0), 0u) << only.warnings[0];
+  ASSERT_EQ(only.lights.size(), 3u);
+  EXPECT_TRUE(only.warnings.empty());
 
   // JSON keys add objects, materials and lights after the file's, and replace camera and image.
   const Scene both = parseSceneText(R"({"import": "scene.gltf",
@@ -262,9 +282,9 @@ TEST_F(GltfScene, JsonImportStartsFromTheFilesSceneAndAddsItsOwnKeys) {
   EXPECT_EQ(both.meshes.size(), 3u);
   ASSERT_EQ(both.spheres.size(), 1u);
   EXPECT_EQ(both.materials[both.spheres[0].material].name, "white");
-  ASSERT_EQ(both.lights.size(), 2u);
-  EXPECT_EQ(both.lights[0].type, Light::Type::Sphere);  // the file's light is light 0
-  EXPECT_EQ(both.lights[1].type, Light::Type::Point);
+  ASSERT_EQ(both.lights.size(), 4u);
+  EXPECT_EQ(both.lights[0].type, Light::Type::Sphere);  // the file's lights are lights 0, 1, 2
+  EXPECT_EQ(both.lights[3].type, Light::Type::Point);
 
   try {
     parseSceneText(R"({"import": "scene.obj"})", "s.json", m_dir.string());
@@ -328,7 +348,7 @@ TEST_F(GltfScene, NoLightsWarningOnlyWhenTheFinalSceneHasNoLights) {
   std::ofstream(file("unlit.gltf")) << g.dump();
   const auto warnsUnlit = [](const Scene& s) {
     for (const std::string& w : s.warnings)
-      if (w.find("holds no point lights") != std::string::npos) return true;
+      if (w.find("holds no point, spot or directional lights") != std::string::npos) return true;
     return false;
   };
   EXPECT_TRUE(warnsUnlit(loadGltfScene(file("unlit.gltf"), {})));
@@ -364,7 +384,7 @@ TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {
   const Scene glb = loadGltfScene(file("scene.glb"), {});
   EXPECT_EQ(glb.camera.eye, text.camera.eye);
   EXPECT_EQ(glb.camera.fovDeg, text.camera.fovDeg);
-  ASSERT_EQ(glb.lights.size(), 1u);
+  ASSERT_EQ(glb.lights.size(), 3u);
   EXPECT_EQ(glb.lights[0].position, text.lights[0].position);
   ASSERT_EQ(glb.meshes.size(), 3u);
   EXPECT_EQ(glb.meshes[1].positions, text.meshes[1].positions);

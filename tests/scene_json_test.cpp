@@ -359,8 +359,8 @@ TEST(SceneJsonErrors, UnknownObjectAndLightType) {
                        "unknown object type 'sphre'; did you mean 'sphere'?"));
   EXPECT_TRUE(hasError(with(baseScene(), "/objects/0/type", "teapot"), "objects[0].type",
                        "expected one of sphere, plane, quad, triangles, mesh"));
-  EXPECT_TRUE(hasError(with(baseScene(), "/lights/0/type", "spot"), "lights[0].type",
-                       "unknown light type 'spot'; expected one of point, sphere"));
+  EXPECT_TRUE(hasError(with(baseScene(), "/lights/0/type", "laser"), "lights[0].type",
+                       "unknown light type 'laser'; expected one of point, sphere, quad, disk, sun, spot"));
 }
 
 TEST(SceneJsonErrors, UnknownShadowAndReflectionMode) {

@@ -53,4 +53,56 @@ inline void addPointLight(Scene& s, Vec3 p, Color intensity) {
   s.lights.push_back(l);
 }
 
+/// Appends light `l` as the next entry of the scene's `lights`.
+inline void pushLight(Scene& s, Light l) {
+  l.objectIndex = static_cast<int>(s.lights.size());
+  s.lights.push_back(l);
+}
+
+/// Rectangle light origin + s e1 + t e2 (e1 perpendicular to e2) emitting radiance L towards cross(e1, e2).
+inline void addQuadLight(Scene& s, Vec3 o, Vec3 e1, Vec3 e2, Color radiance) {
+  Light l;
+  l.type = Light::Type::Quad;
+  l.position = o;
+  l.edge1 = e1;
+  l.edge2 = e2;
+  l.power = radiance;
+  pushLight(s, l);
+}
+
+/// Sun travelling along `direction` with irradiance E on a surface facing it.
+inline void addSunLight(Scene& s, Vec3 direction, Color irradiance, float angularDiameterDeg = 0.53f) {
+  Light l;
+  l.type = Light::Type::Sun;
+  l.direction = normalize(direction);
+  l.angleDeg = angularDiameterDeg;
+  l.power = irradiance;
+  pushLight(s, l);
+}
+
+/// One-sided disc light of radiance L emitting towards `normal`.
+inline void addDiskLight(Scene& s, Vec3 center, Vec3 normal, float radius, Color radiance) {
+  Light l;
+  l.type = Light::Type::Disk;
+  l.position = center;
+  l.direction = normalize(normal);
+  l.radius = radius;
+  l.power = radiance;
+  pushLight(s, l);
+}
+
+/// Spot light of intensity I pointing along `direction`; radius 0 makes it a point.
+inline void addSpotLight(Scene& s, Vec3 position, Vec3 direction, float coneDeg, float falloffDeg, Color intensity,
+                         float radius = 0) {
+  Light l;
+  l.type = Light::Type::Spot;
+  l.position = position;
+  l.direction = normalize(direction);
+  l.angleDeg = coneDeg;
+  l.falloffDeg = falloffDeg;
+  l.power = intensity;
+  l.radius = radius;
+  pushLight(s, l);
+}
+
 }  // namespace ct::test

@@ -51,6 +51,8 @@ std::optional<std::string> findScenesDir(const std::vector<fs::path>& candidates
 int runBenchCommand(const BenchArgs& a) {
   BenchConfig config = a.tiny ? BenchConfig::tiny() : BenchConfig::paper(a.quick);
   config.suite = a.suite;
+  config.scenes = suiteScenes(a.suite);
+  config.scaling = config.scaling && a.suite == "paper";  // the triangle-count row belongs to the paper's bunny
   config.outDir = a.out;
   if (!a.scenes.empty()) {
     config.scenesDir = a.scenes;
@@ -91,7 +93,7 @@ void registerBench(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "Measure cone tracing against distributed ray tracing on the paper's scenes; write a report");
-  cmd->add_option("--suite", args->suite, "Scene suite")->check(CLI::IsMember({"paper"}))->capture_default_str();
+  cmd->add_option("--suite", args->suite, "Scene suite")->check(CLI::IsMember({"paper", "lights"}))->capture_default_str();
   cmd->add_flag("--quick", args->quick, "Smaller images and a shorter sweep (about 2 minutes on 2 cores)");
   cmd->add_option("--out", args->out, "Output folder (created; references are cached here)")->required();
   cmd->add_option("--scenes", args->scenes, "Folder of the suite's scene files (default: ./scenes, the installed share/conetrace/scenes, or the source tree's)");

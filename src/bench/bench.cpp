@@ -58,7 +58,12 @@ BenchConfig BenchConfig::tiny() {
 }
 
 std::vector<BenchScene> suiteScenes(const std::string& suite) {
-  if (suite != "paper") throw std::invalid_argument(fmt::format("unknown bench suite '{}' (expected: paper)", suite));
+  // Issue 13: the paper's bunny under a rectangle light and under a sun of 4 degrees, cone against rays.
+  if (suite == "lights")
+    return {{"bunny-quad", "issue 13", BenchKind::Shadows, "-", "-", 0.0, std::nullopt},
+            {"bunny-sun", "issue 13", BenchKind::Shadows, "-", "-", 0.0, std::nullopt}};
+  if (suite != "paper")
+    throw std::invalid_argument(fmt::format("unknown bench suite '{}' (expected: paper, lights)", suite));
   // The paper's times (Brandt, Figures 1, 8 and 10): distributed ray tracing vs cone tracing.
   return {
       {"three-spheres", "Figure 8", BenchKind::Shadows, "4:59", "1:03", 299.0 / 63.0, 10.0},

@@ -58,7 +58,8 @@ struct BenchConfig {
   static BenchConfig tiny();
 };
 
-/// The scenes of a suite ("paper": three-spheres, bunny, glossy). Throws std::invalid_argument otherwise.
+/// The scenes of a suite ("paper": three-spheres, bunny, glossy; "lights": bunny-quad, bunny-sun). Throws
+/// std::invalid_argument otherwise.
 std::vector<BenchScene> suiteScenes(const std::string& suite);
 
 /// One timed render.

@@ -65,6 +65,22 @@ class ConeBuffer {
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
   bool fillEdges();
+  /// The light's outline as the mask (issue 13): covers every light pixel of row j outside the closed interval
+  /// [xlo, xhi] of normalised image X that `insideSpan(Y, xlo, xhi)` gives for the row's centre Y (false: the row
+  /// has none), for lights whose outline is convex and smaller than the cone's disc. Returns true on new coverage.
+  template <class InsideSpan>
+  bool coverOutside(InsideSpan&& insideSpan) {
+    bool changed = false;
+    for (int j = 0; j < m_n; ++j) {
+      double xlo = 1, xhi = 0;
+      int i0 = m_n, i1 = m_n;
+      if (insideSpan(m_view.pixelCenter(j), xlo, xhi)) spanOfInterval(xlo, xhi, m_n, i0, i1);
+      if (i0 >= i1) i0 = i1 = m_n;
+      changed |= orSpan(j, 0, i0);
+      changed |= orSpan(j, i1, m_n);
+    }
+    return changed;
+  }
   /// Side planes, near and far plane of the triangle clipper (for the silhouette search's box tests).
   const ConeClipVolume& clipVolume() const { return m_clip; }
 

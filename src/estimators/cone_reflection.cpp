@@ -618,7 +618,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // light's exact highlight at every shade point its result is preset for.
   if (!g.lightsApart)
     for (uint32_t k = 0; k < scene.lights.size(); ++k)
-      if (L.lightWeight[k] > 0) sum += m_access.light(k).radiance() * float(L.lightWeight[k]);
+      if (L.lightWeight[k] > 0) sum += m_access.light(k).emittedTowards(g.cone.origin) * float(L.lightWeight[k]);
 
   const bool deeper = path.depth + 1 < m_settings.maxDepth;
   L.regions.clear();

@@ -89,7 +89,11 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   const Vec3d nLocal = buffer.view().dirToLocal(sp.ns);
   double maskVisible = 1, maskCosine = 1;
   if (light.maskOutside(buffer)) {
-    maskVisible = buffer.visibleFraction();
+    if (buffer.isFull()) {
+      result.unresolved = true;
+      return result;
+    }
+    if (wantVisibility) maskVisible = buffer.visibleFraction();
     maskCosine = buffer.visibleCosineFraction(nLocal);
     if (drawn) drawn->push_back({"the light's outline (pixels outside it covered first)", true});
   }
@@ -159,10 +163,13 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
     e.cosIntegral = unoccluded;
     return e;
   }
-  // A light no single cone holds (an area light wider than kMaxLightConeHalfAngle from here): distributed rays.
-  if (!light.boundingCone(sp.spawn))
+  // A light no single cone holds (an area light wider than kMaxLightConeHalfAngle from here), or one too thin for
+  // the buffer's pixels: distributed rays.
+  const auto rays = [&] {
     return rayLightEstimate(sp, m_access, light, samples,
                             path.sampler->streamSeed(SampleDim::Light, lightIndex, path.key), scratch);
+  };
+  if (!light.boundingCone(sp.spawn)) return rays();
   // Points seen in reflections use a quarter of the buffer resolution: the lobe averages their shadows over many
   // points, as distributed rays spend one shadow ray there instead of shadow_samples.
   const bool reflected = !path.primary();
@@ -172,6 +179,7 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   ++scratch.counters.cones;
   Counts counts;
   const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts);
+  if (r.unresolved) return rays();
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;
   scratch.counters.coneFallbacks += counts.fallbacks;

@@ -55,7 +55,7 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
     const bool found = m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit);
     if (found && hit.kind == SurfaceHit::Kind::Light) {
       const LightSource& light = m_access.light(hit.geom);
-      sum += light.radiance() * powerWeight(phongLobePdf(e, local), float(light.pdf(sp.spawn, w)));
+      sum += light.emittedTowards(sp.spawn) * powerWeight(phongLobePdf(e, local), float(light.pdf(sp.spawn, w)));
       continue;
     }
     sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch);

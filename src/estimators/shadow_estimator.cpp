@@ -21,10 +21,9 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
   // summed in sample order so the estimate is the same as one ray at a time.
   constexpr int kBatch = 64;
   Ray rays[kBatch];
-  double value[kBatch];
+  double value[kBatch], solidAngle[kBatch];
   bool blocked[kBatch];
-  double sum = 0;
-  int visible = 0;
+  double sum = 0, visibleOmega = 0, totalOmega = 0;
   for (int i0 = 0; i0 < n; i0 += kBatch) {
     const int m = std::min(kBatch, n - i0);
     int traced = 0;
@@ -32,6 +31,8 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
       const std::optional<LightSample> s = light.sample(sp.spawn, u[i0 + k]);
       if (!s || !(s->pdf > 0)) continue;  // a direction that misses the light counts as blocked
       value[traced] = s->weight / s->pdf;
+      solidAngle[traced] = 1 / s->pdf;
+      totalOmega += solidAngle[traced];
       // The ray ends just before the emitter.
       rays[traced++] = Ray{sp.spawn, s->dir, 0.0f, s->distance * (1.0f - 1e-5f)};
     }
@@ -39,13 +40,15 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
     access.rays.occludedN(rays, traced, blocked);
     for (int k = 0; k < traced; ++k) {
       if (blocked[k]) continue;
-      ++visible;
+      visibleOmega += solidAngle[k];
       sum += value[k] * std::max(0.0f, dot(sp.ns, rays[k].dir));
     }
   }
   LightEstimate e;
   e.cosIntegral = sum / n;
-  e.visibleFraction = static_cast<double>(visible) / n;
+  // The share of the light's solid angle (samples weighted by 1 / pdf: the plain count for uniform solid-angle
+  // samplers, the right share for a disc sampled by area).
+  e.visibleFraction = totalOmega > 0 ? visibleOmega / totalOmega : 0.0;
   return e;
 }
 

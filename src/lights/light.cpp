@@ -1,7 +1,9 @@
 #include "lights/light.h"
 
 #include <algorithm>
+#include <stdexcept>
 
+#include "cone/cone_buffer.h"
 #include "core/spherical.h"
 
 namespace ct {
@@ -10,9 +12,12 @@ std::unique_ptr<LightSource> makeLight(const Light& light) {
   switch (light.type) {
     case Light::Type::Point: return makePointLight(light);
     case Light::Type::Sphere: return makeSphereLight(light);
-    default: break;
+    case Light::Type::Sun: return makeSunLight(light);
+    case Light::Type::Quad: return makeQuadLight(light);
+    case Light::Type::Disk: return makeDiskLight(light);
+    case Light::Type::Spot: return makeSpotLight(light);
   }
-  return makePointLight(light);
+  throw std::invalid_argument("unknown light type");
 }
 
 bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double a) {
@@ -24,6 +29,52 @@ double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, d
   if (lobeNegligible(r, e, toCap / length(toCap), a)) return 0;
   const double r3[3] = {r.x, r.y, r.z}, l3[3] = {toCap.x, toCap.y, toCap.z}, n3[3] = {ng.x, ng.y, ng.z};
   return phongLobeOverCap(r3, e, l3, a, n3, 1e-3);
+}
+
+std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count) {
+  Vec3d dirs[8], sum;
+  double nearest = INFINITY;
+  for (int i = 0; i < count; ++i) {
+    dirs[i] = normalize(corners[i] - p);
+    sum = sum + dirs[i];
+  }
+  const Vec3d axis = normalize(sum);
+  double cosHalf = 1;
+  for (int i = 0; i < count; ++i) {
+    cosHalf = std::min(cosHalf, dot(axis, dirs[i]));
+    nearest = std::min(nearest, dot(corners[i] - p, axis));
+  }
+  if (!(cosHalf > std::cos(kMaxLightConeHalfAngle)) || !(nearest > 0)) return std::nullopt;
+  Cone k;
+  k.origin = {float(p.x), float(p.y), float(p.z)};
+  k.axis = {float(axis.x), float(axis.y), float(axis.z)};
+  // A little wider than the farthest corner, so that float rounding leaves every corner inside the disc.
+  k.spread = float(std::sqrt(1 - cosHalf * cosHalf) / cosHalf * (1 + 1e-5) + 1e-7);
+  k.tMin = 0;
+  k.tMax = float(nearest);
+  return k;
+}
+
+bool maskOutsidePolygon(ConeBuffer& buffer, const Vec3d* corners, int count) {
+  const ConeView& view = buffer.view();
+  double X[8], Y[8];
+  for (int i = 0; i < count; ++i) {
+    const Vec3d q = view.toLocal({float(corners[i].x), float(corners[i].y), float(corners[i].z)});
+    X[i] = view.projectX(q);
+    Y[i] = view.projectY(q);
+  }
+  return buffer.coverOutside([&](double y, double& xlo, double& xhi) {
+    xlo = INFINITY;
+    xhi = -INFINITY;
+    for (int i = 0; i < count; ++i) {
+      const int k = (i + 1) % count;
+      if ((Y[i] <= y) == (Y[k] <= y)) continue;  // the edge does not cross the row
+      const double x = X[i] + (X[k] - X[i]) * (y - Y[i]) / (Y[k] - Y[i]);
+      xlo = std::min(xlo, x);
+      xhi = std::max(xhi, x);
+    }
+    return xlo <= xhi;
+  });
 }
 
 LightList makeLights(const Scene& scene) {

@@ -36,6 +36,9 @@ class LightSource {
   /// The colour every term scales: emitted radiance (sphere, quad, disk, sun: W m^-2 sr^-1) or intensity (point,
   /// spot: W sr^-1).
   virtual Color radiance() const = 0;
+  /// What camera and reflection rays from p see where they meet the emitter: radiance() times the light's pattern
+  /// towards p (a spot's falloff; 1 for the others).
+  virtual Color emittedTowards(const Vec3& /*p*/) const { return radiance(); }
   /// True for lights of a single direction per point (point, spot without radius): one shadow ray, no area for
   /// cones or reflections.
   virtual bool isDelta() const { return false; }
@@ -76,10 +79,44 @@ LightList makeLights(const Scene& scene);
 /// The constructors makeLight dispatches to, one per file.
 std::unique_ptr<LightSource> makePointLight(const Light& light);
 std::unique_ptr<LightSource> makeSphereLight(const Light& light);
+std::unique_ptr<LightSource> makeSunLight(const Light& light);
+std::unique_ptr<LightSource> makeQuadLight(const Light& light);
+std::unique_ptr<LightSource> makeDiskLight(const Light& light);
+std::unique_ptr<LightSource> makeSpotLight(const Light& light);
+
+/// Widest half-angle of a light's bounding cone (radians, 75 degrees): beyond it one cone's-eye view of the light
+/// would be too distorted (or impossible past 90), and the cone mode traces distributed rays instead.
+inline constexpr double kMaxLightConeHalfAngle = 75.0 * kPiD / 180.0;
+
+/// Cone from p holding the convex planar polygon `corners` (count <= 8) that p sees from its front: the axis the
+/// mean of the corner directions, the half-angle the largest angle to a corner (a cone holding a convex polygon's
+/// corners holds the polygon), ending at the nearest corner depth. None beyond kMaxLightConeHalfAngle.
+std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count);
+/// LightSource::maskOutside for a convex polygon light: per row of the buffer, the span between the crossings
+/// of the projected edges (the polygon lies in front of the cone's apex, inside the cone).
+bool maskOutsidePolygon(ConeBuffer& buffer, const Vec3d* corners, int count);
 
 /// True when the lobe of exponent e about unit r carries less than 1e-6 of its mass within the cone of half-angle
 /// a about unit `axis` (the bound cos(gamma - a)^(e+1) on the mass beyond the cone's nearest angle gamma - a).
 bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double a);
+/// Quadrature of the normalized Phong lobe (exponent e about unit r, above unit ng) over a light's directions:
+/// `point(u, v, w)` maps the unit square onto the light, sets the unit direction w towards it and returns the
+/// Jacobian (steradians per unit square: 1 / pdf); the midpoint rule on a 16 x 16 grid of the square, which
+/// converges as the lobe varies over the light.
+template <class Parametrization>
+double lobeOverDirections(const Vec3& r, const Vec3& ng, double e, const Parametrization& point) {
+  constexpr int kGrid = 16;
+  const Vec3d rd{r.x, r.y, r.z}, nd{ng.x, ng.y, ng.z};
+  double sum = 0;
+  for (int j = 0; j < kGrid; ++j)
+    for (int i = 0; i < kGrid; ++i) {
+      Vec3d w;
+      const double jacobian = point((i + 0.5) / kGrid, (j + 0.5) / kGrid, w);
+      const double c = dot(w, rd);
+      if (c > 0 && dot(w, nd) > 0) sum += std::pow(c, e) * jacobian;
+    }
+  return (e + 1) / (2 * kPiD) * sum / (kGrid * kGrid);
+}
 /// Mass of the normalized Phong lobe of exponent e about unit r, above unit ng, over the cap of half-angle a about
 /// direction `toCap` (any length > 0): phongLobeOverCap to 1e-3; 0 without evaluating it when the bound
 /// cos(gamma - a)^(e+1) on the lobe's mass beyond the cap's nearest angle gamma - a is below 1e-6.

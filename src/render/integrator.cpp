@@ -27,7 +27,7 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
   const SurfaceHit& hit = *found;
   if (hit.kind == SurfaceHit::Kind::Light) {
     if (visibility) *visibility = 1;
-    return m_access.light(hit.geom).radiance();
+    return m_access.light(hit.geom).emittedTowards(hit.p - dir * hit.t);
   }
   return shade(makeShadingPoint(hit, dir, m_access.scene), path, scratch, visibility);
 }

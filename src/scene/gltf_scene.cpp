@@ -47,6 +47,8 @@ struct FileLight {
   aiLightSourceType type = aiLightSource_UNDEFINED;
   aiMatrix4x4 world;
   aiColor3D color;
+  aiVector3D direction;            ///< in the node's frame (glTF: -z)
+  float innerCone = 0, outerCone = 0;  ///< spot: half-angles from the axis, radians
 };
 struct FileNodes {
   std::vector<FileCamera> cameras;
@@ -62,7 +64,8 @@ FileNodes readNodes(const aiScene& ai) {
   }
   for (unsigned i = 0; i < ai.mNumLights; ++i) {
     const aiLight& l = *ai.mLights[i];
-    f.lights.push_back({l.mName.C_Str(), l.mType, transformOf(ai, l.mName), l.mColorDiffuse});
+    f.lights.push_back({l.mName.C_Str(), l.mType, transformOf(ai, l.mName), l.mColorDiffuse, l.mDirection,
+                        l.mAngleInnerCone, l.mAngleOuterCone});
   }
   noteIgnoredGeometry(ai, f.ignored);
   return f;
@@ -137,32 +140,49 @@ const char* lightKind(aiLightSourceType t) {
   }
 }
 
-/// Point lights become sphere lights of the same intensity I = colour * intensity (candela): L = I / (pi r^2).
-void addPointLights(const std::vector<FileLight>& lights, float radius, Scene& scene, std::set<std::string>& ignored) {
+/// KHR_lights_punctual as lights of ours: a point light becomes a sphere light of the same intensity I = colour *
+/// intensity (candela), L = I / (pi r^2); a spot light the spot of that intensity with the same radius r (soft
+/// shadows), cone_angle = outerConeAngle and falloff_angle = outerConeAngle - innerConeAngle; a directional light
+/// the sun of irradiance colour * intensity (lux) and angular diameter kGltfSunAngularDiameterDeg. Other kinds are
+/// named in `ignored`.
+void addFileLights(const std::vector<FileLight>& lights, float radius, Scene& scene, std::set<std::string>& ignored) {
   std::map<std::string, std::vector<std::string>> skipped;  // kind -> names
   for (size_t i = 0; i < lights.size(); ++i) {
     const FileLight& l = lights[i];
-    if (l.type != aiLightSource_POINT) {
+    if (l.type != aiLightSource_POINT && l.type != aiLightSource_SPOT && l.type != aiLightSource_DIRECTIONAL) {
       skipped[lightKind(l.type)].push_back(fmt::format("'{}'", l.name));
       continue;
     }
     auto sane = [](float v) { return std::isfinite(v) && v > 0 ? v : 0.0f; };
     const Color intensity{sane(l.color.r), sane(l.color.g), sane(l.color.b)};
     Light light;
-    light.type = Light::Type::Sphere;
-    light.position = toVec3(l.world * aiVector3D(0, 0, 0));  // glTF: at its node's origin
-    if (!isFinite(light.position + Vec3{radius, radius, radius}))
-      throw SceneError(fmt::format("{}: light '{}': its node transform is not finite", scene.sourcePath, l.name));
-    light.radius = radius;
-    light.power = intensity / (kPi * radius * radius);
     light.objectIndex = static_cast<int>(i);
+    light.position = toVec3(l.world * aiVector3D(0, 0, 0));  // glTF: at its node's origin
+    // A point light has no direction (assimp leaves it zero); spots and suns point along the node's -z.
+    const Vec3 axis = l.type == aiLightSource_POINT ? Vec3{0, 0, -1} : toVec3(aiMatrix3x3(l.world) * l.direction);
+    if (!isFinite(light.position + Vec3{radius, radius, radius}) || !isFinite(axis) || !(length(axis) > 0))
+      throw SceneError(fmt::format("{}: light '{}': its node transform is not finite", scene.sourcePath, l.name));
+    light.direction = normalize(axis);
+    light.power = intensity;
+    if (l.type == aiLightSource_DIRECTIONAL) {
+      light.type = Light::Type::Sun;
+      light.angleDeg = kGltfSunAngularDiameterDeg;
+    } else {
+      light.type = l.type == aiLightSource_SPOT ? Light::Type::Spot : Light::Type::Sphere;
+      light.radius = radius;
+      if (l.type == aiLightSource_POINT) light.power = intensity / (kPi * radius * radius);
+    }
+    if (l.type == aiLightSource_SPOT) {
+      light.angleDeg = std::clamp(sane(l.outerCone) * 180 / kPi, 1e-3f, 90.0f);
+      light.falloffDeg = std::clamp(light.angleDeg - std::max(0.0f, l.innerCone) * 180 / kPi, 0.0f, light.angleDeg);
+    }
     scene.lights.push_back(light);
   }
   if (skipped.empty()) return;
   std::string list;
   for (const auto& [kind, names] : skipped)
     list += fmt::format("{}{} {} ({})", list.empty() ? "" : ", ", names.size(), kind, fmt::join(names, ", "));
-  ignored.insert(fmt::format("lights other than point lights: {}", list));
+  ignored.insert(fmt::format("lights of kinds without a counterpart: {}", list));
 }
 
 
@@ -216,7 +236,9 @@ void applyImageSize(const GltfImageSize& size, Scene& scene) {
   else r.height = side(r.width / aspect);
 }
 
-std::string noLightsWarning(const std::string& path) { return fmt::format("'{}' holds no point lights", path); }
+std::string noLightsWarning(const std::string& path) {
+  return fmt::format("'{}' holds no point, spot or directional lights", path);
+}
 
 Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLightWarning lightWarning) {
   Scene scene;
@@ -235,7 +257,7 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLigh
   ignored.insert(nodes.ignored.begin(), nodes.ignored.end());
   const Bounds bounds = boundsOf(scene);
   chooseCamera(nodes.cameras, bounds, size, scene, ignored);
-  addPointLights(nodes.lights, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
+  addFileLights(nodes.lights, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
   noteIgnoredExtensions(path, ignored);
   if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
   if (lightWarning == GltfLightWarning::IfNone && scene.lights.empty())

@@ -448,6 +448,63 @@ void parseSphereLight(const Node& l, Light& light) {
   light.power = l.child("radiance").color(kMaxLightValue);
 }
 
+/// An angle in degrees in (0, max].
+float angleDegrees(const Node& n, double max) {
+  const float v = n.realAbove(0);
+  if (!(v <= max)) n.fail(fmt::format("must be <= {:g} degrees, got {}", max, n.json().dump()));
+  return v;
+}
+
+void parseSunLight(const Node& l, Light& light) {
+  l.allowKeys({"type", "direction", "angular_diameter", "irradiance"});
+  light.direction = normalize(l.child("direction").direction());
+  if (const auto a = l.optional("angular_diameter")) light.angleDeg = angleDegrees(*a, 90);
+  light.power = l.child("irradiance").color(kMaxLightValue);
+}
+
+void parseQuadLight(const Node& l, Light& light) {
+  l.allowKeys({"type", "origin", "edge1", "edge2", "radiance"});
+  light.position = l.child("origin").position();
+  light.edge1 = l.child("edge1").direction();
+  const Node edge2 = l.child("edge2");
+  light.edge2 = edge2.direction();
+  const double cosine = dot(light.edge1, light.edge2) / (length(light.edge1) * length(light.edge2));
+  if (!(std::fabs(cosine) <= 1e-4))
+    edge2.fail(fmt::format("must be perpendicular to edge1 (a quad light is a rectangle), got an angle of {:.4g} degrees",
+                           std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / kPiD));
+  for (const Vec3& p : {light.position + light.edge1, light.position + light.edge1 + light.edge2,
+                        light.position + light.edge2})
+    for (int i = 0; i < 3; ++i)
+      if (!(std::fabs(p[i]) <= kMaxCoordinate))
+        edge2.fail(fmt::format("a corner of the quad is beyond the coordinate limit of +-{:g}", kMaxCoordinate));
+  light.power = l.child("radiance").color(kMaxLightValue);
+}
+
+void parseDiskLight(const Node& l, Light& light) {
+  l.allowKeys({"type", "center", "normal", "radius", "radiance"});
+  light.position = l.child("center").position();
+  light.direction = normalize(l.child("normal").direction());
+  light.radius = l.child("radius").realAbove(0);
+  requireBoundedExtent(l.child("radius"), light.position, light.radius);
+  light.power = l.child("radiance").color(kMaxLightValue);
+}
+
+void parseSpotLight(const Node& l, Light& light) {
+  l.allowKeys({"type", "position", "direction", "cone_angle", "falloff_angle", "intensity", "radius"});
+  light.position = l.child("position").position();
+  light.direction = normalize(l.child("direction").direction());
+  light.angleDeg = angleDegrees(l.child("cone_angle"), 90);
+  const Node falloff = l.child("falloff_angle");
+  light.falloffDeg = falloff.real();
+  if (!(light.falloffDeg >= 0 && light.falloffDeg <= light.angleDeg))
+    falloff.fail(fmt::format("must be in [0, cone_angle = {:g}] degrees, got {}", light.angleDeg, falloff.json().dump()));
+  light.power = l.child("intensity").color(kMaxLightValue);
+  if (const auto r = l.optional("radius")) {
+    light.radius = r->realAbove(0);
+    requireBoundedExtent(*r, light.position, light.radius);
+  }
+}
+
 /// The light types of the scene format: name, type, parser (each name written here only).
 struct LightKind {
   const char* name;
@@ -458,6 +515,10 @@ const std::vector<LightKind>& lightKinds() {
   static const std::vector<LightKind> kinds = {
       {"point", Light::Type::Point, parsePointLight},
       {"sphere", Light::Type::Sphere, parseSphereLight},
+      {"quad", Light::Type::Quad, parseQuadLight},
+      {"disk", Light::Type::Disk, parseDiskLight},
+      {"sun", Light::Type::Sun, parseSunLight},
+      {"spot", Light::Type::Spot, parseSpotLight},
   };
   return kinds;
 }
