@@ -77,6 +77,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
   if (!bounding) {
     result.visibleCosine = 0;
+    result.unresolved = true;
     return result;
   }
   Cone cone = *bounding;
@@ -164,12 +165,11 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
     return e;
   }
   // A light no single cone holds (an area light wider than kMaxLightConeHalfAngle from here), or one too thin for
-  // the buffer's pixels: distributed rays.
+  // the buffer's pixels (Result::unresolved): distributed rays.
   const auto rays = [&] {
     return rayLightEstimate(sp, m_access, light, samples,
                             path.sampler->streamSeed(SampleDim::Light, lightIndex, path.key), scratch);
   };
-  if (!light.boundingCone(sp.spawn)) return rays();
   // Points seen in reflections use a quarter of the buffer resolution: the lobe averages their shadows over many
   // points, as distributed rays spend one shadow ray there instead of shadow_samples.
   const bool reflected = !path.primary();

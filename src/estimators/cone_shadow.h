@@ -44,10 +44,10 @@ class ConeShadowEstimator final : public ShadowEstimator {
     double visibleFraction = 1;  ///< unblocked share of the cap's solid angle (the visibility AOV), if asked for
     bool horizonCut = false;     ///< the receiver's tangent plane cuts the cap (it was drawn over the scene)
     double visibleCosine = 0;    ///< cosine-weighted unblocked share, horizon included: scales the unoccluded term
-    bool unresolved = false;     ///< the light's outline holds no pixel centre (too thin for this buffer)
+    bool unresolved = false;     ///< no cone holds the light from here, or its outline holds no pixel centre
   };
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
-  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives visibleCosine 0.
+  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives unresolved.
   Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, bool wantVisibility,
                    std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
