@@ -17,6 +17,7 @@ struct Cone {
   float tMax = INFINITY;
 
   float halfAngle() const { return std::atan(spread); }
+  double sinHalfAngle() const { return spread / std::sqrt(1.0 + double(spread) * spread); }
   float radiusAt(float t) const { return spread * t; }
 
   /// Shadow cone from shading point x to a sphere light (centre c, radius R, |c - x| > R):
