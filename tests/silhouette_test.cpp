@@ -240,54 +240,6 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
   EXPECT_GT(found, 2000);
 }
 
-// Neighbouring cones sharing the search (SilhouetteCache): groups of apexes jittered within a few cells, towards one
-// light, on bumpy spheres, flat patches and from apexes on the mesh. The cached path draws exactly the edges and
-// fallback triangles of the per-cone search, in the same order, and so the same buffer.
-TEST(Silhouettes, CachedSearchDrawsExactlyThePerConeSearchesEdges) {
-  Rng rng(96);
-  uint64_t drawn = 0, groups = 0;
-  int mismatches = 0;
-  for (int trial = 0; trial < 8; ++trial) {
-    const Mesh m = trial % 4 == 3 ? subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 7 + trial), 2)
-                                  : makeBumpySphere({0, 0, 0}, 1, 2 + trial % 3, 0.4f * rng.nextFloat(), 200 + trial);
-    const SilhouetteMesh sm(m);
-    const double cell = trial % 2 ? 0.01 : 0.1;
-    SilhouetteCache cache(sm, cell);
-    for (int g = 0; g < 12; ++g) {
-      const Cone base = coneTowards(rng, {0, 0, 0}, 1, g % 4 == 0 ? 0.0f : 1.02f, 3);
-      const Vec3 target = base.origin + base.axis * 5.0f;
-      for (int k = 0; k < 6; ++k) {
-        const Vec3 apex = g % 6 == 5 ? m.positions[rng.nextU32() % m.positions.size()]
-                                     : base.origin + randomDirection(rng) * float(cell * rng.nextFloat());
-        if (length(target - apex) < 0.7f) continue;
-        Cone cone = Cone::toSphere(apex, target, 0.6f);
-        cone.tMin = 1e-4f;
-        std::vector<uint32_t> items[2];
-        ConeBuffer buf[2] = {ConeBuffer(64), ConeBuffer(64)};
-        for (int c = 0; c < 2; ++c) {
-          buf[c].reset(cone);
-          SilhouetteMesh::Counts counts;
-          sm.draw(
-              buf[c], apex, counts, false, [&](uint32_t e) { items[c].push_back(e); },
-              [&](uint32_t t) { items[c].push_back(0x80000000u | t); }, c ? &cache : nullptr);
-          buf[c].fillEdges();
-        }
-        EXPECT_EQ(items[0], items[1]) << "trial " << trial << " group " << g << " cone " << k;
-        for (int j = 0; j < 64; ++j)
-          for (int i = buf[0].discBegin(j); i < buf[0].discEnd(j); ++i)
-            mismatches += buf[0].isCovered(i, j) != buf[1].isCovered(i, j);
-        drawn += items[0].size();
-      }
-    }
-    groups += cache.groups();
-  }
-  std::printf("cached search: %llu edges and fallbacks drawn, %llu cells entered\n", (unsigned long long)drawn,
-              (unsigned long long)groups);
-  EXPECT_EQ(mismatches, 0);
-  EXPECT_GT(drawn, 5000u);
-  EXPECT_LT(groups, 8u * 12 * 6);  // cones did share cells
-}
-
 // Flat patches (a coarse bumpy sphere split at edge midpoints: many coplanar faces per node) are where the search's
 // plane-offset bound is tightest; apexes lying in a face's plane or on a vertex are its limit cases. The search
 // still finds everything the scan finds, and the buffer equals the triangle path's.

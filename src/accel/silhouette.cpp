@@ -1,8 +1,6 @@
 #include "accel/silhouette.h"
 
 #include <algorithm>
-#include <bit>
-#include <cmath>
 #include <numeric>
 
 #include "cone/cone_buffer.h"
@@ -190,66 +188,6 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
 
 namespace {
 
-/// +1 when the face faces every point of the box [lo, hi] (FacePlane::faces true for each), -1 when it faces none,
-/// else 0. The facing value n . (x - a) is linear in x, so its range over the box is the centre's value plus or minus
-/// |n| . half; the margin (1e-12 relative) is far above the double rounding of faces() and of this bound.
-int facingOverBox(const FacePlane& p, const Vec3d& lo, const Vec3d& hi) {
-  const Vec3d c = (lo + hi) * 0.5, half = (hi - lo) * 0.5, d = c - toD(p.a), an = absD(p.n);
-  const double value = dot(p.n, d), reach = dot(an, half), margin = 1e-12 * (dot(an, absD(d)) + reach);
-  if (value - reach > margin) return 1;
-  return value + reach < -margin ? -1 : 0;
-}
-
-}  // namespace
-
-uint32_t SilhouetteMesh::leafCandidates(const Node& leaf, const Vec3d& lo, const Vec3d& hi) const {
-  uint32_t mask = 0;
-  for (uint32_t k = 0; k < leaf.count; ++k) {
-    const uint32_t slot = leaf.first + k, f0 = m_slots[slot].firstFace;
-    // visitEdge inside the depth range: two faces of opposite directions along the edge and one facing cancel.
-    bool cancels = m_slots[slot + 1].firstFace - f0 == 2 &&
-                   ((m_slotFaces[f0] ^ m_slotFaces[f0 + 1]) & MeshEdges::kReversed) != 0;
-    if (cancels) {
-      const int a = facingOverBox(m_faces[m_slotFaces[f0] >> 2].plane, lo, hi);
-      cancels = a != 0 && a == facingOverBox(m_faces[m_slotFaces[f0 + 1] >> 2].plane, lo, hi);
-    }
-    if (!cancels) mask |= 1u << k;
-  }
-  return mask;
-}
-
-SilhouetteCache::SilhouetteCache(const SilhouetteMesh& mesh, double cell)
-    : m_mesh(&mesh), m_cell(cell), m_entries(mesh.nodeCount()) {}
-
-bool SilhouetteCache::select(const Vec3& apex) {
-  const Vec3d x = toD(apex);
-  const int64_t key[3] = {int64_t(std::floor(x.x / m_cell)), int64_t(std::floor(x.y / m_cell)),
-                          int64_t(std::floor(x.z / m_cell))};
-  if (!m_hasCell || key[0] != m_key[0] || key[1] != m_key[1] || key[2] != m_key[2]) {
-    m_hasCell = true;
-    std::copy(key, key + 3, m_key);
-    m_lo = Vec3d{double(key[0]), double(key[1]), double(key[2])} * m_cell;
-    m_hi = Vec3d{double(key[0] + 1), double(key[1] + 1), double(key[2] + 1)} * m_cell;
-    ++m_groups;
-    if (++m_stamp == 0) {  // the generations wrapped: forget every mask
-      std::fill(m_entries.begin(), m_entries.end(), Entry{});
-      m_stamp = 1;
-    }
-  }
-  return m_lo.x <= x.x && x.x <= m_hi.x && m_lo.y <= x.y && x.y <= m_hi.y && m_lo.z <= x.z && x.z <= m_hi.z;
-}
-
-uint32_t SilhouetteCache::mask(const SilhouetteMesh& mesh, uint32_t index) {
-  Entry& e = m_entries[index];
-  if (e.stamp != m_stamp) {
-    e.mask = mesh.leafCandidates(mesh.m_nodes[index], m_lo, m_hi);
-    e.stamp = m_stamp;
-  }
-  return e.mask;
-}
-
-namespace {
-
 /// A clip plane of the cone buffer in world space: local a x + b y + c z + d = dot(n, p - apex) + d.
 struct WorldPlane {
   Vec3d n, absN;
@@ -285,7 +223,7 @@ SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
 
 void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, bool bruteForce,
                           const std::function<void(uint32_t)>& onEdge,
-                          const std::function<void(uint32_t)>& onFallback, SilhouetteCache* cache) const {
+                          const std::function<void(uint32_t)>& onFallback) const {
   const Side s = side(buffer);
   if (s == Side::None) return;
   const bool leftward = s == Side::Left;
@@ -302,7 +240,6 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     if (i != 1 || std::isfinite(view.zFar())) planes[planeCount++] = worldPlane(buffer, i);
   const Vec3d axis = view.dirToWorld({0, 0, 1}), absAxis = absD(axis);
   const Vec3d ad = toD(apex);
-  const bool cached = cache && cache->select(apex);
   uint32_t stack[2 * kMaxDepth + 4];
   int sp = 0;
   stack[sp++] = 0;
@@ -324,12 +261,6 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
     if (outside) continue;
     if (node.count > 0) {
-      if (cached && inDepth && node.count <= 32) {
-        for (uint32_t mask = cache->mask(*this, index); mask != 0; mask &= mask - 1)
-          visitEdge(node.first + uint32_t(std::countr_zero(mask)), true, leftward, buffer, apex, counts, onEdge,
-                    onFallback);
-        continue;
-      }
       for (uint32_t k = node.first; k < node.first + node.count; ++k)
         visitEdge(k, inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
     } else {

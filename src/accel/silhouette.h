@@ -14,7 +14,6 @@
 namespace ct {
 
 class ConeBuffer;
-class SilhouetteCache;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
 /// Shadow cones skip such triangles of closed, consistently oriented meshes.
@@ -60,12 +59,9 @@ class SilhouetteMesh {
   /// and draws its fallback triangles; the caller calls buffer.fillEdges() once after all meshes. With
   /// `bruteForce` every edge is examined (the reference for tests). onEdge / onFallback, when given, receive the
   /// edge index / triangle index of everything drawn.
-  /// With a `cache` (one per mesh and thread), a leaf lying inside the depth range visits only the edges that can be
-  /// silhouettes from some apex in the cache's current cell (see SilhouetteCache): the others have adjacent faces
-  /// that cancel for every such apex, so the edges drawn are exactly those drawn without it.
   void draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, bool bruteForce = false,
             const std::function<void(uint32_t)>& onEdge = {},
-            const std::function<void(uint32_t)>& onFallback = {}, SilhouetteCache* cache = nullptr) const;
+            const std::function<void(uint32_t)>& onFallback = {}) const;
 
   /// Which way draw() counts winding numbers for this cone: None when the mesh's box misses the buffer's guard
   /// frustum (it covers nothing), else along +x (Right) or -x (Left), whichever side less of the box reaches
@@ -79,7 +75,6 @@ class SilhouetteMesh {
   size_t nodeCount() const { return m_nodes.size(); }
 
  private:
-  friend class SilhouetteCache;
   /// One cache line. Nodes are stored in depth-first order: an inner node's left child follows it.
   struct alignas(64) Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
@@ -102,9 +97,6 @@ class SilhouetteMesh {
   void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
 
-  /// Bit k set when leaf slot first + k can be a silhouette from some apex in the box [lo, hi]: not an edge whose two
-  /// faces run along it in opposite directions and provably share one facing over the whole box.
-  uint32_t leafCandidates(const Node& leaf, const Vec3d& lo, const Vec3d& hi) const;
   /// Lays the facing data out in leaf order (m_slots, m_slotFaces, m_faces), so that a leaf's edges and their
   /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.
   void layOutFaces();
@@ -129,39 +121,6 @@ class SilhouetteMesh {
   };
   std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<Node> m_nodes;
-};
-
-/// Shares the silhouette search between neighbouring cones (Laine et al. 2005 share theirs per tile): space is cut
-/// into cubic cells of side `cell`, and for the cell holding the current apex a leaf's candidate edges (those that
-/// can be silhouettes from some apex in the cell, SilhouetteMesh::leafCandidates) are computed on first use and kept
-/// until the apex leaves the cell. One per mesh and thread; the masks depend on the apex's cell only, not on the
-/// light or the cone.
-class SilhouetteCache {
- public:
-  SilhouetteCache(const SilhouetteMesh& mesh, double cell);
-  uint64_t groups() const { return m_groups; }  ///< cells entered so far
-  bool serves(const SilhouetteMesh& mesh) const { return m_mesh == &mesh; }
-
- private:
-  friend class SilhouetteMesh;
-  /// Selects the cell of `apex`; false when rounding left the apex outside the stored box of its cell (the cache is
-  /// then not used for this cone).
-  bool select(const Vec3& apex);
-  /// The candidate mask of leaf node `index` for the current cell.
-  uint32_t mask(const SilhouetteMesh& mesh, uint32_t index);
-
-  struct Entry {
-    uint32_t stamp = 0;  ///< the cell generation the mask belongs to (0: never)
-    uint32_t mask = 0;
-  };
-  const SilhouetteMesh* m_mesh;
-  double m_cell;
-  std::vector<Entry> m_entries;  ///< per node of the mesh
-  uint32_t m_stamp = 0;
-  bool m_hasCell = false;
-  int64_t m_key[3] = {0, 0, 0};
-  Vec3d m_lo, m_hi;
-  uint64_t m_groups = 0;
 };
 
 }  // namespace ct

@@ -19,9 +19,6 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
                      (silhouettes == ConeSilhouettes::Auto && triangles >= kSilhouetteAutoTriangles);
     if (!use || triangles == 0) continue;
     m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(scene.meshes[m]));
-    Bounds3 box;
-    for (const Vec3& p : scene.meshes[m].positions) box.extend(p);
-    m_cellSizes.push_back(std::max(double(length(box.diagonal())) * kSilhouetteCellFraction, 1e-30));
     skip[m] = true;
   }
   if (!m_silhouettes.empty()) {
@@ -33,18 +30,11 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
 ConeShadowEstimator::~ConeShadowEstimator() = default;
 
 void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
-                                          Counts* counts,
-                                          std::vector<std::unique_ptr<SilhouetteCache>>* caches) const {
-  if (caches) {
-    caches->resize(m_silhouettes.size());
-    for (size_t k = 0; k < m_silhouettes.size(); ++k)
-      if (!(*caches)[k] || !(*caches)[k]->serves(*m_silhouettes[k]))
-        (*caches)[k] = std::make_unique<SilhouetteCache>(*m_silhouettes[k], m_cellSizes[k]);
-  }
+                                          Counts* counts) const {
   SilhouetteMesh::Counts c;
   std::vector<size_t> edgeEntries;  // the entries of `drawn` that are edges
-  for (size_t index = 0; index < m_silhouettes.size(); ++index) {
-    const SilhouetteMesh* sil = m_silhouettes[index].get();
+  for (const std::unique_ptr<SilhouetteMesh>& owned : m_silhouettes) {
+    const SilhouetteMesh* sil = owned.get();
     const Mesh& mesh = sil->mesh();
     std::function<void(uint32_t)> onEdge, onFallback;
     if (drawn) {
@@ -60,7 +50,7 @@ void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, 
                           true});
       };
     }
-    sil->draw(buffer, cone.origin, c, false, onEdge, onFallback, caches ? (*caches)[index].get() : nullptr);
+    sil->draw(buffer, cone.origin, c, false, onEdge, onFallback);
   }
   const bool filled = buffer.fillEdges();
   for (const size_t k : edgeEntries) (*drawn)[k].covered = filled;  // known only for the edges' sum
@@ -74,8 +64,7 @@ void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const Light& light,
                                                            ConeBuffer& buffer, bool wantVisibility,
                                                            std::vector<DrawnPrimitive>* drawn,
-                                                           Counts* counts,
-                                                           std::vector<std::unique_ptr<SilhouetteCache>>* caches) const {
+                                                           Counts* counts) const {
   Result result;
   const Scene& scene = m_access.scene;
   Cone cone = Cone::toSphere(sp.spawn, light.position, light.radius);
@@ -119,7 +108,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
           return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
         });
   }
-  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts, caches);
+  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (wantVisibility) result.visibleFraction = buffer.visibleFraction();
 
@@ -156,7 +145,7 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
   Counts counts;
-  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts, &scratch.silhouetteCaches);
+  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts);
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;
   scratch.counters.coneFallbacks += counts.fallbacks;

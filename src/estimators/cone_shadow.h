@@ -11,13 +11,8 @@ namespace ct {
 
 class ConeBuffer;
 class ConeBvh;
-class SilhouetteCache;
 class SilhouetteMesh;
 struct Cone;
-
-/// The side of the cells of neighbouring apexes that share their silhouette search (SilhouetteCache), as a fraction
-/// of the mesh's bounding-box diagonal (docs/cone-tracing.md §4c).
-inline constexpr double kSilhouetteCellFraction = 1.0 / 256;
 
 /// The shadow-occlusion cone tracer (paper §4, Figure 1): one cone from the shading point tangent to the sphere
 /// light; every occluder the cone BVH finds is drawn into the thread's cone buffer; the solid-angle-weighted
@@ -50,21 +45,17 @@ class ConeShadowEstimator final : public ShadowEstimator {
     double visibleCosine = 0;    ///< cosine-weighted unblocked share, horizon included: scales the unoccluded term
   };
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
-  /// estimate() and `conetrace cone-view`. `caches`, when given, holds a thread's SilhouetteCache per silhouette
-  /// mesh (created on first use; the result is the same without).
+  /// estimate() and `conetrace cone-view`.
   Result traceInto(const ShadingPoint& sp, const Light& light, ConeBuffer& buffer, bool wantVisibility,
-                   std::vector<DrawnPrimitive>* drawn, Counts* counts,
-                   std::vector<std::unique_ptr<SilhouetteCache>>* caches = nullptr) const;
+                   std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
  private:
   /// Adds the silhouette meshes' edges and fallback triangles to `buffer` and fills them.
-  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts,
-                       std::vector<std::unique_ptr<SilhouetteCache>>* caches) const;
+  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
   SceneAccess m_access;
   int m_resolution;
   std::vector<std::unique_ptr<SilhouetteMesh>> m_silhouettes;  ///< the meshes drawn by their edges
-  std::vector<double> m_cellSizes;  ///< per silhouette mesh: its SilhouetteCache cell side
   std::unique_ptr<ConeBvh> m_rest;  ///< the cone BVH without the silhouette meshes, when there are any
   const ConeBvh* m_bvh = nullptr;   ///< m_rest or the shared one
 };

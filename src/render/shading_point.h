@@ -33,7 +33,6 @@ inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, con
 
 class ConeBuffer;
 struct ReflectionConeScratch;
-class SilhouetteCache;
 
 /// Per-thread mutable state: counters and scratch memory, so the hot path allocates nothing.
 struct ThreadScratch {
@@ -45,8 +44,6 @@ struct ThreadScratch {
   std::unique_ptr<ConeBuffer> reflectedShadowBuffer;  ///< the same for points seen in reflections
   /// Reflection cone buffers, one per path depth (a cone at depth d only nests cones at depths > d).
   std::vector<std::unique_ptr<ReflectionConeScratch>> reflectionLevels;
-  /// The cone shadow estimator's per-mesh silhouette search caches (shared by neighbouring cones).
-  std::vector<std::unique_ptr<SilhouetteCache>> silhouetteCaches;
   ThreadScratch();
   ~ThreadScratch();
   ThreadScratch(ThreadScratch&&) noexcept;
