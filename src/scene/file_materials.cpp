@@ -48,6 +48,9 @@ void noteIgnored(const aiMaterial& m, bool texturesRead, std::set<std::string>& 
   if (auto t = readFloat(m, AI_MATKEY_TRANSMISSION_FACTOR); t && *t > 0) ignored.insert("transmission");
 }
 
+/// The Phong exponent of a classic material's shininess (MTL Ns): at least 1.
+float classicExponent(float shininess) { return std::max(shininess, 1.0f); }
+
 }  // namespace
 
 std::optional<float> phongExponentFromRoughness(float r) {
@@ -77,7 +80,7 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
   } else {
     readColor(m, AI_MATKEY_COLOR_DIFFUSE, out.diffuse);
     readColor(m, AI_MATKEY_COLOR_SPECULAR, out.specular);
-    out.exponent = std::max(readFloat(m, AI_MATKEY_SHININESS).value_or(1.0f), 1.0f);
+    out.exponent = classicExponent(readFloat(m, AI_MATKEY_SHININESS).value_or(1.0f));
   }
   if (readColor(m, AI_MATKEY_COLOR_EMISSIVE, out.emission))
     out.emission *= std::max(readFloat(m, AI_MATKEY_EMISSIVE_INTENSITY).value_or(1.0f), 0.0f);
@@ -95,14 +98,33 @@ TextureSource fileTexture(const aiScene& ai, const std::string& meshPath, const 
     t.bytes = std::make_shared<const std::string>(reinterpret_cast<const char*>(embedded->pcData), embedded->mWidth);
     t.format = embedded->achFormatHint[0] ? embedded->achFormatHint : "png";
   } else {
-    const std::filesystem::path folder = std::filesystem::path(meshPath).parent_path();
-    t.path = (folder / name).lexically_normal().string();
-    if (std::string why = pathOutsideFolder(meshPath, t.path); !why.empty())
-      throw std::runtime_error(fmt::format("texture '{}': {}", name, why));
+    return meshFolderTexture(meshPath, name);
   }
   if (std::string why = textureProblem(t); !why.empty())
     throw std::runtime_error(fmt::format("texture '{}': '{}' {}", name, t.path, why));
   return t;
+}
+
+TextureSource meshFolderTexture(const std::string& meshPath, const std::string& name) {
+  TextureSource t;
+  const std::filesystem::path folder = std::filesystem::path(meshPath).parent_path();
+  t.path = (folder / name).lexically_normal().string();
+  if (std::string why = pathOutsideFolder(meshPath, t.path); !why.empty())
+    throw std::runtime_error(fmt::format("texture '{}': {}", name, why));
+  if (std::string why = textureProblem(t); !why.empty())
+    throw std::runtime_error(fmt::format("texture '{}': '{}' {}", name, t.path, why));
+  return t;
+}
+
+Material mapMtlMaterial(const MtlMaterial& m, const std::string& prefix, const FileTextureResolver& texture) {
+  Material out;
+  out.name = prefix + m.name;
+  out.diffuse = m.kd;
+  out.specular = m.ks;
+  out.exponent = classicExponent(m.ns);
+  out.emission = m.ke;
+  if (m.mapKd && texture) out.diffuseTexture = texture(*m.mapKd);
+  return out;
 }
 
 void noteIgnoredGeometry(const aiScene& ai, std::set<std::string>& ignored) {

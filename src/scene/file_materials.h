@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/mtl_reader.h"
 #include "scene/scene.h"
 
 struct aiMaterial;
@@ -34,6 +35,14 @@ using FileTextureResolver = std::function<uint32_t(const std::string& name)>;
 /// What the material holds that is not used is added to `ignored` as a short phrase ("textures", "opacity", ...).
 Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored,
                          const FileTextureResolver& texture = {});
+
+/// An MTL material (our own reader's), mapped as the classic formats in mapFileMaterial: kd = Kd, ks = Ks,
+/// exponent = max(Ns, 1), emission = Ke, map_Kd through `texture` (when given) multiplying kd.
+Material mapMtlMaterial(const MtlMaterial& m, const std::string& prefix, const FileTextureResolver& texture = {});
+
+/// The texture file `name`, relative to the folder of the mesh file `meshPath`, which it must lie inside.
+/// Checked by textureProblem; throws std::runtime_error "texture '<name>': <reason>".
+TextureSource meshFolderTexture(const std::string& meshPath, const std::string& name);
 
 /// The texture a mesh file names: an image embedded in `ai` ("*N", or a name assimp matches to one), else a file
 /// relative to the folder `meshFolder` that must lie inside it. Checked by textureProblem; throws

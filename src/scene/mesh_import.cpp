@@ -22,6 +22,7 @@
 #include "io/input_file.h"
 #include "scene/file_materials.h"
 #include "scene/gltf_scene.h"
+#include "scene/mtl_reader.h"
 #include "scene/obj_reader.h"
 #include "scene/ply_reader.h"
 
@@ -172,7 +173,7 @@ void checkAssimpMesh(const std::string& path, const aiMesh* am) {
       throw std::runtime_error(fmt::format("cannot read '{}': the importer returned an incomplete face", path));
 }
 
-/// Reads a glTF file (or a checked OBJ) with assimp: node transforms baked in, polygons triangulated, points and
+/// Reads a glTF file with assimp: node transforms baked in, polygons triangulated, points and
 /// lines skipped. `contents`, when given, sees the file before its hierarchy is flattened and gets its materials.
 RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFileContents* contents) {
   Assimp::Importer importer;
@@ -253,23 +254,52 @@ void validateRawMesh(const std::string& path, RawMesh& raw) {
   if (!uvsUsable) raw.uvs.clear();
 }
 
-/// True when an OBJ file names a material library (`mtllib`), whose colours only assimp's importer reads.
-bool objNamesMaterials(const std::string& data) {
-  for (size_t pos = 0; pos < data.size();) {
-    const size_t first = data.find_first_not_of(" \t", pos);
-    if (first != std::string::npos && data.compare(first, 7, "mtllib ") == 0) return true;
-    const size_t eol = data.find('\n', pos);
-    if (eol == std::string::npos) break;
-    pos = eol + 1;
-  }
-  return false;
+/// The MTL library `name` an OBJ names, read from the OBJ's folder (which it must lie inside), size-capped.
+MtlLibrary readMtlLibrary(const std::string& objPath, const std::string& name) {
+  const std::string path = (std::filesystem::path(objPath).parent_path() / name).lexically_normal().string();
+  if (std::string why = pathOutsideFolder(objPath, path); !why.empty())
+    throw std::runtime_error(fmt::format("mtllib '{}': {}", name, why));
+  if (std::string why = inputFileProblem(path, kMaxMeshFileBytes); !why.empty())
+    throw std::runtime_error(fmt::format("mtllib '{}': '{}' {}", name, path, why));
+  return parseMtl(readInputFile(path, kMaxMeshFileBytes), path);
 }
 
-/// Reads the file into a validated triangle soup, by format: PLY and OBJ by our own readers (ply_reader.h,
-/// obj_reader.h), glTF by assimp. assimp's other importers are unregistered, so no file, whatever its name or
-/// content, reaches an importer that is not fuzzed. The one exception: an OBJ whose materials are wanted (its MTL
-/// colours and groups), which assimp reads only after our reader has accepted the whole file (every index in range,
-/// every number finite); "cannot read '<path>': <reason>" on any problem.
+/// An OBJ's materials into `contents` (mapMtlMaterial, by the index of their `usemtl` name), its triangles'
+/// material indices kept; a `usemtl` naming no material of its libraries is an error "<obj>:<line>: ...".
+void readObjMaterials(const std::string& path, const ObjMaterialUse& use, MeshFileContents& contents) {
+  std::vector<MtlMaterial> defined;
+  for (const std::string& library : use.libraries) {
+    MtlLibrary lib = readMtlLibrary(path, library);
+    defined.insert(defined.end(), lib.materials.begin(), lib.materials.end());
+    contents.ignored.merge(lib.ignored);
+  }
+  auto texture = [&](const std::string& name) {
+    contents.textures.push_back(meshFolderTexture(path, name));
+    return static_cast<uint32_t>(contents.textures.size() - 1);
+  };
+  for (size_t i = 0; i < use.names.size(); ++i) {
+    const auto found = std::find_if(defined.begin(), defined.end(), [&](auto& m) { return m.name == use.names[i]; });
+    if (found == defined.end())
+      throw std::runtime_error(fmt::format("{}:{}: usemtl '{}': no such material in {}", path, use.firstUseLine[i],
+                                           use.names[i].substr(0, 80),
+                                           use.libraries.empty() ? "(no mtllib)" : fmt::format("'{}'", fmt::join(use.libraries, "', '"))));
+    contents.materials.push_back(mapMtlMaterial(*found, contents.materialPrefix, texture));
+  }
+}
+
+/// An OBJ read by our own reader, with its MTL materials when `contents` wants them.
+RawMesh readObj(const std::string& path, const std::string& data, MeshFileContents* contents) {
+  if (!contents) return parseObj(data);
+  ObjMaterialUse use;
+  RawMesh raw = parseObj(data, use);
+  readObjMaterials(path, use, *contents);
+  return raw;
+}
+
+/// Reads the file into a validated triangle soup, by format: PLY, OBJ and its MTL libraries by our own readers
+/// (ply_reader.h, obj_reader.h, mtl_reader.h), glTF by assimp. assimp's other importers are unregistered, so no
+/// file, whatever its name or content, reaches an importer that is not fuzzed; "cannot read '<path>': <reason>"
+/// on any problem.
 RawMesh readRawMesh(const std::string& path, MeshFileContents* contents) {
   if (const std::string problem = inputFileProblem(path, kMaxMeshFileBytes); !problem.empty())
     throw std::runtime_error(fmt::format("cannot read '{}': {}", path, problem));
@@ -279,19 +309,16 @@ RawMesh readRawMesh(const std::string& path, MeshFileContents* contents) {
     throw std::runtime_error(fmt::format("cannot read '{}': unsupported mesh format '{}' (supported: .obj, .ply, "
                                          ".gltf, .glb)", path, ext));
   RawMesh raw;
-  bool materialsByAssimp = !own;
   if (own) {
     try {
       const std::string data = readInputFile(path, kMaxMeshFileBytes);
-      raw = ext == ".ply" ? parsePly(data) : parseObj(data);
-      materialsByAssimp = ext == ".obj" && contents && objNamesMaterials(data);
+      raw = ext == ".ply" ? parsePly(data) : readObj(path, data, contents);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(fmt::format("cannot read '{}': {}", path, e.what()));
     }
-    validateRawMesh(path, raw);
+  } else {
+    raw = readWithAssimp(path, ext, contents);
   }
-  if (!materialsByAssimp) return raw;
-  raw = readWithAssimp(path, ext, contents);
   validateRawMesh(path, raw);
   return raw;
 }

@@ -1,4 +1,4 @@
-// Triangle-mesh import (PLY and OBJ by our own readers, glTF/GLB through assimp), with the scene format's object transform.
+// Triangle-mesh import (PLY, OBJ and MTL by our own readers, glTF/GLB through assimp), with the scene format's object transform.
 #pragma once
 
 #include <functional>
@@ -54,11 +54,11 @@ std::string pathOutsideFolder(const std::string& meshPath, const std::string& fi
 /// identical vertices exactly (same position and normal), so adjacent triangles share vertex indices and
 /// bit-identical positions, as the cone rasterizer's watertightness needs. Triangles with a repeated
 /// vertex index after joining are dropped. Mesh::source is set to `path`; material/objectIndex are left 0.
-/// The file and every file it refers to (glTF buffers and images, an OBJ's MTL library) must be regular files of at
+/// The file and every file it refers to (glTF buffers and images, an OBJ's MTL libraries and textures) must be regular files of at
 /// most kMaxMeshFileBytes, the referenced ones inside the mesh's folder; assimp's output is validated (arrays
 /// present, indices in range, positions finite) before use.
-/// `contents`, when given, receives the file's materials and each kept triangle's material (an OBJ naming an MTL
-/// library is then read again by assimp, after our reader accepted it, for its materials and groups).
+/// `contents`, when given, receives the file's materials and each kept triangle's material (an OBJ's `usemtl`
+/// materials from its MTL libraries, read by mtl_reader.h; a `usemtl` no library defines is an error).
 /// Throws std::runtime_error: "cannot read '<path>': <reason>" for a missing, unreadable or malformed file,
 /// "'<path>' contains no triangles", "'<path>': vertex <i> is not finite (x, y, z)".
 Mesh importMesh(const std::string& path, const MeshTransform& t, MeshFileContents* contents = nullptr);

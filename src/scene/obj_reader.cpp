@@ -1,5 +1,6 @@
 #include "scene/obj_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -58,6 +59,14 @@ class LineParser {
       fail(fmt::format("expected {} number{}, got '{}'", expected, expected > 1 ? "s" : "", w.substr(0, 40)));
     return static_cast<float>(std::fmax(-1e300, std::fmin(1e300, d)));  // NaN stays NaN: refused by importMesh
   }
+  /// The rest of the line, blanks trimmed (a name may hold spaces).
+  std::string_view rest() {
+    std::string_view r = m_line.substr(std::min(m_pos, m_line.size()));
+    const size_t first = r.find_first_not_of(" \t"), last = r.find_last_not_of(" \t");
+    m_pos = m_line.size();
+    return first == std::string_view::npos ? std::string_view() : r.substr(first, last - first + 1);
+  }
+  size_t lineNo() const { return m_no; }
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error(fmt::format("line {}: {}", m_no, what));
   }
@@ -82,13 +91,24 @@ Corner parseCorner(const LineParser& p, std::string_view word, size_t positions,
   return c;
 }
 
-}  // namespace
+/// `usemtl <name>`: the index of the name in use.names (added on first use).
+uint32_t materialIndex(LineParser& p, ObjMaterialUse& use) {
+  const std::string name(p.rest());
+  if (name.empty()) p.fail("usemtl: missing material name");
+  for (size_t i = 0; i < use.names.size(); ++i)
+    if (use.names[i] == name) return static_cast<uint32_t>(i);
+  use.names.push_back(name);
+  use.firstUseLine.push_back(p.lineNo());
+  return static_cast<uint32_t>(use.names.size() - 1);
+}
 
-RawMesh parseObj(std::string_view data) {
+RawMesh parse(std::string_view data, ObjMaterialUse* use) {
   std::vector<Vec3> positions, normals;
   std::vector<Vec2> uvs;
   std::vector<Corner> corners;  // three per triangle
   std::vector<Corner> polygon;
+  std::vector<uint32_t> cornerMaterial;  // one per triangle, when `use` is given
+  uint32_t material = ObjMaterialUse::kNone;
   size_t pos = 0;
   for (size_t lineNo = 1; pos < data.size(); ++lineNo) {
     size_t eol = data.find('\n', pos);
@@ -109,6 +129,11 @@ RawMesh parseObj(std::string_view data) {
       for (std::string_view w = p.word(); !w.empty(); w = p.word())
         polygon.push_back(parseCorner(p, w, positions.size(), uvs.size(), normals.size()));
       for (size_t k = 2; k < polygon.size(); ++k) corners.insert(corners.end(), {polygon[0], polygon[k - 1], polygon[k]});
+      if (use && polygon.size() > 2) cornerMaterial.insert(cornerMaterial.end(), polygon.size() - 2, material);
+    } else if (use && keyword == "usemtl") {
+      material = materialIndex(p, *use);
+    } else if (use && keyword == "mtllib") {
+      for (std::string_view w = p.word(); !w.empty(); w = p.word()) use->libraries.emplace_back(w);
     }
   }
   RawMesh mesh;
@@ -124,7 +149,14 @@ RawMesh parseObj(std::string_view data) {
     if (withUvs) mesh.uvs.push_back(uvs[*corners[i].uv]);
     if (i % 3 == 2) mesh.triangles.push_back({uint32_t(i - 2), uint32_t(i - 1), uint32_t(i)});
   }
+  mesh.triangleMaterials = std::move(cornerMaterial);
   return mesh;
 }
+
+}  // namespace
+
+RawMesh parseObj(std::string_view data) { return parse(data, nullptr); }
+
+RawMesh parseObj(std::string_view data, ObjMaterialUse& use) { return parse(data, &use); }
 
 }  // namespace ct

@@ -1,10 +1,13 @@
 // An OBJ reader of our own for untrusted files, fuzzed like the PLY reader (tests/fuzz/mesh_import_fuzz.cpp):
 // assimp's OBJ importer leaked its meshes on faces with out-of-range indices. Only geometry is read: `v`, `vt`, `vn`
-// and `f` (polygons with `v`, `v/vt`, `v//vn` or `v/vt/vn` corners, 1-based or negative = relative indices);
-// materials come from the scene, so `mtllib` and every other statement are ignored and no other file is opened.
+// and `f` (polygons with `v`, `v/vt`, `v//vn` or `v/vt/vn` corners, 1-based or negative = relative indices), and,
+// when asked, `mtllib` and `usemtl` (the MTL files are read by mtl_reader.h); every other statement is ignored.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "scene/ply_reader.h"
 
@@ -15,5 +18,16 @@ namespace ct {
 /// corner names one. Throws std::runtime_error
 /// "line <n>: <reason>" for a malformed number or an index out of range.
 RawMesh parseObj(std::string_view data);
+
+/// The materials an OBJ refers to.
+struct ObjMaterialUse {
+  static constexpr uint32_t kNone = UINT32_MAX;  ///< a face before the first `usemtl`
+  std::vector<std::string> libraries;  ///< `mtllib` file names, in file order
+  std::vector<std::string> names;      ///< `usemtl` names, in order of first use
+  std::vector<size_t> firstUseLine;    ///< the line of each name's first `usemtl`, parallel to names
+};
+
+/// parseObj, also filling `use` and RawMesh::triangleMaterials (an index into use.names, or kNone).
+RawMesh parseObj(std::string_view data, ObjMaterialUse& use);
 
 }  // namespace ct
