@@ -78,7 +78,7 @@ class LinearRgbInput final : public OIIO::ImageInput {
     return true;
   }
   bool close() override { return true; }
-  bool read_native_scanline(int subimage, int miplevel, int y, int z, void* data) override {
+  bool read_native_scanline(int subimage, int miplevel, int y, int /*z: 2-D images only*/, void* data) override {
     if (subimage != 0 || miplevel != 0 || y < 0 || y >= m_spec.height) return false;
     const size_t row = size_t(m_spec.width) * 3;
     std::copy_n(m_pixels.data() + size_t(y) * row, row, static_cast<float*>(data));
