@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "core/text_lines.h"
+
 namespace ct {
 namespace {
 
@@ -113,24 +115,15 @@ bool readStatement(std::string_view keyword, MtlLine& line, MtlMaterial& m, MtlL
 
 MtlLibrary parseMtl(std::string_view data, const std::string& where) {
   MtlLibrary lib;
-  size_t pos = 0;
-  for (size_t lineNo = 1; pos < data.size(); ++lineNo) {
-    size_t eol = data.find('\n', pos);
-    if (eol == std::string_view::npos) eol = data.size();
-    std::string_view text = data.substr(pos, eol - pos);
-    pos = eol + 1;
-    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+  forEachLine(data, [&](std::string_view text, size_t lineNo) {
     MtlLine line(text, where, lineNo);
     const std::string_view keyword = line.word();
-    if (keyword.empty() || keyword.front() == '#') continue;
-    if (keyword == "newmtl") {
-      startMaterial(line, lib);
-      continue;
-    }
+    if (keyword.empty() || keyword.front() == '#') return;
+    if (keyword == "newmtl") return startMaterial(line, lib);
     if (lib.materials.empty()) line.fail(fmt::format("'{}' before the first newmtl", keyword.substr(0, 40)));
     if (!readStatement(keyword, line, lib.materials.back(), lib))
       lib.ignored.insert(fmt::format("MTL statement '{}'", keyword.substr(0, 40)));
-  }
+  });
   return lib;
 }
 

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "core/text_lines.h"
+
 namespace ct {
 namespace {
 
@@ -109,13 +111,7 @@ RawMesh parse(std::string_view data, ObjMaterialUse* use) {
   std::vector<Corner> polygon;
   std::vector<uint32_t> cornerMaterial;  // one per triangle, when `use` is given
   uint32_t material = ObjMaterialUse::kNone;
-  size_t pos = 0;
-  for (size_t lineNo = 1; pos < data.size(); ++lineNo) {
-    size_t eol = data.find('\n', pos);
-    if (eol == std::string_view::npos) eol = data.size();
-    std::string_view line = data.substr(pos, eol - pos);
-    pos = eol + 1;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  forEachLine(data, [&](std::string_view line, size_t lineNo) {
     LineParser p(line, lineNo);
     const std::string_view keyword = p.word();
     if (keyword == "v") {
@@ -135,7 +131,7 @@ RawMesh parse(std::string_view data, ObjMaterialUse* use) {
     } else if (use && keyword == "mtllib") {
       for (std::string_view w = p.word(); !w.empty(); w = p.word()) use->libraries.emplace_back(w);
     }
-  }
+  });
   RawMesh mesh;
   bool withNormals = !corners.empty(), withUvs = !corners.empty();
   for (const Corner& c : corners) {
