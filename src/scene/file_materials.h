@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/mtl_reader.h"
 #include "scene/scene.h"
 
 struct aiMaterial;
@@ -34,6 +35,16 @@ using FileTextureResolver = std::function<uint32_t(const std::string& name)>;
 /// What the material holds that is not used is added to `ignored` as a short phrase ("textures", "opacity", ...).
 Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored,
                          const FileTextureResolver& texture = {});
+
+/// An MTL material (our own reader's), mapped as the classic formats in mapFileMaterial: kd = Kd, ks = Ks,
+/// exponent = max(Ns, 1), emission = Ke, map_Kd through `texture` (when given) multiplying kd.
+Material mapMtlMaterial(const MtlMaterial& m, const std::string& prefix, const FileTextureResolver& texture = {});
+
+/// The texture file `name`, relative to the folder of the mesh file `meshPath`, which checkReferencedFile must allow
+/// (inside that folder or one of `referencedFolders`). Checked by textureProblem; throws std::runtime_error
+/// "texture '<name>': <reason>".
+TextureSource meshFolderTexture(const std::string& meshPath, const std::string& name,
+                                const std::vector<std::string>& referencedFolders);
 
 /// The texture a mesh file names: an image embedded in `ai` ("*N", or a name assimp matches to one), else a file
 /// relative to the mesh's folder that checkReferencedFile allows (inside that folder or `referencedFolders`).
