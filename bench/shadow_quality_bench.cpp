@@ -24,7 +24,7 @@ Scene occluderScene() {
   s.camera = Camera{{0, 1.2f, 0}, {0, 0, 0}, {0, 0, -1}, 2.0f * std::atan(3.0f / 1.2f) * 180.0f / kPi};
   s.render.width = s.render.height = kSize;
   s.render.spp = 1;
-  s.materials.push_back(Material{"white", Color(1), Color(0), std::nullopt, Color(0)});
+  s.materials.push_back(Material{"white", Color(1), Color(0), std::nullopt, Color(0), std::nullopt});
   s.planes.push_back(Plane{{0, 0, 0}, {0, 1, 0}, 0, 0});
   s.meshes.push_back(makeIcosphere(kOccluder, kOccluderRadius, 5));
   Light l;

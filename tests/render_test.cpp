@@ -93,7 +93,7 @@ TEST(Render, SphereLightSeenDirectlyIsItsRadiance) {
   s.render.width = s.render.height = 1;
   s.render.shadows = ShadowMode::Hard;
   addSphereLight(s, {0, 0, 0}, 1, Color(3, 2, 1));
-  s.materials.push_back(Material{"unused", Color(1), Color(0), std::nullopt, Color(0)});
+  s.materials.push_back(Material{"unused", Color(1), Color(0), std::nullopt, Color(0), std::nullopt});
   EXPECT_EQ(renderScene(s, RenderOptions{}).image.at(0, 0), Color(3, 2, 1));
 }
 

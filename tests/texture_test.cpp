@@ -246,7 +246,7 @@ TEST_F(TextureTest, MeshTexturesStayInTheMeshFolder) {
   std::ofstream(file("mesh/m.mtl")) << "newmtl a\nKd 1 1 1\nmap_Kd gone.png\n";
   r = run("render " + quoted(file("s.json")) + " -o " + quoted(file("out.png")) + " --quiet");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("gone.png' no such file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gone.png', which does not exist"), std::string::npos) << r.err;
 }
 
 namespace {
