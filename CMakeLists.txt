@@ -55,13 +55,30 @@ if(CONETRACE_SANITIZE)
 endif()
 
 file(GLOB_RECURSE CONETRACE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER CONETRACE_SOURCES EXCLUDE REGEX "/src/dist/")
+list(FILTER CONETRACE_SOURCES EXCLUDE REGEX "/src/(dist|plugins)/")
 add_library(conetrace_lib STATIC ${CONETRACE_SOURCES})
 target_include_directories(conetrace_lib PUBLIC src)
 target_compile_definitions(conetrace_lib PUBLIC CONETRACE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(conetrace_lib
   PUBLIC fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree assimp::assimp OpenEXR::OpenEXR PkgConfig::STB meshoptimizer::meshoptimizer OpenImageIO::OpenImageIO)
+  PRIVATE embree assimp::assimp OpenEXR::OpenEXR PkgConfig::STB meshoptimizer::meshoptimizer ${CMAKE_DL_LIBS})
+
+# src/plugins: the OpenImageIO texture backend, a plugin that the library loads (dlopen) the first time a scene has a
+# texture. OpenImageIO pulls in about 250 shared libraries (OpenCV, ffmpeg, GDAL, ...), which linked directly would
+# cost every conetrace process most of a second at start-up. The library looks for it beside the installed binary,
+# in this build folder, then in the configured install folder.
+add_library(conetrace_oiio MODULE src/plugins/oiio_textures.cpp)
+set_target_properties(conetrace_oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/plugins")
+target_include_directories(conetrace_oiio PRIVATE src)
+target_link_libraries(conetrace_oiio PRIVATE OpenImageIO::OpenImageIO fmt::fmt)
+add_dependencies(conetrace_lib conetrace_oiio)
+set(CONETRACE_PLUGIN_FILE "conetrace_oiio${CMAKE_SHARED_MODULE_SUFFIX}")
+file(RELATIVE_PATH CONETRACE_PLUGIN_RELATIVE "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_FULL_LIBDIR}/conetrace/${CONETRACE_PLUGIN_FILE}")
+set_property(SOURCE src/materials/texture.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  CONETRACE_PLUGIN_RELATIVE="${CONETRACE_PLUGIN_RELATIVE}"
+  CONETRACE_PLUGIN_BUILD_PATH="${PROJECT_BINARY_DIR}/plugins/${CONETRACE_PLUGIN_FILE}"
+  CONETRACE_PLUGIN_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/conetrace/${CONETRACE_PLUGIN_FILE}")
 
 # src/dist: the render command's process group, one process or the ranks of an MPI job (mpirun).
 option(CONETRACE_MPI "Build MPI rendering (mpirun -np N conetrace render ...) when MPI is found" ON)
@@ -96,6 +113,7 @@ add_subdirectory(tools)
 
 # Install: the binary, the scenes with their meshes, the documentation and a man page made from --help.
 install(TARGETS conetrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS conetrace_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/conetrace)
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/conetrace/scenes)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

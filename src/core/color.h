@@ -30,4 +30,13 @@ constexpr Color operator*(Color a, float s) { return a *= s; }
 constexpr Color operator*(float s, Color a) { return a *= s; }
 constexpr Color operator/(const Color& a, float s) { return a * (1.0f / s); }
 
+/// sRGB electro-optical transfer (IEC 61966-2-1): encoded value in [0, 1] -> linear value in [0, 1].
+/// c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4. Inputs outside [0, 1] follow the same formula
+/// (negative inputs use the linear segment).
+inline float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+/// Inverse of srgbToLinear: linear value in [0, 1] -> encoded value in [0, 1].
+/// v <= 0.0031308 ? 12.92 v : 1.055 v^(1/2.4) - 0.055. No clamping.
+inline float linearToSrgb(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; }
+
 }  // namespace ct

@@ -182,14 +182,6 @@ Image readExr(const std::string& path) {
 
 }  // namespace
 
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-float linearToSrgb(float v) {
-  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-}
-
 bool isSupportedImageExtension(const std::string& path) { return formatOf(path) != Format::Unknown; }
 
 bool hasPngExtension(const std::string& path) { return formatOf(path) == Format::Png; }

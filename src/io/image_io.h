@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "core/color.h"  // srgbToLinear, linearToSrgb
 #include "io/image.h"
 
 namespace ct {
@@ -35,13 +36,5 @@ bool isSupportedImageExtension(const std::string& path);
 /// True when `path` ends in .png (case-insensitive): the display-referred output that gets the scene's look.
 bool hasPngExtension(const std::string& path);
 
-/// sRGB electro-optical transfer (IEC 61966-2-1): encoded value in [0, 1] -> linear value in [0, 1].
-/// c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4. Inputs outside [0, 1] follow the same formula
-/// (negative inputs use the linear segment).
-float srgbToLinear(float c);
-
-/// Inverse of srgbToLinear: linear value in [0, 1] -> encoded value in [0, 1].
-/// v <= 0.0031308 ? 12.92 v : 1.055 v^(1/2.4) - 0.055. No clamping.
-float linearToSrgb(float v);
 
 }  // namespace ct

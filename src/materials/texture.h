@@ -1,7 +1,7 @@
-// Image textures: validation when a scene is loaded, and filtered lookups when it renders. The lookups go through
-// OpenImageIO's TextureSystem (MIP maps built on first use, anisotropic filtering over the footprint given by the
-// caller); texels are converted to linear RGB before they are filtered, so a filtered texture converges to the
-// mean of its linear texels.
+// Image textures: validation when a scene is loaded, and filtered lookups when it renders. Both go through the
+// texture backend (materials/texture_backend.h: OpenImageIO's TextureSystem, MIP maps built on first use,
+// anisotropic filtering over the footprint given by the caller, texels converted to linear RGB before they are
+// filtered), a plugin loaded the first time a texture is checked.
 #pragma once
 
 #include <cstdint>
@@ -9,9 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/color.h"
-#include "core/math.h"
-#include "scene/scene.h"
+#include "materials/texture_backend.h"
 
 namespace ct {
 
@@ -19,22 +17,15 @@ namespace ct {
 inline constexpr int kMaxTextureSide = 16384;
 
 /// Why `texture` cannot be used as an image texture, or "" when it can: a missing or unreadable file, bytes that no
-/// image reader recognises, an empty image or one larger than kMaxTextureSide. Never throws.
+/// image reader recognises, an empty image or one larger than kMaxTextureSide, or the texture plugin missing.
+/// Never throws.
 std::string textureProblem(const TextureSource& texture);
-
-/// A texture's footprint in texture coordinates: the parallelogram spanned by two (ds, dt) offsets around (s, t),
-/// each the change of (s, t) over one sample spacing (OpenImageIO's dsdx, dtdx / dsdy, dtdy). Zero offsets ask for
-/// an unfiltered (bilinearly interpolated) texel.
-struct TextureFootprint {
-  Vec2 st;
-  Vec2 dx, dy;
-};
 
 /// Filtered lookups of a scene's textures. One per render; lookups are thread-safe.
 class TextureLookup {
  public:
   /// Registers every texture of the list (embedded images are read from their bytes). The sources must have passed
-  /// textureProblem; they must outlive this object.
+  /// textureProblem; they must outlive this object. Throws std::runtime_error when the texture plugin is missing.
   explicit TextureLookup(const std::vector<TextureSource>& textures);
   ~TextureLookup();
   TextureLookup(const TextureLookup&) = delete;
@@ -45,8 +36,7 @@ class TextureLookup {
   Color lookup(uint32_t index, const TextureFootprint& f) const;
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> m_impl;
+  std::unique_ptr<TextureSampler> m_sampler;
 };
 
 }  // namespace ct
