@@ -97,10 +97,8 @@ class DiskLight final : public LightSource {
     return m_center + (m_u * std::cos(phi) + m_w * std::sin(phi)) * radius;
   }
   double hitDistance(const Vec3d& o, const Vec3d& d, double tMin, double tMax) const {
-    const double denom = dot(d, m_normal);
-    if (!(denom < 0)) return -1;
-    const double t = dot(m_center - o, m_normal) / denom;
-    if (!(t > tMin && t <= tMax)) return -1;
+    const double t = frontPlaneDistance(o, d, m_center, m_normal, tMin, tMax);
+    if (t < 0) return -1;
     const Vec3d q = o + d * t - m_center;
     return dot(q, q) <= m_radius * m_radius ? t : -1;
   }

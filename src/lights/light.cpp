@@ -20,6 +20,14 @@ std::unique_ptr<LightSource> makeLight(const Light& light) {
   throw std::invalid_argument("unknown light type");
 }
 
+double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, const Vec3d& normal, double tMin,
+                          double tMax) {
+  const double denom = dot(d, normal);
+  if (!(denom < 0)) return -1;
+  const double t = dot(point - o, normal) / denom;
+  return t > tMin && t <= tMax ? t : -1;
+}
+
 bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA) {
   // cos(gap) with gap = angle(r, axis) - a, by cos(c - a) = cos c cos a + sin c sin a: no inverse trigonometry.
   const double cosA = std::sqrt(std::max(0.0, 1 - sinA * sinA));

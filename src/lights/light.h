@@ -96,6 +96,11 @@ std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count);
 /// of the projected edges (the polygon lies in front of the cone's apex, inside the cone).
 bool maskOutsidePolygon(ConeBuffer& buffer, const Vec3d* corners, int count);
 
+/// Distance along unit d from o to the plane through `point` with unit `normal`, reached from the plane's front side
+/// (the side `normal` points to) within (tMin, tMax]; -1 otherwise. One-sided area lights test their outline there.
+double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, const Vec3d& normal, double tMin,
+                          double tMax);
+
 /// True when the lobe of exponent e about unit r carries less than 1e-6 of its mass within the cone of half-angle
 /// a (given by sin a) about unit `axis` (the bound cos(gamma - a)^(e+1) on the mass beyond the cone's nearest angle
 /// gamma - a).

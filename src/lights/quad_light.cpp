@@ -86,10 +86,8 @@ class QuadLight final : public LightSource {
   bool facing(const Vec3& p) const { return dot(toD(p) - m_origin, m_normal) > 0; }
   /// The front-side hit of the ray (unit d) with the rectangle within (tMin, tMax], or -1.
   double hitDistance(const Vec3d& o, const Vec3d& d, double tMin, double tMax) const {
-    const double denom = dot(d, m_normal);
-    if (!(denom < 0)) return -1;
-    const double t = dot(m_origin - o, m_normal) / denom;
-    if (!(t > tMin && t <= tMax)) return -1;
+    const double t = frontPlaneDistance(o, d, m_origin, m_normal, tMin, tMax);
+    if (t < 0) return -1;
     const Vec3d q = o + d * t - m_origin;
     const double s = dot(q, m_e1) / dot(m_e1, m_e1), u = dot(q, m_e2) / dot(m_e2, m_e2);
     return s >= 0 && s <= 1 && u >= 0 && u <= 1 ? t : -1;
