@@ -396,6 +396,24 @@ TEST(ConeReflection, ConcaveMeshBowlReflectsItself) {
   EXPECT_NEAR(cone, rays, 0.03 * rays);
 }
 
+// Glossy surfaces that see each other: every reflection cone sees glossy objects, each with its own secondary
+// cone, so without a limit the cones grow geometrically with max_depth (inside this sphere about 2.2x per bounce:
+// 176k cones per pixel at max_depth 11). Paths whose weight falls below ConeReflectionOptions::minPathWeight go to
+// rays, which keeps the growth linear; the image keeps the rays' mean.
+TEST(ConeReflection, CostGrowsLinearlyWithMaxDepthWhereGlossySurfacesSeeEachOther) {
+  auto cones = [](int maxDepth) {
+    Scene s = selfReflectionScene(Camera{{0, 0.5f, 3}, {0, -0.5f, 0}, {0, 1, 0}, 60}, 4, maxDepth);
+    s.render.width = s.render.height = 4;
+    addPlane(s, {0, -1, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.3f), Color(0.5f), 20));
+    addSphere(s, {0, 0, 0}, 5, addMaterial(s, "wall", Color(0.2f), Color(0.5f), 10));
+    addSphereLight(s, {0, 3, 0}, 0.5f, Color(50));
+    return renderScene(s, RenderOptions{}).counters.cones;
+  };
+  const double c4 = double(cones(4)), c12 = double(cones(12));
+  std::printf("cones at max_depth 4: %.0f, at 12: %.0f\n", c4, c12);
+  EXPECT_LT(c12, 4.0 * c4);  // linear: 3x; geometric growth at 2x per bounce: 256x
+}
+
 // glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
 // half of cone_buffer (today's behaviour).
 TEST(ConeReflection, OptionsFromSettings) {

@@ -143,11 +143,12 @@ struct ConeReflectionEstimator::Gather {
   int ownSide = 0;
   bool renormalize = false;
   bool lightsApart = false;     ///< the sphere lights' weights are not summed (secondary cones)
+  double weight = 1;            ///< the pixel share its result carries (path weight times specular reflectance)
 };
 
 ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, const RenderSettings& settings,
                                                  const ConeReflectionOptions& options)
-    : m_access(access), m_settings(settings), m_options(options) {
+    : m_access(access), m_settings(settings), m_options(options), m_rays(access, settings.glossySamples) {
   const Scene& scene = access.scene;
   m_objects = scene.spheres.size() + scene.meshes.size() + scene.planes.size();
   // §5 The buffer weights depend only on (e, aperture, N): one table per glossy material, computed once.
@@ -545,8 +546,9 @@ uint32_t ConeReflectionEstimator::materialOf(uint32_t obj) const {
   return scene.planes[obj - nSpheres - nMeshes].material;
 }
 
-void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
-                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
+void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L,
+                                             const Integrator& integrator, const PathContext& path,
+                                             ThreadScratch& scratch, Debug* debug) const {
   // §5.1 Glossy surfaces seen: one secondary cone per shading cell and object (from the mirror directions and
   // positions of the entry's pixels), or per object over the whole buffer (from its shade points), evaluated
   // before shading so that its result is the specular term of the entry's (the object's) shade points.
@@ -584,9 +586,20 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
   for (size_t r = 0; r < L.regions.size(); ++r) {
     const uint32_t obj = L.regionObject[r];
     const uint32_t material = materialOf(obj);
+    // The region's shade points carry this share of the pixel; below the threshold their own reflections go to
+    // rays (shadeEntries gives them no preset).
+    const double share = g.weight * L.regions[r].weight * entryScale;
+    const double weight = share * scene.materials[material].specular.maxComponent();
+    if (weight < m_options.minPathWeight) {
+      L.regionIncoming.emplace_back();
+      for (int& re : L.regionOfEntry)
+        if (re == int(r)) re = -1;
+      continue;
+    }
     const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
     ReflectionConeScratch& child = level(scratch, path.depth + 1);
     Gather cg;
+    cg.weight = weight;
     cg.cone = sc.cone;
     cg.normal = sc.normal;
     cg.cells = cellsAt(path.depth + 1);
@@ -603,7 +616,9 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
     rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
     cg.lobe = child.lobe.data();
     cg.prefix = child.lobePrefix.data();
-    const Color c = gather(cg, integrator, path.child(kBranchRegion + r), scratch, nullptr);
+    PathContext regionPath = path.child(kBranchRegion + r);
+    regionPath.weight = share;
+    const Color c = gather(cg, integrator, regionPath, scratch, nullptr);
     L.regionIncoming.push_back(c);
     if (debug)
       debug->secondaries.push_back(fmt::format(
@@ -616,8 +631,9 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
   }
 }
 
-Color ConeReflectionEstimator::shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
-                                            const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
+Color ConeReflectionEstimator::shadeEntries(const Gather& g, double entryScale, const ReflectionConeScratch& L,
+                                            bool deeper, const Integrator& integrator, const PathContext& path,
+                                            ThreadScratch& scratch, Debug* debug) const {
   // Surfaces seen in a reflection use the scene's shadow mode (shadow cones inside reflections).
   Color sum;
   for (size_t e = 0; e < L.entries.size(); ++e) {
@@ -629,7 +645,8 @@ Color ConeReflectionEstimator::shadeEntries(const ReflectionConeScratch& L, bool
       presetValue = {L.regionIncoming[L.regionOfEntry[e]], L.entryLightMass.data() + e * m_access.scene.lights.size()};
       preset = &presetValue;
     }
-    const PathContext child = path.child((uint64_t(en.cell) << 20) + en.object);
+    PathContext child = path.child((uint64_t(en.cell) << 20) + en.object);
+    child.weight = g.weight * en.w * entryScale;
     const Color Lo = integrator.shade(en.sp, child, scratch, nullptr, preset);
     sum += Lo * float(en.w);
     if (debug) {
@@ -665,9 +682,10 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
       if (L.lightWeight[k] > 0) sum += m_access.light(k).emittedTowards(g.cone.origin) * float(L.lightWeight[k]);
 
   const bool deeper = path.depth + 1 < m_settings.maxDepth;
+  const double entryScale = h.scale / (g.renormalize && g.mass > 0 ? g.mass : 1.0);
   L.regions.clear();
-  if (deeper) secondaryCones(g, L, integrator, path, scratch, debug);
-  sum += shadeEntries(L, deeper, integrator, path, scratch, debug);
+  if (deeper) secondaryCones(g, entryScale, L, integrator, path, scratch, debug);
+  sum += shadeEntries(g, entryScale, L, deeper, integrator, path, scratch, debug);
   for (uint32_t obj : L.regionObject) L.regionOf[obj] = -1;
   L.regionObject.clear();
   if (debug) {
@@ -692,8 +710,11 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   const double e = *sp.material->exponent;
   const Vec3 r = mirrorDirection(sp);
   const bool first = path.primary();
+  const double weight = path.weight * sp.material->specular.maxComponent();
+  if (!first && weight < m_options.minPathWeight) return m_rays.incoming(sp, integrator, path, scratch);
 
   Gather g;
+  g.weight = weight;
   g.cone.origin = sp.spawn;
   g.cone.axis = r;
   g.cone.spread = static_cast<float>(t.spread);

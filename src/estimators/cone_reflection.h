@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cone/surface_buffer.h"
+#include "estimators/ray_reflection.h"
 #include "estimators/reflection_estimator.h"
 
 namespace ct {
@@ -25,6 +26,13 @@ struct ConeReflectionOptions {
   /// highlight averaged over them) instead of one per object (with the highlight at its shade points); deeper
   /// cones always take one per object (per cell they would grow as M^(2 depth)).
   bool conePerCell = true;
+  /// Past the first bounce, a reflection whose path weight (PathContext::weight times the surface's largest
+  /// specular reflectance) is below this share of the pixel is estimated by MIS glossy rays (one per strategy)
+  /// instead of a cone. Cones branch into one secondary cone per glossy object seen, so where glossy surfaces
+  /// see each other their number grows geometrically with max_depth; with the threshold it grows at most
+  /// linearly. The ray estimate is unbiased: the threshold adds noise only to terms worth less than this
+  /// share, never bias. 0 keeps cones at every depth.
+  double minPathWeight = 1e-3;
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
   /// M / 2 at the second bounce, N / 4 and M / 4 from the third (N at least 8, M at least 1; 32 / 4 -> 12 / 2,
@@ -188,11 +196,13 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   /// one of the M x M shading cells at the hit.
   void makeShadePoints(ReflectionConeScratch& L, int M) const;
   /// §5.1 One secondary cone per glossy object seen: regionIncoming / regionOf for shadeEntries.
-  void secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
+  /// entryScale: an entry weight's factor in the cone's result (the horizon scale, over the mass if renormalised).
+  void secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L, const Integrator& integrator,
                       const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
   /// Sum of the entries' radiance times their weights (glossy ones with their secondary cone's preset).
-  Color shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
-                     const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
+  Color shadeEntries(const Gather& g, double entryScale, const ReflectionConeScratch& L, bool deeper,
+                     const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
+                     Debug* debug) const;
   uint32_t materialOf(uint32_t object) const;
   /// The glossy region of one entry: the lobe-weighted points, mirror directions and normals of its pixels.
   GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
@@ -214,6 +224,7 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   RenderSettings m_settings;
   ConeReflectionOptions m_options;
   std::vector<Table> m_tables;  ///< per material (empty for non-glossy ones)
+  RayReflectionEstimator m_rays;  ///< for paths below minPathWeight
   size_t m_objects = 0;
 };
 

@@ -57,8 +57,13 @@ struct PathContext {
   const Sampler* sampler = nullptr;
   uint64_t key = 0;  ///< 0 for the primary hit; a hash of the parent's key and the branch otherwise
   int depth = 0;     ///< specular bounces taken so far
+  /// Upper bound on the share of the pixel this path's radiance carries: the product of the specular reflectances
+  /// (largest channel) and reflection-cone weights along it. Cone reflections hand paths below a threshold to rays.
+  double weight = 1;
   bool primary() const { return depth == 0; }
-  PathContext child(uint64_t branch) const { return {sampler, hashWords(key, branch + 1), depth + 1}; }
+  PathContext child(uint64_t branch, double share = 1) const {
+    return {sampler, hashWords(key, branch + 1), depth + 1, weight * share};
+  }
 };
 
 }  // namespace ct
