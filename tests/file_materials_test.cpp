@@ -59,7 +59,7 @@ TEST_F(ObjWithMtl, PerGroupMaterialsAreMapped) {
   const Material& blue = s.materials[s.meshes[1].material];
   EXPECT_EQ(red.name, "two.obj:red");
   EXPECT_EQ(red.diffuse, Color(0.8f, 0.1f, 0.1f));
-  EXPECT_FALSE(red.isSpecular());
+  EXPECT_EQ(red.type(), Material::Type::Lambert);
   EXPECT_EQ(blue.diffuse, Color(0.1f, 0.2f, 0.7f));
   EXPECT_EQ(blue.specular, Color(0.3f, 0.3f, 0.3f));
   EXPECT_EQ(blue.exponent, 50.0f);
@@ -133,5 +133,5 @@ TEST_F(ObjWithMtl, FilesWithoutMaterialsAreGreyDiffuse) {
   ASSERT_EQ(s.meshes.size(), 1u);
   const Material& m = s.materials[s.meshes[0].material];
   EXPECT_EQ(m.diffuse, Color(kFileDefaultDiffuse));
-  EXPECT_FALSE(m.isSpecular());
+  EXPECT_EQ(m.type(), Material::Type::Lambert);
 }

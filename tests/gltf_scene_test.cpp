@@ -171,7 +171,7 @@ TEST_F(GltfScene, TakesTheFilesCameraLightsAndMaterials) {
   const Material& gold = s.materials[s.meshes[2].material];
   EXPECT_EQ(floor.name, "scene.gltf:floorRed");
   EXPECT_EQ(floor.diffuse, Color(0.8f, 0.2f, 0.1f));
-  EXPECT_FALSE(floor.isSpecular());
+  EXPECT_EQ(floor.type(), Material::Type::Lambert);
   EXPECT_EQ(wall.emission, Color(0.5f, 0.25f, 0));
   EXPECT_EQ(gold.diffuse, Color(0));
   EXPECT_EQ(gold.specular, Color(0.9f, 0.8f, 0.5f));

@@ -52,7 +52,7 @@ Stats estimate(const FloorSetup& f, int samples, int depth, int trials) {
   const Vec3 dir = normalize(Vec3{0, 0, 0} - f.eye);
   SurfaceHit hit;
   EXPECT_TRUE(rays.intersect(Ray{f.eye, dir, 0.0f, INFINITY}, hit));
-  const ShadingPoint sp = makeShadingPoint(hit, dir, s);
+  const ShadingPoint sp = makeShadingPoint(hit, dir);
   ThreadScratch scratch;
   Stats st;
   double sum = 0, sum2 = 0;

@@ -87,7 +87,7 @@ TEST(SceneJson, FullValidScene) {
   EXPECT_EQ(s.materials[1].name, "mirror");
   EXPECT_EQ(s.materials[2].name, "glossy");
   EXPECT_FALSE(s.materials[1].exponent.has_value());
-  EXPECT_TRUE(s.materials[1].isSpecular() && !s.materials[1].isGlossy());
+  EXPECT_EQ(s.materials[1].type(), Material::Type::Mirror);
   EXPECT_EQ(s.materials[2].exponent.value_or(0), 50);
   ASSERT_EQ(s.lights.size(), 2u);
   EXPECT_EQ(s.lights[0].type, Light::Type::Point);

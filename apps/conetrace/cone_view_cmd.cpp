@@ -56,7 +56,8 @@ std::string addReflectionViews(const Scene& scene, const SceneAccess& access, co
   const SurfaceBuffer& b = *dbg.buffer;
   const int n = b.resolution(), m = std::max(1, magnify);
   fmt::print("reflection cone: axis {}, half-angle {:.3f} deg (exponent {:g}), buffer {}x{}, lobe mass inside {:.5f}\n",
-             vec(dbg.cone.axis), dbg.cone.halfAngle() * 180 / kPi, *sp.material->exponent, n, n, dbg.apertureMass);
+             vec(dbg.cone.axis), dbg.cone.halfAngle() * 180 / kPi, access.material(sp).specularLobe().exponent, n, n,
+             dbg.apertureMass);
   fmt::print("  {} shade points in {}x{} cells; incoming ({:.5f}, {:.5f}, {:.5f}) = aperture ({:.5f}, {:.5f}, {:.5f})"
              " + tail rays ({:.5f}, {:.5f}, {:.5f})\n",
              dbg.shadePoints, dbg.cells, dbg.cells, in.r, in.g, in.b, dbg.inAperture.r, dbg.inAperture.g,
@@ -128,7 +129,7 @@ int writeConeViews(const ConeViewArgs& a, const ConeBuffer& buffer,
       outputs.add(silhouettePath, encodeImage(silhouettePath, img));
       wrote.push_back(fmt::format("wrote {} (the silhouette edges drawn, in red)", silhouettePath));
     }
-    if (sp.material->isGlossy())
+    if (access.material(sp).specularLobe().isGlossy())
       wrote.push_back(addReflectionViews(scene, access, sp, std::max(8, resolution / 2), a.magnify, a.output, outputs));
     outputs.commit();
     for (const std::string& line : wrote) fmt::print("{}\n", line);
@@ -178,7 +179,7 @@ int runConeView(const ConeViewArgs& a) {
                py, hit.geom);
     return kExitFailure;
   }
-  const ShadingPoint sp = makeShadingPoint(hit, ray.dir, scene);
+  const ShadingPoint sp = makeShadingPoint(hit, ray.dir);
   const LightSource& light = access.light(a.light);
   fmt::print("pixel ({}, {}): hit at {} t = {:.5g}, geometric normal {}\n", px, py, vec(sp.p), hit.t, vec(sp.ng));
   if (light.contains(sp.spawn) || !light.boundingCone(sp.spawn)) {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "materials/material.h"
+
 namespace ct {
 
 namespace {
@@ -93,7 +95,7 @@ struct RayAccel::Impl {
 };
 
 RayAccel::RayAccel(const Scene& scene)
-    : m_scene(scene), m_lights(makeLights(scene)), m_impl(std::make_unique<Impl>()) {
+    : m_scene(scene), m_lights(makeLights(scene)), m_materials(makeMaterials(scene)), m_impl(std::make_unique<Impl>()) {
   Impl& im = *m_impl;
   im.device = rtcNewDevice(nullptr);
   if (!im.device) throw std::runtime_error("cannot create the Embree device");

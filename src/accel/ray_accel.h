@@ -6,12 +6,15 @@
 #include <cstdint>
 #include <utility>
 #include <memory>
+#include <vector>
 
 #include "lights/light.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 
 namespace ct {
+
+class MaterialModel;
 
 struct SurfaceHit {
   enum class Kind : uint8_t { Triangle, Sphere, Plane, Light };
@@ -57,11 +60,14 @@ class RayAccel {
   const Scene& scene() const { return m_scene; }
   /// The scene's lights as objects (made from scene().lights when the accelerator is built), in scene order.
   const LightSource& light(uint32_t i) const { return *m_lights[i]; }
+  /// The scene's materials as objects (made from scene().materials beside the lights), in scene order.
+  const MaterialModel& material(uint32_t i) const { return *m_materials[i]; }
 
  private:
   struct Impl;
   const Scene& m_scene;
   LightList m_lights;
+  std::vector<std::unique_ptr<MaterialModel>> m_materials;
   std::unique_ptr<Impl> m_impl;
 };
 

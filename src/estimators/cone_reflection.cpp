@@ -153,10 +153,10 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
   // §5 The buffer weights depend only on (e, aperture, N): one table per glossy material, computed once.
   m_tables.resize(scene.materials.size());
   for (size_t m = 0; m < scene.materials.size(); ++m) {
-    const Material& mat = scene.materials[m];
-    if (!mat.isGlossy()) continue;
+    const SpecularLobe lobe = access.material(uint32_t(m)).specularLobe();
+    if (!lobe.isGlossy()) continue;
     Table& t = m_tables[m];
-    const double e = *mat.exponent;
+    const double e = lobe.exponent;
     const double a = std::min(phongHalfAngle(e, options.lobeMass), options.maxHalfAngle);
     t.spread = std::tan(a);
     for (int d = 0; d < 3; ++d) {
@@ -499,7 +499,7 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L, int M) c
     if (!en.valid) continue;
     // Textures are filtered over the entry's cell: the cone's width at the hit's depth over the M cells a side.
     const float cellWidth = float(2 * view.spread() * view.toLocal(hit.p).z / M);
-    en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), m_access.scene, cellWidth);
+    en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), cellWidth);
   }
 }
 
@@ -507,7 +507,7 @@ GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L
                                                const ReflectionConeScratch::Entry& en, const float* W, int M,
                                                double* lightMass) const {
   const Scene& scene = m_access.scene;
-  const double e = *en.sp.material->exponent;
+  const double e = m_access.material(en.sp).specularLobe().exponent;
   const SurfaceBuffer& B = L.buffer;
   const int N = B.resolution();
   const int ci = int(en.cell) % M, cj = int(en.cell) / M;
@@ -560,7 +560,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
   L.entryLightMass.assign(L.entries.size() * nLights, 0.0);
   for (size_t e = 0; e < L.entries.size(); ++e) {
     const ReflectionConeScratch::Entry& en = L.entries[e];
-    if (!en.valid || !en.sp.material->isGlossy()) continue;
+    if (!en.valid || !m_access.material(en.sp).specularLobe().isGlossy()) continue;
     double* mass = L.entryLightMass.data() + e * nLights;
     if (m_options.conePerCell && path.depth == 0) {
       L.regionOfEntry[e] = int(L.regions.size());
@@ -570,7 +570,8 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
       continue;
     }
     for (uint32_t k = 0; k < nLights; ++k)
-      mass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, *en.sp.material->exponent);
+      mass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng,
+                                           m_access.material(en.sp).specularLobe().exponent);
     int& r = L.regionOf[en.object];
     if (r < 0) {
       r = int(L.regions.size());
@@ -584,7 +585,8 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
   for (size_t r = 0; r < L.regions.size(); ++r) {
     const uint32_t obj = L.regionObject[r];
     const uint32_t material = materialOf(obj);
-    const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
+    const SecondaryCone sc = makeSecondaryCone(L.regions[r], m_access.material(material).specularLobe().exponent,
+                                               m_options);
     ReflectionConeScratch& child = level(scratch, path.depth + 1);
     Gather cg;
     cg.cone = sc.cone;
@@ -625,7 +627,7 @@ Color ConeReflectionEstimator::shadeEntries(const ReflectionConeScratch& L, bool
     if (!en.valid) continue;
     SpecularPreset presetValue;
     const SpecularPreset* preset = nullptr;
-    if (deeper && en.sp.material->isGlossy() && L.regionOfEntry[e] >= 0) {
+    if (deeper && m_access.material(en.sp).specularLobe().isGlossy() && L.regionOfEntry[e] >= 0) {
       presetValue = {L.regionIncoming[L.regionOfEntry[e]], L.entryLightMass.data() + e * m_access.scene.lights.size()};
       preset = &presetValue;
     }
@@ -686,10 +688,10 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
 
 Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integrator& integrator,
                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
-  if (!sp.material->exponent || !m_access.cones) return mirrorIncoming(sp, integrator, path, scratch);
-  const uint32_t mi = uint32_t(sp.material - m_access.scene.materials.data());
-  const Table& t = m_tables[mi];
-  const double e = *sp.material->exponent;
+  const SpecularLobe lobe = m_access.material(sp).specularLobe();
+  if (!lobe.isGlossy() || !m_access.cones) return mirrorIncoming(sp, integrator, path, scratch);
+  const Table& t = m_tables[sp.hit.material];
+  const double e = lobe.exponent;
   const Vec3 r = mirrorDirection(sp);
   const bool first = path.primary();
 

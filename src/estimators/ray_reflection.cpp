@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "core/point_sets.h"
-#include "core/sampling.h"
 #include "render/integrator.h"
 
 namespace ct {
@@ -31,18 +30,19 @@ const Vec2* stratifiedSet(int m, uint64_t seed, std::vector<Vec2>& pool, Vec2& s
 
 Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                                        ThreadScratch& scratch) const {
-  if (!sp.material->exponent) return mirrorIncoming(sp, integrator, path, scratch);
-  const float e = *sp.material->exponent;
+  const MaterialModel& material = m_access.material(sp);
+  const SpecularLobe lobe = material.specularLobe();
+  if (!lobe.isGlossy()) return mirrorIncoming(sp, integrator, path, scratch);
   const int m = path.primary() ? m_glossySamples : 1;
-  Color sum = lobeSamples(sp, e, m, integrator, path, scratch);
+  Color sum = lobeSamples(sp, material, float(lobe.exponent), m, integrator, path, scratch);
   for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
-    if (!m_access.light(k).isDelta()) sum += lightSamples(sp, e, k, m, path, scratch);
+    if (!m_access.light(k).isDelta()) sum += lightSamples(sp, material, k, m, path, scratch);
   return sum / static_cast<float>(m);
 }
 
-Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m, const Integrator& integrator,
-                                          const PathContext& path, ThreadScratch& scratch) const {
-  const Frame lobe = Frame::fromZ(mirrorDirection(sp));
+Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float e, int m,
+                                          const Integrator& integrator, const PathContext& path,
+                                          ThreadScratch& scratch) const {
   Vec2 single;
   const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
   // Each ray's texture footprint is its share of the lobe: the solid angle 2 pi / (e + 1) (one over the lobe's peak
@@ -51,8 +51,9 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
   const float spread = std::sqrt(kTwoPi / ((e + 1) * float(m)));
   Color sum;
   for (int i = 0; i < m; ++i) {
-    const Vec3 local = samplePhongLobe(e, u[i]);
-    const Vec3 w = lobe.toWorld(local);
+    const std::optional<LobeSample> s = material.sampleSpecular(sp, u[i]);
+    if (!s) continue;
+    const Vec3 w = s->wi;
     if (dot(w, sp.ng) <= 0) continue;  // below the surface: brings 0
     ++scratch.counters.reflectionRays;
     SurfaceHit hit;
@@ -60,7 +61,7 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
     const bool found = m_access.rays.intersect(ray, hit);
     if (found && hit.kind == SurfaceHit::Kind::Light) {
       const LightSource& light = m_access.light(hit.geom);
-      sum += light.emittedTowards(sp.spawn) * powerWeight(phongLobePdf(e, local), float(light.pdf(sp.spawn, w)));
+      sum += light.emittedTowards(sp.spawn) * powerWeight(s->pdf, float(light.pdf(sp.spawn, w)));
       continue;
     }
     sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch, nullptr,
@@ -69,11 +70,10 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
   return sum;
 }
 
-Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint32_t k, int m,
+Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, const MaterialModel& material, uint32_t k, int m,
                                            const PathContext& path, ThreadScratch& scratch) const {
   const LightSource& light = m_access.light(k);
   if (light.contains(sp.spawn)) return {};
-  const Frame lobe = Frame::fromZ(mirrorDirection(sp));
   // Only intersection rays below (no recursion), so the shared point array is safe to use.
   Vec2 single;
   const Vec2* u =
@@ -85,7 +85,7 @@ Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint
     const Vec3 w = s->dir;
     const float pdfLight = float(s->pdf);
     if (dot(w, sp.ng) <= 0) continue;
-    const float pdfLobe = phongLobePdf(e, lobe.toLocal(w));
+    const float pdfLobe = material.specularPdf(sp, w);
     if (!(pdfLobe > 0)) continue;
     ++scratch.counters.reflectionRays;
     SurfaceHit hit;

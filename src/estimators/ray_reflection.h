@@ -5,9 +5,9 @@
 namespace ct {
 
 /// Distributed ray tracing of glossy reflections with multiple importance sampling (Veach & Guibas 1995): at
-/// every glossy bounce M directions from the normalized Phong lobe and, per sphere light, M directions uniform in
-/// the light's cap (M = glossy_samples at the first bounce, 1 deeper), both stratified. The integrand
-/// p_lobe(w) L(w) splits into one term per light (L = L_e where light k is the first hit) and the rest; the rest
+/// every glossy bounce M directions from the material's specular lobe (MaterialModel::sampleSpecular) and, per
+/// area light, M directions from the light's sampler (M = glossy_samples at the first bounce, 1 deeper), both
+/// stratified. The integrand p_lobe(w) L(w) splits into one term per light (L = L_e where light k is the first hit) and the rest; the rest
 /// is sampled by the lobe alone, light k's term by both strategies with the power heuristic
 /// w_s = p_s^2 / (p_lobe^2 + p_k^2). Directions below the geometric surface bring 0.
 class RayReflectionEstimator final : public ReflectionEstimator {
@@ -18,12 +18,13 @@ class RayReflectionEstimator final : public ReflectionEstimator {
                  ThreadScratch& scratch) const override;
 
  private:
-  /// The lobe strategy: M lobe rays; hits on a sphere light carry its power-heuristic weight.
-  Color lobeSamples(const ShadingPoint& sp, float exponent, int m, const Integrator& integrator,
-                    const PathContext& path, ThreadScratch& scratch) const;
+  /// The lobe strategy: M rays from the material's specular lobe (sampleSpecular), their texture footprints from
+  /// the width of the Phong lobe of `exponent`; hits on an area light carry its power-heuristic weight.
+  Color lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float exponent, int m,
+                    const Integrator& integrator, const PathContext& path, ThreadScratch& scratch) const;
   /// The light strategy for light k: M rays into its cap, counted where light k is the first hit.
-  Color lightSamples(const ShadingPoint& sp, float exponent, uint32_t k, int m, const PathContext& path,
-                     ThreadScratch& scratch) const;
+  Color lightSamples(const ShadingPoint& sp, const MaterialModel& material, uint32_t k, int m,
+                     const PathContext& path, ThreadScratch& scratch) const;
 
   SceneAccess m_access;
   int m_glossySamples;

@@ -12,9 +12,10 @@ class Integrator;
 class ReflectionEstimator {
  public:
   virtual ~ReflectionEstimator() = default;
-  /// Expected incoming radiance over the material's lobe at sp (the scene format's E[L_in(w)]): directions w from
-  /// the normalized Phong lobe about the mirror direction, or the mirror direction itself without an exponent;
-  /// directions below the geometric surface bring 0. The caller multiplies by ks and checks max_depth.
+  /// Expected incoming radiance over the material's specular lobe at sp (the scene format's E[L_in(w)]):
+  /// directions w from the lobe's density (MaterialModel::specularLobe: the normalized Phong lobe about the mirror
+  /// direction, or the mirror direction itself); directions below the geometric surface bring 0. The caller
+  /// multiplies by ks and checks max_depth.
   virtual Color incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                          ThreadScratch& scratch) const = 0;
 };
@@ -23,11 +24,8 @@ class ReflectionEstimator {
 std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode, const SceneAccess& access,
                                                              const RenderSettings& settings);
 
-/// Mirror direction of wo about the shading normal.
-inline Vec3 mirrorDirection(const ShadingPoint& sp) { return reflect(-sp.wo, sp.ns); }
-
 /// Radiance along the exact mirror direction (0 when it points below the geometric surface). Used by the mirror
-/// mode, and by every mode for materials without an exponent.
+/// mode, and by every mode for mirror materials.
 Color mirrorIncoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                      ThreadScratch& scratch);
 

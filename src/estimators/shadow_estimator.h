@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "materials/material.h"
 #include "render/shading_point.h"
 
 namespace ct {
@@ -16,6 +17,9 @@ struct SceneAccess {
   const ConeBvh* cones = nullptr;  ///< present when a cone mode is used
   /// Light i of the scene as an object (the ray accelerator holds them).
   const LightSource& light(uint32_t i) const { return rays.light(i); }
+  /// Material i of the scene as an object, and the material of a shading point (the ray accelerator holds them).
+  const MaterialModel& material(uint32_t i) const { return rays.material(i); }
+  const MaterialModel& material(const ShadingPoint& sp) const { return rays.material(sp.hit.material); }
 };
 
 /// Result for one area light at one shading point.

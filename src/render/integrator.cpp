@@ -1,9 +1,6 @@
 #include "render/integrator.h"
 
-#include "materials/texture_footprint.h"
-
 namespace ct {
-
 
 Integrator::Integrator(const SceneAccess& access, const RenderSettings& settings)
     : m_access(access),
@@ -33,20 +30,22 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
     if (visibility) *visibility = 1;
     return m_access.light(hit.geom).emittedTowards(hit.p - dir * hit.t);
   }
-  return shade(makeShadingPoint(hit, dir, m_access.scene, footprint), path, scratch, visibility);
+  return shade(makeShadingPoint(hit, dir, footprint), path, scratch, visibility);
 }
 
 Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
                         double* visibility, const SpecularPreset* preset) const {
   const Scene& scene = m_access.scene;
-  const Material& mat = *sp.material;
-  const Color kd = diffuseReflectance(sp);
-  Color L = mat.emission + kd * scene.ambient;
+  const MaterialModel& mat = m_access.material(sp);
+  const Color kd = mat.diffuseReflectance(sp, scene, m_textures.get());
+  const Color ks = mat.specularReflectance();
+  const bool specular = !ks.isBlack();
+  Color L = mat.emission() + kd * scene.ambient;
 
   // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0 or a
   // preset specular term asks for the lights' highlights.
   const bool diffuse = !kd.isBlack();
-  const bool highlights = preset && mat.isSpecular() && path.depth < m_settings.maxDepth;
+  const bool highlights = preset && specular && path.depth < m_settings.maxDepth;
   Color highlight;
   for (uint32_t i = 0; i < scene.lights.size(); ++i) {
     const bool wantVisibility = visibility && i == 0;
@@ -78,17 +77,9 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
   }
 
   // L_spec, at most max_depth specular bounces.
-  if (mat.isSpecular() && path.depth < m_settings.maxDepth)
-    L += mat.specular *
-         (preset ? preset->incoming + highlight : m_reflections->incoming(sp, *this, path, scratch));
+  if (specular && path.depth < m_settings.maxDepth)
+    L += ks * (preset ? preset->incoming + highlight : m_reflections->incoming(sp, *this, path, scratch));
   return L;
-}
-
-Color Integrator::diffuseReflectance(const ShadingPoint& sp) const {
-  const Material& mat = *sp.material;
-  if (!mat.diffuseTexture || !m_textures) return mat.diffuse;
-  const std::optional<TextureFootprint> f = textureFootprint(m_access.scene, sp);
-  return mat.diffuse * m_textures->lookup(*mat.diffuseTexture, f ? *f : wholeTexture());
 }
 
 }  // namespace ct

@@ -40,8 +40,6 @@ class Integrator {
               double* visibility = nullptr, const SpecularPreset* preset = nullptr) const;
 
  private:
-  /// kd at the shading point: the material's diffuse colour times its texture filtered over sp's footprint.
-  Color diffuseReflectance(const ShadingPoint& sp) const;
 
   SceneAccess m_access;
   RenderSettings m_settings;

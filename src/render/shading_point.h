@@ -14,21 +14,19 @@ struct ShadingPoint {
   Vec3 ns;     ///< unit shading normal, flipped to face wo
   Vec3 wo;     ///< unit direction towards the viewer (the reverse of the incoming ray)
   Vec3 spawn;  ///< origin for secondary rays and cones: p pushed off the surface on the side of wo
-  const Material* material = nullptr;
-  SurfaceHit hit;  ///< which shape was hit (kind, geom, prim)
+  SurfaceHit hit;  ///< which shape was hit (kind, geom, prim) and its material (SceneAccess::material(sp))
   float footprint = 0;  ///< width of the cone or ray footprint that found the point, across wo; 0 = a point sample
 };
 
 /// Builds the shading point for a hit seen along direction `dir` (from the viewer towards the hit) by a cone or
 /// ray footprint `footprint` wide there.
-inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, const Scene& scene, float footprint = 0) {
+inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, float footprint = 0) {
   ShadingPoint sp;
   sp.p = hit.p;
   sp.wo = -dir;
   sp.ng = dot(hit.ng, sp.wo) < 0 ? -hit.ng : hit.ng;
   sp.ns = dot(hit.ns, sp.wo) < 0 ? -hit.ns : hit.ns;
   sp.spawn = offsetRayOrigin(hit.p, sp.ng);
-  sp.material = &scene.materials[hit.material];
   sp.hit = hit;
   sp.footprint = footprint;
   return sp;

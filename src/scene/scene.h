@@ -73,15 +73,18 @@ struct TextureSource {
   std::string format;  ///< embedded images: the format's file extension ("png", "jpg"), which picks the decoder
 };
 
+/// A material as the scene file gives it (plain data; src/materials/ makes the objects that render it).
 struct Material {
+  /// Which material class renders the data (makeMaterial): Lambert without a specular colour, else Phong with an
+  /// exponent, else a perfect mirror.
+  enum class Type { Lambert, Phong, Mirror };
   std::string name;
   Color diffuse;                  ///< kd; with a diffuse texture, the factor its texels are multiplied by
   Color specular;                 ///< ks
   std::optional<float> exponent;  ///< Phong exponent e; none = perfect mirror
   Color emission;                 ///< radiance the surface emits (file materials); seen, but lights nothing
   std::optional<uint32_t> diffuseTexture;  ///< index in Scene::textures, looked up at the hit's texture coordinates
-  bool isSpecular() const { return !specular.isBlack(); }
-  bool isGlossy() const { return isSpecular() && exponent.has_value(); }
+  Type type() const { return specular.isBlack() ? Type::Lambert : exponent ? Type::Phong : Type::Mirror; }
 };
 
 /// A light as the scene file gives it (plain data; src/lights/ makes the objects that render it). Which fields a
