@@ -7,9 +7,9 @@ namespace ct {
 /// Distributed ray tracing of glossy reflections with multiple importance sampling (Veach & Guibas 1995): at
 /// every glossy bounce M directions from the material's specular lobe (MaterialModel::sampleSpecular) and, per
 /// area light, M directions from the light's sampler (M = glossy_samples at the first bounce, 1 deeper), both
-/// stratified. The integrand p_lobe(w) L(w) splits into one term per light (L = L_e where light k is the first hit) and the rest; the rest
-/// is sampled by the lobe alone, light k's term by both strategies with the power heuristic
-/// w_s = p_s^2 / (p_lobe^2 + p_k^2). Directions below the geometric surface bring 0.
+/// stratified. The integrand p_lobe(w) L(w) splits into one term per light (L = L_e where light k is the first
+/// hit) and the rest; the rest is sampled by the lobe alone, light k's term by both strategies with the power
+/// heuristic w_s = p_s^2 / (p_lobe^2 + p_k^2). Directions below the geometric surface bring 0.
 class RayReflectionEstimator final : public ReflectionEstimator {
  public:
   RayReflectionEstimator(const SceneAccess& access, int glossySamples)
