@@ -21,7 +21,8 @@ class PhongMaterial final : public MaterialModel {
     return LobeSample{Frame::fromZ(mirrorDirection(sp)).toWorld(local), phongLobePdf(m_exponent, local)};
   }
   float specularPdf(const ShadingPoint& sp, const Vec3& wi) const override {
-    return phongLobePdf(m_exponent, Frame::fromZ(mirrorDirection(sp)).toLocal(wi));
+    // The density depends on the lobe frame's z only: cos alpha = wi.r, no frame needed.
+    return phongLobePdf(m_exponent, {0, 0, dot(wi, mirrorDirection(sp))});
   }
 
  private:
