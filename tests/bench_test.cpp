@@ -212,6 +212,42 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   fs::remove_all(out);
 }
 
+// Regression: the lights suite's report printed "Paper ratio 0.0x" for its rows and held them to issue 6's
+// cone-vs-hard target. It reports cone against rays alone: no paper figures, no targets.
+TEST(BenchSmoke, LightsSuiteReportsItsOwnFigures) {
+  const fs::path out = fs::temp_directory_path() / ("conetrace-bench-lights-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  BenchConfig config = BenchConfig::tiny();
+  config.suite = "lights";
+  config.scenes = suiteScenes("lights");
+  config.scaling = false;
+  config.scenesDir = std::string(CONETRACE_SOURCE_DIR) + "/scenes";
+  config.outDir = out.string();
+  const BenchResults r = runBench(config);
+  EXPECT_TRUE(r.targets.empty());
+
+  std::ifstream md(out / "report.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  for (const char* s : {"## Cone against distributed rays", "| bunny-quad (rectangle light) |",
+                        "| bunny-sun (sun, 4 degrees) |", "No target applies", "bunny-quad-compare.png"})
+    EXPECT_NE(text.str().find(s), std::string::npos) << s;
+  for (const char* s : {"Paper", "paper ratio", "issue 6): cone soft shadows"})
+    EXPECT_EQ(text.str().find(s), std::string::npos) << s;
+
+  const nlohmann::json j = readJson(out / "results.json");
+  EXPECT_EQ(j.at("suite"), "lights");
+  EXPECT_TRUE(j.at("targets").empty());
+  for (const char* s : {"bunny-quad", "bunny-sun"}) {
+    const auto& sum = j.at("summary").at(s);
+    EXPECT_TRUE(sum.at("paper").is_null()) << s;
+    EXPECT_TRUE(sum.at("equal_quality_speedup").is_number()) << s;
+    EXPECT_TRUE(sum.at("equal_time_error_ratio").is_number()) << s;
+    EXPECT_GT(sum.at("equal_time_error_ratio").get<double>(), 0.0) << s;
+  }
+  fs::remove_all(out);
+}
+
 // Regression: a missing scene was found only when its turn came, after earlier scenes had rendered, and the
 // output folder (images/, reference/) was left behind although the run failed with a bad-input error.
 TEST(BenchSmoke, BadSceneIsReportedBeforeTheOutputFolderIsCreated) {

@@ -10,6 +10,7 @@
 
 #include "bench/bench.h"
 #include "bench/bench_math.h"
+#include "bench/bench_report.h"
 #include "commands.h"
 #include "scene/scene_json.h"
 
@@ -42,9 +43,9 @@ std::vector<fs::path> sceneDirCandidates() {
 }
 
 /// The first candidate folder that holds the suite's first scene; nullopt when none does.
-std::optional<std::string> findScenesDir(const std::vector<fs::path>& candidates) {
+std::optional<std::string> findScenesDir(const std::vector<fs::path>& candidates, const std::string& firstScene) {
   for (const fs::path& d : candidates)
-    if (fs::exists(d / "three-spheres.json")) return d.string();
+    if (fs::exists(d / (firstScene + ".json"))) return d.string();
   return std::nullopt;
 }
 
@@ -58,12 +59,13 @@ int runBenchCommand(const BenchArgs& a) {
     config.scenesDir = a.scenes;
   } else {
     const std::vector<fs::path> candidates = sceneDirCandidates();
-    const std::optional<std::string> found = findScenesDir(candidates);
+    const std::optional<std::string> found = findScenesDir(candidates, config.scenes.front().name);
     if (!found) {
-      std::string looked;
+      std::string looked, files;
       for (const fs::path& d : candidates) looked += (looked.empty() ? "" : ", ") + d.string();
-      fmt::print(stderr, "conetrace bench: cannot find the scene suite (three-spheres.json, bunny.json, glossy.json) "
-                 "in {}; pass --scenes DIR\n", looked);
+      for (const BenchScene& s : config.scenes) files += (files.empty() ? "" : ", ") + s.name + ".json";
+      fmt::print(stderr, "conetrace bench: cannot find the scene suite '{}' ({}) in {}; pass --scenes DIR\n", a.suite,
+                 files, looked);
       return kExitBadInput;
     }
     config.scenesDir = *found;
@@ -76,6 +78,11 @@ int runBenchCommand(const BenchArgs& a) {
     const BenchResults r = runBench(config);
     fmt::print("bench: {} runs in {} -> {}/report.md, {}/results.json\n", r.runs.size(),
                formatDuration(r.wallSeconds), a.out, a.out);
+    for (const SceneSummary& s : r.summaries)
+      if (const ConeFigures* f = headlineFigures(s, config.headlineConeBuffer))
+        fmt::print("  {} ({}): cone {} RMSE {:.5f}, equal-quality speed-up {}, equal-time error ratio {:.1f}x\n",
+                   s.scene, s.info.figure, formatDuration(f->seconds), f->rmse, speedupText(*f),
+                   f->equalTimeErrorRatio);
     for (const TargetCheck& t : r.targets) fmt::print("  [{}] {} ({}): {}\n", t.status, t.name, t.target, t.measured);
     return kExitOk;
   } catch (const SceneError& e) {

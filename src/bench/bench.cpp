@@ -60,15 +60,15 @@ BenchConfig BenchConfig::tiny() {
 std::vector<BenchScene> suiteScenes(const std::string& suite) {
   // Issue 13: the paper's bunny under a rectangle light and under a sun of 4 degrees, cone against rays.
   if (suite == "lights")
-    return {{"bunny-quad", "issue 13", BenchKind::Shadows, "-", "-", 0.0, std::nullopt},
-            {"bunny-sun", "issue 13", BenchKind::Shadows, "-", "-", 0.0, std::nullopt}};
+    return {{"bunny-quad", "rectangle light", BenchKind::Shadows, std::nullopt},
+            {"bunny-sun", "sun, 4 degrees", BenchKind::Shadows, std::nullopt}};
   if (suite != "paper")
     throw std::invalid_argument(fmt::format("unknown bench suite '{}' (expected: paper, lights)", suite));
   // The paper's times (Brandt, Figures 1, 8 and 10): distributed ray tracing vs cone tracing.
   return {
-      {"three-spheres", "Figure 8", BenchKind::Shadows, "4:59", "1:03", 299.0 / 63.0, 10.0},
-      {"bunny", "Figure 1", BenchKind::Shadows, "91 min", "19 min", 91.0 / 19.0, 20.0},
-      {"glossy", "Figure 10", BenchKind::Glossy, "5:24:52", "8:04", 19492.0 / 484.0, 10.0},
+      {"three-spheres", "Figure 8", BenchKind::Shadows, PaperFigures{"4:59", "1:03", 299.0 / 63.0, 10.0}},
+      {"bunny", "Figure 1", BenchKind::Shadows, PaperFigures{"91 min", "19 min", 91.0 / 19.0, 20.0}},
+      {"glossy", "Figure 10", BenchKind::Glossy, PaperFigures{"5:24:52", "8:04", 19492.0 / 484.0, 10.0}},
   };
 }
 

@@ -15,15 +15,21 @@ namespace ct {
 /// What the sweep of a scene varies: shadow rays (diffuse scenes) or glossy rays (glossy scenes).
 enum class BenchKind { Shadows, Glossy };
 
-/// One scene of a suite, with the paper's own figures for the table.
+/// A paper scene's own figures (Brandt, Figures 1, 8 and 10) and issue 6's targets for it.
+struct PaperFigures {
+  std::string rays;          ///< the paper's distributed-ray time, as printed ("91 min")
+  std::string cone;          ///< the paper's cone time ("19 min")
+  double ratio = 0;          ///< rays / cone in seconds
+  std::optional<double> targetSpeedup;  ///< equal-quality speed-up target (issue 6), if any
+};
+
+/// One scene of a suite. Only paper scenes carry paper figures; issue 6's targets (the speed-up and, for
+/// diffuse scenes, cone <= 3x hard) apply to those alone.
 struct BenchScene {
   std::string name;          ///< "bunny": also the file stem (scenes/bunny.json) and the output prefix
-  std::string figure;        ///< "Figure 1"
+  std::string figure;        ///< "Figure 1", or what the scene shows ("rectangle light")
   BenchKind kind = BenchKind::Shadows;
-  std::string paperRays;     ///< the paper's distributed-ray time, as printed ("91 min")
-  std::string paperCone;     ///< the paper's cone time ("19 min")
-  double paperRatio = 0;     ///< paperRays / paperCone in seconds
-  std::optional<double> targetSpeedup;  ///< equal-quality speed-up target (issue 6), if any
+  std::optional<PaperFigures> paper;  ///< empty for the lights suite: no paper row, no paper target
 };
 
 struct BenchConfig {
@@ -58,7 +64,8 @@ struct BenchConfig {
   static BenchConfig tiny();
 };
 
-/// The scenes of a suite ("paper": three-spheres, bunny, glossy; "lights": bunny-quad, bunny-sun). Throws
+/// The scenes of a suite ("paper": three-spheres, bunny, glossy; "lights": bunny-quad, bunny-sun, the paper's
+/// bunny under a rectangle light and a sun, issue 13, reported as cone against rays without targets). Throws
 /// std::invalid_argument otherwise.
 std::vector<BenchScene> suiteScenes(const std::string& suite);
 

@@ -135,11 +135,13 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
   std::vector<TargetCheck> out;
   const int hb = results.config.headlineConeBuffer;
   for (const SceneSummary& s : results.summaries) {
+    if (!s.info.paper) continue;  // issue 6's targets are the paper scenes'
     const ConeFigures* f = headlineFigures(s, hb);
-    if (s.info.targetSpeedup) {
+    const std::optional<double> targetSpeedup = s.info.paper->targetSpeedup;
+    if (targetSpeedup) {
       TargetCheck t;
       t.name = fmt::format("{}: equal-quality speed-up (cone buffer {})", s.scene, hb);
-      t.target = fmt::format(">= {:.0f}x", *s.info.targetSpeedup);
+      t.target = fmt::format(">= {:.0f}x", *targetSpeedup);
       if (s.info.kind == BenchKind::Glossy) t.target += " with RMSE at or below 64 glossy rays";
       if (!f) {
         t.measured = "no cone run";
@@ -150,7 +152,7 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
         t.status = "not measured";
       } else {
         // A lower bound at or above the target still proves it.
-        bool met = f->equalQualitySpeedup >= *s.info.targetSpeedup;
+        bool met = f->equalQualitySpeedup >= *targetSpeedup;
         t.measured = speedupText(*f);
         if (f->equalQualitySamples) t.measured += fmt::format(" (rays need {} samples)", *f->equalQualitySamples);
         if (s.info.kind == BenchKind::Glossy) {
@@ -237,7 +239,10 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
   for (const SceneSummary& s : results.summaries) {
     Json o;
     o["figure"] = s.info.figure;
-    o["paper"] = {{"distributed", s.info.paperRays}, {"cone", s.info.paperCone}, {"ratio", s.info.paperRatio}};
+    o["paper"] = s.info.paper ? Json{{"distributed", s.info.paper->rays},
+                                     {"cone", s.info.paper->cone},
+                                     {"ratio", s.info.paper->ratio}}
+                              : Json(nullptr);
     o["sweep_varies"] = s.sweepVaries;
     o["sweep_fixed"] = s.sweepFixed;
     o["cone_note"] = s.coneNote.empty() ? Json(nullptr) : Json(s.coneNote);
@@ -299,6 +304,62 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
   writeTextFileAtomically(path, j.dump(2) + "\n");
 }
 
+namespace {
+
+/// The table of headline figures: beside the paper's times when a scene has them (paper suite), else cone
+/// against rays alone (lights suite).
+void summaryTable(const BenchResults& results, std::ostringstream& md) {
+  const int hb = results.config.headlineConeBuffer;
+  const bool paper = std::any_of(results.summaries.begin(), results.summaries.end(),
+                                 [](const SceneSummary& s) { return s.info.paper.has_value(); });
+  md << (paper ? "## The paper's table beside ours\n\n"
+               "Paper times are Brandt's (distributed ray tracing vs cone tracing, their machine and image size); "
+               "ours are one run on this machine. "
+               : "## Cone against distributed rays\n\nOne run on this machine. ");
+  md << "*Equal-quality speed-up* = time of the cheapest distributed-ray run whose RMSE is "
+        "at or below the cone run's, divided by the cone time (\"more than\" = no sweep run got there: a lower "
+        "bound from the slowest run). *Equal-time error ratio* = RMSE of distributed rays at the cone's time "
+        "(log-log interpolation of the sweep) / cone RMSE; above 1 means the cone image is better at equal time.\n\n";
+  md << fmt::format("| Scene | {}Cone run (buffer {}) | Cone time | Cone RMSE | Rays at that RMSE | Equal-quality "
+                    "speed-up | Equal-time error ratio | Cone / hard |\n|---|{}---|---|---|---|---|---|---|\n",
+                    paper ? "Paper: distributed | Paper: cone | Paper ratio | " : "", hb, paper ? "---|---|---|" : "");
+  for (const SceneSummary& s : results.summaries) {
+    const ConeFigures* f = headlineFigures(s, hb);
+    if (!f) continue;
+    const std::string raysAt =
+        f->equalQualitySamples ? fmt::format("{} samples", *f->equalQualitySamples) : std::string("none in sweep");
+    std::string paperCells;
+    if (paper)
+      paperCells = s.info.paper ? fmt::format("{} | {} | {:.1f}x | ", s.info.paper->rays, s.info.paper->cone,
+                                              s.info.paper->ratio)
+                                : "- | - | - | ";
+    md << fmt::format("| {} ({}) | {}{} | {} | {:.5f} | {} | {} | {}{} | {} |\n", s.scene, s.info.figure, paperCells,
+                      s.coneNote.empty() ? "cone" : "**stand-in** (cone shadows + ray reflections)",
+                      formatDuration(f->seconds), f->rmse, raysAt, speedupText(*f), ratio(f->equalTimeErrorRatio),
+                      f->equalTimeExtrapolated ? " (extrapolated)" : "", f->costVsHard ? ratio(*f->costVsHard) : "-");
+  }
+}
+
+/// The targets of issue 6 (paper scenes) and issue 9 (scaling row); a suite without any says so.
+void targetsSection(const BenchResults& results, std::ostringstream& md) {
+  md << "\n## Targets\n\n";
+  if (results.targets.empty()) {
+    md << "No target applies to these scenes: the paper's (issue 6) and the scaling row's (issue 9) belong to the "
+          "paper suite; issue 13 asks for the figures above, cone against rays at equal quality and equal time.\n";
+    return;
+  }
+  md << "Issue 6's for the paper's scenes, issue 9's for the scaling row.\n\n"
+        "| Target | Goal | Measured | Status | Why, where not met |\n|---|---|---|---|---|\n";
+  for (const TargetCheck& t : results.targets)
+    md << fmt::format("| {} | {} | {} | **{}** | {} |\n", t.name, t.target, t.measured, t.status, t.why);
+  const long missed = std::count_if(results.targets.begin(), results.targets.end(),
+                                    [](const TargetCheck& t) { return t.status != "met"; });
+  md << fmt::format("\n{} of {} targets met; {} missed or not measured.\n", results.targets.size() - missed,
+                    results.targets.size(), missed);
+}
+
+}  // namespace
+
 void writeReport(const BenchResults& results, const std::string& path) {
   const BenchConfig& c = results.config;
   const int hb = c.headlineConeBuffer;
@@ -319,35 +380,8 @@ void writeReport(const BenchResults& results, const std::string& path) {
                         ? fmt::format("runs under {} s were rendered twice and the faster kept", c.shortRunSeconds)
                         : std::string("each run was rendered once"));
 
-  md << "## The paper's table beside ours\n\n";
-  md << "Paper times are Brandt's (distributed ray tracing vs cone tracing, their machine and image size); ours are "
-        "one run on this machine. *Equal-quality speed-up* = time of the cheapest distributed-ray run whose RMSE is "
-        "at or below the cone run's, divided by the cone time (\"more than\" = no sweep run got there: a lower "
-        "bound from the slowest run). *Equal-time error ratio* = RMSE of distributed rays at the cone's time "
-        "(log-log interpolation of the sweep) / cone RMSE; above 1 means the cone image is better at equal time.\n\n";
-  md << fmt::format("| Scene | Paper: distributed | Paper: cone | Paper ratio | Cone run (buffer {}) | Cone time | "
-                    "Cone RMSE | Rays at that RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n",
-                    hb);
-  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const SceneSummary& s : results.summaries) {
-    const ConeFigures* f = headlineFigures(s, hb);
-    if (!f) continue;
-    const std::string raysAt =
-        f->equalQualitySamples ? fmt::format("{} samples", *f->equalQualitySamples) : std::string("none in sweep");
-    md << fmt::format("| {} ({}) | {} | {} | {:.1f}x | {} | {} | {:.5f} | {} | {} | {}{} | {} |\n", s.scene,
-                      s.info.figure, s.info.paperRays, s.info.paperCone, s.info.paperRatio,
-                      s.coneNote.empty() ? "cone" : "**stand-in** (cone shadows + ray reflections)",
-                      formatDuration(f->seconds), f->rmse, raysAt, speedupText(*f), ratio(f->equalTimeErrorRatio),
-                      f->equalTimeExtrapolated ? " (extrapolated)" : "",
-                      f->costVsHard ? ratio(*f->costVsHard) : "-");
-  }
-  md << "\n## Targets (issue 6)\n\n| Target | Goal | Measured | Status | Why, where not met |\n|---|---|---|---|---|\n";
-  for (const TargetCheck& t : results.targets)
-    md << fmt::format("| {} | {} | {} | **{}** | {} |\n", t.name, t.target, t.measured, t.status, t.why);
-  const long missed = std::count_if(results.targets.begin(), results.targets.end(),
-                                    [](const TargetCheck& t) { return t.status != "met"; });
-  md << fmt::format("\n{} of {} targets met; {} missed or not measured.\n", results.targets.size() - missed,
-                    results.targets.size(), missed);
+  summaryTable(results, md);
+  targetsSection(results, md);
 
   for (const SceneSummary& s : results.summaries) {
     md << fmt::format("\n## {} ({})\n\n", s.scene, s.info.figure);

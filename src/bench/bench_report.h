@@ -8,7 +8,8 @@
 
 namespace ct {
 
-/// Each of issue 6's targets, with the measured value and "met", "missed" or "not measured".
+/// Issue 6's targets (paper scenes only) and issue 9's (the scaling row), with the measured value and "met",
+/// "missed", "lower bound below target" or "not measured". Empty for the lights suite.
 std::vector<TargetCheck> evaluateTargets(const BenchResults& results);
 
 /// The figures of the headline cone run of a summary (buffer == headline, else the last one); null if none.
