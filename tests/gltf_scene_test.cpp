@@ -369,7 +369,7 @@ TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {
   std::ifstream in(file("scene.gltf"));
   Json g = Json::parse(in);
   g["buffers"][0].erase("uri");
-  g["extensionsUsed"].push_back("KHR_texture_transform");
+  g["extensionsUsed"].push_back("KHR_materials_sheen");
   std::ifstream binIn(file("scene.bin"), std::ios::binary);
   std::string bin((std::istreambuf_iterator<char>(binIn)), std::istreambuf_iterator<char>());
   std::string json = g.dump();
@@ -389,7 +389,7 @@ TEST_F(GltfScene, BinaryGlbLoadsLikeTheTextFile) {
   ASSERT_EQ(glb.meshes.size(), 3u);
   EXPECT_EQ(glb.meshes[1].positions, text.meshes[1].positions);
   ASSERT_EQ(glb.warnings.size(), 1u);
-  EXPECT_NE(glb.warnings[0].find("extensions KHR_texture_transform"), std::string::npos) << glb.warnings[0];
+  EXPECT_NE(glb.warnings[0].find("extensions KHR_materials_sheen"), std::string::npos) << glb.warnings[0];
 }
 
 TEST_F(GltfScene, AsAMeshObjectItsCamerasAndLightsAreNamedAsIgnored) {

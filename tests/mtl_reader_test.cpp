@@ -156,3 +156,23 @@ TEST_F(ObjMaterialImport, FacesBeforeUsemtlGetTheDefaultMaterial) {
   EXPECT_GE(contents.triangleMaterial[0], contents.materials.size());  // the file default (kd 0.6)
   EXPECT_EQ(contents.triangleMaterial[1], 0u);
 }
+
+// Regression: an OBJ's lines, points, smoothing groups, free-form geometry and partly given normals were dropped
+// without a word. Each is one phrase of the file's warning; object and group names lose nothing and are not named.
+TEST_F(ObjMaterialImport, DroppedObjContentIsNamed) {
+  write("a", "newmtl a\nKd 1 0 0\nmap_Ks s.png\nmap_Bump b.png\n");
+  std::ofstream(m_dir / "mesh" / "m.obj")
+      << "mtllib m.mtl\no thing\ng part\ns 1\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nusemtl a\n"
+         "f 1//1 2//1 3//1\nf 2 4 3\nl 1 2\np 3\ncstype bspline\nfoo 1\n";
+  MeshFileContents contents;
+  EXPECT_EQ(importError((m_dir / "mesh" / "m.obj").string(), contents), "");
+  EXPECT_EQ(contents.ignored, (std::set<std::string>{"lines (OBJ l)", "points (OBJ p)",
+                                                     "smoothing groups (OBJ s; see smooth_normals)",
+                                                     "free-form curves and surfaces",
+                                                     "normals (only some face corners name one)", "OBJ statement 'foo'",
+                                                     "MTL statement 'map_Ks'", "MTL statement 'map_Bump'"}));
+  std::ofstream(m_dir / "mesh" / "m.obj") << "mtllib m.mtl\ns off\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+  MeshFileContents quiet;
+  EXPECT_EQ(importError((m_dir / "mesh" / "m.obj").string(), quiet), "");
+  EXPECT_EQ(quiet.ignored, (std::set<std::string>{"MTL statement 'map_Ks'", "MTL statement 'map_Bump'"}));
+}

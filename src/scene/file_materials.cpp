@@ -40,11 +40,8 @@ std::optional<std::string> diffuseTextureName(const aiMaterial& m) {
   return std::nullopt;
 }
 
-void noteIgnored(const aiMaterial& m, bool texturesRead, std::set<std::string>& ignored) {
-  for (int t = aiTextureType_DIFFUSE; t <= AI_TEXTURE_TYPE_MAX; ++t) {
-    const bool read = texturesRead && (t == aiTextureType_DIFFUSE || t == aiTextureType_BASE_COLOR);
-    if (!read && m.GetTextureCount(static_cast<aiTextureType>(t)) > 0) ignored.insert("textures other than the diffuse one");
-  }
+/// Textures other than the base colour one are named per kind and material from the file's JSON (gltf_json.h).
+void noteIgnored(const aiMaterial& m, std::set<std::string>& ignored) {
   if (auto o = readFloat(m, AI_MATKEY_OPACITY); o && *o < 1) ignored.insert("opacity");
   if (auto t = readFloat(m, AI_MATKEY_TRANSMISSION_FACTOR); t && *t > 0) ignored.insert("transmission");
 }
@@ -86,7 +83,7 @@ Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::se
   if (readColor(m, AI_MATKEY_COLOR_EMISSIVE, out.emission))
     out.emission *= std::max(readFloat(m, AI_MATKEY_EMISSIVE_INTENSITY).value_or(1.0f), 0.0f);
   if (auto name = diffuseTextureName(m); name && texture) out.diffuseTexture = texture(*name);
-  noteIgnored(m, bool(texture), ignored);
+  noteIgnored(m, ignored);
   return out;
 }
 

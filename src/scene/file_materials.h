@@ -32,7 +32,8 @@ using FileTextureResolver = std::function<uint32_t(const std::string& name)>;
 /// factor): kd = (1 - m) base, ks = m base, exponent from the roughness. Otherwise (MTL and other classic
 /// formats): kd = Kd, ks = Ks, exponent = max(Ns, 1). Emissive colour (times its strength) becomes the emission.
 /// The diffuse texture (glTF baseColorTexture, MTL map_Kd) goes through `texture` when given, and multiplies kd.
-/// What the material holds that is not used is added to `ignored` as a short phrase ("textures", "opacity", ...).
+/// What the material holds that is not used is added to `ignored` as a short phrase ("opacity", "transmission");
+/// its other textures are named from the file's JSON (gltf_json.h).
 Material mapFileMaterial(const aiMaterial& m, const std::string& prefix, std::set<std::string>& ignored,
                          const FileTextureResolver& texture = {});
 

@@ -5,14 +5,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "core/file_extension.h"
 #include "scene/file_materials.h"
@@ -186,38 +182,6 @@ void addFileLights(const std::vector<FileLight>& lights, float radius, Scene& sc
 }
 
 
-/// The JSON part of a .gltf file or of a .glb's first chunk (little-endian header: magic, version, length, then
-/// chunk length and type "JSON"); null when it cannot be read (assimp then reports the problem).
-nlohmann::json gltfJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(20, '\0');
-  in.read(head.data(), 20);
-  head.resize(static_cast<size_t>(in.gcount()));
-  if (head.size() == 20 && head.compare(0, 4, "glTF") == 0 && head.compare(16, 4, "JSON") == 0) {
-    uint32_t length = 0;
-    std::memcpy(&length, head.data() + 12, 4);
-    std::error_code ec;
-    const uintmax_t fileSize = std::filesystem::file_size(path, ec);
-    if (ec || length > fileSize) return nullptr;  // a lying header: assimp reports the file
-    std::string json(length, '\0');
-    in.read(json.data(), length);
-    json.resize(static_cast<size_t>(in.gcount()));
-    return nlohmann::json::parse(json, nullptr, false);
-  }
-  std::string text = head + std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return nlohmann::json::parse(text, nullptr, false);
-}
-
-/// glTF extensions the file uses that assimp 5.2.5 reads and we map: only the punctual lights.
-void noteIgnoredExtensions(const std::string& path, std::set<std::string>& ignored) {
-  const nlohmann::json j = gltfJson(path);
-  if (!j.is_object() || !j.contains("extensionsUsed") || !j["extensionsUsed"].is_array()) return;
-  std::vector<std::string> unmapped;
-  for (const auto& e : j["extensionsUsed"])
-    if (e.is_string() && e.get<std::string>() != "KHR_lights_punctual") unmapped.push_back(e.get<std::string>());
-  if (!unmapped.empty()) ignored.insert(fmt::format("extensions {}", fmt::join(unmapped, ", ")));
-}
-
 }  // namespace
 
 bool isGltfPath(const std::string& path) {
@@ -259,7 +223,6 @@ Scene loadGltfScene(const std::string& path, const GltfImageSize& size, GltfLigh
   const Bounds bounds = boundsOf(scene);
   chooseCamera(nodes.cameras, bounds, size, scene, ignored);
   addFileLights(nodes.lights, std::max(kGltfLightRadiusFraction * bounds.diagonal(), 1e-4f), scene, ignored);
-  noteIgnoredExtensions(path, ignored);
   if (std::string w = ignoredWarning(path, ignored); !w.empty()) scene.warnings.push_back(w);
   if (lightWarning == GltfLightWarning::IfNone && scene.lights.empty())
     scene.warnings.push_back(noLightsWarning(path));

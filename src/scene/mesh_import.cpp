@@ -20,6 +20,7 @@
 #include "core/file_extension.h"
 #include "io/input_file.h"
 #include "scene/file_materials.h"
+#include "scene/gltf_json.h"
 #include "scene/gltf_scene.h"
 #include "scene/mtl_reader.h"
 #include "scene/obj_reader.h"
@@ -164,11 +165,23 @@ RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFile
     return std::runtime_error(
         fmt::format("cannot read '{}': {}", path, io->refusal().empty() ? assimpMessage : io->refusal()));
   };
+  // The file's own JSON, before assimp reads it (which asserts on a malformed KHR_texture_transform): the texture
+  // coordinates each base colour texture reads, its TEXCOORD_n set and the transform (assimp 5.2.5 converts the
+  // transform to its own conventions and drops the extension's texCoord).
+  const nlohmann::json doc = gltfJson(path);
+  std::vector<GltfUvMapping> uvMappings;
+  try {
+    uvMappings = baseColorUvMappings(doc);
+  } catch (const std::runtime_error& e) {
+    throw fail(e.what());
+  }
+  if (!contents) uvMappings.clear();  // a material given by the scene reads the file's first set as it is
   const aiScene* ai = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
   if (ai == nullptr) throw fail(importer.GetErrorString());
   if (!io->refusal().empty()) throw fail("");
   if (ai->mNumMeshes == 0) return {};  // "contains no triangles"
   if (contents && contents->inspect) contents->inspect(*ai);
+  if (contents) noteIgnoredGltfContent(doc, contents->ignored);
   ai = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
   if (ai == nullptr || (ai->mNumMeshes > 0 && ai->mMeshes == nullptr)) throw fail(importer.GetErrorString());
 
@@ -179,12 +192,14 @@ RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFile
     checkAssimpMesh(path, am);
     if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // point and line meshes
     hasNormals = hasNormals && am->HasNormals();
-    hasUvs = hasUvs && am->HasTextureCoords(0);  // glTF TEXCOORD_0; assimp flips v to OpenGL's convention
+    const GltfUvMapping uvMap = am->mMaterialIndex < uvMappings.size() ? uvMappings[am->mMaterialIndex] : GltfUvMapping{};
+    hasUvs = hasUvs && uvMap.set < AI_MAX_NUMBER_OF_TEXTURECOORDS && am->HasTextureCoords(uvMap.set);
     const auto base = static_cast<uint32_t>(raw.positions.size());
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       raw.positions.push_back({am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z});
       if (hasNormals) raw.normals.push_back({am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z});
-      if (hasUvs) raw.uvs.push_back({am->mTextureCoords[0][v].x, 1 - am->mTextureCoords[0][v].y});
+      // assimp flipped v to OpenGL's convention: 1 - v is glTF's again, the space of the transform.
+      if (hasUvs) raw.uvs.push_back(uvMap.apply({am->mTextureCoords[uvMap.set][v].x, 1 - am->mTextureCoords[uvMap.set][v].y}));
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
@@ -211,6 +226,10 @@ RawMesh readWithAssimp(const std::string& path, const std::string& ext, MeshFile
     for (unsigned m = 0; m < ai->mNumMaterials; ++m)
       contents->materials.push_back(
           mapFileMaterial(*ai->mMaterials[m], contents->materialPrefix, contents->ignored, texture));
+    const bool textured = std::any_of(contents->materials.begin(), contents->materials.end(),
+                                      [](const Material& m) { return m.diffuseTexture.has_value(); });
+    if (textured && !hasUvs)
+      contents->ignored.insert("base colour textures (a mesh lacks the texture coordinates they read)");
   }
   return raw;
 }
@@ -247,6 +266,7 @@ MtlLibrary readMtlLibrary(const std::string& objPath, const std::string& name,
 /// material indices kept; a `usemtl` naming no material of its libraries is an error "<obj>:<line>: ...".
 void readObjMaterials(const std::string& path, const ObjMaterialUse& use, MeshFileContents& contents,
                       const std::vector<std::string>& referencedFolders) {
+  contents.ignored.insert(use.ignored.begin(), use.ignored.end());
   std::vector<MtlMaterial> defined;
   for (const std::string& library : use.libraries) {
     MtlLibrary lib = readMtlLibrary(path, library, referencedFolders);

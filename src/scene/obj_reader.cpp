@@ -104,6 +104,21 @@ uint32_t materialIndex(LineParser& p, ObjMaterialUse& use) {
   return static_cast<uint32_t>(use.names.size() - 1);
 }
 
+/// The phrase for a statement the reader does not render (ObjMaterialUse::ignored), or "" for one that loses nothing.
+std::string ignoredStatement(std::string_view keyword, LineParser& p) {
+  static const std::set<std::string_view> kFreeForm = {"vp", "cstype", "deg", "bmat", "step", "curv", "curv2", "surf",
+                                                       "parm", "trim", "hole", "scrv", "sp", "end", "con"};
+  if (keyword.front() == '#' || keyword == "o" || keyword == "g") return {};
+  if (keyword == "l") return "lines (OBJ l)";
+  if (keyword == "p") return "points (OBJ p)";
+  if (keyword == "s") {
+    const std::string_view group = p.word();
+    return group == "off" || group == "0" ? std::string() : "smoothing groups (OBJ s; see smooth_normals)";
+  }
+  if (kFreeForm.count(keyword)) return "free-form curves and surfaces";
+  return fmt::format("OBJ statement '{}'", keyword.substr(0, 40));
+}
+
 RawMesh parse(std::string_view data, ObjMaterialUse* use) {
   std::vector<Vec3> positions, normals;
   std::vector<Vec2> uvs;
@@ -130,14 +145,21 @@ RawMesh parse(std::string_view data, ObjMaterialUse* use) {
       material = materialIndex(p, *use);
     } else if (use && keyword == "mtllib") {
       for (std::string_view w = p.word(); !w.empty(); w = p.word()) use->libraries.emplace_back(w);
+    } else if (use && !keyword.empty()) {
+      if (std::string phrase = ignoredStatement(keyword, p); !phrase.empty()) use->ignored.insert(std::move(phrase));
     }
   });
   RawMesh mesh;
   bool withNormals = !corners.empty(), withUvs = !corners.empty();
+  bool someNormals = false, someUvs = false;
   for (const Corner& c : corners) {
     withNormals = withNormals && c.normal.has_value();
     withUvs = withUvs && c.uv.has_value();
+    someNormals = someNormals || c.normal.has_value();
+    someUvs = someUvs || c.uv.has_value();
   }
+  if (use && someNormals && !withNormals) use->ignored.insert("normals (only some face corners name one)");
+  if (use && someUvs && !withUvs) use->ignored.insert("texture coordinates (only some face corners name one)");
   mesh.positions.reserve(corners.size());
   for (size_t i = 0; i < corners.size(); ++i) {
     mesh.positions.push_back(positions[corners[i].position]);
