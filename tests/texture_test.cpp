@@ -131,6 +131,44 @@ TEST_F(TextureTest, BadTexturesGiveLocatedMessagesAndExit2) {
   EXPECT_EQ(r.exitCode, 0) << r.err;
 }
 
+TEST(TexturePlugin, SearchIsBesideTheBinaryThenTheBuildThenTheInstallFolder) {
+  TexturePluginLocations where{"", "/opt/ct/bin", "../lib/conetrace/p.so", "/build/plugins/p.so", "/usr/lib/conetrace/p.so"};
+  EXPECT_EQ(texturePluginSearchPath(where),
+            (std::vector<fs::path>{"/opt/ct/bin/../lib/conetrace/p.so", "/build/plugins/p.so", "/usr/lib/conetrace/p.so"}));
+  where.binaryDir.clear();  // dladdr could not name the binary
+  EXPECT_EQ(texturePluginSearchPath(where), (std::vector<fs::path>{"/build/plugins/p.so", "/usr/lib/conetrace/p.so"}));
+  where.override = "/elsewhere/p.so";
+  EXPECT_EQ(texturePluginSearchPath(where), (std::vector<fs::path>{"/elsewhere/p.so"}));
+}
+
+// The search as the process runs it: the environment's plugin replaces the search, a file that is no plugin is named
+// with the loader's reason, and the build folder's plugin named that way works.
+TEST_F(TextureTest, PluginNamedByTheEnvironmentReplacesTheSearch) {
+  writeChecker(file("good.png"), 8);
+  std::ofstream(file("s.json")) << R"({
+  "camera": {"eye": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40}, "image": {"width": 4, "height": 4},
+  "materials": {"wood": {"diffuse_texture": "good.png"}}, "ambient": [1, 1, 1],
+  "objects": [{"type": "quad", "origin": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "wood"}]
+})";
+  auto render = [&](const std::string& plugin) {
+    return run("render " + quoted(file("s.json")) + " -o " + quoted(file("out.png")) + " --quiet",
+               std::string("export ") + kTexturePluginEnv + "=" + quoted(plugin) + "; ");
+  };
+  RunResult r = render(file("none.so"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("tried '" + file("none.so") + "' (missing)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("plugins/conetrace_oiio"), std::string::npos) << r.err;  // nothing else was tried
+  std::ofstream(file("text.so")) << "not a shared object";
+  r = render(file("text.so"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("tried '" + file("text.so") + "' ("), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("out.png")));
+  const fs::path built = fs::path(CONETRACE_BINARY).parent_path() / "plugins" / "conetrace_oiio.so";
+  ASSERT_TRUE(fs::exists(built)) << built;
+  r = render(built.string());
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
 namespace {
 
 /// A 4 x 4 PNG of one colour.

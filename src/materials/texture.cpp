@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
@@ -18,21 +19,23 @@ struct LoadedBackend {
   std::string error;
 };
 
-/// Where the plugin may be, in order: relative to the binary holding this code as installed
-/// (CONETRACE_PLUGIN_RELATIVE, from bindir), in its build folder, in the configured install folder.
-std::vector<std::filesystem::path> pluginCandidates() {
-  std::vector<std::filesystem::path> paths;
+/// This process's plugin locations: the environment's override, the folder of the binary holding this code, and
+/// the paths configured at build time (CONETRACE_PLUGIN_RELATIVE is relative to bindir).
+TexturePluginLocations pluginLocations() {
+  TexturePluginLocations where;
+  if (const char* env = std::getenv(kTexturePluginEnv)) where.override = env;
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&textureProblem), &info) && info.dli_fname)
-    paths.push_back(std::filesystem::path(info.dli_fname).parent_path() / CONETRACE_PLUGIN_RELATIVE);
-  paths.emplace_back(CONETRACE_PLUGIN_BUILD_PATH);
-  paths.emplace_back(CONETRACE_PLUGIN_INSTALL_PATH);
-  return paths;
+    where.binaryDir = std::filesystem::path(info.dli_fname).parent_path();
+  where.relative = CONETRACE_PLUGIN_RELATIVE;
+  where.buildPath = CONETRACE_PLUGIN_BUILD_PATH;
+  where.installPath = CONETRACE_PLUGIN_INSTALL_PATH;
+  return where;
 }
 
 LoadedBackend loadBackend() {
   std::string tried;
-  for (const std::filesystem::path& path : pluginCandidates()) {
+  for (const std::filesystem::path& path : texturePluginSearchPath(pluginLocations())) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
       tried += fmt::format("{}'{}' (missing)", tried.empty() ? "" : ", ", path.string());
@@ -55,6 +58,15 @@ const LoadedBackend& backend() {
 }
 
 }  // namespace
+
+std::vector<std::filesystem::path> texturePluginSearchPath(const TexturePluginLocations& where) {
+  if (!where.override.empty()) return {where.override};
+  std::vector<std::filesystem::path> paths;
+  if (!where.binaryDir.empty()) paths.push_back(where.binaryDir / where.relative);
+  paths.emplace_back(where.buildPath);
+  paths.emplace_back(where.installPath);
+  return paths;
+}
 
 std::string textureProblem(const TextureSource& t) {
   if (!t.bytes)

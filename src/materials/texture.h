@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +16,23 @@ namespace ct {
 
 /// Largest side of a texture image, in texels.
 inline constexpr int kMaxTextureSide = 16384;
+
+/// The environment variable that names the texture plugin's file, replacing the search below (packagers, tests).
+inline constexpr const char* kTexturePluginEnv = "CONETRACE_TEXTURE_PLUGIN";
+
+/// What the texture plugin's search starts from (texture.cpp fills it for this process).
+struct TexturePluginLocations {
+  std::string override;              ///< kTexturePluginEnv's value, or empty
+  std::filesystem::path binaryDir;   ///< folder of the binary holding the library (empty when unknown)
+  std::string relative;              ///< the installed plugin relative to bindir ("../lib/conetrace/conetrace_oiio.so")
+  std::string buildPath;             ///< the plugin in the build folder
+  std::string installPath;           ///< the plugin in the configured install folder
+};
+
+/// Where the plugin is looked for, in order; the first that loads is used. With an override, that file alone;
+/// otherwise beside the binary as installed (binaryDir / relative, skipped when binaryDir is empty, so an installed
+/// tree that was moved still finds its own plugin first), the build folder's, the install folder's.
+std::vector<std::filesystem::path> texturePluginSearchPath(const TexturePluginLocations& where);
 
 /// Why `texture` cannot be used as an image texture, or "" when it can: a missing or unreadable file, bytes that no
 /// image reader recognises, an empty image or one larger than kMaxTextureSide, or the texture plugin missing.
