@@ -10,6 +10,7 @@
 #include "core/sampling.h"
 #include "lights/light.h"
 #include "render/camera.h"
+#include "lights/planar_lobe.h"
 #include "lights/polygon_cosine.h"
 
 namespace ct {
@@ -81,14 +82,32 @@ class DiskLight final : public LightSource {
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     const std::optional<Cone> bound = boundingCone(p);
     if (!bound || lobeNegligible(r, e, bound->axis, bound->sinHalfAngle())) return 0;
-    const Vec3d pd = toD(p);
-    return lobeOverDirections(r, ng, e, [&](double u, double v, Vec3d& w) {
-      const Vec2 d = sampleConcentricDisc({float(u), float(v)});
-      const Vec3d q = m_center + (m_u * d.x + m_w * d.y) * m_radius - pd;
-      const double dist2 = dot(q, q);
-      w = q * (1 / std::sqrt(dist2));
-      return kPiD * m_radius * m_radius * std::max(0.0, -dot(w, m_normal)) / dist2;  // sr per unit square
-    });
+    return planarLobeMass(toD(p), normalize(toD(r)), toD(ng), e, m_center, m_normal,
+                          [&](const Vec3d& x0, const Vec3d& d, double& lo, double& hi) {
+                            // |x0 + lambda d - centre|^2 <= R^2
+                            const Vec3d q = x0 - m_center;
+                            const double a = dot(d, d), b = dot(q, d), c = dot(q, q) - m_radius * m_radius;
+                            const double disc = b * b - a * c;
+                            if (!(disc > 0) || !(a > 0)) {
+                              hi = -INFINITY;
+                              return;
+                            }
+                            const double s = std::sqrt(disc);
+                            lo = std::max(lo, (-b - s) / a);
+                            hi = std::min(hi, (-b + s) / a);
+                          },
+                          [&](const Vec3d& r0, Vec3d* dirs) {
+                            // The rim's tangent nearest r0, and towards the points of tangency seen from r0.
+                            const Vec3d q = r0 - m_center;
+                            dirs[0] = cross(m_normal, q);
+                            const double d = length(q);
+                            if (!(d > m_radius)) return 1;
+                            const double c = m_radius / d, s = std::sqrt(1 - c * c);
+                            const Vec3d u = q * (1 / d), v = cross(m_normal, u);
+                            dirs[1] = m_center + (u * c + v * s) * m_radius - r0;
+                            dirs[2] = m_center + (u * c - v * s) * m_radius - r0;
+                            return 3;
+                          });
   }
 
  private:

@@ -105,24 +105,6 @@ double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, co
 /// a (given by sin a) about unit `axis` (the bound cos(gamma - a)^(e+1) on the mass beyond the cone's nearest angle
 /// gamma - a).
 bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA);
-/// Quadrature of the normalized Phong lobe (exponent e about unit r, above unit ng) over a light's directions:
-/// `point(u, v, w)` maps the unit square onto the light, sets the unit direction w towards it and returns the
-/// Jacobian (steradians per unit square: 1 / pdf); the midpoint rule on a 16 x 16 grid of the square, which
-/// converges as the lobe varies over the light.
-template <class Parametrization>
-double lobeOverDirections(const Vec3& r, const Vec3& ng, double e, const Parametrization& point) {
-  constexpr int kGrid = 16;
-  const Vec3d rd{r.x, r.y, r.z}, nd{ng.x, ng.y, ng.z};
-  double sum = 0;
-  for (int j = 0; j < kGrid; ++j)
-    for (int i = 0; i < kGrid; ++i) {
-      Vec3d w;
-      const double jacobian = point((i + 0.5) / kGrid, (j + 0.5) / kGrid, w);
-      const double c = dot(w, rd);
-      if (c > 0 && dot(w, nd) > 0) sum += std::pow(c, e) * jacobian;
-    }
-  return (e + 1) / (2 * kPiD) * sum / (kGrid * kGrid);
-}
 /// Mass of the normalized Phong lobe of exponent e about unit r, above unit ng, over the cap of half-angle a (given
 /// by sin a) about direction `toCap` (any length > 0): phongLobeOverCapGauss; 0 without evaluating it where
 /// lobeNegligible.

@@ -8,6 +8,7 @@
 #include "cone/surface_buffer.h"
 #include "lights/light.h"
 #include "render/camera.h"
+#include "lights/planar_lobe.h"
 #include "lights/polygon_cosine.h"
 #include "lights/spherical_rectangle.h"
 
@@ -71,14 +72,19 @@ class QuadLight final : public LightSource {
     if (!facing(p)) return 0;
     const std::optional<Cone> bound = boundingCone(p);
     if (bound && lobeNegligible(r, e, bound->axis, bound->sinHalfAngle())) return 0;
-    const Vec3d pd = toD(p);
-    const SphericalRectangle rect(pd, m_origin, m_e1, m_e2);
-    const double S = rect.solidAngle();
-    if (!(S > 0)) return 0;
-    return lobeOverDirections(r, ng, e, [&](double u, double v, Vec3d& w) {
-      w = normalize(rect.sample(u, v) - pd);
-      return S;
-    });
+    return planarLobeMass(toD(p), normalize(toD(r)), toD(ng), e, m_origin, m_normal,
+                          [&](const Vec3d& x0, const Vec3d& d, double& lo, double& hi) {
+                            for (int i = 0; i < 4; ++i) {  // inside every edge (corners counter-clockwise about the normal)
+                              const Vec3d inward = cross(m_normal, m_corners[(i + 1) % 4] - m_corners[i]);
+                              clipHalfLine(dot(x0 - m_corners[i], inward), dot(d, inward), lo, hi);
+                            }
+                          },
+                          [&](const Vec3d& r0, Vec3d* dirs) {  // the edges, and towards the corners
+                            dirs[0] = m_e1;
+                            dirs[1] = m_e2;
+                            for (int i = 0; i < 4; ++i) dirs[2 + i] = m_corners[i] - r0;
+                            return 6;
+                          });
   }
 
  private:
