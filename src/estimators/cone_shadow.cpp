@@ -68,36 +68,9 @@ double shareOf(double a, double b) { return b > 0 ? std::clamp(a / b, 0.0, 1.0) 
 
 }  // namespace
 
-ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
-                                                           ConeBuffer& buffer, bool wantVisibility,
-                                                           std::vector<DrawnPrimitive>* drawn,
-                                                           Counts* counts) const {
-  Result result;
+void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
+                                    Counts* counts) const {
   const Scene& scene = m_access.scene;
-  const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
-  if (!bounding) {
-    result.visibleCosine = 0;
-    result.unresolved = true;
-    return result;
-  }
-  Cone cone = *bounding;
-  // Nothing nearer than a quarter of the spawn offset counts, so the receiver's own surface (an offset away) is
-  // always in front of the near plane, however far the light.
-  cone.tMin = 0.25f * spawnOffset(sp.p);
-  buffer.reset(cone);
-  // The light's outline: the buffer's pixels outside it are covered first, and the shares below are taken
-  // relative to what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover).
-  const Vec3d nLocal = buffer.view().dirToLocal(sp.ns);
-  double maskVisible = 1, maskCosine = 1;
-  if (light.maskOutside(buffer)) {
-    if (buffer.isFull()) {
-      result.unresolved = true;
-      return result;
-    }
-    if (wantVisibility) maskVisible = buffer.visibleFraction();
-    maskCosine = buffer.visibleCosineFraction(nLocal);
-    if (drawn) drawn->push_back({"the light's outline (pixels outside it covered first)", true});
-  }
   // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   for (const Plane& pl : m_bvh->planes()) {
     // §3.3 first: a plane that misses the cone solid (the receiving floor under a light above it) costs ~10 ns
@@ -135,15 +108,63 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
         });
   }
   if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
+}
+
+ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
+                                                           ConeBuffer& buffer, bool wantVisibility,
+                                                           std::vector<DrawnPrimitive>* drawn,
+                                                           Counts* counts) const {
+  Result result;
+  const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
+  if (!bounding) {
+    result.visibleCosine = 0;
+    result.unresolved = true;
+    return result;
+  }
+  Cone cone = *bounding;
+  // Nothing nearer than a quarter of the spawn offset counts, so the receiver's own surface (an offset away) is
+  // always in front of the near plane, however far the light.
+  cone.tMin = 0.25f * spawnOffset(sp.p);
+  buffer.reset(cone);
+  drawScene(cone, buffer, drawn, counts);
+  // The light's outline: the buffer's pixels outside it are covered, and the shares below are taken relative to
+  // what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover). When the scene
+  // covers nothing and the horizon cuts nothing, every share is 1 with or without the outline, so it is not drawn:
+  // a lit point costs an outlined light what it costs a sphere. Otherwise the outline is drawn first and the scene
+  // again over it (coverage is a union: the same bits as the other order, and the outline's own shares come free).
+  const Vec3d nLocal = buffer.view().dirToLocal(sp.ns);
+  const float cosToAxis = dot(sp.ng, cone.axis);
+  const float sinA = cone.spread / std::sqrt(1.0f + cone.spread * cone.spread);
+  const bool horizonCuts = cosToAxis > -sinA && cosToAxis < sinA;
+  double maskVisible = 1, maskCosine = 1;
+  if (light.hasOutline()) {
+    if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA) {
+      result.visibleCosine = 1;
+      return result;
+    }
+    buffer.reset(cone);
+    light.maskOutside(buffer);
+    if (buffer.isFull()) {
+      result.unresolved = true;
+      return result;
+    }
+    if (wantVisibility) maskVisible = buffer.visibleFraction();
+    maskCosine = buffer.visibleCosineFraction(nLocal);
+    if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
+    const int outlinePixels = buffer.coveredPixels();
+    drawScene(cone, buffer, nullptr, nullptr);
+    if (buffer.coveredPixels() == outlinePixels && !horizonCuts && cosToAxis > -sinA) {
+      result.visibleCosine = 1;  // the scene covers only pixels outside the outline
+      return result;
+    }
+  }
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (wantVisibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
 
   // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
-  const float cosToAxis = dot(sp.ng, cone.axis);
-  const float sinA = cone.spread / std::sqrt(1.0f + cone.spread * cone.spread);
   if (cosToAxis <= -sinA) return result;  // wholly below: nothing of the light reaches the point
-  if (cosToAxis < sinA) {
+  if (horizonCuts) {
     result.horizonCut = true;
     buffer.drawPlane(sp.p, sp.ng);
     if (drawn) drawn->push_back({"horizon (tangent plane of the receiver), drawn last", true});

@@ -52,6 +52,9 @@ class ConeShadowEstimator final : public ShadowEstimator {
                    std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
  private:
+  /// Draws the scene into `buffer` (reset with `cone`): infinite planes, the cone BVH's primitives, the silhouette
+  /// meshes; stops once the buffer is full.
+  void drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
   /// Adds the silhouette meshes' edges and fallback triangles to `buffer` and fills them.
   void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 

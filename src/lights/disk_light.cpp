@@ -71,6 +71,7 @@ class DiskLight final : public LightSource {
     return hitDistance(toD(ray.origin), toD(ray.dir), ray.tMin, ray.tMax);
   }
   bool maskOutside(ConeBuffer& buffer) const override;
+  bool hasOutline() const override { return true; }
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     if (!facing(cone.origin)) return;
     // A polygon of the disc's own area, so the light's share of the buffer converges to the disc's.

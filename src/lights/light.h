@@ -62,6 +62,8 @@ class LightSource {
   /// Covers the pixels of `buffer` (reset with boundingCone) outside the light's outline, so the uncovered pixels
   /// are the light's (the shadow mask). False when the outline is the cone's disc itself (sphere, sun).
   virtual bool maskOutside(ConeBuffer& /*buffer*/) const { return false; }
+  /// True when maskOutside draws an outline (rectangle, disc): known before any buffer is drawn.
+  virtual bool hasOutline() const { return false; }
   /// Draws the emitter into a reflection colour buffer reset with `cone` (after every surface).
   virtual void drawEmitter(const Cone& /*cone*/, SurfaceBuffer& /*buffer*/, const SurfaceItem& /*item*/) const {}
   /// Mass of the normalized Phong lobe of exponent e about unit mirror direction r at p, above unit geometric

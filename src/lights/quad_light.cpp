@@ -63,6 +63,7 @@ class QuadLight final : public LightSource {
     return hitDistance(toD(ray.origin), toD(ray.dir), ray.tMin, ray.tMax);
   }
   bool maskOutside(ConeBuffer& buffer) const override { return maskOutsidePolygon(buffer, m_corners, 4); }
+  bool hasOutline() const override { return true; }
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     if (!facing(cone.origin)) return;
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]), item);
