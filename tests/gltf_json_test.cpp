@@ -52,14 +52,8 @@ struct TwoQuads {
     const size_t offset = bytes.size();
     bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
     views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes.size() - offset}});
-    Json a = {{"bufferView", views.size() - 1}, {"count", v.size() / components}, {"componentType", 5126}, {"type", type}};
-    if (components == 3) {
-      std::vector<float> lo(3, INFINITY), hi(3, -INFINITY);
-      for (size_t i = 0; i < v.size(); ++i) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
-      a["min"] = lo;
-      a["max"] = hi;
-    }
-    accessors.push_back(a);
+    accessors.push_back(
+        {{"bufferView", views.size() - 1}, {"count", v.size() / components}, {"componentType", 5126}, {"type", type}});
     return int(accessors.size() - 1);
   }
   int addIndices() {
@@ -81,6 +75,10 @@ Json twoQuadGltf(const fs::path& dir, const Json& transform) {
   const int p1 = b.add({2, 0, 0, 3, 0, 0, 3, 0, 1, 2, 0, 1}, "VEC3", 3);
   const int uv1 = b.add({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
   const int idx = b.addIndices();
+  b.accessors[p0]["min"] = {0, 0, 0};  // positions need their bounds
+  b.accessors[p0]["max"] = {1, 0, 1};
+  b.accessors[p1]["min"] = {2, 0, 0};
+  b.accessors[p1]["max"] = {3, 0, 1};
   std::ofstream(dir / "q.bin", std::ios::binary) << b.bytes;
   Image texel(2, 2, Color(0.5f));
   writeImage((dir / "t.png").string(), texel);
