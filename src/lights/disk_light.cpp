@@ -3,7 +3,6 @@
 // circumscribed octagon, masks its exact elliptical outline per row and takes the unoccluded term from the
 // boundary form of Lambert's law (Stokes) on the rim, clipped by the horizon.
 #include <algorithm>
-#include <array>
 
 #include "cone/cone_buffer.h"
 #include "cone/surface_buffer.h"
@@ -19,11 +18,6 @@ namespace {
 Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3 toF(const Vec3d& v) { return {float(v.x), float(v.y), float(v.z)}; }
 
-/// Gauss-Legendre nodes and weights on [-1, 1], 8 points.
-constexpr std::array<double, 4> kGaussX = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                                           0.9602898564975363};
-constexpr std::array<double, 4> kGaussW = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                                           0.1012285362903763};
 /// Panels of the rim quadrature (8 Gauss points each).
 constexpr int kRimPanels = 24;
 /// Sides of the polygon a reflection buffer draws the disc as (of the disc's area).
@@ -148,16 +142,13 @@ double DiskLight::rimCosineIntegral(const Vec3d& p, const Vec3d& n) const {
     phi1 = mid + half;
   }
   auto v = [&](double phi) { return c + (m_u * std::cos(phi) + m_w * std::sin(phi)) * m_radius; };
+  const auto edgeTerm = [&](double phi) {
+    const Vec3d q = v(phi), dq = (m_u * -std::sin(phi) + m_w * std::cos(phi)) * m_radius;
+    return dot(n, cross(q, dq)) / dot(q, q);
+  };
   double sum = 0;
   const double h = (phi1 - phi0) / kRimPanels;
-  for (int k = 0; k < kRimPanels; ++k) {
-    const double mid = phi0 + (k + 0.5) * h;
-    for (int g = 0; g < 8; ++g) {
-      const double phi = mid + 0.5 * h * (g < 4 ? -kGaussX[g] : kGaussX[g - 4]);
-      const Vec3d q = v(phi), dq = (m_u * -std::sin(phi) + m_w * std::cos(phi)) * m_radius;
-      sum += 0.5 * h * kGaussW[g % 4] * dot(n, cross(q, dq)) / dot(q, q);
-    }
-  }
+  for (int k = 0; k < kRimPanels; ++k) sum += gaussLegendre8(edgeTerm, phi0 + k * h, phi0 + (k + 1) * h);
   if (cut) {
     const Vec3d a = v(phi1), b = v(phi0);
     const Vec3d ab = cross(a, b);

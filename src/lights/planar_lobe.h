@@ -22,6 +22,27 @@ inline void clipHalfLine(double a, double b, double& lo, double& hi) {
   else if (a < 0) hi = -INFINITY;
 }
 
+/// 8-point Gauss-Legendre quadrature of f over [a, b].
+template <class F>
+double gaussLegendre8(const F& f, double a, double b) {
+  static constexpr double kX[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+  static constexpr double kW[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+  const double m = 0.5 * (a + b), half = 0.5 * (b - a);
+  double s = 0;
+  for (int i = 0; i < 4; ++i) s += kW[i] * (f(m - half * kX[i]) + f(m + half * kX[i]));
+  return s * half;
+}
+
+/// f over [a, b], whose gaussLegendre8 is `whole`: the panel is halved, and each half again, until the halves' sum
+/// agrees with the whole to `tol` (shared equally by the halves), at most `depth` times.
+template <class F>
+double adaptiveGaussLegendre8(const F& f, double a, double b, double whole, double tol, int depth) {
+  const double m = 0.5 * (a + b), left = gaussLegendre8(f, a, m), right = gaussLegendre8(f, m, b);
+  if (depth == 0 || std::fabs(left + right - whole) <= tol) return left + right;
+  return adaptiveGaussLegendre8(f, a, m, left, 0.5 * tol, depth - 1) +
+         adaptiveGaussLegendre8(f, m, b, right, 0.5 * tol, depth - 1);
+}
+
 /// Mass of (e + 1) / (2 pi) max(0, w.r)^e over the directions w from p towards a convex planar light in the plane
 /// through `o` with unit normal `n` (p on its front side, (p - o).n > 0), above the horizon of unit ng.
 /// `outline(X0, D, lo, hi)` clips [lo, hi] to the lambda whose X0 + lambda D (a line in the light's plane) lies
@@ -61,20 +82,6 @@ double planarLobeMass(const Vec3d& p, const Vec3d& r, const Vec3d& ng, double e,
     };
     return std::fabs(f(lo) - f(hi));
   };
-  // Gauss-Legendre, 8 points, on [a, b]; each panel halved until the halves agree with the whole.
-  static constexpr double kX[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
-  static constexpr double kW[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
-  auto gauss = [&](double a, double b) {
-    const double m = 0.5 * (a + b), half = 0.5 * (b - a);
-    double s = 0;
-    for (int i = 0; i < 4; ++i) s += kW[i] * (meridian(m - half * kX[i]) + meridian(m + half * kX[i]));
-    return s * half;
-  };
-  auto adaptive = [&](auto&& self, double a, double b, double whole, double tol, int depth) -> double {
-    const double m = 0.5 * (a + b), left = gauss(a, m), right = gauss(m, b);
-    if (depth == 0 || std::fabs(left + right - whole) <= tol) return left + right;
-    return self(self, a, m, left, 0.5 * tol, depth - 1) + self(self, m, b, right, 0.5 * tol, depth - 1);
-  };
   // Panel ends: the azimuths of the features' directions and of the horizon's line, both senses; no panel wider
   // than a quarter turn.
   Vec3d dirs[9];
@@ -99,7 +106,7 @@ double planarLobeMass(const Vec3d& p, const Vec3d& r, const Vec3d& ng, double e,
     for (int k = 0; k < pieces && panels < 40; ++k, ++panels) {
       lo[panels] = a + (b - a) * k / pieces;
       hi[panels] = a + (b - a) * (k + 1) / pieces;
-      whole[panels] = gauss(lo[panels], hi[panels]);
+      whole[panels] = gaussLegendre8(meridian, lo[panels], hi[panels]);
       estimate += whole[panels];
     }
   }
@@ -108,7 +115,7 @@ double planarLobeMass(const Vec3d& p, const Vec3d& r, const Vec3d& ng, double e,
                            (2 * kPiD);
   double sum = 0;
   for (int i = 0; i < panels; ++i)
-    sum += adaptive(adaptive, lo[i], hi[i], whole[i], perRadian * (hi[i] - lo[i]), 30);
+    sum += adaptiveGaussLegendre8(meridian, lo[i], hi[i], whole[i], perRadian * (hi[i] - lo[i]), 30);
   return sum / (2 * kPiD);
 }
 
