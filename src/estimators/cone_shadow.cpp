@@ -138,7 +138,8 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   const bool horizonCuts = cosToAxis > -sinA && cosToAxis < sinA;
   double maskVisible = 1, maskCosine = 1;
   if (light.hasOutline()) {
-    if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA) {
+    // (`drawn` asks for the picture too, outline included.)
+    if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn) {
       result.visibleCosine = 1;
       return result;
     }

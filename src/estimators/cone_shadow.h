@@ -47,7 +47,9 @@ class ConeShadowEstimator final : public ShadowEstimator {
     bool unresolved = false;     ///< no cone holds the light from here, or its outline holds no pixel centre
   };
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
-  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives unresolved.
+  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives unresolved. The buffer
+  /// ends holding the scene, over the light's outline (rectangle, disc) unless the scene covered nothing and `drawn`
+  /// is not given (then the outline is not drawn: the shares are 1 either way).
   Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, bool wantVisibility,
                    std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
