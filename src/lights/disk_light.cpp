@@ -3,13 +3,13 @@
 // circumscribed octagon, masks its exact elliptical outline per row and takes the unoccluded term from the
 // boundary form of Lambert's law (Stokes) on the rim, clipped by the horizon.
 #include <algorithm>
-#include <array>
 
 #include "cone/cone_buffer.h"
 #include "cone/surface_buffer.h"
 #include "core/sampling.h"
 #include "lights/light.h"
 #include "render/camera.h"
+#include "lights/planar_lobe.h"
 #include "lights/polygon_cosine.h"
 
 namespace ct {
@@ -18,11 +18,6 @@ namespace {
 Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3 toF(const Vec3d& v) { return {float(v.x), float(v.y), float(v.z)}; }
 
-/// Gauss-Legendre nodes and weights on [-1, 1], 8 points.
-constexpr std::array<double, 4> kGaussX = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                                           0.9602898564975363};
-constexpr std::array<double, 4> kGaussW = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                                           0.1012285362903763};
 /// Panels of the rim quadrature (8 Gauss points each).
 constexpr int kRimPanels = 24;
 /// Sides of the polygon a reflection buffer draws the disc as (of the disc's area).
@@ -70,6 +65,7 @@ class DiskLight final : public LightSource {
     return hitDistance(toD(ray.origin), toD(ray.dir), ray.tMin, ray.tMax);
   }
   bool maskOutside(ConeBuffer& buffer) const override;
+  bool hasOutline() const override { return true; }
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     if (!facing(cone.origin)) return;
     // A polygon of the disc's own area, so the light's share of the buffer converges to the disc's.
@@ -81,14 +77,32 @@ class DiskLight final : public LightSource {
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     const std::optional<Cone> bound = boundingCone(p);
     if (!bound || lobeNegligible(r, e, bound->axis, bound->sinHalfAngle())) return 0;
-    const Vec3d pd = toD(p);
-    return lobeOverDirections(r, ng, e, [&](double u, double v, Vec3d& w) {
-      const Vec2 d = sampleConcentricDisc({float(u), float(v)});
-      const Vec3d q = m_center + (m_u * d.x + m_w * d.y) * m_radius - pd;
-      const double dist2 = dot(q, q);
-      w = q * (1 / std::sqrt(dist2));
-      return kPiD * m_radius * m_radius * std::max(0.0, -dot(w, m_normal)) / dist2;  // sr per unit square
-    });
+    return planarLobeMass(toD(p), normalize(toD(r)), toD(ng), e, m_center, m_normal,
+                          [&](const Vec3d& x0, const Vec3d& d, double& lo, double& hi) {
+                            // |x0 + lambda d - centre|^2 <= R^2
+                            const Vec3d q = x0 - m_center;
+                            const double a = dot(d, d), b = dot(q, d), c = dot(q, q) - m_radius * m_radius;
+                            const double disc = b * b - a * c;
+                            if (!(disc > 0) || !(a > 0)) {
+                              hi = -INFINITY;
+                              return;
+                            }
+                            const double s = std::sqrt(disc);
+                            lo = std::max(lo, (-b - s) / a);
+                            hi = std::min(hi, (-b + s) / a);
+                          },
+                          [&](const Vec3d& r0, Vec3d* dirs) {
+                            // The rim's tangent nearest r0, and towards the points of tangency seen from r0.
+                            const Vec3d q = r0 - m_center;
+                            dirs[0] = cross(m_normal, q);
+                            const double d = length(q);
+                            if (!(d > m_radius)) return 1;
+                            const double c = m_radius / d, s = std::sqrt(1 - c * c);
+                            const Vec3d u = q * (1 / d), v = cross(m_normal, u);
+                            dirs[1] = m_center + (u * c + v * s) * m_radius - r0;
+                            dirs[2] = m_center + (u * c - v * s) * m_radius - r0;
+                            return 3;
+                          });
   }
 
  private:
@@ -128,16 +142,13 @@ double DiskLight::rimCosineIntegral(const Vec3d& p, const Vec3d& n) const {
     phi1 = mid + half;
   }
   auto v = [&](double phi) { return c + (m_u * std::cos(phi) + m_w * std::sin(phi)) * m_radius; };
+  const auto edgeTerm = [&](double phi) {
+    const Vec3d q = v(phi), dq = (m_u * -std::sin(phi) + m_w * std::cos(phi)) * m_radius;
+    return dot(n, cross(q, dq)) / dot(q, q);
+  };
   double sum = 0;
   const double h = (phi1 - phi0) / kRimPanels;
-  for (int k = 0; k < kRimPanels; ++k) {
-    const double mid = phi0 + (k + 0.5) * h;
-    for (int g = 0; g < 8; ++g) {
-      const double phi = mid + 0.5 * h * (g < 4 ? -kGaussX[g] : kGaussX[g - 4]);
-      const Vec3d q = v(phi), dq = (m_u * -std::sin(phi) + m_w * std::cos(phi)) * m_radius;
-      sum += 0.5 * h * kGaussW[g % 4] * dot(n, cross(q, dq)) / dot(q, q);
-    }
-  }
+  for (int k = 0; k < kRimPanels; ++k) sum += gaussLegendre8(edgeTerm, phi0 + k * h, phi0 + (k + 1) * h);
   if (cut) {
     const Vec3d a = v(phi1), b = v(phi0);
     const Vec3d ab = cross(a, b);
