@@ -4,6 +4,7 @@
 // themselves (a sphere and a mesh box from inside, a mesh bowl) against rays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "accel/cone_bvh.h"
@@ -474,5 +475,44 @@ TEST(ConeReflectionStages, CellSumsShareTheMassAndShadePixelsShowTheirObject) {
     // The floor fills the lower half's cells (less the corners outside the disc), one entry each.
     EXPECT_LE(s.L.entries.size(), size_t(std::max(1, M * M / 2)));
     EXPECT_GE(s.L.entries.size(), size_t(std::max(1, M * M / 2 - 4)));
+  }
+}
+
+// The warped grid: its edges partition the buffer (strictly increasing, 0 .. N); warp 1 gives every column the
+// same lobe mass within a pixel column's worth, warp 1/4 shrinks the middle cells below the uniform grid's; and
+// the per-cell sums still share exactly the mass above the horizon.
+TEST(ConeReflectionStages, WarpedGridFollowsTheLobe) {
+  const int N = StageSetup::kN, M = 4;
+  for (double warp : {0.25, 1.0}) {
+    StageSetup s;
+    const auto h = s.L.findHorizon(s.lobe.data(), s.prefix.data(), {0, 0, -1});
+    s.L.sumCells(s.lobe.data(), M, h.aboveTotal, warp);
+    ASSERT_EQ(s.L.cellX.size(), size_t(M + 1));
+    ASSERT_EQ(s.L.cellY.size(), size_t(M + 1));
+    EXPECT_EQ(s.L.cellX.front(), 0);
+    EXPECT_EQ(s.L.cellX.back(), N);
+    for (int k = 0; k < M; ++k) EXPECT_LT(s.L.cellX[k], s.L.cellX[k + 1]);
+    EXPECT_LT(s.L.cellX[2] - s.L.cellX[1], N / M) << "middle columns narrower than uniform, warp " << warp;
+    EXPECT_LT(s.L.cellY[2] - s.L.cellY[1], N / M) << "middle rows narrower than uniform, warp " << warp;
+    double entries = 0;
+    for (const auto& en : s.L.entries) {
+      entries += en.w;
+      const auto c = s.L.cellAt(en.cell);
+      ASSERT_GE(en.pi, 0);
+      EXPECT_TRUE(en.pi >= c.i0 && en.pi < c.i1 && en.pj >= c.j0 && en.pj < c.j1) << "shade pixel in its cell";
+    }
+    EXPECT_NEAR(entries + s.L.lightWeight[0] + s.L.backgroundWeight, h.aboveTotal, 1e-6);
+    if (warp == 1.0) {
+      // Column masses equal to within the largest single column's mass (edges fall on pixel boundaries).
+      double largest = 0, col[M] = {};
+      for (int i = 0; i < N; ++i) {
+        double column = 0;
+        for (int j = 0; j < N; ++j) column += s.lobe[size_t(j) * N + i];
+        largest = std::max(largest, column);
+        const int k = int(std::upper_bound(s.L.cellX.begin(), s.L.cellX.end(), i) - s.L.cellX.begin()) - 1;
+        col[k] += column;
+      }
+      for (int k = 0; k < M; ++k) EXPECT_NEAR(col[k], s.mass / M, largest) << "column " << k;
+    }
   }
 }

@@ -85,7 +85,7 @@ std::string addReflectionViews(const Scene& scene, const SceneAccess& access, co
           if (it.kind == SurfaceItem::Kind::Light) {
             c = access.light(it.geom).radiance();
           } else {
-            const uint32_t cell = uint32_t((j * dbg.cells / n) * dbg.cells + i * dbg.cells / n);
+            const uint32_t cell = dbg.cellOf(i, j);
             const uint32_t obj = estimator.objectOf(it);
             c = Color(1, 0, 1);  // not shaded (weight 0)
             for (const auto& s : dbg.shaded)

@@ -3,6 +3,7 @@
 #include "estimators/cone_reflection.h"
 
 #include <fmt/core.h>
+#include <algorithm>
 
 #include "accel/cone_bvh.h"
 #include "cone/cone_hit.h"
@@ -465,14 +466,60 @@ void ReflectionConeScratch::choosePixels(const float* W, const Cell& c, size_t f
   }
 }
 
-void ReflectionConeScratch::sumCells(const float* W, int M, double aboveTotal) {
+namespace {
+
+/// Edges[0..M] (0 .. n, strictly increasing) at the quantiles k / M of the weights m[0..n) raised to `warp`.
+void quantileEdges(std::vector<double>& m, int M, double warp, std::vector<int>& edges) {
+  const int n = int(m.size());
+  double total = 0;
+  for (double& v : m) total += v = v > 0 ? std::pow(v, warp) : 0.0;
+  edges.assign(M + 1, 0);
+  edges[M] = n;
+  double below = 0;  // sum of m[i] for i < x
+  int x = 0;
+  for (int k = 1; k < M; ++k) {
+    const double target = total * k / M;
+    while (x < n && below + 0.5 * m[x] < target) below += m[x++];
+    edges[k] = std::clamp(x, edges[k - 1] + 1, n - (M - k));
+  }
+}
+
+}  // namespace
+
+void ReflectionConeScratch::placeCells(const float* W, int M, double warp) {
   const int N = buffer.resolution();
+  M = std::clamp(M, 1, N);
+  if (!(warp > 0) || M < 3) {
+    cellX.resize(M + 1);
+    for (int k = 0; k <= M; ++k) cellX[k] = k * N / M;
+    cellY = cellX;
+    return;
+  }
+  marginal.assign(N, 0.0);
+  for (int j = 0; j < N; ++j)
+    for (int i = aboveLo[j]; i < aboveHi[j]; ++i) marginal[i] += W[size_t(j) * N + i];
+  quantileEdges(marginal, M, warp, cellX);
+  marginal.assign(N, 0.0);
+  for (int j = 0; j < N; ++j)
+    for (int i = aboveLo[j]; i < aboveHi[j]; ++i) marginal[j] += W[size_t(j) * N + i];
+  quantileEdges(marginal, M, warp, cellY);
+}
+
+ReflectionConeScratch::Cell ReflectionConeScratch::cellAt(uint32_t index) const {
+  const int M = int(cellX.size()) - 1;
+  const int ci = int(index) % M, cj = int(index) / M;
+  return {cellX[ci], cellX[ci + 1], cellY[cj], cellY[cj + 1], index};
+}
+
+void ReflectionConeScratch::sumCells(const float* W, int M, double aboveTotal, double warp) {
   entries.clear();
+  placeCells(W, M, warp);
+  M = int(cellX.size()) - 1;
   // The background takes what the visited pixels do not: the passes visit only covered spans.
   backgroundWeight = aboveTotal;
   for (int cj = 0; cj < M; ++cj)
     for (int ci = 0; ci < M; ++ci) {
-      const Cell c{ci * N / M, (ci + 1) * N / M, cj * N / M, (cj + 1) * N / M, uint32_t(cj * M + ci)};
+      const Cell c = cellAt(uint32_t(cj * M + ci));
       const size_t first = entries.size();
       sumRuns(W, c);
       moveOutlineShares(W, c);
@@ -491,30 +538,33 @@ void ConeReflectionEstimator::mapItems(ReflectionConeScratch& L) const {
   L.lightWeight.assign(m_access.scene.lights.size(), 0.0);
 }
 
-void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L, int M) const {
+void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
   const ConeView& view = L.buffer.view();
+  const int N = L.buffer.resolution();
   for (ReflectionConeScratch::Entry& en : L.entries) {
     SurfaceHit hit;
     en.valid = en.pi >= 0 && pixelHit(L.buffer, en.pi, en.pj, hit);
     if (!en.valid) continue;
-    // Textures are filtered over the entry's cell: the cone's width at the hit's depth over the M cells a side.
-    const float cellWidth = float(2 * view.spread() * view.toLocal(hit.p).z / M);
+    // Textures are filtered over the entry's cell: the cone's width at the hit's depth times the cell's share of
+    // the buffer's side (the geometric mean of its width and height in pixels over N).
+    const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
+    const double side = std::sqrt(double(c.i1 - c.i0) * (c.j1 - c.j0)) / N;
+    const float cellWidth = float(2 * view.spread() * view.toLocal(hit.p).z * side);
     en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), m_access.scene, cellWidth);
   }
 }
 
 GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L,
-                                               const ReflectionConeScratch::Entry& en, const float* W, int M,
+                                               const ReflectionConeScratch::Entry& en, const float* W,
                                                double* lightMass) const {
   const Scene& scene = m_access.scene;
   const double e = *en.sp.material->exponent;
   const SurfaceBuffer& B = L.buffer;
   const int N = B.resolution();
-  const int ci = int(en.cell) % M, cj = int(en.cell) / M;
-  const int i0 = ci * N / M, i1 = (ci + 1) * N / M, j0 = cj * N / M, j1 = (cj + 1) * N / M;
+  const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
   GlossyRegion region;
-  for (int j = j0; j < j1; ++j)
-    for (int i = std::max(i0, L.aboveLo[j]); i < std::min(i1, L.aboveHi[j]); ++i) {
+  for (int j = c.j0; j < c.j1; ++j)
+    for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i) {
       const uint32_t id = B.itemAt(i, j);
       SurfaceHit hit;
       if (id == SurfaceBuffer::kBackground || L.itemObject[id] != en.object || !(W[size_t(j) * N + i] > 0) ||
@@ -564,7 +614,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
     double* mass = L.entryLightMass.data() + e * nLights;
     if (m_options.conePerCell && path.depth == 0) {
       L.regionOfEntry[e] = int(L.regions.size());
-      L.regions.push_back(entryRegion(L, en, g.lobe, std::clamp(g.cells, 1, L.buffer.resolution()), mass));
+      L.regions.push_back(entryRegion(L, en, g.lobe, mass));
       L.regionObject.push_back(en.object);
       L.regionSide.push_back(windingSide(en.sp));
       continue;
@@ -655,8 +705,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // at its pixel nearest the weighted centroid (midpoint rule), weighted by the sum of its pixels' weights.
   // Weights are summed unscaled; the horizon's scale multiplies the result (every term is linear in them).
   const int M = std::clamp(g.cells, 1, N);
-  L.sumCells(g.lobe, M, h.aboveTotal);
-  makeShadePoints(L, M);
+  L.sumCells(g.lobe, M, h.aboveTotal, path.depth == 0 ? m_options.cellWarp : 0.0);
+  makeShadePoints(L);
   Color sum = scene.background * float(std::max(0.0, L.backgroundWeight));
   // A secondary cone's lights are left out (drawn: they hide what is behind them): Integrator::shade adds each
   // light's exact highlight at every shade point its result is preset for.
@@ -679,6 +729,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
     debug->cone = g.cone;
     debug->apertureMass = g.mass;
     debug->cells = M;
+    debug->cellX = L.cellX;
+    debug->cellY = L.cellY;
   }
   sum = sum * float(h.scale);
   return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
@@ -742,6 +794,12 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
 Color ConeReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                                         ThreadScratch& scratch) const {
   return incomingImpl(sp, integrator, path, scratch, nullptr);
+}
+
+uint32_t ConeReflectionEstimator::Debug::cellOf(int i, int j) const {
+  const auto column = std::upper_bound(cellX.begin(), cellX.end(), i) - cellX.begin() - 1;
+  const auto row = std::upper_bound(cellY.begin(), cellY.end(), j) - cellY.begin() - 1;
+  return uint32_t(row * cells + column);
 }
 
 Color ConeReflectionEstimator::incomingDebug(const ShadingPoint& sp, const Integrator& integrator,

@@ -21,6 +21,9 @@ struct ConeReflectionOptions {
   /// First bounce with a capped aperture (the cap, not lobeMass, limits it): stratified rays over the lobe outside
   /// it. Uncapped apertures, deeper cones and tailRays = 0 renormalise by the aperture's mass instead.
   int tailRays = 4;
+  /// The first bounce's shading grid placed at quantiles of the lobe (ReflectionConeScratch::placeCells): 0
+  /// uniform, 1 equal lobe mass per column and row. Deeper grids (M <= 2, a symmetric lobe) stay uniform.
+  double cellWarp = 0.25;
   /// At the first bounce, secondary cones per shading cell and object (from the cell's pixels, with each light's
   /// highlight averaged over them) instead of one per object (with the highlight at its shade points); deeper
   /// cones always take one per object (per cell they would grow as M^(2 depth)).
@@ -83,10 +86,18 @@ struct ReflectionConeScratch {
     int i0, i1, j0, j1;
     uint32_t index;
   };
+  /// The M x M grid's pixel edges `cellX`, `cellY` (M + 1 each, 0 .. N, strictly increasing; findHorizon run):
+  /// uniform for warp 0; else at the quantiles k / M of the above-horizon weights' column and row marginals, each
+  /// raised to the power `warp` (1: equal lobe mass per column and per row), so that the heavy middle of the lobe
+  /// gets small cells and the light rim large ones.
+  void placeCells(const float* W, int M, double warp);
+  /// Cell `index` (cj M + ci) of the grid placeCells laid out.
+  Cell cellAt(uint32_t index) const;
   /// The per-cell sums over the M x M grid for lobe weights W (itemObject and lightWeight set up, findHorizon
-  /// run): `entries` (one per object and cell, with its weight, centroid and chosen pixel), `lightWeight`, and
-  /// `backgroundWeight` = aboveTotal less what the covered pixels took.
-  void sumCells(const float* W, int M, double aboveTotal);
+  /// run; the grid placed by placeCells(W, M, warp)): `entries` (one per object and cell, with its weight,
+  /// centroid and chosen pixel), `lightWeight`, and `backgroundWeight` = aboveTotal less what the covered pixels
+  /// took.
+  void sumCells(const float* W, int M, double aboveTotal, double warp = 0);
   /// Stages of sumCells for one cell: runs of one item summed per row; the light's area share of the pixels its
   /// outline crosses moved from what is behind; the shade pixel of each entry (the centroid's own pixel when it
   /// shows the object, else the nearest that does: the midpoint rule).
@@ -102,6 +113,8 @@ struct ReflectionConeScratch {
   std::vector<double> lobePrefix;  ///< its row prefix sums
   PhongLobeLayout lobeLayout;   ///< fills `lobe`
   std::vector<int> aboveLo, aboveHi;  ///< per row: the disc's pixels above the reflecting surface
+  std::vector<int> cellX, cellY;      ///< the shading grid's pixel edges (placeCells)
+  std::vector<double> marginal;       ///< placeCells' working marginal
   std::vector<uint32_t> itemObject;  ///< buffer item -> object index (lights: 0x80000000 + light index)
   std::vector<double> lightWeight;   ///< per light: the weight of its pixels
   double backgroundWeight = 0;       ///< the weight of the background's pixels
@@ -151,6 +164,9 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
     Color inAperture, tail;   ///< the two parts of the result
     int shadePoints = 0;
     int cells = 1;  ///< M of the first buffer
+    std::vector<int> cellX, cellY;  ///< its grid's pixel edges (ReflectionConeScratch::placeCells)
+    /// The cell (cj M + ci) holding pixel (i, j).
+    uint32_t cellOf(int i, int j) const;
     struct Shaded {
       uint32_t cell, object;
       Color radiance;
@@ -186,7 +202,7 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   void mapItems(ReflectionConeScratch& L) const;
   /// The shading point of each entry's chosen pixel (valid = false where it has none), its footprint the width of
   /// one of the M x M shading cells at the hit.
-  void makeShadePoints(ReflectionConeScratch& L, int M) const;
+  void makeShadePoints(ReflectionConeScratch& L) const;
   /// §5.1 One secondary cone per glossy object seen: regionIncoming / regionOf for shadeEntries.
   void secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
                       const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
@@ -196,7 +212,7 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   uint32_t materialOf(uint32_t object) const;
   /// The glossy region of one entry: the lobe-weighted points, mirror directions and normals of its pixels.
   GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
-                           int M, double* lightMass) const;
+                           double* lightMass) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
   /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
   static int depthClass(int depth) { return std::min(depth, 2); }
