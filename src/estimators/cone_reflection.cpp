@@ -554,15 +554,12 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
   }
 }
 
-GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L,
-                                               const ReflectionConeScratch::Entry& en, const float* W,
-                                               double* lightMass) const {
-  const Scene& scene = m_access.scene;
-  const double e = *en.sp.material->exponent;
+template <typename Visit>
+void ConeReflectionEstimator::forEachEntryPixel(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
+                                                const float* W, const Visit& visit) const {
   const SurfaceBuffer& B = L.buffer;
   const int N = B.resolution();
   const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
-  GlossyRegion region;
   for (int j = c.j0; j < c.j1; ++j)
     for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i) {
       const uint32_t id = B.itemAt(i, j);
@@ -572,18 +569,35 @@ GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L
         continue;
       const Vec3 d = B.view().pixelDirectionWorld(i, j);
       const Vec3 ng = dot(hit.ng, d) > 0 ? -hit.ng : hit.ng, ns = dot(hit.ns, d) > 0 ? -hit.ns : hit.ns;
-      const Vec3 r = reflect(d, ns);
-      const double w = W[size_t(j) * N + i];
-      region.add(w, hit.p, r, ng);
-      for (uint32_t k = 0; k < scene.lights.size(); ++k) lightMass[k] += w * m_access.light(k).lobeMass(hit.p, r, ng, e);
+      visit(double(W[size_t(j) * N + i]), hit.p, reflect(d, ns), ng);
     }
-  if (!(region.weight > 0)) {
-    region.add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
-    for (uint32_t k = 0; k < scene.lights.size(); ++k)
+}
+
+double ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
+                                               const float* W, double* lightMass) const {
+  const size_t nLights = m_access.scene.lights.size();
+  const double e = *en.sp.material->exponent;
+  double weight = 0;
+  std::fill(lightMass, lightMass + nLights, 0.0);
+  forEachEntryPixel(L, en, W, [&](double w, const Vec3& p, const Vec3& r, const Vec3& ng) {
+    weight += w;
+    for (uint32_t k = 0; k < nLights; ++k) lightMass[k] += w * m_access.light(k).lobeMass(p, r, ng, e);
+  });
+  if (weight > 0) {
+    for (size_t k = 0; k < nLights; ++k) lightMass[k] /= weight;
+  } else {  // only outline pixels: the shade point alone
+    for (uint32_t k = 0; k < nLights; ++k)
       lightMass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e);
-    return region;
   }
-  for (size_t k = 0; k < scene.lights.size(); ++k) lightMass[k] /= region.weight;
+  return weight;
+}
+
+GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L,
+                                               const ReflectionConeScratch::Entry& en, const float* W) const {
+  GlossyRegion region;
+  forEachEntryPixel(L, en, W,
+                    [&](double w, const Vec3& p, const Vec3& r, const Vec3& ng) { region.add(w, p, r, ng); });
+  if (!(region.weight > 0)) region.add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
   return region;
 }
 
@@ -614,13 +628,13 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
     double* mass = L.entryLightMass.data() + e * nLights;
     if (m_options.conePerCell && path.depth == 0) {
       L.regionOfEntry[e] = int(L.regions.size());
-      L.regions.push_back(entryRegion(L, en, g.lobe, mass));
+      L.regions.push_back(entryRegion(L, en, g.lobe));
+      entryHighlight(L, en, g.lobe, mass);
       L.regionObject.push_back(en.object);
       L.regionSide.push_back(windingSide(en.sp));
       continue;
     }
-    for (uint32_t k = 0; k < nLights; ++k)
-      mass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, *en.sp.material->exponent);
+    entryHighlight(L, en, g.lobe, mass);
     int& r = L.regionOf[en.object];
     if (r < 0) {
       r = int(L.regions.size());

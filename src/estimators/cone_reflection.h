@@ -22,11 +22,12 @@ struct ConeReflectionOptions {
   /// it. Uncapped apertures, deeper cones and tailRays = 0 renormalise by the aperture's mass instead.
   int tailRays = 4;
   /// The first bounce's shading grid placed at quantiles of the lobe (ReflectionConeScratch::placeCells): 0
-  /// uniform, 1 equal lobe mass per column and row. Deeper grids (M <= 2, a symmetric lobe) stay uniform.
+  /// uniform, 1 equal lobe mass per column and row; 1/4 (measured best) makes cell widths ~ density^(-1/4), the
+  /// midpoint rule's optimum. Deeper grids (M <= 2, a symmetric lobe) stay uniform.
   double cellWarp = 0.25;
-  /// At the first bounce, secondary cones per shading cell and object (from the cell's pixels, with each light's
-  /// highlight averaged over them) instead of one per object (with the highlight at its shade points); deeper
-  /// cones always take one per object (per cell they would grow as M^(2 depth)).
+  /// At the first bounce, secondary cones per shading cell and object (from the cell's pixels) instead of one per
+  /// object (from its shade points); deeper cones always take one per object (per cell they would grow as
+  /// M^(2 depth)). At every depth each light's highlight is averaged over the pixels of the entry's cell.
   bool conePerCell = true;
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
@@ -210,9 +211,18 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   Color shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
                      const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
   uint32_t materialOf(uint32_t object) const;
+  /// visit(w, p, r, ng) for each pixel of the entry's cell that shows its object above the horizon: its weight,
+  /// point, mirror direction and geometric normal (facing the viewer).
+  template <typename Visit>
+  void forEachEntryPixel(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
+                         const Visit& visit) const;
   /// The glossy region of one entry: the lobe-weighted points, mirror directions and normals of its pixels.
-  GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
-                           double* lightMass) const;
+  GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
+                           const float* W) const;
+  /// Per light, the lobe's mass over its cap averaged with the weights over the entry's pixels (at its shade point
+  /// when it has none), into lightMass; returns the pixels' weight.
+  double entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
+                        double* lightMass) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
   /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
   static int depthClass(int depth) { return std::min(depth, 2); }
