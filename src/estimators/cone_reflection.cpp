@@ -573,32 +573,25 @@ void ConeReflectionEstimator::forEachEntryPixel(const ReflectionConeScratch& L, 
     }
 }
 
-double ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
-                                               const float* W, double* lightMass) const {
+void ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
+                                             const float* W, double* lightMass, GlossyRegion* region) const {
   const size_t nLights = m_access.scene.lights.size();
   const double e = *en.sp.material->exponent;
   double weight = 0;
   std::fill(lightMass, lightMass + nLights, 0.0);
   forEachEntryPixel(L, en, W, [&](double w, const Vec3& p, const Vec3& r, const Vec3& ng) {
     weight += w;
+    if (region) region->add(w, p, r, ng);
     for (uint32_t k = 0; k < nLights; ++k) lightMass[k] += w * m_access.light(k).lobeMass(p, r, ng, e);
   });
   if (weight > 0) {
     for (size_t k = 0; k < nLights; ++k) lightMass[k] /= weight;
-  } else {  // only outline pixels: the shade point alone
-    for (uint32_t k = 0; k < nLights; ++k)
-      lightMass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e);
+    return;
   }
-  return weight;
-}
-
-GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L,
-                                               const ReflectionConeScratch::Entry& en, const float* W) const {
-  GlossyRegion region;
-  forEachEntryPixel(L, en, W,
-                    [&](double w, const Vec3& p, const Vec3& r, const Vec3& ng) { region.add(w, p, r, ng); });
-  if (!(region.weight > 0)) region.add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
-  return region;
+  // Only outline pixels: the shade point alone.
+  if (region) region->add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
+  for (uint32_t k = 0; k < nLights; ++k)
+    lightMass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e);
 }
 
 uint32_t ConeReflectionEstimator::materialOf(uint32_t obj) const {
@@ -628,8 +621,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
     double* mass = L.entryLightMass.data() + e * nLights;
     if (m_options.conePerCell && path.depth == 0) {
       L.regionOfEntry[e] = int(L.regions.size());
-      L.regions.push_back(entryRegion(L, en, g.lobe));
-      entryHighlight(L, en, g.lobe, mass);
+      entryHighlight(L, en, g.lobe, mass, &L.regions.emplace_back());
       L.regionObject.push_back(en.object);
       L.regionSide.push_back(windingSide(en.sp));
       continue;

@@ -216,13 +216,11 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   template <typename Visit>
   void forEachEntryPixel(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
                          const Visit& visit) const;
-  /// The glossy region of one entry: the lobe-weighted points, mirror directions and normals of its pixels.
-  GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
-                           const float* W) const;
   /// Per light, the lobe's mass over its cap averaged with the weights over the entry's pixels (at its shade point
-  /// when it has none), into lightMass; returns the pixels' weight.
-  double entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
-                        double* lightMass) const;
+  /// when it has none), into lightMass; in the same pass, when `region` is given, the entry's glossy region (the
+  /// lobe-weighted points, mirror directions and normals of its pixels) for its secondary cone.
+  void entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
+                      double* lightMass, GlossyRegion* region = nullptr) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
   /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
   static int depthClass(int depth) { return std::min(depth, 2); }
