@@ -35,7 +35,8 @@ Errors glossyFloorErrors(float e, int n, int width, int height) {
   s.render.spp = 1;
   s.render.shadows = ShadowMode::Cone;
   s.render.reflections = ReflectionMode::Cone;
-  s.render.coneBuffer = 2 * n;  // the reflection buffer is half the scene's cone_buffer
+  s.render.coneBuffer = 2 * n;
+  s.render.glossyBuffer = n;  // the reflection buffer
   const float ks = 0.9f, Le = 5.0f;
   addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(ks), e));
   const Vec3 c{0, 1.5f, -3};
@@ -398,7 +399,7 @@ TEST(ConeReflection, ConcaveMeshBowlReflectsItself) {
 }
 
 // glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
-// half of cone_buffer (today's behaviour).
+// 3/8 of cone_buffer.
 TEST(ConeReflection, OptionsFromSettings) {
   // N, M at the first, second and deeper bounces.
   auto expect = [](const RenderSettings& rs, std::array<int, 6> want) {
@@ -408,7 +409,7 @@ TEST(ConeReflection, OptionsFromSettings) {
     EXPECT_EQ(got, want);
   };
   RenderSettings rs;
-  expect(rs, {32, 4, 12, 2, 8, 1});
+  expect(rs, {24, 4, 9, 2, 8, 1});
   rs.coneBuffer = 8;
   expect(rs, {8, 4, 8, 2, 8, 1});
   rs.glossyBuffer = 128;

@@ -62,7 +62,7 @@ Cone discAbovePlane(const Cone& cone, const Vec3& n) {
 
 ConeReflectionOptions ConeReflectionOptions::fromSettings(const RenderSettings& settings) {
   ConeReflectionOptions o;
-  o.resolution = settings.glossyBuffer.value_or(std::max(8, settings.coneBuffer / 2));
+  o.resolution = settings.glossyBuffer.value_or(std::max(8, settings.coneBuffer * 3 / 8));
   o.cells = settings.glossyGrid;
   o.secondaryResolution = std::max(8, (o.resolution * 3 + 4) / 8);
   o.secondaryCells = std::max(1, o.cells / 2);

@@ -10,7 +10,7 @@ namespace ct {
 
 /// Tuning of the reflection cone tracer (measured choices in docs/cone-tracing.md §7).
 struct ConeReflectionOptions {
-  int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: half the scene's cone_buffer)
+  int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: 3/8 of the scene's cone_buffer)
   int cells = 4;                 ///< shading grid M x M over that buffer
   int secondaryResolution = 12;  ///< buffer N of the second bounce's cones (path depth 1)
   int secondaryCells = 2;        ///< their shading grid
@@ -32,8 +32,9 @@ struct ConeReflectionOptions {
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
   /// M / 2 at the second bounce, N / 4 and M / 4 from the third (N at least 8, M at least 1; 32 / 4 -> 12 / 2,
-  /// 8 / 1). Without glossy_buffer, half the shadow buffer's N (default 64 -> 32): the lobe weighting smooths the
-  /// reflection buffer's discretisation, where the shadow buffer's coverage fraction is the answer itself.
+  /// 8 / 1). Without glossy_buffer, 3/8 of the shadow buffer's N (default 64 -> 24, at least 8): the lobe
+  /// weighting smooths the reflection buffer's discretisation, where the shadow buffer's coverage fraction is the
+  /// answer itself (measured choice: docs/cone-tracing.md §7, fourth round).
   static ConeReflectionOptions fromSettings(const RenderSettings& settings);
 };
 

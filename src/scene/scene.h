@@ -52,7 +52,7 @@ struct RenderSettings {
   int shadowSamples = 16;
   int glossySamples = 16;
   int coneBuffer = 64;
-  std::optional<int> glossyBuffer;  ///< reflection cone buffer N at the first bounce; none = coneBuffer / 2 (>= 8)
+  std::optional<int> glossyBuffer;  ///< reflection cone buffer N at the first bounce; none = coneBuffer * 3 / 8 (>= 8)
   int glossyGrid = 4;               ///< shading grid M x M of that buffer (clamped to N)
   ConeSilhouettes coneSilhouettes = ConeSilhouettes::Auto;
   int maxDepth = 3;
