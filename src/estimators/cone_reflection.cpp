@@ -2,8 +2,9 @@
 // docs/cone-tracing.md §7 for the design and the measured choices.
 #include "estimators/cone_reflection.h"
 
-#include <fmt/core.h>
 #include <algorithm>
+
+#include <fmt/core.h>
 
 #include "accel/cone_bvh.h"
 #include "cone/cone_hit.h"
