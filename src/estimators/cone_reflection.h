@@ -89,9 +89,9 @@ struct ReflectionConeScratch {
     uint32_t index;
   };
   /// The M x M grid's pixel edges `cellX`, `cellY` (M + 1 each, 0 .. N, strictly increasing; findHorizon run):
-  /// uniform for warp 0; else at the quantiles k / M of the above-horizon weights' column and row marginals, each
-  /// raised to the power `warp` (1: equal lobe mass per column and per row), so that the heavy middle of the lobe
-  /// gets small cells and the light rim large ones.
+  /// uniform for warp 0 and for M < 3; else at the quantiles k / M of the above-horizon weights' column and row
+  /// marginals, each raised to the power `warp` (1: equal lobe mass per column and per row), so that the heavy
+  /// middle of the lobe gets small cells and the light rim large ones.
   void placeCells(const float* W, int M, double warp);
   /// Cell `index` (cj M + ci) of the grid placeCells laid out.
   Cell cellAt(uint32_t index) const;
