@@ -317,19 +317,25 @@ TEST(ConeBvh, PrimitivesMatchTheScene) {
   size_t triBase[3] = {0, scene.meshes[0].triangles.size(),
                        scene.meshes[0].triangles.size() + scene.meshes[1].triangles.size()};
   for (const ConePrimitive& p : bvh.primitives()) {
+    // Objects in makeShapes order: the meshes, then the spheres.
     if (p.kind == ConePrimitive::Kind::Sphere) {
-      ASSERT_LT(p.geomIndex, scene.spheres.size());
-      EXPECT_EQ(p.v0, scene.spheres[p.geomIndex].center);
-      EXPECT_EQ(p.v1.x, scene.spheres[p.geomIndex].radius);
-      ++seenSphere[p.geomIndex];
+      ASSERT_GE(p.object, scene.meshes.size());
+      const size_t k = p.object - scene.meshes.size();
+      ASSERT_LT(k, scene.spheres.size());
+      EXPECT_EQ(p.v0, scene.spheres[k].center);
+      EXPECT_EQ(p.v1.x, scene.spheres[k].radius);
+      EXPECT_EQ(p.prim, 0u);
+      ++seenSphere[k];
     } else {
-      ASSERT_LT(p.geomIndex, scene.meshes.size());
-      const Mesh& m = scene.meshes[p.geomIndex];
-      ASSERT_LT(p.primIndex, m.triangles.size());
-      EXPECT_EQ(p.v0, m.positions[m.triangles[p.primIndex][0]]);
-      EXPECT_EQ(p.v1, m.positions[m.triangles[p.primIndex][1]]);
-      EXPECT_EQ(p.v2, m.positions[m.triangles[p.primIndex][2]]);
-      ++seenTri[triBase[p.geomIndex] + p.primIndex];
+      ASSERT_EQ(p.kind, ConePrimitive::Kind::Triangle);
+      ASSERT_LT(p.object, scene.meshes.size());
+      EXPECT_EQ(p.object, shapeIndexOfMesh(scene, p.object));
+      const Mesh& m = scene.meshes[p.object];
+      ASSERT_LT(p.prim, m.triangles.size());
+      EXPECT_EQ(p.v0, m.positions[m.triangles[p.prim][0]]);
+      EXPECT_EQ(p.v1, m.positions[m.triangles[p.prim][1]]);
+      EXPECT_EQ(p.v2, m.positions[m.triangles[p.prim][2]]);
+      ++seenTri[triBase[p.object] + p.prim];
     }
   }
   for (int n : seenTri) EXPECT_EQ(n, 1);
@@ -413,20 +419,19 @@ TEST(ConeBvh, FrontToBackAlongTheAxis) {
   k.spread = 0.01f;
   std::vector<uint32_t> order;
   bvh.query(k, [&](const ConePrimitive& p) {
-    order.push_back(p.primIndex);
+    order.push_back(p.prim);
     return true;
   });
   ASSERT_EQ(order.size(), 64u);
   for (size_t i = 0; i < order.size(); ++i) EXPECT_EQ(order[i], i);
 }
 
-TEST(ConeBvh, EmptyAndPlaneOnlyScenes) {
+TEST(ConeBvh, EmptyAndPlaneOnlyScenes) {  // planes are unbounded shapes: beside the tree
   Scene empty;
   const ConeBvh a(empty);
   EXPECT_EQ(a.primitiveCount(), 0u);
   EXPECT_EQ(a.nodeCount(), 0u);
   EXPECT_EQ(a.depth(), 0);
-  EXPECT_TRUE(a.planes().empty());
   Cone k;
   k.spread = 1;
   int calls = 0;
@@ -439,8 +444,6 @@ TEST(ConeBvh, EmptyAndPlaneOnlyScenes) {
   planes.meshes.emplace_back();  // an empty mesh too
   const ConeBvh b(planes);
   EXPECT_EQ(b.primitiveCount(), 0u);
-  ASSERT_EQ(b.planes().size(), 2u);
-  EXPECT_EQ(b.planes()[1].point, (Vec3{0, 0, -5}));
   b.query(k, [&](const ConePrimitive&) { return ++calls > 0; });
   EXPECT_EQ(calls, 0);
 }
@@ -462,7 +465,7 @@ TEST(ConeBvh, OneTriangleAndDegenerateTriangles) {
   miss.axis = {0, 0, -1};
   int calls = 0;
   one.query(hit, [&](const ConePrimitive& p) {
-    EXPECT_EQ(p.primIndex, 0u);
+    EXPECT_EQ(p.prim, 0u);
     return ++calls > 0;
   });
   EXPECT_EQ(calls, 1);
@@ -479,7 +482,7 @@ TEST(ConeBvh, OneTriangleAndDegenerateTriangles) {
   toPoint.spread = 0.01f;
   calls = 0;
   deg.query(toPoint, [&](const ConePrimitive& p) {
-    EXPECT_EQ(p.primIndex, 1u);
+    EXPECT_EQ(p.prim, 1u);
     return ++calls > 0;
   });
   EXPECT_EQ(calls, 1);

@@ -431,8 +431,8 @@ struct StageSetup {
     for (int j = 0; j < kN; ++j)
       for (int i = 0; i < kN; ++i) prefix[size_t(j) * (kN + 1) + i + 1] = prefix[size_t(j) * (kN + 1) + i] + lobe[j * kN + i];
     L.buffer.reset(Cone{{0, 0, 0}, {0, 0, -1}, spread, 0.01f, INFINITY});
-    L.buffer.drawPlane({0, -1, 0}, {0, 1, 0}, {SurfaceItem::Kind::Plane, 0, 0});
-    L.buffer.drawLight({0.3f, 0.2f, -4}, 0.4f, {SurfaceItem::Kind::Light, 0, 0});
+    L.buffer.drawPlane({0, -1, 0}, {0, 1, 0}, {0, 0});
+    L.buffer.drawLight({0.3f, 0.2f, -4}, 0.4f, SurfaceItem::ofLight(0));
     L.itemObject = {0, ReflectionConeScratch::kLightItem};
     L.lightWeight = {0};
   }

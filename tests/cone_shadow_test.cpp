@@ -113,7 +113,7 @@ TEST(ConeShadows, NoSelfShadowingOnPlanesAndCurvedReceivers) {
         for (int i = 0; i < s.render.width; ++i) {
           const Ray ray = cam.generateRay(i + 0.5f, j + 0.5f);
           SurfaceHit hit;
-          if (!rays.intersect(ray, hit) || hit.kind == SurfaceHit::Kind::Light) continue;
+          if (!rays.intersect(ray, hit) || hit.light) continue;
           const Vec3 n = dot(hit.ng, ray.dir) < 0 ? hit.ng : -hit.ng;
           const Vec3 v = lightPos - hit.p;
           const double d = length(v), cosT = dot(n, v) / d, sinA = 0.7 / d;

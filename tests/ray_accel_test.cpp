@@ -41,24 +41,30 @@ TEST(RayAccel, ClosestHitOverAllShapeKinds) {
   addSphereLight(s, {5, 1, 0}, 0.5f, Color(10));
   RayAccel accel(s);
   SurfaceHit h;
+  // Shapes in makeShapes order: the quad's mesh, the sphere, the plane.
+  const uint32_t quad = 0, sphere = 1, plane = 2;
+  ASSERT_EQ(accel.shapes().size(), 3u);
+  const auto hitShape = [&](uint32_t i) { return !h.light && h.geom == i && h.shape == &accel.shape(i); };
 
   ASSERT_TRUE(accel.intersect(Ray{{0, 10, 0}, {0, -1, 0}}, h));  // quad first
-  EXPECT_EQ(h.kind, SurfaceHit::Kind::Triangle);
+  EXPECT_TRUE(hitShape(quad));
   EXPECT_NEAR(h.t, 7.0f, 1e-5);
   EXPECT_NEAR(std::fabs(h.ng.y), 1.0f, 1e-6);
 
   ASSERT_TRUE(accel.intersect(Ray{{0, 2, 0}, {0, -1, 0}}, h));  // then the sphere top
-  EXPECT_EQ(h.kind, SurfaceHit::Kind::Sphere);
+  EXPECT_TRUE(hitShape(sphere));
   EXPECT_NEAR(h.t, 0.5f, 1e-6);
   EXPECT_NEAR(h.ng.y, 1.0f, 1e-6);
   EXPECT_EQ(h.material, m1);
 
   ASSERT_TRUE(accel.intersect(Ray{{3, 2, 0}, {0, -1, 0}}, h));  // the plane
-  EXPECT_EQ(h.kind, SurfaceHit::Kind::Plane);
+  EXPECT_TRUE(hitShape(plane));
   EXPECT_NEAR(h.t, 2.0f, 1e-6);
 
   ASSERT_TRUE(accel.intersect(Ray{{1, 1, 0.3f}, {1, 0, 0}}, h));  // the light, seen as an emitter
-  EXPECT_EQ(h.kind, SurfaceHit::Kind::Light);
+  EXPECT_TRUE(h.light);
+  EXPECT_EQ(h.shape, nullptr);
+  EXPECT_EQ(h.geom, 0u);
   EXPECT_NEAR(h.t, 4.0f - 0.4f, 1e-5);
   EXPECT_FALSE(accel.occluded(Ray{{1, 1, 0.3f}, {1, 0, 0}, 0, 100}));  // lights never occlude
 
@@ -67,7 +73,7 @@ TEST(RayAccel, ClosestHitOverAllShapeKinds) {
   EXPECT_FALSE(accel.intersect(Ray{{3, 2, 0}, {0, 1, 0}}, h));  // nothing above, beside the quad
   // Quad edge: x in [-1,1]: a ray at x = 1.01 misses it and meets the plane.
   ASSERT_TRUE(accel.intersect(Ray{{1.01f, 10, 0}, {0, -1, 0}}, h));
-  EXPECT_EQ(h.kind, SurfaceHit::Kind::Plane);
+  EXPECT_TRUE(hitShape(plane));
 }
 
 TEST(RayAccel, MeshShadingNormalsAreInterpolated) {
@@ -104,7 +110,7 @@ TEST(RayAccel, NoSelfIntersectionAtLargeCoordinates) {
       Vec3 dir = normalize(Vec3{rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f});
       const Vec3 o = c - dir * (2.0f * scale);
       SurfaceHit h;
-      if (!accel.intersect(Ray{o, dir}, h) || h.kind != SurfaceHit::Kind::Sphere) continue;
+      if (!accel.intersect(Ray{o, dir}, h) || h.shape != &accel.shape(0)) continue;  // shape 0: the sphere
       const Vec3 n = dot(h.ng, dir) < 0 ? h.ng : -h.ng;
       // Grazing-ish outgoing directions: tangent plus a little normal.
       const Frame f = Frame::fromZ(n);
@@ -158,7 +164,7 @@ std::vector<Ray> randomRays(const RayAccel& accel, int count, uint64_t seed) {
     const int kind = static_cast<int>(rng.nextFloat() * 4);
     if (kind >= 2) {  // start on a surface met by a random ray
       SurfaceHit h;
-      if (!accel.intersect(Ray{o, randomDir(rng)}, h) || h.kind == SurfaceHit::Kind::Light) continue;
+      if (!accel.intersect(Ray{o, randomDir(rng)}, h) || h.light) continue;
       o = kind == 2 ? offsetRayOrigin(h.p, h.ng) : h.p;
     }
     // A bundle of 1..40 rays from o, coherent (a cone about one axis) or not.

@@ -29,7 +29,7 @@ double rayTriangleT(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, 
   return dot(n, a - o) / den;
 }
 
-constexpr SurfaceItem kTri{SurfaceItem::Kind::Triangle, 0, 0};
+constexpr SurfaceItem kTri{0, 0};
 
 }  // namespace
 
@@ -40,8 +40,8 @@ TEST(SurfaceBuffer, NearerQuadWinsInEitherOrder) {
     // Two large quads (two triangles each) at z = -2 (near, id 0/1) and z = -5 (far), covering the whole view.
     auto drawQuad = [&](float z, uint32_t geom) {
       const Vec3 p0{-10, -10, z}, p1{10, -10, z}, p2{10, 10, z}, p3{-10, 10, z};
-      b.drawTriangle(p0, p1, p2, {SurfaceItem::Kind::Triangle, geom, 0});
-      b.drawTriangle(p0, p2, p3, {SurfaceItem::Kind::Triangle, geom, 1});
+      b.drawTriangle(p0, p1, p2, {geom, 0});
+      b.drawTriangle(p0, p2, p3, {geom, 1});
     };
     if (order == 0) {
       drawQuad(-2, 7);
@@ -53,7 +53,7 @@ TEST(SurfaceBuffer, NearerQuadWinsInEitherOrder) {
     for (int j = 0; j < 32; ++j)
       for (int i = b.discBegin(j); i < b.discEnd(j); ++i) {
         ASSERT_NE(b.itemAt(i, j), SurfaceBuffer::kBackground) << "gap at " << i << "," << j;  // watertight
-        EXPECT_EQ(b.item(b.itemAt(i, j)).geom, 7u);
+        EXPECT_EQ(b.item(b.itemAt(i, j)).object, 7u);
         EXPECT_NEAR(b.depthAt(i, j), 2.0f, 2e-6f);  // axial depth of the plane z = -2
         const Vec3 p = b.pointAt(i, j);
         EXPECT_NEAR(p.z, -2.0f, 2e-6f);
@@ -72,8 +72,8 @@ TEST(SurfaceBuffer, IntersectingTrianglesResolvePerPixel) {
   b.reset(cone);
   const Vec3 a0{-6, -6, -2}, a1{6, -6, -6}, a2{0, 8, -4};  // tilted along x
   const Vec3 b0{-6, -6, -6}, b1{6, -6, -2}, b2{0, 8, -4};  // tilted the other way
-  b.drawTriangle(a0, a1, a2, {SurfaceItem::Kind::Triangle, 1, 0});
-  b.drawTriangle(b0, b1, b2, {SurfaceItem::Kind::Triangle, 2, 0});
+  b.drawTriangle(a0, a1, a2, {1, 0});
+  b.drawTriangle(b0, b1, b2, {2, 0});
   int seen1 = 0, seen2 = 0, checked = 0;
   for (int j = 0; j < 64; ++j)
     for (int i = b.discBegin(j); i < b.discEnd(j); ++i) {
@@ -81,7 +81,7 @@ TEST(SurfaceBuffer, IntersectingTrianglesResolvePerPixel) {
       const Vec3 d = b.view().pixelDirectionWorld(i, j);
       const double ta = rayTriangleT(cone.origin, d, a0, a1, a2), tb = rayTriangleT(cone.origin, d, b0, b1, b2);
       if (std::fabs(ta - tb) < 1e-3 * ta) continue;  // on the intersection line
-      const uint32_t g = b.item(b.itemAt(i, j)).geom;
+      const uint32_t g = b.item(b.itemAt(i, j)).object;
       EXPECT_EQ(g, ta < tb ? 1u : 2u) << i << "," << j;
       const double t = g == 1 ? ta : tb;
       EXPECT_NEAR(length(b.pointAt(i, j) - cone.origin), t, 1e-5 * t);
@@ -100,8 +100,8 @@ TEST(SurfaceBuffer, SphereInFrontOfPlaneWithExactDepths) {
   b.reset(cone);
   const Vec3 c{0.3f, -0.2f, -3};
   const float r = 0.6f;
-  b.drawPlane({0, 0, -6}, normalize(Vec3{0, 0.3f, 1}), {SurfaceItem::Kind::Plane, 0, 0});
-  b.drawSphere(c, r, {SurfaceItem::Kind::Sphere, 0, 0});
+  b.drawPlane({0, 0, -6}, normalize(Vec3{0, 0.3f, 1}), {0, 0});
+  b.drawSphere(c, r, {1, 0});
   int sphere = 0, plane = 0;
   for (int j = 0; j < 48; ++j)
     for (int i = b.discBegin(j); i < b.discEnd(j); ++i) {
@@ -110,11 +110,11 @@ TEST(SurfaceBuffer, SphereInFrontOfPlaneWithExactDepths) {
       ASSERT_NE(b.itemAt(i, j), SurfaceBuffer::kBackground);
       const SurfaceItem& it = b.item(b.itemAt(i, j));
       if (ts > 0) {
-        EXPECT_EQ(it.kind, SurfaceItem::Kind::Sphere) << i << "," << j;
+        EXPECT_EQ(it.object, 1u) << i << "," << j;
         EXPECT_NEAR(length(b.pointAt(i, j) - c), r, 1e-5);
         ++sphere;
       } else {
-        EXPECT_EQ(it.kind, SurfaceItem::Kind::Plane) << i << "," << j;
+        EXPECT_EQ(it.object, 0u) << i << "," << j;
         ++plane;
       }
     }
@@ -189,8 +189,8 @@ TEST(SurfaceBuffer, CoveredSpansHoldEveryCoveredPixel) {
   cone.axis = {0, 0, -1};
   cone.spread = 0.6f;
   b.reset(cone);
-  b.drawSphere({0.4f, 0.3f, -4}, 0.5f, {SurfaceItem::Kind::Sphere, 0, 0});
-  b.drawTriangle({-1, -1.2f, -3}, {0.2f, -1.5f, -3.5f}, {-0.5f, -0.4f, -2.5f}, {SurfaceItem::Kind::Triangle, 1, 0});
+  b.drawSphere({0.4f, 0.3f, -4}, 0.5f, {0, 0});
+  b.drawTriangle({-1, -1.2f, -3}, {0.2f, -1.5f, -3.5f}, {-0.5f, -0.4f, -2.5f}, {1, 0});
   int covered = 0, emptyRows = 0;
   for (int j = 0; j < 32; ++j) {
     emptyRows += b.coveredBegin(j) >= b.coveredEnd(j);
@@ -231,7 +231,7 @@ TEST(SurfaceBuffer, LightOutlineSharesMatchTheCapSolidAngle) {
       const double cap = 2 * kPiD * (1 - std::sqrt(1 - double(r) * r / dot(c, c)));
       double aa = 0, point = 0;
       b.reset(cone);
-      b.drawLight(c, r, {SurfaceItem::Kind::Light, 0, 0});
+      b.drawLight(c, r, SurfaceItem::ofLight(0));
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i)
           if (b.itemAt(i, j) != SurfaceBuffer::kBackground) aa += b.view().pixelSolidAngle(i, j);
@@ -242,7 +242,7 @@ TEST(SurfaceBuffer, LightOutlineSharesMatchTheCapSolidAngle) {
         aa += p.share * b.view().pixelSolidAngle(int(p.pixel % n), int(p.pixel / n));
       }
       b.reset(cone);
-      b.drawSphere(c, r, {SurfaceItem::Kind::Light, 0, 0});
+      b.drawSphere(c, r, SurfaceItem::ofLight(0));
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i)
           if (b.itemAt(i, j) != SurfaceBuffer::kBackground) point += b.view().pixelSolidAngle(i, j);

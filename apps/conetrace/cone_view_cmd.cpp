@@ -82,14 +82,13 @@ std::string addReflectionViews(const Scene& scene, const SceneAccess& access, co
           d = Color(0);
         } else {
           const SurfaceItem& it = b.item(id);
-          if (it.kind == SurfaceItem::Kind::Light) {
-            c = access.light(it.geom).radiance();
+          if (it.isLight()) {
+            c = access.light(it.lightIndex()).radiance();
           } else {
             const uint32_t cell = uint32_t((j * dbg.cells / n) * dbg.cells + i * dbg.cells / n);
-            const uint32_t obj = estimator.objectOf(it);
             c = Color(1, 0, 1);  // not shaded (weight 0)
             for (const auto& s : dbg.shaded)
-              if (s.cell == cell && s.object == obj) c = s.radiance;
+              if (s.cell == cell && s.object == it.object) c = s.radiance;
           }
           const float z = b.depthAt(i, j);
           const float t = zMax > zMin ? std::log(z / zMin) / std::log(zMax / zMin) : 0.0f;
@@ -173,7 +172,7 @@ int runConeView(const ConeViewArgs& a) {
     fmt::print(stderr, "conetrace cone-view: pixel ({}, {}) sees the background: there is no shading point\n", px, py);
     return kExitFailure;
   }
-  if (hit.kind == SurfaceHit::Kind::Light) {
+  if (hit.light) {
     fmt::print(stderr, "conetrace cone-view: pixel ({}, {}) sees light {} itself: there is no shading point\n", px,
                py, hit.geom);
     return kExitFailure;

@@ -8,7 +8,6 @@
 #include <string>
 #include <type_traits>
 
-#include "scene/mesh_topology.h"
 
 namespace ct {
 
@@ -190,39 +189,33 @@ struct ConeBvhBuilder {
   }
 };
 
+namespace {
+
+std::vector<bool> meshesToShapes(const Scene& scene, const std::vector<bool>& skipMeshes) {
+  std::vector<bool> skip;
+  for (size_t m = 0; m < skipMeshes.size() && m < scene.meshes.size(); ++m) {
+    if (!skipMeshes[m]) continue;
+    const uint32_t i = shapeIndexOfMesh(scene, m);
+    if (skip.size() <= i) skip.resize(i + 1, false);
+    skip[i] = true;
+  }
+  return skip;
+}
+
+}  // namespace
+
 ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options, const std::vector<bool>& skipMeshes)
-    : m_planes(scene.planes), m_cullPrimitives(options.cullPrimitives) {
+    : ConeBvh(makeShapes(scene), options, meshesToShapes(scene, skipMeshes)) {}
+
+ConeBvh::ConeBvh(const ShapeList& shapes, const ConeBvhOptions& options, const std::vector<bool>& skipShapes)
+    : m_cullPrimitives(options.cullPrimitives) {
   if (options.maxLeafSize < 1 || options.maxLeafSize > RTC_BUILD_MAX_PRIMITIVES_PER_LEAF)
     throw std::invalid_argument("ConeBvh: maxLeafSize must be in [1, 32]");
 
-  // Gather the primitives in scene order.
+  // Gather the primitives in shape order.
   std::vector<ConePrimitive> source;
-  source.reserve(scene.triangleCount() + scene.spheres.size());
-  for (size_t m = 0; m < scene.meshes.size(); ++m) {
-    if (m < skipMeshes.size() && skipMeshes[m]) continue;
-    const Mesh& mesh = scene.meshes[m];
-    const bool closed = isClosedOriented(mesh);
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-      const auto& tri = mesh.triangles[t];
-      ConePrimitive p;
-      p.kind = ConePrimitive::Kind::Triangle;
-      p.closedMesh = closed;
-      p.geomIndex = static_cast<uint32_t>(m);
-      p.primIndex = static_cast<uint32_t>(t);
-      p.v0 = mesh.positions.at(tri[0]);
-      p.v1 = mesh.positions.at(tri[1]);
-      p.v2 = mesh.positions.at(tri[2]);
-      source.push_back(p);
-    }
-  }
-  for (size_t s = 0; s < scene.spheres.size(); ++s) {
-    ConePrimitive p;
-    p.kind = ConePrimitive::Kind::Sphere;
-    p.geomIndex = static_cast<uint32_t>(s);
-    p.v0 = scene.spheres[s].center;
-    p.v1 = {std::fabs(scene.spheres[s].radius), 0, 0};
-    source.push_back(p);
-  }
+  for (uint32_t i = 0; i < shapes.size(); ++i)
+    if (!(i < skipShapes.size() && skipShapes[i])) shapes[i]->appendConePrimitives(i, source);
   if (source.empty()) return;
   if (source.size() >= (size_t{1} << 26)) throw std::runtime_error("ConeBvh: more than 2^26 primitives");
 

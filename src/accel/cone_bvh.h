@@ -16,23 +16,10 @@
 #include "cone/cone.h"
 #include "core/math.h"
 #include "scene/scene.h"
+#include "shapes/cone_primitive.h"
+#include "shapes/shape.h"
 
 namespace ct {
-
-/// One bounded primitive as the cone tracer needs it, stored in leaf order for cache locality.
-struct ConePrimitive {
-  enum class Kind : uint8_t { Triangle, Sphere };
-  Kind kind = Kind::Triangle;
-  /// The triangle belongs to a closed, consistently oriented mesh (see isClosedOriented): a shadow cone may skip
-  /// those of its triangles that face the apex.
-  bool closedMesh = false;
-  uint32_t geomIndex = 0;  ///< index into Scene::meshes (triangles) or Scene::spheres
-  uint32_t primIndex = 0;  ///< triangle index within the mesh (0 for spheres)
-  Vec3 v0, v1, v2;         ///< triangle vertices (world); for a sphere v0 = centre, v1.x = radius
-
-  /// World-space bounding box of the primitive.
-  Bounds3 bounds() const;
-};
 
 /// A cone prepared for many box tests (per-query constants). Two conservative tests are combined; a box is
 /// rejected only when one of them proves that no point of the box lies in the cone segment [tMin, tMax]:
@@ -107,12 +94,14 @@ struct ConeBvhOptions {
 
 class ConeBvh {
  public:
-  /// Builds over every triangle of every mesh and every sphere of `scene` (sphere lights are not included: they
-  /// never occlude). Creates its own Embree device, builds with rtcBuildBVH (RTC_BUILD_QUALITY_HIGH, which
-  /// without split callbacks is Embree's binned SAH, so no primitive is duplicated), flattens the tree into
-  /// m_nodes / m_prims and releases all Embree objects before returning. Degenerate triangles are kept.
-  /// Throws std::runtime_error if Embree fails.
-  /// Meshes m with skipMeshes[m] set are left out (shadow cones draw those by their silhouette edges).
+  /// Builds over the cone primitives of every bounded shape of `shapes` (Shape::appendConePrimitives; lights are
+  /// not shapes: they never occlude). Creates its own Embree device, builds with rtcBuildBVH
+  /// (RTC_BUILD_QUALITY_HIGH, which without split callbacks is Embree's binned SAH, so no primitive is duplicated),
+  /// flattens the tree into m_nodes / m_prims and releases all Embree objects before returning. Degenerate
+  /// triangles are kept. Throws std::runtime_error if Embree fails.
+  /// Shapes i with skipShapes[i] set are left out (shadow cones draw those meshes by their silhouette edges).
+  ConeBvh(const ShapeList& shapes, const ConeBvhOptions& options, const std::vector<bool>& skipShapes = {});
+  /// The same over makeShapes(scene), leaving out the meshes m with skipMeshes[m] set.
   explicit ConeBvh(const Scene& scene, const ConeBvhOptions& options = {}, const std::vector<bool>& skipMeshes = {});
   ~ConeBvh();
   ConeBvh(ConeBvh&&) noexcept;
@@ -133,8 +122,6 @@ class ConeBvh {
   int depth() const { return m_depth; }
   /// Bounds of all primitives (empty Bounds3 when there are none).
   Bounds3 bounds() const { return m_bounds; }
-  /// Infinite planes, handled beside the tree (copied from the scene).
-  const std::vector<Plane>& planes() const { return m_planes; }
   /// The primitives in leaf order (for tests and statistics).
   const std::vector<ConePrimitive>& primitives() const { return m_prims; }
 
@@ -164,7 +151,6 @@ class ConeBvh {
   friend struct ConeBvhBuilder;
   std::vector<Node> m_nodes;
   std::vector<ConePrimitive> m_prims;
-  std::vector<Plane> m_planes;
   Bounds3 m_bounds;
   uint32_t m_root = 0;  ///< child reference of the root (node 0 or a lone leaf)
   float m_pad = 0;      ///< padding of every primitive box against rounding: 2^-20 of the largest coordinate
@@ -173,19 +159,6 @@ class ConeBvh {
 };
 
 // ---------------------------------------------------------------------------------------------------------------
-
-inline Bounds3 ConePrimitive::bounds() const {
-  Bounds3 b;
-  if (kind == Kind::Sphere) {
-    const Vec3 r{v1.x, v1.x, v1.x};
-    b.lo = v0 - r;
-    b.hi = v0 + r;
-  } else {
-    b.lo = vmin(v0, vmin(v1, v2));
-    b.hi = vmax(v0, vmax(v1, v2));
-  }
-  return b;
-}
 
 template <class Visitor>
 bool ConeBvh::visitLeaf(uint32_t ref, const ConeBoxTester& tester, Visitor& visit) const {

@@ -11,65 +11,6 @@ namespace ct {
 
 namespace {
 
-struct SphereGeom {
-  const std::vector<Sphere>* spheres;
-};
-
-void sphereBounds(const RTCBoundsFunctionArguments* args) {
-  const auto* g = static_cast<const SphereGeom*>(args->geometryUserPtr);
-  const Sphere& s = (*g->spheres)[args->primID];
-  RTCBounds* b = args->bounds_o;
-  b->lower_x = s.center.x - s.radius;
-  b->lower_y = s.center.y - s.radius;
-  b->lower_z = s.center.z - s.radius;
-  b->upper_x = s.center.x + s.radius;
-  b->upper_y = s.center.y + s.radius;
-  b->upper_z = s.center.z + s.radius;
-}
-
-void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
-  const auto* g = static_cast<const SphereGeom*>(args->geometryUserPtr);
-  const Sphere& s = (*g->spheres)[args->primID];
-  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
-  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] != -1) continue;
-    const Vec3 o{RTCRayN_org_x(rays, args->N, i), RTCRayN_org_y(rays, args->N, i),
-                 RTCRayN_org_z(rays, args->N, i)};
-    const Vec3 d{RTCRayN_dir_x(rays, args->N, i), RTCRayN_dir_y(rays, args->N, i),
-                 RTCRayN_dir_z(rays, args->N, i)};
-    const double t = intersectSphere(o, d, s.center, s.radius, RTCRayN_tnear(rays, args->N, i),
-                                     RTCRayN_tfar(rays, args->N, i));
-    if (t < 0) continue;
-    RTCRayN_tfar(rays, args->N, i) = static_cast<float>(t);
-    const Vec3 ng = (o + d * static_cast<float>(t)) - s.center;
-    RTCHitN_Ng_x(hits, args->N, i) = ng.x;
-    RTCHitN_Ng_y(hits, args->N, i) = ng.y;
-    RTCHitN_Ng_z(hits, args->N, i) = ng.z;
-    RTCHitN_u(hits, args->N, i) = 0;
-    RTCHitN_v(hits, args->N, i) = 0;
-    RTCHitN_primID(hits, args->N, i) = args->primID;
-    RTCHitN_geomID(hits, args->N, i) = args->geomID;
-    RTCHitN_instID(hits, args->N, i, 0) = args->context->instID[0];
-  }
-}
-
-void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
-  const auto* g = static_cast<const SphereGeom*>(args->geometryUserPtr);
-  const Sphere& s = (*g->spheres)[args->primID];
-  RTCRayN* rays = args->ray;
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] != -1) continue;
-    const Vec3 o{RTCRayN_org_x(rays, args->N, i), RTCRayN_org_y(rays, args->N, i),
-                 RTCRayN_org_z(rays, args->N, i)};
-    const Vec3 d{RTCRayN_dir_x(rays, args->N, i), RTCRayN_dir_y(rays, args->N, i),
-                 RTCRayN_dir_z(rays, args->N, i)};
-    if (intersectSphere(o, d, s.center, s.radius, RTCRayN_tnear(rays, args->N, i),
-                        RTCRayN_tfar(rays, args->N, i)) >= 0)
-      RTCRayN_tfar(rays, args->N, i) = -INFINITY;
-  }
-}
-
 void embreeError(void*, RTCError code, const char* str) {
   // Embree reports problems through this callback; they are printed here, and the constructor turns a failed
   // build into an exception through rtcGetDeviceError.
@@ -81,9 +22,7 @@ void embreeError(void*, RTCError code, const char* str) {
 struct RayAccel::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  SphereGeom sphereGeom;
-  std::vector<uint32_t> meshOfGeomId;  ///< Embree geometry id -> mesh index (or ~0u for the sphere geometry)
-  unsigned sphereGeomId = RTC_INVALID_GEOMETRY_ID;
+  std::vector<uint32_t> shapeOfGeomId;  ///< Embree geometry id -> shape index
   OcclusionBatching autoBatching = OcclusionBatching::Packets;
   /// Releases what was made, also when the constructor throws half way.
   ~Impl() {
@@ -93,7 +32,7 @@ struct RayAccel::Impl {
 };
 
 RayAccel::RayAccel(const Scene& scene)
-    : m_scene(scene), m_lights(makeLights(scene)), m_impl(std::make_unique<Impl>()) {
+    : m_scene(scene), m_lights(makeLights(scene)), m_shapes(makeShapes(scene)), m_impl(std::make_unique<Impl>()) {
   Impl& im = *m_impl;
   im.device = rtcNewDevice(nullptr);
   if (!im.device) throw std::runtime_error("cannot create the Embree device");
@@ -102,38 +41,17 @@ RayAccel::RayAccel(const Scene& scene)
   rtcSetSceneFlags(im.scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
 
-  for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
-    const Mesh& mesh = scene.meshes[m];
-    if (mesh.triangles.empty()) continue;
-    RTCGeometry g = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), mesh.positions.size()));
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
-      v[3 * i + 0] = mesh.positions[i].x;
-      v[3 * i + 1] = mesh.positions[i].y;
-      v[3 * i + 2] = mesh.positions[i].z;
+  for (uint32_t i = 0; i < m_shapes.size(); ++i) {
+    const Shape& shape = *m_shapes[i];
+    if (shape.unbounded()) {
+      m_unbounded.push_back(&shape);
+      m_unboundedIndex.push_back(i);
+      continue;
     }
-    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                               3 * sizeof(uint32_t), mesh.triangles.size()));
-    for (size_t i = 0; i < mesh.triangles.size(); ++i)
-      for (int k = 0; k < 3; ++k) idx[3 * i + k] = mesh.triangles[i][k];
-    rtcCommitGeometry(g);
-    const unsigned id = rtcAttachGeometry(im.scene, g);
-    rtcReleaseGeometry(g);
-    if (im.meshOfGeomId.size() <= id) im.meshOfGeomId.resize(id + 1, ~0u);
-    im.meshOfGeomId[id] = m;
-  }
-  if (!scene.spheres.empty()) {
-    im.sphereGeom.spheres = &scene.spheres;
-    RTCGeometry g = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(scene.spheres.size()));
-    rtcSetGeometryUserData(g, &im.sphereGeom);
-    rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
-    rtcSetGeometryIntersectFunction(g, sphereIntersect);
-    rtcSetGeometryOccludedFunction(g, sphereOccluded);
-    rtcCommitGeometry(g);
-    im.sphereGeomId = rtcAttachGeometry(im.scene, g);
-    rtcReleaseGeometry(g);
+    const unsigned id = shape.attachEmbree(im.device, im.scene);
+    if (id == kNoEmbreeGeometry) continue;  // nothing to trace (a mesh without triangles)
+    if (im.shapeOfGeomId.size() <= id) im.shapeOfGeomId.resize(id + 1, ~0u);
+    im.shapeOfGeomId[id] = i;
   }
   // occludedN's default, from shadow rays/s with 64 rays per shading point (renders and bench/ray_bench.cpp):
   // packets won by ~25% on the 200-triangle bunny and the sphere scene, the stream tied (renders) or won by
@@ -173,59 +91,37 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     found = true;
     tBest = rh.ray.tfar;
+    const uint32_t i = im.shapeOfGeomId[rh.hit.geomID];
+    hit.shape = m_shapes[i].get();
+    hit.light = false;
+    hit.geom = i;
     hit.t = rh.ray.tfar;
-    if (rh.hit.geomID == im.sphereGeomId) {
-      const Sphere& s = m_scene.spheres[rh.hit.primID];
-      hit.kind = SurfaceHit::Kind::Sphere;
-      hit.geom = rh.hit.primID;
-      hit.prim = 0;
-      const Vec3 n = normalize(ray.origin + ray.dir * hit.t - s.center);
-      hit.p = s.center + n * s.radius;  // on the surface, not wherever rounding put o + t d
-      hit.ng = hit.ns = n;
-      hit.material = s.material;
-    } else {
-      const uint32_t m = im.meshOfGeomId[rh.hit.geomID];
-      const Mesh& mesh = m_scene.meshes[m];
-      const auto& tri = mesh.triangles[rh.hit.primID];
-      const Vec3& a = mesh.positions[tri[0]];
-      const Vec3& b = mesh.positions[tri[1]];
-      const Vec3& c = mesh.positions[tri[2]];
-      const float u = rh.hit.u, v = rh.hit.v;
-      hit.kind = SurfaceHit::Kind::Triangle;
-      hit.geom = m;
-      hit.prim = rh.hit.primID;
-      hit.p = a + (b - a) * u + (c - a) * v;
-      hit.ng = normalize(cross(b - a, c - a));
-      hit.ns = mesh.shadingNormal(rh.hit.primID, u, v, hit.ng);
-      hit.material = mesh.material;
-    }
+    hit.shape->rayHit(ray, hit.t, rh.hit.primID, {rh.hit.u, rh.hit.v}, hit);
   }
-  // Planes and lights beside Embree: a nearer analytic hit replaces the current one.
-  const auto acceptNearer = [&](double t, SurfaceHit::Kind kind, uint32_t geom) {
+  // Unbounded shapes and lights beside Embree: a nearer analytic hit replaces the current one.
+  const auto acceptNearer = [&](double t) {
     if (t < 0 || (found && t >= tBest)) return false;
     found = true;
     tBest = t;
-    hit.kind = kind;
-    hit.geom = geom;
-    hit.prim = 0;
     hit.t = static_cast<float>(t);
-    hit.p = ray.origin + ray.dir * hit.t;
     return true;
   };
-  for (uint32_t i = 0; i < m_scene.planes.size(); ++i) {
-    const Plane& pl = m_scene.planes[i];
-    if (!acceptNearer(intersectPlane(ray.origin, ray.dir, pl.point, pl.normal, ray.tMin, tBest),
-                      SurfaceHit::Kind::Plane, i))
-      continue;
-    // Project onto the plane so the point is exactly as far from it as rounding allows.
-    hit.p = hit.p - pl.normal * dot(hit.p - pl.point, pl.normal);
-    hit.ng = hit.ns = pl.normal;
-    hit.material = pl.material;
+  for (size_t k = 0; k < m_unbounded.size(); ++k) {
+    if (!acceptNearer(m_unbounded[k]->intersect(ray.origin, ray.dir, ray.tMin, tBest))) continue;
+    hit.shape = m_unbounded[k];
+    hit.light = false;
+    hit.geom = m_unboundedIndex[k];
+    hit.shape->rayHit(ray, hit.t, 0, {0, 0}, hit);
   }
   for (uint32_t i = 0; i < m_lights.size(); ++i) {
     Ray bounded = ray;
     bounded.tMax = float(tBest);
-    if (!acceptNearer(m_lights[i]->intersect(bounded), SurfaceHit::Kind::Light, i)) continue;
+    if (!acceptNearer(m_lights[i]->intersect(bounded))) continue;
+    hit.shape = nullptr;
+    hit.light = true;
+    hit.geom = i;
+    hit.prim = 0;
+    hit.p = ray.origin + ray.dir * hit.t;
     hit.ng = hit.ns = -ray.dir;  // an emitter faces the ray that sees it
     hit.material = 0;
   }
@@ -234,10 +130,10 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
 
 namespace {
 
-/// True when one of the infinite planes blocks the ray (same test as intersectPlane, t in (tMin, tMax]).
-inline bool planesBlock(const std::vector<Plane>& planes, const Ray& ray) {
-  for (const Plane& pl : planes)
-    if (intersectPlane(ray.origin, ray.dir, pl.point, pl.normal, ray.tMin, ray.tMax) >= 0) return true;
+/// True when one of the unbounded shapes blocks the ray (t in (tMin, tMax]).
+inline bool unboundedBlock(const std::vector<const Shape*>& shapes, const Ray& ray) {
+  for (const Shape* s : shapes)
+    if (s->intersect(ray.origin, ray.dir, ray.tMin, ray.tMax) >= 0) return true;
   return false;
 }
 
@@ -246,9 +142,9 @@ inline void initOcclusionContext(RTCIntersectContext& ctx, bool coherent) {
   if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
 }
 
-/// One Embree packet of K <= 16 lanes (RTCRay4/8/16): lanes whose ray a plane already blocks stay inactive.
+/// One Embree packet of K <= 16 lanes (RTCRay4/8/16): lanes whose ray an unbounded shape already blocks stay inactive.
 template <int K, typename RayK, void (*Trace)(const int*, RTCScene, RTCIntersectContext*, RayK*)>
-void occludedPacket(RTCScene scene, RTCIntersectContext* ctx, const std::vector<Plane>& planes, const Ray* rays,
+void occludedPacket(RTCScene scene, RTCIntersectContext* ctx, const std::vector<const Shape*>& unbounded, const Ray* rays,
                     int n, bool* out) {
   RayK r;
   alignas(64) int valid[K];
@@ -270,7 +166,7 @@ void occludedPacket(RTCScene scene, RTCIntersectContext* ctx, const std::vector<
     r.id[i] = static_cast<unsigned>(i);
     r.flags[i] = 0;
     if (!inRange) continue;
-    out[i] = planesBlock(planes, ray);
+    out[i] = unboundedBlock(unbounded, ray);
     if (!out[i]) {
       valid[i] = -1;
       ++active;
@@ -300,7 +196,7 @@ void fillRay(RTCRay& r, const Ray& ray) {
 }  // namespace
 
 bool RayAccel::occluded(const Ray& ray) const {
-  if (planesBlock(m_scene.planes, ray)) return true;
+  if (unboundedBlock(m_unbounded, ray)) return true;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;
@@ -310,7 +206,6 @@ bool RayAccel::occluded(const Ray& ray) const {
 }
 
 void RayAccel::occludedN(const Ray* rays, int n, bool* out, OcclusionBatching how) const {
-  const std::vector<Plane>& planes = m_scene.planes;
   RTCScene scene = m_impl->scene;
   if (how == OcclusionBatching::Auto) how = m_impl->autoBatching;
   RTCIntersectContext ctx;
@@ -319,10 +214,10 @@ void RayAccel::occludedN(const Ray* rays, int n, bool* out, OcclusionBatching ho
     // Packets of 16 (AVX-512 width; 8 and 4 measured slower) with Embree's coherent hybrid traversal.
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     for (int i = 0; i < n; i += 16)
-      occludedPacket<16, RTCRay16, rtcOccluded16>(scene, &ctx, planes, rays + i, n - i, out + i);
+      occludedPacket<16, RTCRay16, rtcOccluded16>(scene, &ctx, m_unbounded, rays + i, n - i, out + i);
     return;
   }
-  // Stream: the rays no plane blocks go to rtcOccluded1M in chunks of 64 (incoherent flag: Embree's stream
+  // Stream: the rays no unbounded shape blocks go to rtcOccluded1M in chunks of 64 (incoherent flag: Embree's stream
   // traversal, which measured faster than the coherent packetising of the stream on dense meshes).
   constexpr int kChunk = 64;
   RTCRay buf[kChunk];
@@ -330,7 +225,7 @@ void RayAccel::occludedN(const Ray* rays, int n, bool* out, OcclusionBatching ho
   for (int i0 = 0; i0 < n; i0 += kChunk) {
     int m = 0;
     for (int i = i0; i < n && i < i0 + kChunk; ++i) {
-      out[i] = planesBlock(planes, rays[i]);
+      out[i] = unboundedBlock(m_unbounded, rays[i]);
       if (out[i]) continue;
       fillRay(buf[m], rays[i]);
       idx[m++] = i;

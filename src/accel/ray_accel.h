@@ -1,5 +1,5 @@
-// Rays against the scene: Embree 3 for triangles and spheres, infinite planes and the lights beside it.
-// The only place that includes Embree's rtcore for rays.
+// Rays against the scene: Embree 3 for the bounded shapes (each attaches its own geometry), the unbounded shapes
+// (infinite planes) and the lights beside it. With the shapes' own files, the only place that includes rtcore.
 #pragma once
 
 #include <cmath>
@@ -10,20 +10,9 @@
 #include "lights/light.h"
 #include "render/camera.h"
 #include "scene/scene.h"
+#include "shapes/shape.h"
 
 namespace ct {
-
-struct SurfaceHit {
-  enum class Kind : uint8_t { Triangle, Sphere, Plane, Light };
-  Kind kind = Kind::Triangle;
-  uint32_t geom = 0;  ///< mesh, sphere, plane or light index
-  uint32_t prim = 0;  ///< triangle index within the mesh
-  float t = 0;
-  Vec3 p;             ///< hit position (world)
-  Vec3 ng;            ///< unit geometric normal, as the surface defines it (not yet facing the ray)
-  Vec3 ns;            ///< unit shading normal (interpolated for meshes with vertex normals)
-  uint32_t material = 0;
-};
 
 /// Distance a secondary ray's origin is pushed off a surface at p, along the geometric normal on the side it
 /// leaves from. Scaled to the magnitude of p so that float rounding of the hit point (relative error ~1e-7)
@@ -46,7 +35,8 @@ class RayAccel {
   RayAccel(const RayAccel&) = delete;
   RayAccel& operator=(const RayAccel&) = delete;
 
-  /// Closest hit with t in (ray.tMin, ray.tMax], lights included (as emitters; LightSource::intersect). Thread-safe.
+  /// Closest hit with t in (ray.tMin, ray.tMax], lights included (as emitters: hit.light, LightSource::intersect).
+  /// Thread-safe.
   bool intersect(const Ray& ray, SurfaceHit& hit) const;
   /// True when any surface blocks the ray within (ray.tMin, ray.tMax]. Lights never block. Thread-safe.
   bool occluded(const Ray& ray) const;
@@ -57,11 +47,19 @@ class RayAccel {
   const Scene& scene() const { return m_scene; }
   /// The scene's lights as objects (made from scene().lights when the accelerator is built), in scene order.
   const LightSource& light(uint32_t i) const { return *m_lights[i]; }
+  /// The scene's objects as shapes (makeShapes), made when the accelerator is built: hit.geom indexes them.
+  const ShapeList& shapes() const { return m_shapes; }
+  const Shape& shape(uint32_t i) const { return *m_shapes[i]; }
+  /// Indices of the unbounded shapes (Shape::unbounded: traced and drawn beside the accelerators), ascending.
+  const std::vector<uint32_t>& unboundedShapes() const { return m_unboundedIndex; }
 
  private:
   struct Impl;
   const Scene& m_scene;
   LightList m_lights;
+  ShapeList m_shapes;
+  std::vector<const Shape*> m_unbounded;  ///< the shapes traced beside Embree (planes), in shape order
+  std::vector<uint32_t> m_unboundedIndex;  ///< their shape indices
   std::unique_ptr<Impl> m_impl;
 };
 

@@ -18,10 +18,12 @@ namespace ct {
 
 /// What a buffer pixel sees (besides the background).
 struct SurfaceItem {
-  enum class Kind : uint8_t { Triangle, Sphere, Plane, Light };
-  Kind kind = Kind::Triangle;
-  uint32_t geom = 0;  ///< mesh, sphere, plane or light index in the Scene
-  uint32_t prim = 0;  ///< triangle index within the mesh (0 otherwise)
+  static constexpr uint32_t kLightBit = 0x80000000u;
+  uint32_t object = 0;  ///< the shape's index (makeShapes order), or kLightBit + the light's index for an emitter
+  uint32_t prim = 0;    ///< primitive within the shape (a mesh's triangle; 0 otherwise)
+  static SurfaceItem ofLight(uint32_t light) { return {kLightBit | light, 0}; }
+  bool isLight() const { return object >= kLightBit; }
+  uint32_t lightIndex() const { return object - kLightBit; }
 };
 
 /// N x N surface-id + depth buffer of one cone. One instance per thread and recursion level; reset() allocates

@@ -5,7 +5,7 @@
 #include <fmt/core.h>
 
 #include "accel/cone_bvh.h"
-#include "cone/cone_hit.h"
+#include "shapes/primitive_draw.h"
 #include "core/point_sets.h"
 #include "render/integrator.h"
 
@@ -26,35 +26,6 @@ void rowPrefixSums(const float* w, int n, double* out) {
     row[0] = 0;
     for (int i = 0; i < n; ++i) row[i + 1] = row[i] + w[size_t(j) * n + i];
   }
-}
-
-/// A secondary cone of a sphere seen from inside, its start disc shrunk to lie inside the sphere: the disc is
-/// perpendicular to the mean mirror direction, so for grazing reflections it would poke through the wall and its
-/// outer rays see what is outside. Disc centre c, d = c - centre (d_a along the axis, d_p across it): the disc's
-/// farthest point is at distance sqrt(d_a^2 + (d_p + r0)^2), so r0 <= sqrt(R^2 - d_a^2) - d_p keeps it inside.
-Cone discInsideSphere(const Cone& cone, const Sphere& sphere) {
-  const Vec3 c = cone.origin + cone.axis * cone.tMin;
-  const Vec3 d = c - sphere.center;
-  const float da = dot(d, cone.axis);
-  const float dp = length(d - cone.axis * da);
-  const float room = std::sqrt(std::max(0.0f, sphere.radius * sphere.radius - da * da)) - dp;
-  const float r0 = cone.tMin * cone.spread;
-  const float fit = std::max(0.999f * room, 0.25f * spawnOffset(c));
-  return r0 <= fit ? cone : Cone::fromDisc(c, cone.axis, cone.spread, fit, INFINITY);
-}
-
-/// A secondary cone of a mesh region, its start disc shrunk to stay above the region's mean tangent plane (unit
-/// normal n; makeSecondaryCone puts the disc's centre c spawnOffset(c) above it): the disc is perpendicular to the
-/// axis, so for grazing reflections it reaches below the surface, and its rays there pass behind the mesh (drawn
-/// one-sided) and see what is outside. The disc's lowest point lies spawnOffset - r0 sin(alpha) above the plane,
-/// alpha the angle between axis and normal.
-Cone discAbovePlane(const Cone& cone, const Vec3& n) {
-  const Vec3 c = cone.origin + cone.axis * cone.tMin;
-  const float cosAlpha = std::clamp(dot(cone.axis, n), -1.0f, 1.0f);
-  const float sinAlpha = std::sqrt(std::max(0.0f, 1.0f - cosAlpha * cosAlpha));
-  const float r0 = cone.tMin * cone.spread, lift = spawnOffset(c);
-  const float fit = std::max(0.999f * lift / std::max(sinAlpha, 1e-6f), 0.25f * lift);
-  return r0 <= fit ? cone : Cone::fromDisc(c, cone.axis, cone.spread, fit, INFINITY);
 }
 
 }  // namespace
@@ -136,10 +107,10 @@ struct ConeReflectionEstimator::Gather {
   double mass = 1;              ///< sum of the lobe weights
   Vec3 normal;                  ///< unit geometric normal of the reflecting surface (facing the viewer)
   int cells = 4;
-  int64_t exclude = -1;         ///< object not drawn (the convex reflector of a secondary cone)
-  /// The mesh a secondary cone starts from (-1: none) and the side of its winding (+1 front, -1 back) the cone's
-  /// region was seen from: of that mesh only the triangles showing the apex the same side are drawn.
-  int64_t ownMesh = -1;
+  int64_t exclude = -1;         ///< object not drawn (a reflector that cannot see itself: Shape::seesItself)
+  /// The object a secondary cone starts from and sees (-1: none) and the side of its winding (+1 front, -1 back)
+  /// the cone's region was seen from: it is drawn with that ownSide (Shape::drawSurface).
+  int64_t ownObject = -1;
   int ownSide = 0;
   bool renormalize = false;
   bool lightsApart = false;     ///< the sphere lights' weights are not summed (secondary cones)
@@ -149,7 +120,7 @@ ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, cons
                                                  const ConeReflectionOptions& options)
     : m_access(access), m_settings(settings), m_options(options) {
   const Scene& scene = access.scene;
-  m_objects = scene.spheres.size() + scene.meshes.size() + scene.planes.size();
+  m_objects = access.shapes().size();
   // §5 The buffer weights depend only on (e, aperture, N): one table per glossy material, computed once.
   m_tables.resize(scene.materials.size());
   for (size_t m = 0; m < scene.materials.size(); ++m) {
@@ -180,17 +151,6 @@ int ConeReflectionEstimator::cellsAt(int depth) const {
   return d == 0 ? m_options.cells : d == 1 ? m_options.secondaryCells : m_options.deepCells;
 }
 
-uint32_t ConeReflectionEstimator::objectOf(const SurfaceItem& item) const {
-  const Scene& s = m_access.scene;
-  switch (item.kind) {
-    case SurfaceItem::Kind::Sphere: return item.geom;
-    case SurfaceItem::Kind::Triangle: return uint32_t(s.spheres.size()) + item.geom;
-    case SurfaceItem::Kind::Plane: return uint32_t(s.spheres.size() + s.meshes.size()) + item.geom;
-    case SurfaceItem::Kind::Light: break;
-  }
-  return ~0u;
-}
-
 ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, int depth) const {
   if (scratch.reflectionLevels.size() <= size_t(depth)) scratch.reflectionLevels.resize(depth + 1);
   auto& l = scratch.reflectionLevels[depth];
@@ -200,23 +160,10 @@ ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, in
   return *l;
 }
 
-bool ConeReflectionEstimator::excludedFromOwnCone(uint32_t obj, const Vec3& viewer) const {
-  const Scene& scene = m_access.scene;
-  // A sphere seen from inside (the viewer within it) is concave there and sees itself: it must stay in.
-  if (obj < scene.spheres.size())
-    return lengthSquared(viewer - scene.spheres[obj].center) >= scene.spheres[obj].radius * scene.spheres[obj].radius;
-  return obj >= scene.spheres.size() + scene.meshes.size();  // planes; meshes stay in, drawn one-sided
-}
-
 namespace {
 
 /// +1 when a triangle hit is seen from the side its winding normal (e1 x e2) faces, else -1.
 int windingSide(const ShadingPoint& sp) { return dot(sp.hit.ng, sp.ng) >= 0 ? 1 : -1; }
-
-/// Whether the triangle (v0, v1, v2) shows the point `apex` its winding side `side` (+1 front, -1 back).
-bool showsSide(const ConePrimitive& t, const Vec3& apex, int side) {
-  return float(side) * dot(cross(t.v1 - t.v0, t.v2 - t.v0), apex - t.v0) > 0;
-}
 
 }  // namespace
 
@@ -224,80 +171,29 @@ bool ConeReflectionEstimator::pixelHit(const SurfaceBuffer& b, int i, int j, Sur
   const uint32_t id = b.itemAt(i, j);
   if (id == SurfaceBuffer::kBackground) return false;
   const SurfaceItem& it = b.item(id);
-  const Scene& scene = m_access.scene;
-  hit.geom = it.geom;
-  hit.prim = it.prim;
+  if (it.isLight()) return false;
+  hit.shape = &m_access.shape(it.object);
+  hit.light = false;
+  hit.geom = it.object;
   hit.t = b.depthAt(i, j);
-  Vec3 p = b.pointAt(i, j);
-  switch (it.kind) {
-    case SurfaceItem::Kind::Sphere: {
-      const Sphere& s = scene.spheres[it.geom];
-      hit.kind = SurfaceHit::Kind::Sphere;
-      hit.ng = hit.ns = normalize(p - s.center);
-      hit.p = s.center + hit.ng * s.radius;
-      hit.material = s.material;
-      return true;
-    }
-    case SurfaceItem::Kind::Plane: {
-      const Plane& pl = scene.planes[it.geom];
-      hit.kind = SurfaceHit::Kind::Plane;
-      hit.p = p - pl.normal * dot(p - pl.point, pl.normal);
-      hit.ng = hit.ns = pl.normal;
-      hit.material = pl.material;
-      return true;
-    }
-    case SurfaceItem::Kind::Triangle: {
-      const Mesh& mesh = scene.meshes[it.geom];
-      const auto& tri = mesh.triangles[it.prim];
-      const Vec3 &a = mesh.positions[tri[0]], &bb = mesh.positions[tri[1]], &c = mesh.positions[tri[2]];
-      hit.kind = SurfaceHit::Kind::Triangle;
-      const Vec3 e1 = bb - a, e2 = c - a;
-      hit.ng = normalize(cross(e1, e2));
-      // Barycentrics of the point in the triangle's plane.
-      p = p - hit.ng * dot(p - a, hit.ng);
-      const Vec3 d = p - a;
-      const float d00 = dot(e1, e1), d01 = dot(e1, e2), d11 = dot(e2, e2), d20 = dot(d, e1), d21 = dot(d, e2);
-      const float den = d00 * d11 - d01 * d01;
-      float u = den != 0 ? (d11 * d20 - d01 * d21) / den : 0.0f;
-      float v = den != 0 ? (d00 * d21 - d01 * d20) / den : 0.0f;
-      u = std::clamp(u, 0.0f, 1.0f);
-      v = std::clamp(v, 0.0f, 1.0f - u);
-      hit.p = a + e1 * u + e2 * v;
-      hit.ns = mesh.shadingNormal(it.prim, u, v, hit.ng);
-      hit.material = mesh.material;
-      return true;
-    }
-    case SurfaceItem::Kind::Light: break;
-  }
-  return false;
+  hit.shape->pointHit(b.pointAt(i, j), it.prim, hit);
+  return true;
 }
 
 void ConeReflectionEstimator::draw(const Gather& g, SurfaceBuffer& B, ThreadScratch& scratch) const {
-  const Scene& scene = m_access.scene;
+  const ShapeList& shapes = m_access.shapes();
   B.reset(g.cone);
-  const uint32_t nSpheres = uint32_t(scene.spheres.size()), nMeshes = uint32_t(scene.meshes.size());
-  for (uint32_t k = 0; k < scene.planes.size(); ++k) {
-    if (g.exclude == int64_t(nSpheres + nMeshes + k)) continue;
-    const Plane& pl = scene.planes[k];
-    B.drawPlane(pl.point, pl.normal, {SurfaceItem::Kind::Plane, k, 0});
-    ++scratch.counters.conePrimitives;
+  const auto sideOf = [&](uint32_t object) { return g.ownObject == int64_t(object) ? g.ownSide : 0; };
+  for (const uint32_t k : m_access.unboundedShapes()) {
+    if (g.exclude == int64_t(k)) continue;
+    if (shapes[k]->drawSurface(0, g.cone, B, {k, 0}, sideOf(k))) ++scratch.counters.conePrimitives;
   }
   m_access.cones->query(g.cone, [&](const ConePrimitive& p) {
-    if (p.kind == ConePrimitive::Kind::Triangle) {
-      if (g.exclude == int64_t(nSpheres + p.geomIndex)) return;
-      // The reflecting mesh itself: its faces seen from the other side are the surface the cone starts from
-      // (behind the start disc), or, for a consistently wound mesh, faces no ray from the region can reach first.
-      if (g.ownMesh == int64_t(p.geomIndex) && !showsSide(p, g.cone.origin, g.ownSide)) return;
-      B.drawTriangle(p.v0, p.v1, p.v2, {SurfaceItem::Kind::Triangle, p.geomIndex, p.primIndex});
-    } else {
-      // §3.1 the exact cone-sphere test first: spheres whose box merely touched the cone cost a buffer pass.
-      if (g.exclude == int64_t(p.geomIndex) || !coneIntersectsSphere(g.cone, p.v0, p.v1.x)) return;
-      B.drawSphere(p.v0, p.v1.x, {SurfaceItem::Kind::Sphere, p.geomIndex, 0});
-    }
-    ++scratch.counters.conePrimitives;
+    if (g.exclude == int64_t(p.object)) return;
+    if (drawPrimitiveSurface(p, shapes, g.cone, B, sideOf(p.object))) ++scratch.counters.conePrimitives;
   });
-  for (uint32_t k = 0; k < scene.lights.size(); ++k)
-    m_access.light(k).drawEmitter(g.cone, B, {SurfaceItem::Kind::Light, k, 0});
+  for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
+    m_access.light(k).drawEmitter(g.cone, B, SurfaceItem::ofLight(k));
 }
 
 ReflectionConeScratch::Horizon ReflectionConeScratch::findHorizon(const float* lobe, const double* prefix,
@@ -485,8 +381,7 @@ void ConeReflectionEstimator::mapItems(ReflectionConeScratch& L) const {
   L.itemObject.resize(B.itemCount());
   for (uint32_t id = 0; id < B.itemCount(); ++id) {
     const SurfaceItem& it = B.item(id);
-    L.itemObject[id] =
-        it.kind == SurfaceItem::Kind::Light ? ReflectionConeScratch::kLightItem + it.geom : objectOf(it);
+    L.itemObject[id] = it.object;
   }
   L.lightWeight.assign(m_access.scene.lights.size(), 0.0);
 }
@@ -537,14 +432,6 @@ GlossyRegion ConeReflectionEstimator::entryRegion(const ReflectionConeScratch& L
   return region;
 }
 
-uint32_t ConeReflectionEstimator::materialOf(uint32_t obj) const {
-  const Scene& scene = m_access.scene;
-  const size_t nSpheres = scene.spheres.size(), nMeshes = scene.meshes.size();
-  if (obj < nSpheres) return scene.spheres[obj].material;
-  if (obj < nSpheres + nMeshes) return scene.meshes[obj - nSpheres].material;
-  return scene.planes[obj - nSpheres - nMeshes].material;
-}
-
 void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScratch& L, const Integrator& integrator,
                                              const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
   // §5.1 Glossy surfaces seen: one secondary cone per shading cell and object (from the mirror directions and
@@ -583,19 +470,20 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, ReflectionConeScra
   }
   for (size_t r = 0; r < L.regions.size(); ++r) {
     const uint32_t obj = L.regionObject[r];
-    const uint32_t material = materialOf(obj);
+    const Shape& shape = m_access.shape(obj);
+    const uint32_t material = shape.material();
     const SecondaryCone sc = makeSecondaryCone(L.regions[r], *scene.materials[material].exponent, m_options);
     ReflectionConeScratch& child = level(scratch, path.depth + 1);
     Gather cg;
     cg.cone = sc.cone;
     cg.normal = sc.normal;
     cg.cells = cellsAt(path.depth + 1);
-    cg.exclude = excludedFromOwnCone(obj, g.cone.origin) ? int64_t(obj) : -1;
-    if (cg.exclude < 0 && obj < scene.spheres.size()) cg.cone = discInsideSphere(cg.cone, scene.spheres[obj]);
-    if (cg.exclude < 0 && obj >= scene.spheres.size()) {
-      cg.ownMesh = int64_t(obj - scene.spheres.size());
+    if (!shape.seesItself(g.cone.origin)) {
+      cg.exclude = obj;
+    } else {
+      cg.ownObject = obj;
       cg.ownSide = L.regionSide[r];
-      cg.cone = discAbovePlane(cg.cone, sc.normal);
+      cg.cone = shape.fitStartDisc(cg.cone, sc.normal);
     }
     cg.renormalize = true;
     cg.lightsApart = true;

@@ -94,8 +94,8 @@ struct ReflectionConeScratch {
   void moveOutlineShares(const float* W, const Cell& c);
   void choosePixels(const float* W, const Cell& c, size_t first);
 
-  /// itemObject value of lights: kLightItem + light index.
-  static constexpr uint32_t kLightItem = 0x80000000u;
+  /// itemObject value of lights: kLightItem + light index (the surface item's own numbering).
+  static constexpr uint32_t kLightItem = SurfaceItem::kLightBit;
 
   SurfaceBuffer buffer;
   std::vector<float> lobe;      ///< lobe table of a secondary cone
@@ -163,8 +163,6 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
                       ThreadScratch& scratch, Debug& debug) const;
 
   const ConeReflectionOptions& options() const { return m_options; }
-  /// Object index of a buffer item: spheres, then meshes, then planes (~0u for lights).
-  uint32_t objectOf(const SurfaceItem& item) const;
 
  private:
   struct Table {
@@ -180,7 +178,7 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   /// secondaryCones, shadeEntries; scaled by the horizon and, when asked, renormalised by the aperture's mass.
   Color gather(const Gather& g, const Integrator& integrator, const PathContext& path, ThreadScratch& scratch,
                Debug* debug) const;
-  /// Draws everything the cone sees (depth test): planes, the cone BVH's triangles and spheres, sphere lights.
+  /// Draws everything the cone sees (depth test): the unbounded shapes, the cone BVH's primitives, the lights.
   void draw(const Gather& g, SurfaceBuffer& B, ThreadScratch& scratch) const;
   /// The buffer's items -> object index, or kLightItem + light index; zeroes the lights' weights.
   void mapItems(ReflectionConeScratch& L) const;
@@ -193,7 +191,6 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   /// Sum of the entries' radiance times their weights (glossy ones with their secondary cone's preset).
   Color shadeEntries(const ReflectionConeScratch& L, bool deeper, const Integrator& integrator,
                      const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
-  uint32_t materialOf(uint32_t object) const;
   /// The glossy region of one entry: the lobe-weighted points, mirror directions and normals of its pixels.
   GlossyRegion entryRegion(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
                            int M, double* lightMass) const;
@@ -202,13 +199,8 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   static int depthClass(int depth) { return std::min(depth, 2); }
   int resolutionAt(int depth) const;
   int cellsAt(int depth) const;
+  /// The surface a buffer pixel shows (Shape::pointHit at its point); false for the background and emitters.
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
-  /// Whether object `obj`, seen from `viewer`, is left out of its own secondary cone: exactly when it cannot
-  /// see itself there (a plane; a sphere seen from outside). A mesh stays in, drawn one-sided: only its triangles
-  /// that show the cone's apex the winding side the region was seen from (its own surface around the start disc,
-  /// seen from behind, drops out), so closed and concave meshes see themselves (exact for consistently wound
-  /// meshes; a mesh with flipped triangles may lose those).
-  bool excludedFromOwnCone(uint32_t obj, const Vec3& viewer) const;
 
   SceneAccess m_access;
   RenderSettings m_settings;

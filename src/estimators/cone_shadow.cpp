@@ -5,7 +5,7 @@
 #include "accel/cone_bvh.h"
 #include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
-#include "cone/cone_hit.h"
+#include "shapes/primitive_draw.h"
 
 namespace ct {
 
@@ -73,7 +73,6 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
                                                            std::vector<DrawnPrimitive>* drawn,
                                                            Counts* counts) const {
   Result result;
-  const Scene& scene = m_access.scene;
   const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
   if (!bounding) {
     result.visibleCosine = 0;
@@ -98,41 +97,24 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     maskCosine = buffer.visibleCosineFraction(nLocal);
     if (drawn) drawn->push_back({"the light's outline (pixels outside it covered first)", true});
   }
-  // Infinite planes lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
-  for (const Plane& pl : m_bvh->planes()) {
-    // §3.3 first: a plane that misses the cone solid (the receiving floor under a light above it) costs ~10 ns
-    // instead of a strip scan.
-    if (!coneIntersectsPlane(cone, pl.point, pl.normal)) continue;
-    const bool covered = buffer.drawPlane(pl.point, pl.normal);
+  // Unbounded shapes (infinite planes) lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
+  const ShapeList& shapes = m_access.shapes();
+  for (const uint32_t k : m_access.unboundedShapes()) {
+    const Shape* shape = shapes[k].get();
+    const std::optional<bool> covered = shape->drawShadow(0, cone, buffer);
+    if (!covered) continue;
     if (counts) ++counts->primitives;
-    if (drawn) drawn->push_back({fmt::format("objects[{}] plane", pl.objectIndex), covered});
+    if (drawn) drawn->push_back({shape->describe(0), *covered});
     if (buffer.isFull()) break;
   }
   if (!buffer.isFull()) {
-    m_bvh->query(
-        cone,
-        [&](const ConePrimitive& p) {
-          bool covered;
-          if (p.kind == ConePrimitive::Kind::Triangle) {
-            // Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those
-            // alone give the same coverage (back-face culling halves the work on dense meshes).
-            if (p.closedMesh && facesPoint(p.v0, p.v1, p.v2, cone.origin)) return true;
-            covered = buffer.drawTriangle(p.v0, p.v1, p.v2);
-            if (drawn)
-              drawn->push_back({fmt::format("objects[{}] {} triangle {}", scene.meshes[p.geomIndex].objectIndex,
-                                            scene.meshes[p.geomIndex].source, p.primIndex),
-                                covered});
-          } else {
-            // §3.1: the exact cone-sphere test rejects spheres whose box merely touched the cone.
-            if (!coneIntersectsSphere(cone, p.v0, p.v1.x)) return true;
-            covered = buffer.drawSphere(p.v0, p.v1.x);
-            if (drawn)
-              drawn->push_back(
-                  {fmt::format("objects[{}] sphere", scene.spheres[p.geomIndex].objectIndex), covered});
-          }
-          if (counts) ++counts->primitives;
-          return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
-        });
+    m_bvh->query(cone, [&](const ConePrimitive& p) {
+      const std::optional<bool> covered = drawPrimitiveShadow(p, shapes, cone, buffer);
+      if (!covered) return true;
+      if (drawn) drawn->push_back({shapes[p.object]->describe(p.prim), *covered});
+      if (counts) ++counts->primitives;
+      return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
+    });
   }
   if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
   // The visibility AOV: the unweighted share of the light the scene leaves open.

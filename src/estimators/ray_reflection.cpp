@@ -58,7 +58,7 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, float e, int m
     SurfaceHit hit;
     const Ray ray{sp.spawn, w, 0.0f, INFINITY, sp.footprint, spread};
     const bool found = m_access.rays.intersect(ray, hit);
-    if (found && hit.kind == SurfaceHit::Kind::Light) {
+    if (found && hit.light) {
       const LightSource& light = m_access.light(hit.geom);
       sum += light.emittedTowards(sp.spawn) * powerWeight(phongLobePdf(e, local), float(light.pdf(sp.spawn, w)));
       continue;
@@ -90,7 +90,7 @@ Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, float e, uint
     ++scratch.counters.reflectionRays;
     SurfaceHit hit;
     if (!m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit)) continue;
-    if (hit.kind != SurfaceHit::Kind::Light || hit.geom != k) continue;  // what blocks the light is the lobe's
+    if (!hit.light || hit.geom != k) continue;  // what blocks the light is the lobe's
     // f / p_light * w_light = p_lobe L_e / p_light * p_light^2 / (p_lobe^2 + p_light^2)
     weight += double(pdfLobe) * s->weight / pdfLight * powerWeight(pdfLight, pdfLobe);
   }

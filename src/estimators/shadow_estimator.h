@@ -16,6 +16,10 @@ struct SceneAccess {
   const ConeBvh* cones = nullptr;  ///< present when a cone mode is used
   /// Light i of the scene as an object (the ray accelerator holds them).
   const LightSource& light(uint32_t i) const { return rays.light(i); }
+  /// The scene's objects as shapes (the ray accelerator holds them), in makeShapes order.
+  const ShapeList& shapes() const { return rays.shapes(); }
+  const Shape& shape(uint32_t i) const { return rays.shape(i); }
+  const std::vector<uint32_t>& unboundedShapes() const { return rays.unboundedShapes(); }
 };
 
 /// Result for one area light at one shading point.

@@ -8,12 +8,13 @@
 
 namespace ct {
 
-/// The texture footprint of a shading point on a mesh with texture coordinates: (s, t) interpolated over the hit
-/// triangle (barycentrics recomputed from sp.p, so cone hits and ray hits are treated alike), and the two axes of the
-/// footprint sp.footprint (a width across sp.wo) projected onto the triangle's plane along sp.wo and mapped through
-/// the triangle's Jacobian d(s, t)/dp. Grazing views are limited to |cos| >= 1/64, where the footprint is so long
-/// that the texture's coarsest MIP level answers anyway. nullopt for spheres, planes and meshes without coordinates.
-std::optional<TextureFootprint> textureFootprint(const Scene& scene, const ShadingPoint& sp);
+/// The texture footprint of a shading point on a shape with texture coordinates (Shape::uvChart of the hit
+/// primitive): (s, t) from the chart at sp.p (so cone hits and ray hits are treated alike), and the two axes of the
+/// footprint sp.footprint (a width across sp.wo) projected onto the chart's plane along sp.wo and mapped through the
+/// chart's Jacobian d(s, t)/dp. Grazing views are limited to |cos| >= 1/64, where the footprint is so long that the
+/// texture's coarsest MIP level answers anyway. nullopt for shapes without coordinates (today spheres, planes and
+/// meshes without them).
+std::optional<TextureFootprint> textureFootprint(const ShadingPoint& sp);
 
 /// The footprint covering a whole texture once: its mean colour, for surfaces without texture coordinates.
 inline TextureFootprint wholeTexture() { return {{0.5f, 0.5f}, {1, 0}, {0, 1}}; }

@@ -29,7 +29,7 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
     return m_access.scene.background;
   }
   const SurfaceHit& hit = *found;
-  if (hit.kind == SurfaceHit::Kind::Light) {
+  if (hit.light) {
     if (visibility) *visibility = 1;
     return m_access.light(hit.geom).emittedTowards(hit.p - dir * hit.t);
   }
@@ -87,7 +87,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
 Color Integrator::diffuseReflectance(const ShadingPoint& sp) const {
   const Material& mat = *sp.material;
   if (!mat.diffuseTexture || !m_textures) return mat.diffuse;
-  const std::optional<TextureFootprint> f = textureFootprint(m_access.scene, sp);
+  const std::optional<TextureFootprint> f = textureFootprint(sp);
   return mat.diffuse * m_textures->lookup(*mat.diffuseTexture, f ? *f : wholeTexture());
 }
 

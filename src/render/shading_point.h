@@ -15,7 +15,7 @@ struct ShadingPoint {
   Vec3 wo;     ///< unit direction towards the viewer (the reverse of the incoming ray)
   Vec3 spawn;  ///< origin for secondary rays and cones: p pushed off the surface on the side of wo
   const Material* material = nullptr;
-  SurfaceHit hit;  ///< which shape was hit (kind, geom, prim)
+  SurfaceHit hit;  ///< which shape was hit (shape, geom, prim)
   float footprint = 0;  ///< width of the cone or ray footprint that found the point, across wo; 0 = a point sample
 };
 

@@ -1,0 +1,31 @@
+#include "shapes/shape.h"
+
+#include "accel/ray_accel.h"
+
+namespace ct {
+
+void Shape::rayHit(const Ray& ray, float t, uint32_t prim, Vec2 /*uv*/, SurfaceHit& hit) const {
+  pointHit(ray.origin + ray.dir * t, prim, hit);
+}
+
+namespace {
+
+/// One table row: every object of one scene vector, made by its shape's constructor.
+template <class Data, class Make>
+void addAll(ShapeList& shapes, const std::vector<Data>& objects, Make make) {
+  for (const Data& d : objects) shapes.push_back(make(d));
+}
+
+}  // namespace
+
+ShapeList makeShapes(const Scene& scene) {
+  ShapeList shapes;
+  addAll(shapes, scene.meshes, makeTriangleMeshShape);
+  addAll(shapes, scene.spheres, makeSphereShape);
+  addAll(shapes, scene.planes, makePlaneShape);
+  return shapes;
+}
+
+uint32_t shapeIndexOfMesh(const Scene& /*scene*/, size_t m) { return uint32_t(m); }  // meshes come first
+
+}  // namespace ct

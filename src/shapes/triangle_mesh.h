@@ -1,0 +1,56 @@
+// The triangle mesh: Embree's triangle geometry, one cone primitive per triangle (paper §3.2, §4).
+#pragma once
+
+#include "accel/silhouette.h"
+#include "cone/cone_buffer.h"
+#include "cone/surface_buffer.h"
+#include "shapes/shape.h"
+
+namespace ct {
+
+class TriangleMeshShape final : public Shape {
+ public:
+  explicit TriangleMeshShape(const Mesh& mesh);
+
+  Bounds3 bounds() const override;
+  unsigned attachEmbree(RTCDeviceTy* device, RTCSceneTy* scene) const override;
+  void rayHit(const Ray& ray, float t, uint32_t prim, Vec2 uv, SurfaceHit& hit) const override;
+  void pointHit(const Vec3& p, uint32_t prim, SurfaceHit& hit) const override;
+  std::optional<UvChart> uvChart(uint32_t prim) const override;
+  uint32_t material() const override { return m_mesh.material; }
+  void appendConePrimitives(uint32_t object, std::vector<ConePrimitive>& out) const override;
+  std::optional<bool> drawShadow(uint32_t prim, const Cone& cone, ConeBuffer& buffer) const override;
+  bool drawSurface(uint32_t prim, const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item,
+                   int ownSide) const override;
+  std::string describe(uint32_t prim) const override;
+  /// A mesh stays in its own secondary cones, drawn one-sided: only its triangles that show the cone's apex the
+  /// winding side the region was seen from (its own surface around the start disc, seen from behind, drops out), so
+  /// closed and concave meshes see themselves (exact for consistently wound meshes; a mesh with flipped triangles
+  /// may lose those).
+  bool seesItself(const Vec3& /*viewer*/) const override { return true; }
+  Cone fitStartDisc(const Cone& cone, const Vec3& regionNormal) const override;
+
+  /// The fast paths of ConePrimitive::Kind::Triangle, inlined by the primitive dispatch.
+  /// Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone give the
+  /// same coverage (back-face culling halves the work on dense meshes).
+  static std::optional<bool> drawPrimitiveShadow(const ConePrimitive& p, const Cone& cone, ConeBuffer& buffer) {
+    if (p.closedMesh && facesPoint(p.v0, p.v1, p.v2, cone.origin)) return std::nullopt;
+    return buffer.drawTriangle(p.v0, p.v1, p.v2);
+  }
+  /// The reflecting mesh itself (ownSide != 0): its faces seen from the other side are the surface the cone starts
+  /// from (behind the start disc), or, for a consistently wound mesh, faces no ray from the region can reach first.
+  static bool drawPrimitiveSurface(const ConePrimitive& p, const Cone& cone, SurfaceBuffer& buffer,
+                                   const SurfaceItem& item, int ownSide) {
+    if (ownSide != 0 && !(float(ownSide) * dot(cross(p.v1 - p.v0, p.v2 - p.v0), cone.origin - p.v0) > 0))
+      return false;
+    buffer.drawTriangle(p.v0, p.v1, p.v2, item);
+    return true;
+  }
+
+ private:
+  ConePrimitive primitive(uint32_t prim) const;
+  const Mesh& m_mesh;
+  bool m_closed = false;  ///< closed and consistently oriented (isClosedOriented)
+};
+
+}  // namespace ct
