@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -130,11 +131,11 @@ bool RayAccel::intersect(const Ray& ray, SurfaceHit& hit) const {
 
 namespace {
 
-/// True when one of the unbounded shapes blocks the ray (t in (tMin, tMax]).
-inline bool unboundedBlock(const std::vector<const Shape*>& shapes, const Ray& ray) {
-  for (const Shape* s : shapes)
-    if (s->intersect(ray.origin, ray.dir, ray.tMin, ray.tMax) >= 0) return true;
-  return false;
+/// blocked[i] = whether one of the unbounded shapes blocks rays[i] (t in (tMin, tMax]), i in [0, n): one call per
+/// shape and batch.
+inline void unboundedBlock(const std::vector<const Shape*>& shapes, const Ray* rays, int n, bool* blocked) {
+  std::fill(blocked, blocked + n, false);
+  for (const Shape* s : shapes) s->occludeN(rays, n, blocked);
 }
 
 inline void initOcclusionContext(RTCIntersectContext& ctx, bool coherent) {
@@ -149,6 +150,7 @@ void occludedPacket(RTCScene scene, RTCIntersectContext* ctx, const std::vector<
   RayK r;
   alignas(64) int valid[K];
   int active = 0;
+  unboundedBlock(unbounded, rays, std::min(n, K), out);
   for (int i = 0; i < K; ++i) {
     valid[i] = 0;
     const bool inRange = i < n;
@@ -166,7 +168,6 @@ void occludedPacket(RTCScene scene, RTCIntersectContext* ctx, const std::vector<
     r.id[i] = static_cast<unsigned>(i);
     r.flags[i] = 0;
     if (!inRange) continue;
-    out[i] = unboundedBlock(unbounded, ray);
     if (!out[i]) {
       valid[i] = -1;
       ++active;
@@ -196,7 +197,9 @@ void fillRay(RTCRay& r, const Ray& ray) {
 }  // namespace
 
 bool RayAccel::occluded(const Ray& ray) const {
-  if (unboundedBlock(m_unbounded, ray)) return true;
+  bool blocked;
+  unboundedBlock(m_unbounded, &ray, 1, &blocked);
+  if (blocked) return true;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;
@@ -224,8 +227,8 @@ void RayAccel::occludedN(const Ray* rays, int n, bool* out, OcclusionBatching ho
   int idx[kChunk];
   for (int i0 = 0; i0 < n; i0 += kChunk) {
     int m = 0;
+    unboundedBlock(m_unbounded, rays + i0, std::min(n - i0, kChunk), out + i0);
     for (int i = i0; i < n && i < i0 + kChunk; ++i) {
-      out[i] = unboundedBlock(m_unbounded, rays[i]);
       if (out[i]) continue;
       fillRay(buf[m], rays[i]);
       idx[m++] = i;

@@ -534,7 +534,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   ReflectionConeScratch& L = level(scratch, path.depth);
   const int N = L.buffer.resolution();
   ++scratch.counters.cones;
-  // §5 Draw everything the cone sees with the depth test: the cone BVH (no early exit), planes and lights beside.
+  // §5 Draw everything the cone sees with the depth test: the cone BVH (no early exit), unbounded shapes and lights beside.
   draw(g, L.buffer, scratch);
   // Effective weights: the lobe's, 0 for directions below the reflecting surface (they stay in the mass).
   const ReflectionConeScratch::Horizon h = L.findHorizon(g.lobe, g.prefix, g.normal);

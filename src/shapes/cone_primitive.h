@@ -46,5 +46,6 @@ struct ConePrimitive {
     return b;
   }
 };
+static_assert(sizeof(ConePrimitive) == 48, "the BVH's leaves stay compact: one record per primitive, no pointer");
 
 }  // namespace ct

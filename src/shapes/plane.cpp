@@ -21,6 +21,11 @@ class PlaneShape final : public Shape {
   double intersect(const Vec3& origin, const Vec3& dir, double tMin, double tMax) const override {
     return intersectPlane(origin, dir, m_plane.point, m_plane.normal, tMin, tMax);
   }
+  void occludeN(const Ray* rays, int n, bool* blocked) const override {
+    for (int i = 0; i < n; ++i)
+      blocked[i] = blocked[i] || intersectPlane(rays[i].origin, rays[i].dir, m_plane.point, m_plane.normal,
+                                                rays[i].tMin, rays[i].tMax) >= 0;
+  }
   void pointHit(const Vec3& p, uint32_t /*prim*/, SurfaceHit& hit) const override {
     // Projected onto the plane so the point is exactly as far from it as rounding allows.
     hit.prim = 0;

@@ -8,6 +8,11 @@ void Shape::rayHit(const Ray& ray, float t, uint32_t prim, Vec2 /*uv*/, SurfaceH
   pointHit(ray.origin + ray.dir * t, prim, hit);
 }
 
+void Shape::occludeN(const Ray* rays, int n, bool* blocked) const {
+  for (int i = 0; i < n; ++i)
+    if (!blocked[i] && intersect(rays[i].origin, rays[i].dir, rays[i].tMin, rays[i].tMax) >= 0) blocked[i] = true;
+}
+
 namespace {
 
 /// One table row: every object of one scene vector, made by its shape's constructor.

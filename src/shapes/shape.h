@@ -78,6 +78,9 @@ class Shape {
   virtual double intersect(const Vec3& /*origin*/, const Vec3& /*dir*/, double /*tMin*/, double /*tMax*/) const {
     return -1;
   }
+  /// Unbounded shapes: sets blocked[i] for each of rays[0, n) that meets the surface in (tMin, tMax], leaving the
+  /// others as they are. One call per batch of shadow rays; the default asks intersect() ray by ray.
+  virtual void occludeN(const Ray* rays, int n, bool* blocked) const;
   /// Fills the surface part of `hit` (p on the surface, ng, ns, material; prim) for a ray that met primitive prim
   /// at distance t, with Embree's barycentrics uv (0 for own intersections). The default takes the point o + t d.
   virtual void rayHit(const Ray& ray, float t, uint32_t prim, Vec2 uv, SurfaceHit& hit) const;
