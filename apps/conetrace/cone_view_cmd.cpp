@@ -163,7 +163,7 @@ int runConeView(const ConeViewArgs& a) {
   const int resolution = a.coneBuffer.value_or(scene.render.coneBuffer);
 
   const RayAccel rays(scene);
-  const ConeBvh cones(scene);
+  const ConeBvh cones(rays.shapes(), ConeBvhOptions{});
   const SceneAccess access{scene, rays, &cones};
   const PinholeCamera camera(scene.camera, W, H);
   const Ray ray = camera.generateRay(px + 0.5f, py + 0.5f);

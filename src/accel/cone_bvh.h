@@ -101,7 +101,8 @@ class ConeBvh {
   /// triangles are kept. Throws std::runtime_error if Embree fails.
   /// Shapes i with skipShapes[i] set are left out (shadow cones draw those meshes by their silhouette edges).
   ConeBvh(const ShapeList& shapes, const ConeBvhOptions& options, const std::vector<bool>& skipShapes = {});
-  /// The same over makeShapes(scene), leaving out the meshes m with skipMeshes[m] set.
+  /// The same over makeShapes(scene), leaving out the meshes m with skipMeshes[m] set (the renderer passes the
+  /// ray accelerator's shapes instead, made once).
   explicit ConeBvh(const Scene& scene, const ConeBvhOptions& options = {}, const std::vector<bool>& skipMeshes = {});
   ~ConeBvh();
   ConeBvh(ConeBvh&&) noexcept;

@@ -67,7 +67,7 @@ TileRenderer::TileRenderer(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& rs = scene.render;
   m.arena.execute([&] {
     m.rays.emplace(scene);
-    if (rs.shadows == ShadowMode::Cone || rs.reflections == ReflectionMode::Cone) m.cones.emplace(scene);
+    if (rs.shadows == ShadowMode::Cone || rs.reflections == ReflectionMode::Cone) m.cones.emplace(m.rays->shapes(), ConeBvhOptions{});
   });
   m.integrator.emplace(SceneAccess{scene, *m.rays, m.cones ? &*m.cones : nullptr}, rs);
   m.setupSeconds = secondsSince(setupStart);
