@@ -82,7 +82,7 @@ TEST(Materials, DiffuseAndEmittedPartsComeFromTheData) {
   m.emission = Color(2, 3, 4);
   const auto mat = makeMaterial(m);
   const Scene scene;
-  const Color kd = mat->diffuseReflectance(pointSeenFrom({0, 0, 1}), scene, nullptr);
+  const Color kd = mat->diffuseReflectance(pointSeenFrom({0, 0, 1}), nullptr);
   EXPECT_EQ(kd.r, 0.1f);
   EXPECT_EQ(kd.b, 0.3f);
   EXPECT_EQ(mat->emission().g, 3.0f);

@@ -20,6 +20,10 @@ struct SceneAccess {
   /// Material i of the scene as an object, and the material of a shading point (the ray accelerator holds them).
   const MaterialModel& material(uint32_t i) const { return rays.material(i); }
   const MaterialModel& material(const ShadingPoint& sp) const { return rays.material(sp.hit.material); }
+  /// The scene's objects as shapes (the ray accelerator holds them), in makeShapes order.
+  const ShapeList& shapes() const { return rays.shapes(); }
+  const Shape& shape(uint32_t i) const { return rays.shape(i); }
+  const std::vector<uint32_t>& unboundedShapes() const { return rays.unboundedShapes(); }
 };
 
 /// Result for one area light at one shading point.

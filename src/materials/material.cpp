@@ -9,10 +9,9 @@ namespace ct {
 MaterialModel::MaterialModel(const Material& data)
     : m_diffuse(data.diffuse), m_diffuseTexture(data.diffuseTexture), m_emission(data.emission) {}
 
-Color MaterialModel::diffuseReflectance(const ShadingPoint& sp, const Scene& scene,
-                                        const TextureLookup* textures) const {
+Color MaterialModel::diffuseReflectance(const ShadingPoint& sp, const TextureLookup* textures) const {
   if (!m_diffuseTexture || !textures) return m_diffuse;
-  const std::optional<TextureFootprint> f = textureFootprint(scene, sp);
+  const std::optional<TextureFootprint> f = textureFootprint(sp);
   return m_diffuse * textures->lookup(*m_diffuseTexture, f ? *f : wholeTexture());
 }
 

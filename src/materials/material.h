@@ -61,7 +61,7 @@ class MaterialModel {
   /// Diffuse reflectance kd at sp: the material's diffuse colour, times its texture filtered over sp's footprint
   /// (the whole texture's mean where the surface has no texture coordinates). `textures` is the render's lookup
   /// (null for a scene without textures).
-  Color diffuseReflectance(const ShadingPoint& sp, const Scene& scene, const TextureLookup* textures) const;
+  Color diffuseReflectance(const ShadingPoint& sp, const TextureLookup* textures) const;
 
   /// Specular colour ks, the weight of the specular lobe; black for a material without one.
   virtual Color specularReflectance() const = 0;

@@ -26,7 +26,7 @@ Color Integrator::radianceOfHit(const Vec3& dir, const SurfaceHit* found, const 
     return m_access.scene.background;
   }
   const SurfaceHit& hit = *found;
-  if (hit.kind == SurfaceHit::Kind::Light) {
+  if (hit.light) {
     if (visibility) *visibility = 1;
     return m_access.light(hit.geom).emittedTowards(hit.p - dir * hit.t);
   }
@@ -37,7 +37,7 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
                         double* visibility, const SpecularPreset* preset) const {
   const Scene& scene = m_access.scene;
   const MaterialModel& mat = m_access.material(sp);
-  const Color kd = mat.diffuseReflectance(sp, scene, m_textures.get());
+  const Color kd = mat.diffuseReflectance(sp, m_textures.get());
   const Color ks = mat.specularReflectance();
   const bool specular = !ks.isBlack();
   Color L = mat.emission() + kd * scene.ambient;

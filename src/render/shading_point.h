@@ -14,7 +14,7 @@ struct ShadingPoint {
   Vec3 ns;     ///< unit shading normal, flipped to face wo
   Vec3 wo;     ///< unit direction towards the viewer (the reverse of the incoming ray)
   Vec3 spawn;  ///< origin for secondary rays and cones: p pushed off the surface on the side of wo
-  SurfaceHit hit;  ///< which shape was hit (kind, geom, prim) and its material (SceneAccess::material(sp))
+  SurfaceHit hit;  ///< which shape was hit (shape, geom, prim) and its material (SceneAccess::material(sp))
   float footprint = 0;  ///< width of the cone or ray footprint that found the point, across wo; 0 = a point sample
 };
 
