@@ -6,6 +6,7 @@
 #include <string>
 
 #include "accel/silhouette.h"
+#include "accel/silhouette_group.h"
 #include "cap_reference.h"
 #include "cone/clip.h"
 #include "cone/cone_buffer.h"
@@ -300,4 +301,135 @@ TEST(Silhouettes, TessellatedSpheresMatchExactCapOverlap) {
     EXPECT_LT(mean, 0.0015) << m.triangles.size();
     EXPECT_LT(worst, 0.006) << m.triangles.size();
   }
+}
+
+namespace {
+
+/// What a cone draws of a silhouette mesh: its edges and fallback triangles (sorted) and its buffer rows.
+struct Drawn {
+  std::vector<uint32_t> edges, triangles;
+  std::vector<std::vector<bool>> covered;
+  bool operator==(const Drawn&) const = default;
+};
+
+template <class DrawFn>
+Drawn drawWith(const Cone& cone, DrawFn&& draw) {
+  Drawn d;
+  ConeBuffer buf(64);
+  buf.reset(cone);
+  draw(buf, [&](uint32_t e) { d.edges.push_back(e); }, [&](uint32_t t) { d.triangles.push_back(t); });
+  buf.fillEdges();
+  std::sort(d.edges.begin(), d.edges.end());
+  std::sort(d.triangles.begin(), d.triangles.end());
+  for (int j = 0; j < 64; ++j) {
+    d.covered.emplace_back();
+    for (int i = buf.discBegin(j); i < buf.discEnd(j); ++i) d.covered.back().push_back(buf.isCovered(i, j));
+  }
+  return d;
+}
+
+}  // namespace
+
+// Neighbouring cones sharing one search (SilhouetteGroup): groups of apexes jittered within a cell around a first
+// one, towards one light (some groups with the apexes on the mesh, some with open meshes, cells from tiny to a
+// third of the mesh). Every cone the group serves draws exactly the edges and fallback triangles of its own
+// search, and so the same buffer.
+TEST(Silhouettes, GroupedSearchDrawsExactlyThePerConeSearchesEdges) {
+  Rng rng(96);
+  uint64_t edges = 0, triangles = 0;
+  int served = 0, cones = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    Mesh m = trial % 4 == 3 ? subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 7 + trial), 2)
+                            : makeBumpySphere({0, 0, 0}, 1, 2 + trial % 3, 0.4f * rng.nextFloat(), 200 + trial);
+    if (trial % 4 == 1)  // open: a cap removed
+      std::erase_if(m.triangles, [&](const auto& t) { return m.positions[t[0]].y > 0.6f; });
+    const SilhouetteMesh sm(m);
+    for (int g = 0; g < 12; ++g) {
+      const double cell = std::exp2(-1 - (g % 6));
+      const Cone base = coneTowards(rng, {0, 0, 0}, 1, g % 4 == 0 ? 0.0f : 1.02f, 3);
+      const Vec3 target = base.origin + base.axis * 5.0f;
+      SilhouetteGroup group;
+      bool built = false;
+      // The apexes: in the grid cell of the first (a mesh vertex for every sixth group), the others on the mesh's
+      // edges from that vertex or anywhere in the cell.
+      const uint32_t vertex = rng.nextU32() % uint32_t(m.positions.size());
+      const Vec3 first = g % 6 == 5 ? m.positions[vertex] : base.origin;
+      const auto corner = [&](float v) { return float(std::floor(v / cell) * cell); };
+      const Vec3 lo{corner(first.x), corner(first.y), corner(first.z)};
+      for (int k = 0; k < 8; ++k) {
+        Vec3 apex = first;
+        if (k > 0 && g % 6 == 5) {
+          for (const auto& tri : m.triangles)
+            if (tri[0] == vertex) {
+              apex = first + (m.positions[tri[1]] - first) * rng.nextFloat();
+              break;
+            }
+        } else if (k > 0) {
+          apex = lo + Vec3{rng.nextFloat(), rng.nextFloat(), rng.nextFloat()} * float(cell);
+        }
+        if (length(target - apex) < 0.7f) continue;
+        Cone cone = Cone::toSphere(apex, target, 0.6f);
+        cone.tMin = 1e-4f;
+        ConeBuffer buf(64);
+        buf.reset(cone);
+        const SilhouetteMesh::Side side = sm.side(buf);
+        if (side == SilhouetteMesh::Side::None) continue;
+        ++cones;
+        if (!built) {
+          group.build(sm, buf, side, apex, cell);
+          built = true;
+        }
+        if (!group.serves(sm, buf, side, apex)) continue;
+        ++served;
+        const Drawn own = drawWith(cone, [&](ConeBuffer& b, auto onEdge, auto onFallback) {
+          SilhouetteMesh::Counts counts;
+          sm.draw(b, apex, counts, false, onEdge, onFallback);
+        });
+        const Drawn shared = drawWith(cone, [&](ConeBuffer& b, auto onEdge, auto onFallback) {
+          SilhouetteMesh::Counts counts;
+          group.draw(b, apex, counts, onEdge, onFallback);
+        });
+        EXPECT_TRUE(own == shared) << "trial " << trial << " group " << g << " cone " << k;
+        edges += own.edges.size();
+        triangles += own.triangles.size();
+      }
+    }
+  }
+  std::printf("grouped search: %d of %d cones served, %llu edges and %llu fallback triangles drawn alike\n", served,
+              cones, static_cast<unsigned long long>(edges), static_cast<unsigned long long>(triangles));
+  EXPECT_GT(served, cones * 3 / 4);
+  EXPECT_GT(edges, 5000u);
+  EXPECT_GT(triangles, 20u);
+}
+
+// The policy (SilhouetteGroups) along a dense run of apexes, as the pixels of a tile: the groups serve (the apexes
+// lie closer than the mesh's edges) and every buffer equals the per-cone search's.
+TEST(Silhouettes, SilhouetteGroupsAlongARowOfApexesMatchThePerConeSearch) {
+  const Mesh m = makeBumpySphere({0, 0, 0}, 1, 3, 0.2f, 31);
+  const SilhouetteMesh sm(m);
+  SilhouetteGroups groups(sm);
+  const Vec3 light{0.3f, 5, 0.2f};
+  int partial = 0;
+  for (int row = 0; row < 8; ++row)
+    for (int i = 0; i < 64; ++i) {
+      const Vec3 apex{-1.6f + 0.05f * float(i) * float(sm.meanEdgeLength()), -1.5f, 0.3f * float(row) * float(sm.meanEdgeLength())};
+      Cone cone = Cone::toSphere(apex, light, 0.9f);
+      cone.tMin = 1e-4f;
+      const Drawn own = drawWith(cone, [&](ConeBuffer& b, auto onEdge, auto onFallback) {
+        SilhouetteMesh::Counts counts;
+        sm.draw(b, apex, counts, false, onEdge, onFallback);
+      });
+      const Drawn shared = drawWith(cone, [&](ConeBuffer& b, auto, auto) {
+        SilhouetteMesh::Counts counts;
+        groups.draw(b, apex, counts);
+      });
+      EXPECT_TRUE(own.covered == shared.covered) << "row " << row << " apex " << i;
+      bool any = false, all = true;
+      for (const auto& r : own.covered)
+        for (const bool c : r) any |= c, all &= c;
+      partial += any && !all;
+    }
+  EXPECT_GT(groups.stats().cones, 400u);
+  EXPECT_LT(groups.stats().builds * 4, groups.stats().cones);
+  EXPECT_GT(partial, 50);
 }

@@ -32,6 +32,9 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
                            ? Vec3{float(n.x / len), float(n.y / len), float(n.z / len)}
                            : Vec3{0, 0, 0};
   }
+  for (const MeshEdges::Edge& ed : m_edges.edges)
+    m_meanEdgeLength += length(toD(mesh.positions[ed.b]) - toD(mesh.positions[ed.a]));
+  if (!m_edges.edges.empty()) m_meanEdgeLength /= double(m_edges.edges.size());
   m_edgeBounds.resize(m_edges.edges.size());
   for (size_t e = 0; e < m_edges.edges.size(); ++e) {
     const MeshEdges::Edge& ed = m_edges.edges[e];
@@ -134,6 +137,12 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
   node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
+bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
+                                const ConeView& view) {
+  const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
+  return zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
+}
+
 int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) {
   if (node.chord < 0) return 0;
   // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With r = x - centre,
@@ -166,8 +175,9 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
       const uint32_t c0 = clip.outcode(view.toLocal(v0)), c1 = clip.outcode(view.toLocal(v1)),
                      c2 = clip.outcode(view.toLocal(v2));
       if ((c0 | c1 | c2) & kDepth) {
-        // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside.
-        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & kDepth)) {
+        // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside the
+        // region (then it covers nothing; testing it here keeps the triangles drawn independent of the search).
+        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & regionCodes(leftward))) {
           buffer.drawTriangle(v0, v1, v2);
           ++counts.fallbacks;
           if (onFallback) onFallback(face.triangle);
@@ -181,26 +191,16 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
     multiplicity += facing ? -sign : sign;
   }
   if (multiplicity == 0) return;
-  buffer.addEdge(m_mesh->positions[m_slots[slot].a], m_mesh->positions[m_slots[slot].b], multiplicity, leftward);
+  drawEdge(slot, multiplicity, leftward, buffer, counts, onEdge);
+}
+
+void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, bool leftward, ConeBuffer& buffer, Counts& counts,
+                              const std::function<void(uint32_t)>& onEdge) const {
+  if (!buffer.addEdge(m_mesh->positions[m_slots[slot].a], m_mesh->positions[m_slots[slot].b], multiplicity, leftward))
+    return;
   ++counts.edges;
   if (onEdge) onEdge(m_order[slot]);
 }
-
-namespace {
-
-/// A clip plane of the cone buffer in world space: local a x + b y + c z + d = dot(n, p - apex) + d.
-struct WorldPlane {
-  Vec3d n, absN;
-  double d;
-  /// False when the box (centre c relative to the apex, half extent `half`) lies wholly outside, with a relative
-  /// tolerance that keeps the test conservative.
-  bool reaches(const Vec3d& c, const Vec3d& half) const {
-    const double reach = dot(absN, half), centre = dot(n, c);
-    return centre + reach + d >= -1e-7 * (dot(absN, absD(c)) + reach + std::fabs(d));
-  }
-  /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
-  double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
-};
 
 WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
   const ClipPlane& p = buffer.clipVolume().plane(i);
@@ -208,7 +208,12 @@ WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
   return {n, absD(n), p.d};
 }
 
-}  // namespace
+int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]) {
+  int count = 0;
+  for (const int i : {0, 1, side == SilhouetteMesh::Side::Left ? 2 : 3, 4, 5})
+    if (i != 1 || std::isfinite(buffer.view().zFar())) planes[count++] = worldPlane(buffer, i);
+  return count;
+}
 
 SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
   if (m_nodes.empty()) return Side::None;
@@ -234,10 +239,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   }
   // The region that matters (see side()): planes near, far, top, bottom and the uncounted side's.
   const ConeView& view = buffer.view();
-  WorldPlane planes[5];
-  int planeCount = 0;
-  for (const int i : {0, 1, leftward ? 2 : 3, 4, 5})
-    if (i != 1 || std::isfinite(view.zFar())) planes[planeCount++] = worldPlane(buffer, i);
+  WorldPlane planes[kRegionPlanes];
+  const int planeCount = regionPlanes(buffer, s, planes);
   const Vec3d axis = view.dirToWorld({0, 0, 1}), absAxis = absD(axis);
   const Vec3d ad = toD(apex);
   uint32_t stack[2 * kMaxDepth + 4];
@@ -248,8 +251,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     const Node& node = m_nodes[index];
     const Vec3d lo = toD(node.lo), hi = toD(node.hi);
     const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
-    const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
-    const bool inDepth = zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
+    const bool inDepth = boxInDepth(c, half, axis, absAxis, view);
     // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves no
     // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
     if (node.skippable) {

@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "cone/clip.h"
 #include "core/math.h"
 #include "scene/mesh_topology.h"
 #include "scene/scene.h"
@@ -14,6 +15,8 @@
 namespace ct {
 
 class ConeBuffer;
+class ConeView;
+class SilhouetteGroup;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
 /// Shadow cones skip such triangles of closed, consistently oriented meshes.
@@ -70,9 +73,20 @@ class SilhouetteMesh {
   enum class Side { None, Right, Left };
   Side side(const ConeBuffer& buffer) const;
 
+  /// The outcode bits (ConeClipVolume) of the planes bounding that region: an element wholly beyond one of them
+  /// cannot count.
+  static uint32_t regionCodes(bool leftward) {
+    using CV = ConeClipVolume;
+    return CV::kNear | CV::kFar | CV::kTop | CV::kBottom | (leftward ? CV::kRight : CV::kLeft);
+  }
+
   const MeshEdges& edges() const { return m_edges; }
+  /// The mean length of the mesh's edges.
+  double meanEdgeLength() const { return m_meanEdgeLength; }
   const Mesh& mesh() const { return *m_mesh; }
   size_t nodeCount() const { return m_nodes.size(); }
+  /// The diagonal of the box of the mesh's edges' faces (zero for a mesh without edges).
+  Vec3 diagonal() const { return m_nodes.empty() ? Vec3{0, 0, 0} : m_nodes[0].hi - m_nodes[0].lo; }
 
  private:
   /// One cache line. Nodes are stored in depth-first order: an inner node's left child follows it.
@@ -89,13 +103,23 @@ class SilhouetteMesh {
   /// +1 when the node's facing bound proves that all its faces face the apex, -1 when it proves none does, 0
   /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
   static int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half);
+  /// The box (centre c relative to the apex, half extent `half`) lies within the depth range of `view`, whose
+  /// axis is `axis` (world).
+  static bool boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
+                         const ConeView& view);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
+  friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
+
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
   void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
+
+  /// Adds the edge of `slot` to the buffer and counts it when the buffer takes it (ConeBuffer::addEdge).
+  void drawEdge(uint32_t slot, int multiplicity, bool leftward, ConeBuffer& buffer, Counts& counts,
+                const std::function<void(uint32_t)>& onEdge) const;
 
   /// Lays the facing data out in leaf order (m_slots, m_slotFaces, m_faces), so that a leaf's edges and their
   /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.
@@ -103,6 +127,7 @@ class SilhouetteMesh {
 
   const Mesh* m_mesh;
   bool m_closed;
+  double m_meanEdgeLength = 0;
   MeshEdges m_edges;
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
@@ -122,5 +147,28 @@ class SilhouetteMesh {
   std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<Node> m_nodes;
 };
+
+/// A clip plane of a cone buffer in world space: inside where n . (p - apex) + d >= 0.
+struct WorldPlane {
+  Vec3d n, absN;
+  double d;
+  /// False when the box (centre c relative to the apex, half extent `half`) lies wholly outside, with a relative
+  /// tolerance that keeps the test conservative.
+  bool reaches(const Vec3d& c, const Vec3d& half) const {
+    const double reach = dot(absN, half), centre = dot(n, c);
+    return centre + reach + d >= -1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach +
+                                          std::fabs(d));
+  }
+  /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
+  double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
+};
+
+/// Plane i of `buffer`'s clip volume (ConeClipVolume order) in world space.
+WorldPlane worldPlane(const ConeBuffer& buffer, int i);
+
+inline constexpr int kRegionPlanes = 5;
+/// The planes of the region where a mesh's edges counted towards `side` can matter (see SilhouetteMesh::side):
+/// near, far (when finite), the uncounted side's, top and bottom, in that order. Returns their number.
+int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]);
 
 }  // namespace ct

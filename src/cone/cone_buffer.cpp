@@ -143,19 +143,19 @@ void ConeBuffer::reset(const Cone& cone) {
   m_winding.clear();
 }
 
-void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward) {
-  if (multiplicity == 0 || !isFinite(a) || !isFinite(b)) return;
+bool ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward) {
+  if (multiplicity == 0 || !isFinite(a) || !isFinite(b)) return false;
   Vec3d p[2] = {m_view.toLocal(a), m_view.toLocal(b)};
   const uint32_t o0 = m_clip.outcode(p[0]), o1 = m_clip.outcode(p[1]);
   using CV = ConeClipVolume;
-  if ((o0 | o1) & (CV::kNear | CV::kFar)) return;  // outside the precondition
+  if ((o0 | o1) & (CV::kNear | CV::kFar)) return false;  // outside the precondition
   // The counted side's guard plane: parts beyond it are projected onto it; parts beyond the other side planes cross
   // no row on the counted side of a pixel centre.
   const uint32_t counted = leftward ? CV::kLeft : CV::kRight;
-  if (o0 & o1 & (CV::kLeft | CV::kRight | CV::kTop | CV::kBottom) & ~counted) return;
+  if (o0 & o1 & (CV::kLeft | CV::kRight | CV::kTop | CV::kBottom) & ~counted) return false;
   if (o0 & o1 & counted) {
     m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity, leftward);
-    return;
+    return true;
   }
   // The side planes in the triangle clipper's order (bits 2..5), each cutting from the inside endpoint.
   const uint32_t mask = o0 | o1;
@@ -167,7 +167,7 @@ void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool le
     const bool countedPlane = (1u << i) == counted;
     if (d0 < 0 && d1 < 0) {  // the rest lies beyond this plane (reachable only after an earlier cut)
       if (countedPlane) m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity, leftward);
-      return;
+      return true;
     }
     const int out = d0 < 0 ? 0 : 1;
     const Vec3d c = clipPoint(p[1 - out], p[out], out ? d0 : d1, out ? d1 : d0);
@@ -178,6 +178,7 @@ void ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool le
     p[out] = c;
   }
   m_winding.addSegment(project(p[0]), project(p[1]), multiplicity, leftward);
+  return true;
 }
 
 bool ConeBuffer::fillEdges() {

@@ -61,7 +61,10 @@ class ConeBuffer {
   /// projected onto it, so adding the three edges of such a triangle and filling covers exactly the pixels
   /// drawTriangle covers, and an edge added in both directions cancels. With `leftward` the winding is counted
   /// along -x (see EdgeWinding): the parts beyond the left guard count, those beyond the right one do not.
-  void addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false);
+  /// Returns false when the edge cannot count (multiplicity 0, not finite, an endpoint outside the depth range, or
+  /// both beyond one of the top, bottom and uncounted side planes): whatever finds the edges, the ones drawn are
+  /// then the same.
+  bool addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false);
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
   bool fillEdges();

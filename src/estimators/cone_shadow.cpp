@@ -4,6 +4,7 @@
 
 #include "accel/cone_bvh.h"
 #include "accel/silhouette.h"
+#include "accel/silhouette_group.h"
 #include "cone/cone_buffer.h"
 #include "cone/cone_hit.h"
 
@@ -30,11 +31,18 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
 ConeShadowEstimator::~ConeShadowEstimator() = default;
 
 void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
-                                          Counts* counts) const {
+                                          Counts* counts, Groups* groups) const {
   SilhouetteMesh::Counts c;
   std::vector<size_t> edgeEntries;  // the entries of `drawn` that are edges
-  for (const std::unique_ptr<SilhouetteMesh>& owned : m_silhouettes) {
-    const SilhouetteMesh* sil = owned.get();
+  if (groups && !drawn) groups->resize(m_silhouettes.size());
+  for (size_t index = 0; index < m_silhouettes.size(); ++index) {
+    const SilhouetteMesh* sil = m_silhouettes[index].get();
+    if (groups && !drawn) {
+      std::unique_ptr<SilhouetteGroups>& g = (*groups)[index];
+      if (!g || &g->mesh() != sil) g = std::make_unique<SilhouetteGroups>(*sil);
+      g->draw(buffer, cone.origin, c);
+      continue;
+    }
     const Mesh& mesh = sil->mesh();
     std::function<void(uint32_t)> onEdge, onFallback;
     if (drawn) {
@@ -70,8 +78,8 @@ double shareOf(double a, double b) { return b > 0 ? std::clamp(a / b, 0.0, 1.0) 
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
                                                            ConeBuffer& buffer, bool wantVisibility,
-                                                           std::vector<DrawnPrimitive>* drawn,
-                                                           Counts* counts) const {
+                                                           std::vector<DrawnPrimitive>* drawn, Counts* counts,
+                                                           Groups* groups) const {
   Result result;
   const Scene& scene = m_access.scene;
   const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
@@ -134,7 +142,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
           return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
         });
   }
-  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
+  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts, groups);
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (wantVisibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
 
@@ -178,7 +186,7 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
   Counts counts;
-  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts);
+  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts, &scratch.silhouetteGroups);
   if (r.unresolved) return rays();
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;

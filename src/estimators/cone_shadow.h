@@ -11,6 +11,7 @@ namespace ct {
 
 class ConeBuffer;
 class ConeBvh;
+class SilhouetteGroups;
 class SilhouetteMesh;
 struct Cone;
 
@@ -46,14 +47,18 @@ class ConeShadowEstimator final : public ShadowEstimator {
     double visibleCosine = 0;    ///< cosine-weighted unblocked share, horizon included: scales the unoccluded term
     bool unresolved = false;     ///< no cone holds the light from here, or its outline holds no pixel centre
   };
+  /// A thread's SilhouetteGroups, one per silhouette mesh (created on first use).
+  using Groups = std::vector<std::unique_ptr<SilhouetteGroups>>;
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
-  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives unresolved.
+  /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives unresolved. With
+  /// `groups` (and no `drawn`), neighbouring cones share their silhouette searches; the result is the same.
   Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, bool wantVisibility,
-                   std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
+                   std::vector<DrawnPrimitive>* drawn, Counts* counts, Groups* groups = nullptr) const;
 
  private:
   /// Adds the silhouette meshes' edges and fallback triangles to `buffer` and fills them.
-  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
+  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts,
+                       Groups* groups) const;
 
   SceneAccess m_access;
   int m_resolution;
