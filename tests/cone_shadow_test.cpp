@@ -199,10 +199,15 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   EXPECT_LT(maxDiff, 0.02);
 }
 
-// Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's.
+// Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's; the narrow
+// view of bunny-full (its pixels' points far closer than its edges) has neighbouring cones share their searches.
 TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
-  for (const char* name : {"bunny-full", "bunny-dense"}) {
-    Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name + ".json");
+  for (const std::string name : {"bunny-full", "bunny-dense", "bunny-full narrow"}) {
+    Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name.substr(0, name.find(' ')) + ".json");
+    if (name.ends_with("narrow")) {
+      s.camera.fovDeg = 8;
+      s.camera.lookAt = {0.5f, 0.0f, -0.1f};
+    }
     s.render.width = 64;
     s.render.height = 36;
     s.render.spp = 1;
