@@ -4,6 +4,7 @@
 
 #include "accel/cone_bvh.h"
 #include "accel/silhouette.h"
+#include "accel/silhouette_group.h"
 #include "cone/cone_buffer.h"
 #include "shapes/primitive_draw.h"
 
@@ -30,11 +31,18 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
 ConeShadowEstimator::~ConeShadowEstimator() = default;
 
 void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
-                                          Counts* counts) const {
+                                          Counts* counts, Groups* groups) const {
   SilhouetteMesh::Counts c;
   std::vector<size_t> edgeEntries;  // the entries of `drawn` that are edges
-  for (const std::unique_ptr<SilhouetteMesh>& owned : m_silhouettes) {
-    const SilhouetteMesh* sil = owned.get();
+  if (groups && !drawn) groups->resize(m_silhouettes.size());
+  for (size_t index = 0; index < m_silhouettes.size(); ++index) {
+    const SilhouetteMesh* sil = m_silhouettes[index].get();
+    if (groups && !drawn) {
+      std::unique_ptr<SilhouetteGroups>& g = (*groups)[index];
+      if (!g || &g->mesh() != sil) g = std::make_unique<SilhouetteGroups>(*sil);
+      g->draw(buffer, cone.origin, c);
+      continue;
+    }
     const Mesh& mesh = sil->mesh();
     std::function<void(uint32_t)> onEdge, onFallback;
     if (drawn) {
@@ -69,7 +77,7 @@ double shareOf(double a, double b) { return b > 0 ? std::clamp(a / b, 0.0, 1.0) 
 }  // namespace
 
 void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
-                                    Counts* counts) const {
+                                    Counts* counts, Groups* groups) const {
   // Unbounded shapes (infinite planes) lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   const ShapeList& shapes = m_access.shapes();
   for (const uint32_t k : m_access.unboundedShapes()) {
@@ -89,13 +97,13 @@ void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::v
       return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
     });
   }
-  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
+  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts, groups);
 }
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
                                                            ConeBuffer& buffer, bool wantVisibility,
-                                                           std::vector<DrawnPrimitive>* drawn,
-                                                           Counts* counts) const {
+                                                           std::vector<DrawnPrimitive>* drawn, Counts* counts,
+                                                           Groups* groups) const {
   Result result;
   const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
   if (!bounding) {
@@ -108,7 +116,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // always in front of the near plane, however far the light.
   cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
-  drawScene(cone, buffer, drawn, counts);
+  drawScene(cone, buffer, drawn, counts, groups);
   // The light's outline: the buffer's pixels outside it are covered, and the shares below are taken relative to
   // what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover). When the scene
   // covers nothing and the horizon cuts nothing, every share is 1 with or without the outline, so it is not drawn:
@@ -135,7 +143,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     maskCosine = buffer.visibleCosineFraction(nLocal);
     if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
     const int outlinePixels = buffer.coveredPixels();
-    drawScene(cone, buffer, nullptr, nullptr);
+    drawScene(cone, buffer, nullptr, nullptr, groups);
     if (buffer.coveredPixels() == outlinePixels && !horizonCuts && cosToAxis > -sinA) {
       result.visibleCosine = 1;  // the scene covers only pixels outside the outline
       return result;
@@ -182,7 +190,7 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
   Counts counts;
-  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts);
+  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts, &scratch.silhouetteGroups);
   if (r.unresolved) return rays();
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;
