@@ -21,14 +21,16 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
   // summed in sample order so the estimate is the same as one ray at a time.
   constexpr int kBatch = 64;
   Ray rays[kBatch];
+  std::optional<LightSample> samples[kBatch];
   double value[kBatch], solidAngle[kBatch];
   bool blocked[kBatch];
   double sum = 0, visibleOmega = 0, totalOmega = 0;
   for (int i0 = 0; i0 < n; i0 += kBatch) {
     const int m = std::min(kBatch, n - i0);
+    light.sampleBatch(sp.spawn, u + i0, m, samples);
     int traced = 0;
     for (int k = 0; k < m; ++k) {
-      const std::optional<LightSample> s = light.sample(sp.spawn, u[i0 + k]);
+      const std::optional<LightSample>& s = samples[k];
       if (!s || !(s->pdf > 0)) continue;  // a direction that misses the light counts as blocked
       value[traced] = s->weight / s->pdf;
       solidAngle[traced] = 1 / s->pdf;

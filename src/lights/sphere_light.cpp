@@ -27,13 +27,25 @@ class SphereLight final : public LightSource {
     return sphereLightCosineIntegral(m_radius / d, dot(n, v) / d);
   }
   std::optional<LightSample> sample(const Vec3& p, Vec2 u) const override {
+    std::optional<LightSample> s;
+    sampleBatch(p, &u, 1, &s);
+    return s;
+  }
+  void sampleBatch(const Vec3& p, const Vec2* u, int n, std::optional<LightSample>* out) const override {
     float cosMax, oneMinusCos;
-    if (!cap(p, cosMax, oneMinusCos)) return std::nullopt;
-    const Vec3 w = Frame::fromZ(normalize(m_center - p)).toWorld(sampleUniformCap(cosMax, u));
-    // The sample ends where it meets the sphere (directions in the cap always do).
-    double t = intersectSphere(p, w, m_center, m_radius, 0.0, INFINITY);
-    if (t < 0) t = length(m_center - p);  // rounding at the cap's rim: the tangent distance is about d
-    return LightSample{w, float(t), 1.0 / (kTwoPi * oneMinusCos), 1.0};
+    if (!cap(p, cosMax, oneMinusCos)) {
+      std::fill(out, out + n, std::nullopt);
+      return;
+    }
+    const Frame frame = Frame::fromZ(normalize(m_center - p));
+    const double pdf = 1.0 / (kTwoPi * oneMinusCos);
+    for (int i = 0; i < n; ++i) {
+      const Vec3 w = frame.toWorld(sampleUniformCap(cosMax, u[i]));
+      // The sample ends where it meets the sphere (directions in the cap always do).
+      double t = intersectSphere(p, w, m_center, m_radius, 0.0, INFINITY);
+      if (t < 0) t = length(m_center - p);  // rounding at the cap's rim: the tangent distance is about d
+      out[i] = LightSample{w, float(t), pdf, 1.0};
+    }
   }
   double pdf(const Vec3& p, const Vec3&) const override {
     // Directions that meet the sphere are those of the cap; callers ask for directions that hit the light.
