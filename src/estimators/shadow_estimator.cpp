@@ -21,7 +21,7 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
   // summed in sample order so the estimate is the same as one ray at a time.
   constexpr int kBatch = 64;
   Ray rays[kBatch];
-  std::optional<LightSample> samples[kBatch];
+  LightSample samples[kBatch];
   double value[kBatch], solidAngle[kBatch];
   bool blocked[kBatch];
   double sum = 0, visibleOmega = 0, totalOmega = 0;
@@ -30,13 +30,13 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
     light.sampleBatch(sp.spawn, u + i0, m, samples);
     int traced = 0;
     for (int k = 0; k < m; ++k) {
-      const std::optional<LightSample>& s = samples[k];
-      if (!s || !(s->pdf > 0)) continue;  // a direction that misses the light counts as blocked
-      value[traced] = s->weight / s->pdf;
-      solidAngle[traced] = 1 / s->pdf;
+      const LightSample& s = samples[k];
+      if (!(s.pdf > 0)) continue;  // a direction that misses the light counts as blocked
+      value[traced] = s.weight / s.pdf;
+      solidAngle[traced] = 1 / s.pdf;
       totalOmega += solidAngle[traced];
       // The ray ends just before the emitter.
-      rays[traced++] = Ray{sp.spawn, s->dir, 0.0f, s->distance * (1.0f - 1e-5f)};
+      rays[traced++] = Ray{sp.spawn, s.dir, 0.0f, s.distance * (1.0f - 1e-5f)};
     }
     scratch.counters.shadowRays += traced;
     access.rays.occludedN(rays, traced, blocked);

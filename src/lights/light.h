@@ -52,10 +52,13 @@ class LightSource {
   virtual double unoccludedCosine(const Vec3& p, const Vec3& n) const = 0;
   /// A direction towards the light from u in [0, 1)^2, with its solid-angle pdf; none when p sees none.
   virtual std::optional<LightSample> sample(const Vec3& p, Vec2 u) const = 0;
-  /// sample() at n points u from one p, into out[0, n). Lights override it to set up once per batch what depends
-  /// only on p (a sphere's cap and its frame); the samples must equal sample()'s.
-  virtual void sampleBatch(const Vec3& p, const Vec2* u, int n, std::optional<LightSample>* out) const {
-    for (int i = 0; i < n; ++i) out[i] = sample(p, u[i]);
+  /// sample() at n points u from one p, into out[0, n), with pdf 0 where sample() gives none. Lights override it
+  /// to set up once per batch what depends only on p (a sphere's cap and its frame); the samples equal sample()'s.
+  virtual void sampleBatch(const Vec3& p, const Vec2* u, int n, LightSample* out) const {
+    for (int i = 0; i < n; ++i) {
+      const std::optional<LightSample> s = sample(p, u[i]);
+      out[i] = s ? *s : LightSample{Vec3(), 0.0f, 0.0, 0.0};
+    }
   }
   /// Solid-angle pdf with which sample() gives unit direction w from p (0 outside the light).
   virtual double pdf(const Vec3& p, const Vec3& w) const = 0;

@@ -27,14 +27,14 @@ class SphereLight final : public LightSource {
     return sphereLightCosineIntegral(m_radius / d, dot(n, v) / d);
   }
   std::optional<LightSample> sample(const Vec3& p, Vec2 u) const override {
-    std::optional<LightSample> s;
+    LightSample s;
     sampleBatch(p, &u, 1, &s);
-    return s;
+    return s.pdf > 0 ? std::optional<LightSample>(s) : std::nullopt;
   }
-  void sampleBatch(const Vec3& p, const Vec2* u, int n, std::optional<LightSample>* out) const override {
+  void sampleBatch(const Vec3& p, const Vec2* u, int n, LightSample* out) const override {
     float cosMax, oneMinusCos;
     if (!cap(p, cosMax, oneMinusCos)) {
-      std::fill(out, out + n, std::nullopt);
+      std::fill(out, out + n, LightSample{Vec3(), 0.0f, 0.0, 0.0});
       return;
     }
     const Frame frame = Frame::fromZ(normalize(m_center - p));
