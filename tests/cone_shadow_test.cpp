@@ -73,6 +73,52 @@ Errors visibilityErrors(int size, int buffer) {
   return e;
 }
 
+/// A flat ring of `segments` quads in the plane y = height about the y axis, radii r0 < r1 (both windings drawn).
+Mesh ringMesh(float height, float r0, float r1, int segments, uint32_t material) {
+  Mesh m;
+  for (int k = 0; k < segments; ++k) {
+    const float phi = 2 * kPi * k / segments, c = std::cos(phi), s = std::sin(phi);
+    m.positions.push_back({r0 * c, height, r0 * s});
+    m.positions.push_back({r1 * c, height, r1 * s});
+  }
+  for (uint32_t k = 0; k < uint32_t(segments); ++k) {
+    const uint32_t a = 2 * k, b = 2 * ((k + 1) % segments);
+    m.triangles.push_back({a, a + 1, b + 1});
+    m.triangles.push_back({a, b + 1, b});
+  }
+  m.material = material;
+  m.source = "ring";
+  return m;
+}
+
+/// Visibility AOV of a floor seen from below (every pixel a floor point within +-extent): cone at buffer N against
+/// 4096 shadow rays; the mean and largest per-pixel difference, and how many pixels the rays see partly shadowed.
+struct RayDifference {
+  double mean = 0, max = 0;
+  int partial = 0;
+  double blocked = 0;  ///< the rays' mean blocked share
+};
+RayDifference floorVisibilityAgainstRays(Scene s, float extent, int size, int buffer, ConeSilhouettes silhouettes) {
+  s.camera = Camera{{0, 1.2f, 0}, {0, 0, 0}, {0, 0, -1}, 2.0f * std::atan(extent / 1.2f) * 180.0f / kPi};
+  s.render.width = s.render.height = size;
+  s.render.spp = 1;
+  s.render.coneBuffer = buffer;
+  s.render.coneSilhouettes = silhouettes;
+  const Image cone = render(s, ShadowMode::Cone, Aov::Visibility);
+  const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
+  RayDifference r;
+  for (size_t k = 0; k < cone.pixels.size(); ++k) {
+    const double d = std::fabs(cone.pixels[k].r - rays.pixels[k].r);
+    r.mean += d;
+    r.max = std::max(r.max, d);
+    r.partial += rays.pixels[k].r > 0.02f && rays.pixels[k].r < 0.98f;
+    r.blocked += 1 - rays.pixels[k].r;
+  }
+  r.mean /= cone.pixels.size();
+  r.blocked /= cone.pixels.size();
+  return r;
+}
+
 }  // namespace
 
 // Through the whole pipeline (shading point offset, horizon, BVH, buffer), over lit, penumbra and umbra.
@@ -222,5 +268,62 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
     EXPECT_EQ(edges[0], 0u) << name;
     EXPECT_GT(edges[1], 1000u) << name;
     EXPECT_LE(compareImages(img[1], img[0]).rmse, 1e-5) << name;
+  }
+}
+
+// A shadow cone to a sphere light ends at the plane of its tangent circle (depth d - R^2/d), not at the light's nearest
+// point (d - R): a ring just outside the light's rim between those depths (a lamp shade's lower edge) shadows the
+// floor as the shadow rays see it. Before the fix the cone missed the ring (visibility 1 where the rays see ~0.8).
+TEST(ConeShadows, RingBesideSphereLightRimMatchesRays) {
+  Scene base;
+  const uint32_t m = addMaterial(base, "white", Color(0.8f));
+  addPlane(base, {0, 0, 0}, {0, 1, 0}, m);
+  addSphereLight(base, {0, 4, 0}, 1.0f, Color(1));
+  // Seen from the floor (d ~ 4) the cap's rim is at depth ~3.75 and the nearest point at ~3; the ring at y = 3.4
+  // lies between, just outside the sphere (whose section there has radius 0.8).
+  base.meshes.push_back(ringMesh(3.4f, 0.82f, 1.4f, 96, m));
+  for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
+    for (const int n : {32, 64}) {
+      const RayDifference d = floorVisibilityAgainstRays(base, 1.5f, 20, n, sil);
+      std::printf("ring beside a sphere light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit (rays' "
+                  "mean blocked share %.3f)\n", sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial,
+                  d.blocked);
+      EXPECT_GT(d.partial, 200);
+      EXPECT_LT(d.mean, 1.0 / n);
+      EXPECT_LT(d.max, 4.0 / n);
+    }
+  }
+}
+
+// A planar light's shadow cone ends at the light's own plane (an oblique far plane), not at its nearest corner's depth:
+// a tilted quad light with a strip beneath its raised edge, deeper than the nearest corner but in front of the
+// light, shadows the floor as the shadow rays see it; an infinite plane crossing the light (drawn as a strip of the
+// view, cut by the oblique plane per row) too. Before the fix the cone missed both.
+TEST(ConeShadows, OccluderBetweenNearestCornerAndTiltedQuadLightMatchesRays) {
+  for (const bool infinitePlane : {false, true}) {
+    Scene base;
+    const uint32_t m = addMaterial(base, "white", Color(0.8f));
+    addPlane(base, {0, 0, 0}, {0, 1, 0}, m);
+    // A 2 x 2 light about (0, 4, 0) tilted 45 degrees (y = 4 + z), emitting downwards: corners at y 3.29 ... 4.71.
+    const float c = std::sqrt(0.5f);
+    addQuadLight(base, {-1, 4 - c, -c}, {2, 0, 0}, {0, 2 * c, 2 * c}, Color(1));
+    if (infinitePlane) {
+      // The plane y = 4.2 crosses the light along z = 0.2: it hides the light's part above it, and only that.
+      addPlane(base, {0, 4.2f, 0}, {0, 1, 0}, m);
+    } else {
+      // A horizontal strip at y = 4.2 under the light's raised half (the light is at y = 4.3 ... 4.7 above it).
+      addQuad(base, {-0.6f, 4.2f, 0.3f}, {1.2f, 0, 0}, {0, 0, 0.4f}, m);
+    }
+    for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
+      for (const int n : {32, 64}) {
+        const RayDifference d = floorVisibilityAgainstRays(base, 1.5f, 20, n, sil);
+        std::printf("%s before a tilted quad light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit "
+                    "(rays' mean blocked share %.3f)\n", infinitePlane ? "plane" : "strip",
+                    sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial, d.blocked);
+        EXPECT_GT(d.blocked, 0.1);
+        EXPECT_LT(d.mean, 1.0 / n);
+        EXPECT_LT(d.max, 4.0 / n);
+      }
+    }
   }
 }

@@ -140,7 +140,11 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
 bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
                                 const ConeView& view) {
   const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
-  return zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
+  if (!view.hasObliqueFar()) return zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
+  // The oblique far plane (a planar light's): the box's largest value of farNormal . (p - apex).
+  const Vec3d& n = view.farNormalWorld();
+  const double fc = dot(n, c), fe = dot(absD(n), half), ftol = 1e-7 * (std::fabs(fc) + fe);
+  return zc - ze > view.zNear() + tol && fc + fe < view.farOffset() - ftol;
 }
 
 int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) {

@@ -104,7 +104,7 @@ class SilhouetteMesh {
   /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
   static int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half);
   /// The box (centre c relative to the apex, half extent `half`) lies within the depth range of `view`, whose
-  /// axis is `axis` (world).
+  /// axis is `axis` (world): beyond its near plane and before its far plane (ConeView::farNormal).
   static bool boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
                          const ConeView& view);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).

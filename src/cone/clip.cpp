@@ -34,9 +34,10 @@ int clipAgainstPlane(ClipPolygon& poly, const ClipPlane& plane) {
 void ConeClipVolume::set(const ConeView& view, double guard) {
   m_g = 2 * view.spread() * guard;
   m_zNear = view.zNear();
-  m_zFar = view.zFar();
-  m_planes[0] = {0, 0, 1, -m_zNear};                                    // z >= zNear
-  m_planes[1] = {0, 0, -1, std::isfinite(m_zFar) ? m_zFar : 1e300};     // z <= zFar
+  m_farN = view.farNormal();
+  m_farC = view.farOffset();
+  m_planes[0] = {0, 0, 1, -m_zNear};                                                 // z >= zNear
+  m_planes[1] = {-m_farN.x, -m_farN.y, -m_farN.z, std::isfinite(m_farC) ? m_farC : 1e300};  // farN . q <= farC
   m_planes[2] = {-1, 0, m_g, 0};                                        // x <= g z
   m_planes[3] = {1, 0, m_g, 0};                                         // -x <= g z
   m_planes[4] = {0, -1, m_g, 0};                                        // y <= g z

@@ -36,7 +36,8 @@ inline Vec3d clipPoint(const Vec3d& pin, const Vec3d& pout, double din, double d
 /// A vertex with eval == 0 counts as inside. Returns the new vertex count (0 = clipped away).
 int clipAgainstPlane(ClipPolygon& poly, const ClipPlane& plane);
 
-/// The clip volume of a cone buffer: near plane z >= zNear, far plane z <= zFar (when finite) and four
+/// The clip volume of a cone buffer: near plane z >= zNear, far plane (ConeView::farNormal: z <= zFar or a planar
+/// light's plane; when finite) and four
 /// side planes |X|, |Y| <= guard of the cone's-eye view (a guard band slightly wider than the buffer, so
 /// projected coordinates stay bounded and no clipped edge passes through a pixel centre).
 class ConeClipVolume {
@@ -54,7 +55,7 @@ class ConeClipVolume {
     const double gz = m_g * q.z;
     uint32_t code = 0;
     code |= q.z < m_zNear ? kNear : 0u;
-    code |= q.z > m_zFar ? kFar : 0u;
+    code |= m_farN.x * q.x + m_farN.y * q.y + m_farN.z * q.z > m_farC ? kFar : 0u;
     code |= q.x > gz ? kRight : 0u;
     code |= -q.x > gz ? kLeft : 0u;
     code |= q.y > gz ? kTop : 0u;
@@ -67,7 +68,8 @@ class ConeClipVolume {
 
  private:
   std::array<ClipPlane, kPlanes> m_planes;
-  double m_g = 1, m_zNear = 0, m_zFar = INFINITY;
+  double m_g = 1, m_zNear = 0, m_farC = INFINITY;
+  Vec3d m_farN{0, 0, 1};
 };
 
 }  // namespace ct

@@ -311,6 +311,7 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
   const Vec3d m = m_view.toLocal(center);
   const double r = radius;
   if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
+  if (m_view.hasObliqueFar() && dot(m_view.farNormal(), m) - r > m_view.farOffset()) return false;
   const double k = dot(m, m) - r * r;
   if (k <= 0) return drawEnclosingSphere(m, r);
 
@@ -368,6 +369,12 @@ bool ConeBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal) {
   if (!(lo <= hi)) return false;
   const double twoH = 2 * m_view.spread();
   const double a = -twoH * n.x;
+  // An oblique far plane f . q <= c (a planar light's): the hit lambda w lies before it iff s (f.w) <= c L, i.e.
+  // g(X) = ga X + gb <= 0 per row, linear too.
+  const Vec3d& f = m_view.farNormal();
+  const double fc = m_view.farOffset();
+  const bool oblique = m_view.hasObliqueFar();
+  const double ga = twoH * (s * f.x + fc * n.x);
   bool changed = false;
   for (int j = 0; j < m_n; ++j) {
     if (m_rowFull[j]) continue;
@@ -383,6 +390,12 @@ bool ConeBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal) {
       if (!(b >= lo && b <= hi)) continue;
       xlo = -INFINITY;
       xhi = INFINITY;
+    }
+    if (oblique) {
+      const double gb = twoH * m_view.pixelCenter(j) * (s * f.y + fc * n.y) + s * f.z + fc * n.z;
+      if (ga > 0) xhi = std::min(xhi, -gb / ga);
+      else if (ga < 0) xlo = std::max(xlo, -gb / ga);
+      else if (gb > 0) continue;
     }
     int i0, i1;
     spanOfInterval(xlo, xhi, m_n, i0, i1);

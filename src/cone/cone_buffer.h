@@ -42,15 +42,17 @@ class ConeBuffer {
   void reset(const Cone& cone);
 
   /// Draws a triangle (world space, either winding). Clipped in 3D against the near plane
-  /// z = zNear, the far plane z = tMax and a guard band, then scan-converted watertight (top-left rule).
+  /// z = zNear, the far plane (z = tMax or the cone's oblique one) and a guard band, then scan-converted watertight (top-left rule).
   /// Returns true when it covered at least one new light pixel.
   bool drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c);
   /// Draws a sphere by its exact projected outline (a conic, solved per row). If the apex lies inside
   /// the sphere, the directions whose exit from it lies within [zNear, tMax] are covered. Spheres wholly nearer than zNear or farther than tMax draw
-  /// nothing; a sphere straddling the far plane is drawn whole (conservative). Returns true on new coverage.
+  /// nothing (as do spheres wholly beyond an oblique far plane); a sphere straddling the far plane is drawn whole
+  /// (conservative). Returns true on new coverage.
   bool drawSphere(const Vec3& center, float radius);
   /// Draws the infinite plane through `point` with unit normal `unitNormal` (either orientation): the
-  /// directions whose hit depth lies in [zNear, tMax], a strip between two parallel lines of the view.
+  /// directions whose hit depth lies in [zNear, tMax] and whose hit lies before an oblique far plane (if any), a strip
+  /// between two parallel lines of the view cut by a third line.
   /// A plane through the apex covers nothing (it projects to a line). Returns true on new coverage.
   bool drawPlane(const Vec3& point, const Vec3& unitNormal);
 

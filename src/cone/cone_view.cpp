@@ -23,6 +23,18 @@ void ConeView::set(const Cone& cone, int resolution) {
   // Near plane: the cone's own t-offset, but never the apex itself (projection divides by z).
   const double scale = std::isfinite(m_zFar) ? m_zFar : 1.0;
   m_zNear = std::max<double>(cone.tMin, kNearRelative * scale);
+  m_oblique = cone.farNormal.x != 0 || cone.farNormal.y != 0 || cone.farNormal.z != 0;
+  if (m_oblique) {
+    m_farW = {cone.farNormal.x, cone.farNormal.y, cone.farNormal.z};
+    m_farN = {dot(m_farW, m_s), dot(m_farW, m_t), dot(m_farW, m_a)};
+    const Vec3d p{double(cone.farPoint.x) - m_origin.x, double(cone.farPoint.y) - m_origin.y,
+                  double(cone.farPoint.z) - m_origin.z};
+    m_farC = dot(m_farW, p);
+  } else {
+    m_farN = {0, 0, 1};
+    m_farW = m_a;
+    m_farC = m_zFar;
+  }
 }
 
 Vec3 ConeView::pixelDirectionWorld(int i, int j) const {

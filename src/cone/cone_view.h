@@ -40,6 +40,12 @@ class ConeView {
   double zNear() const { return m_zNear; }
   /// Depth of the far clipping plane (cone.tMax, may be +inf).
   double zFar() const { return m_zFar; }
+  /// The far half-space dot(farNormal(), q) <= farOffset() of local points q: the plane z = zFar, or the cone's
+  /// oblique far plane (Cone::farNormal). farNormalWorld() is farNormal() in world coordinates.
+  const Vec3d& farNormal() const { return m_farN; }
+  const Vec3d& farNormalWorld() const { return m_farW; }
+  double farOffset() const { return m_farC; }
+  bool hasObliqueFar() const { return m_oblique; }
 
   /// World point -> cone-local point (double, apex at the origin).
   Vec3d toLocal(const Vec3& p) const {
@@ -80,6 +86,9 @@ class ConeView {
  private:
   Vec3d m_origin, m_s{1, 0, 0}, m_t{0, 1, 0}, m_a{0, 0, 1};
   double m_h = 1, m_halfInvH = 0.5, m_zNear = kNearRelative, m_zFar = INFINITY, m_invN = 1.0 / 64;
+  Vec3d m_farN{0, 0, 1}, m_farW{0, 0, 1};
+  double m_farC = INFINITY;
+  bool m_oblique = false;
   int m_n = 64;
 };
 

@@ -45,7 +45,7 @@ double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, d
 
 std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count) {
   Vec3d dirs[8], sum;
-  double nearest = INFINITY;
+  double nearest = INFINITY, farthest = 0;
   for (int i = 0; i < count; ++i) {
     dirs[i] = normalize(corners[i] - p);
     sum = sum + dirs[i];
@@ -55,6 +55,7 @@ std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count) 
   for (int i = 0; i < count; ++i) {
     cosHalf = std::min(cosHalf, dot(axis, dirs[i]));
     nearest = std::min(nearest, dot(corners[i] - p, axis));
+    farthest = std::max(farthest, dot(corners[i] - p, axis));
   }
   if (!(cosHalf > std::cos(kMaxLightConeHalfAngle)) || !(nearest > 0)) return std::nullopt;
   Cone k;
@@ -63,7 +64,16 @@ std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count) 
   // A little wider than the farthest corner, so that float rounding leaves every corner inside the disc.
   k.spread = float(std::sqrt(1 - cosHalf * cosHalf) / cosHalf * (1 + 1e-5) + 1e-7);
   k.tMin = 0;
-  k.tMax = float(nearest);
+  // Inside the cone a point counts iff it lies on p's side of the polygon's plane (the shadow rays end there): the
+  // plane is the far bound, and no direction through the polygon meets it beyond the farthest corner's depth.
+  k.tMax = float(farthest * (1 + 1e-6));
+  Vec3d n = normalize(cross(corners[1] - corners[0], corners[2] - corners[0]));
+  if (dot(n, corners[0] - p) < 0) n = n * -1.0;
+  // Moved towards p by 1e-5 of its distance, as the shadow rays stop short: geometry in the light's plane (a
+  // ceiling round a ceiling light) does not count.
+  const Vec3d onPlane = corners[0] - n * (1e-5 * dot(n, corners[0] - p));
+  k.farNormal = {float(n.x), float(n.y), float(n.z)};
+  k.farPoint = {float(onPlane.x), float(onPlane.y), float(onPlane.z)};
   return k;
 }
 

@@ -44,7 +44,8 @@ class LightSource {
   virtual bool isDelta() const { return false; }
   /// True when p lies inside the emitter: every direction of the hemisphere sees it, nothing can be in between.
   virtual bool contains(const Vec3& /*p*/) const { return false; }
-  /// Cone from p holding every direction towards the emitter and ending at its nearest depth; none for delta
+  /// Cone from p holding every direction towards the emitter and ending where the shadow rays end (a sphere's
+  /// tangent-circle plane, a planar light's own plane: Cone::farNormal); none for delta
   /// lights, for p inside, behind or in the plane of the emitter, or when it spans too wide an angle for one cone.
   virtual std::optional<Cone> boundingCone(const Vec3& p) const = 0;
   /// Exact integral over the light's directions of weight(w) max(0, n.w) dw (sr; for delta lights weight times
@@ -92,7 +93,8 @@ inline constexpr double kMaxLightConeHalfAngle = 75.0 * kPiD / 180.0;
 
 /// Cone from p holding the convex planar polygon `corners` (count <= 8) that p sees from its front: the axis the
 /// mean of the corner directions, the half-angle the largest angle to a corner (a cone holding a convex polygon's
-/// corners holds the polygon), ending at the nearest corner depth. None beyond kMaxLightConeHalfAngle.
+/// corners holds the polygon), bounded by the polygon's plane (Cone::farNormal) and the farthest corner's depth. None
+/// beyond kMaxLightConeHalfAngle.
 std::optional<Cone> cornerCone(const Vec3d& p, const Vec3d* corners, int count);
 /// LightSource::maskOutside for a convex polygon light: per row of the buffer, the span between the crossings
 /// of the projected edges (the polygon lies in front of the cone's apex, inside the cone).
