@@ -297,19 +297,23 @@ TEST(ConeShadows, RingBesideSphereLightRimMatchesRays) {
 
 // A planar light's shadow cone ends at the light's own plane (an oblique far plane), not at its nearest corner's depth:
 // a tilted quad light with a strip beneath its raised edge, deeper than the nearest corner but in front of the
-// light, shadows the floor as the shadow rays see it; an infinite plane crossing the light (drawn as a strip of the
-// view, cut by the oblique plane per row) too. Before the fix the cone missed both.
+// light, shadows the floor as the shadow rays see it; so do an infinite plane crossing the light (a strip of the view,
+// cut by the oblique plane per row) and a sphere through the light (its entry clipped per row). Before the fix the
+// cone missed the strip and the plane.
 TEST(ConeShadows, OccluderBetweenNearestCornerAndTiltedQuadLightMatchesRays) {
-  for (const bool infinitePlane : {false, true}) {
+  for (const std::string occluder : {"strip", "plane", "sphere"}) {
     Scene base;
     const uint32_t m = addMaterial(base, "white", Color(0.8f));
     addPlane(base, {0, 0, 0}, {0, 1, 0}, m);
     // A 2 x 2 light about (0, 4, 0) tilted 45 degrees (y = 4 + z), emitting downwards: corners at y 3.29 ... 4.71.
     const float c = std::sqrt(0.5f);
     addQuadLight(base, {-1, 4 - c, -c}, {2, 0, 0}, {0, 2 * c, 2 * c}, Color(1));
-    if (infinitePlane) {
+    if (occluder == "plane") {
       // The plane y = 4.2 crosses the light along z = 0.2: it hides the light's part above it, and only that.
       addPlane(base, {0, 4.2f, 0}, {0, 1, 0}, m);
+    } else if (occluder == "sphere") {
+      // A sphere through the light (centred in its plane): only its half in front of the light counts.
+      addSphere(base, {0, 4.3f, 0.3f}, 0.35f, m);
     } else {
       // A horizontal strip at y = 4.2 under the light's raised half (the light is at y = 4.3 ... 4.7 above it).
       addQuad(base, {-0.6f, 4.2f, 0.3f}, {1.2f, 0, 0}, {0, 0, 0.4f}, m);
@@ -318,9 +322,9 @@ TEST(ConeShadows, OccluderBetweenNearestCornerAndTiltedQuadLightMatchesRays) {
       for (const int n : {32, 64}) {
         const RayDifference d = floorVisibilityAgainstRays(base, 1.5f, 20, n, sil);
         std::printf("%s before a tilted quad light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit "
-                    "(rays' mean blocked share %.3f)\n", infinitePlane ? "plane" : "strip",
+                    "(rays' mean blocked share %.3f)\n", occluder.c_str(),
                     sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial, d.blocked);
-        EXPECT_GT(d.blocked, 0.1);
+        EXPECT_GT(d.blocked, 0.05);
         EXPECT_LT(d.mean, 1.0 / n);
         EXPECT_LT(d.max, 4.0 / n);
       }

@@ -37,6 +37,25 @@ int quadraticNonNegative(double A, double B, double C, double lo[2], double hi[2
   return 2;
 }
 
+/// The far plane f . q <= c against a sphere (local centre m, k = |m|^2 - r^2) along the directions
+/// w = (s X, s Y, 1) of one row, as quadratics in X. w crosses the plane at depth zF = c / (f.w) (f.w > 0 for the
+/// directions that reach the light); F = (f.w)^2 (|zF w - m|^2 - r^2) <= 0 iff that crossing lies inside (or on) the
+/// sphere, G = (f.w) (zF (w.w) - w.m) >= 0 iff the middle of the ray's chord through the sphere lies before it.
+struct FarRow {
+  double F[3], G[3];  ///< coefficients of X^2, X, 1
+  FarRow(const Vec3d& m, double k, double s, double Y, const Vec3d& f, double c) {
+    const double al = s * m.x, be = s * Y * m.y + m.z;  // w.m = al X + be
+    const double ga = s * f.x, de = s * Y * f.y + f.z;  // f.w = ga X + de
+    const double c1 = s * s * Y * Y + 1;                // w.w = s^2 X^2 + c1
+    F[0] = c * c * s * s - 2 * c * al * ga + k * ga * ga;
+    F[1] = -2 * c * (al * de + be * ga) + 2 * k * ga * de;
+    F[2] = c * c * c1 - 2 * c * be * de + k * de * de;
+    G[0] = c * s * s - al * ga;
+    G[1] = -(al * de + be * ga);
+    G[2] = c * c1 - be * de;
+  }
+};
+
 }  // namespace
 
 ConeBuffer::ConeBuffer(int resolution) {
@@ -314,6 +333,10 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
   if (m_view.hasObliqueFar() && dot(m_view.farNormal(), m) - r > m_view.farOffset()) return false;
   const double k = dot(m, m) - r * r;
   if (k <= 0) return drawEnclosingSphere(m, r);
+  // A sphere reaching beyond the far plane covers a direction only where its entry lies before the plane.
+  const Vec3d& f = m_view.farNormal();
+  const double fc = m_view.farOffset();
+  const bool straddles = std::isfinite(fc) && dot(f, m) + r > fc;
 
   const double s = 2 * m_view.spread();
   int j0 = 0, j1 = m_n;
@@ -343,11 +366,19 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
     if (alpha > 0) llo = -beta / alpha;
     else if (alpha < 0) lhi = -beta / alpha;
     else if (!(beta > 0)) continue;
-    for (int c = 0; c < count; ++c) {
-      int i0, i1;
-      spanOfInterval(std::max(lo[c], llo), std::min(hi[c], lhi), m_n, i0, i1);
-      changed |= orSpan(j, i0, i1);
+    double clo[4] = {-INFINITY}, chi[4] = {INFINITY};  // the far plane's intervals (hit and (G >= 0 or F <= 0))
+    int clipCount = 1;
+    if (straddles) {
+      const FarRow row(m, k, s, Y, f, fc);
+      clipCount = quadraticNonNegative(row.G[0], row.G[1], row.G[2], clo, chi);
+      clipCount += quadraticNonNegative(-row.F[0], -row.F[1], -row.F[2], clo + clipCount, chi + clipCount);
     }
+    for (int c = 0; c < count; ++c)
+      for (int e = 0; e < clipCount; ++e) {
+        int i0, i1;
+        spanOfInterval(std::max({lo[c], llo, clo[e]}), std::min({hi[c], lhi, chi[e]}), m_n, i0, i1);
+        changed |= orSpan(j, i0, i1);
+      }
   }
   return changed;
 }
@@ -406,12 +437,12 @@ bool ConeBuffer::drawPlane(const Vec3& point, const Vec3& unitNormal) {
 
 bool ConeBuffer::drawEnclosingSphere(const Vec3d& m, double r) {
   // From inside, direction w = (s X, s Y, 1) leaves the sphere once, at the depth where |z w - m| = r. That exit
-  // lies in [zNear, zFar] iff the point at depth zNear is inside (or on) the sphere and the point at depth zFar
-  // outside (or on) it: a sphere round both the receiver and the light (a sky dome) blocks nothing of it.
+  // lies in [zNear, far plane] iff the point at depth zNear is inside (or on) the sphere and the point where w
+  // crosses the far plane outside (or on) it (FarRow): a sphere round both the receiver and the light (a sky dome) blocks nothing of it.
   // |z w - m|^2 - r^2 = A X^2 + B X + C per row, with A = z^2 s^2, B = -2 z s m.x.
   const double s = 2 * m_view.spread(), k = dot(m, m) - r * r;
-  const double zn = m_view.zNear(), zf = m_view.zFar();
-  const bool farBound = std::isfinite(zf);
+  const double zn = m_view.zNear(), fc = m_view.farOffset();
+  const bool farBound = std::isfinite(fc);
   bool changed = false;
   for (int j = 0; j < m_n; ++j) {
     if (m_rowFull[j]) continue;
@@ -426,8 +457,8 @@ bool ConeBuffer::drawEnclosingSphere(const Vec3d& m, double r) {
     const int nearCount = quadraticNonNegative(-A, -B, -C, nlo, nhi);  // near point inside or on
     int farCount = 1;
     if (farBound) {
-      coeffs(zf, A, B, C);
-      farCount = quadraticNonNegative(A, B, C, flo, fhi);  // far point outside or on
+      const FarRow row(m, k, s, Y, m_view.farNormal(), fc);
+      farCount = quadraticNonNegative(row.F[0], row.F[1], row.F[2], flo, fhi);  // far point outside or on
     }
     for (int a = 0; a < nearCount; ++a)
       for (int b = 0; b < farCount; ++b) {

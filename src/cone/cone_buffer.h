@@ -47,8 +47,8 @@ class ConeBuffer {
   bool drawTriangle(const Vec3& a, const Vec3& b, const Vec3& c);
   /// Draws a sphere by its exact projected outline (a conic, solved per row). If the apex lies inside
   /// the sphere, the directions whose exit from it lies within [zNear, tMax] are covered. Spheres wholly nearer than zNear or farther than tMax draw
-  /// nothing (as do spheres wholly beyond an oblique far plane); a sphere straddling the far plane is drawn whole
-  /// (conservative). Returns true on new coverage.
+  /// nothing (as do spheres wholly beyond an oblique far plane); of a sphere straddling the far plane the directions
+  /// whose entry lies before that plane are covered (per row, quadratics in X). Returns true on new coverage.
   bool drawSphere(const Vec3& center, float radius);
   /// Draws the infinite plane through `point` with unit normal `unitNormal` (either orientation): the
   /// directions whose hit depth lies in [zNear, tMax] and whose hit lies before an oblique far plane (if any), a strip
