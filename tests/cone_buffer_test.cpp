@@ -647,3 +647,67 @@ TEST(ConeBuffer, CosineWeightedShareMomentsMatchExactSum) {
   buf.drawSphere({0, 0, 5}, 1.0f);
   EXPECT_EQ(buf.visibleCosineFraction({0, 0, 1}), 0.0);
 }
+
+// Issue "farplane": against a far plane f.q <= c (the plane z = tMax, or an oblique one as a planar light's cone has)
+// a triangle, a sphere straddling it and an infinite plane cover exactly the pixels whose ray meets them before it.
+TEST(ConeBuffer, OccludersCutByTheFarPlaneMatchPerPixelRayCasting) {
+  Rng rng(41);
+  int mismatches[3] = {0, 0, 0}, covered[3] = {0, 0, 0}, straddling = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    Cone cone = randomCone(rng);
+    const bool oblique = trial % 2 == 1;
+    const float depth = cone.tMax;
+    if (oblique) {  // a plane through the axis at `depth`, tilted up to ~60 degrees from facing the apex
+      Vec3 n = cone.axis + randomUnit(rng) * 0.9f;
+      if (dot(n, cone.axis) < 0.3f) n = cone.axis;
+      cone.farNormal = normalize(n);
+      cone.farPoint = cone.origin + cone.axis * depth;
+      cone.tMax = 1000;
+    }
+    ConeBuffer buf(64);
+    buf.reset(cone);
+    const ConeView& v = buf.view();
+    const Vec3d& f = v.farNormal();
+    const double c = v.farOffset();
+    const auto before = [&](const Vec3d& w, double t) { return t >= v.zNear() && t <= v.zFar() && f.x * w.x * t + f.y * w.y * t + f.z * t <= c; };
+    const Frame fr = Frame::fromZ(cone.axis);
+    const auto near = [&](float t, float spreadScale) {
+      return cone.origin + cone.axis * t +
+             (fr.s * (2 * rng.nextFloat() - 1) + fr.t * (2 * rng.nextFloat() - 1)) * (spreadScale * cone.spread * t);
+    };
+    const int kind = trial % 3;
+    if (kind == 0) {  // a triangle around the far plane's depth
+      const Vec3 p0 = near(depth * (0.5f + rng.nextFloat()), 1.5f), p1 = near(depth * (0.5f + rng.nextFloat()), 1.5f),
+                 p2 = near(depth * (0.5f + rng.nextFloat()), 1.5f);
+      buf.drawTriangle(p0, p1, p2);
+      const Vec3d a = v.toLocal(p0), b = v.toLocal(p1), d = v.toLocal(p2);
+      mismatches[0] += countMismatches(buf, [&](const Vec3d& w) {
+        if (!rayHitsTriangle(w, a, b, d, v.zNear(), v.zFar())) return false;
+        const Vec3d nt{(b.y - a.y) * (d.z - a.z) - (b.z - a.z) * (d.y - a.y), (b.z - a.z) * (d.x - a.x) - (b.x - a.x) * (d.z - a.z),
+                       (b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x)};
+        return before(w, dot(nt, a) / dot(nt, w));
+      });
+    } else if (kind == 1) {  // a sphere straddling the far plane
+      const Vec3 centre = near(depth * (0.8f + 0.4f * rng.nextFloat()), 1.2f);
+      const float r = depth * (0.05f + 0.3f * rng.nextFloat());
+      buf.drawSphere(centre, r);
+      const Vec3d m = v.toLocal(centre);
+      straddling += std::fabs(dot(f, m) - c) < r;
+      mismatches[1] += countMismatches(buf, [&](const Vec3d& w) {
+        const double b = dot(w, m), ww = dot(w, w), k = dot(m, m) - double(r) * r, disc = b * b - k * ww;
+        return b > 0 && disc >= 0 && before(w, (b - std::sqrt(disc)) / ww);
+      });
+    } else {  // an infinite plane
+      const Vec3 p = near(depth * (0.3f + 1.2f * rng.nextFloat()), 0.5f), nrm = randomUnit(rng);
+      buf.drawPlane(p, nrm);
+      const Vec3d pl = v.toLocal(p), nl = v.dirToLocal(nrm);
+      mismatches[2] += countMismatches(buf, [&](const Vec3d& w) { return before(w, dot(nl, pl) / dot(nl, w)); });
+    }
+    covered[kind] += buf.coveredPixels();
+  }
+  EXPECT_GT(straddling, 100);
+  for (int kind = 0; kind < 3; ++kind) {
+    EXPECT_GT(covered[kind], 20000) << kind;
+    EXPECT_LE(mismatches[kind], 3) << kind;  // pixel centres within rounding of an outline may differ
+  }
+}
