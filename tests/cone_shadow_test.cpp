@@ -91,21 +91,25 @@ Mesh ringMesh(float height, float r0, float r1, int segments, uint32_t material)
   return m;
 }
 
-/// Visibility AOV of a floor seen from below (every pixel a floor point within +-extent): cone at buffer N against
-/// 4096 shadow rays; the mean and largest per-pixel difference, and how many pixels the rays see partly shadowed.
+/// The scene seen from (0, 1.2, 0) straight down at size x size pixels over the floor's [-1.5, 1.5]^2.
+Scene floorFromBelow(Scene s, int size) {
+  s.camera = Camera{{0, 1.2f, 0}, {0, 0, 0}, {0, 0, -1}, 2.0f * std::atan(1.5f / 1.2f) * 180.0f / kPi};
+  s.render.width = s.render.height = size;
+  s.render.spp = 1;
+  return s;
+}
+
+/// Visibility AOV of floorFromBelow: cone at buffer N against `rays` (its render with 4096 shadow rays); the mean
+/// and largest per-pixel difference, and how many pixels the rays see partly shadowed.
 struct RayDifference {
   double mean = 0, max = 0;
   int partial = 0;
   double blocked = 0;  ///< the rays' mean blocked share
 };
-RayDifference floorVisibilityAgainstRays(Scene s, float extent, int size, int buffer, ConeSilhouettes silhouettes) {
-  s.camera = Camera{{0, 1.2f, 0}, {0, 0, 0}, {0, 0, -1}, 2.0f * std::atan(extent / 1.2f) * 180.0f / kPi};
-  s.render.width = s.render.height = size;
-  s.render.spp = 1;
+RayDifference coneAgainstRays(Scene s, const Image& rays, int buffer, ConeSilhouettes silhouettes) {
   s.render.coneBuffer = buffer;
   s.render.coneSilhouettes = silhouettes;
   const Image cone = render(s, ShadowMode::Cone, Aov::Visibility);
-  const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
   RayDifference r;
   for (size_t k = 0; k < cone.pixels.size(); ++k) {
     const double d = std::fabs(cone.pixels[k].r - rays.pixels[k].r);
@@ -282,9 +286,11 @@ TEST(ConeShadows, RingBesideSphereLightRimMatchesRays) {
   // Seen from the floor (d ~ 4) the cap's rim is at depth ~3.75 and the nearest point at ~3; the ring at y = 3.4
   // lies between, just outside the sphere (whose section there has radius 0.8).
   base.meshes.push_back(ringMesh(3.4f, 0.82f, 1.4f, 96, m));
+  const Scene s = floorFromBelow(base, 20);
+  const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
   for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
     for (const int n : {32, 64}) {
-      const RayDifference d = floorVisibilityAgainstRays(base, 1.5f, 20, n, sil);
+      const RayDifference d = coneAgainstRays(s, rays, n, sil);
       std::printf("ring beside a sphere light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit (rays' "
                   "mean blocked share %.3f)\n", sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial,
                   d.blocked);
@@ -318,9 +324,11 @@ TEST(ConeShadows, OccluderBetweenNearestCornerAndTiltedQuadLightMatchesRays) {
       // A horizontal strip at y = 4.2 under the light's raised half (the light is at y = 4.3 ... 4.7 above it).
       addQuad(base, {-0.6f, 4.2f, 0.3f}, {1.2f, 0, 0}, {0, 0, 0.4f}, m);
     }
+    const Scene s = floorFromBelow(base, 20);
+    const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
     for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
       for (const int n : {32, 64}) {
-        const RayDifference d = floorVisibilityAgainstRays(base, 1.5f, 20, n, sil);
+        const RayDifference d = coneAgainstRays(s, rays, n, sil);
         std::printf("%s before a tilted quad light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit "
                     "(rays' mean blocked share %.3f)\n", occluder.c_str(),
                     sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial, d.blocked);
