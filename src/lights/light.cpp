@@ -28,17 +28,28 @@ double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, co
   return t > tMin && t <= tMax ? t : -1;
 }
 
-bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA) {
-  // cos(gap) with gap = angle(r, axis) - a, by cos(c - a) = cos c cos a + sin c sin a: no inverse trigonometry.
+bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, double tolerance) {
+  // The cone lies at angles >= gap = angle(r, axis) - a from r, where the lobe's density (e+1)/(2 pi) cos^e is at
+  // most cos^e(gap). So its mass there is at most (1) that density times the cone's solid angle 2 pi (1 - cos a),
+  // and (2) the lobe beyond gap, cos^(e+1) gap, times the share of azimuths about r the cone spans, asin(sin a /
+  // sin c) / pi for the angle c = angle(r, axis) (when the cone holds neither r nor -r; else 1). Negligible when
+  // the smaller is below `tolerance` times a lower bound, y / (1 + y) with y = (e+1)(1 - cos a), of the largest
+  // mass such a cone receives (centred on r): 1 - cos^(e+1) a >= 1 - exp(-y). cos(gap) by cos(c - a) = cos c cos a
+  // + sin c sin a.
   const double cosA = std::sqrt(std::max(0.0, 1 - sinA * sinA));
   const double cosC = std::clamp(double(dot(r, axis)), -1.0, 1.0), sinC = std::sqrt(1 - cosC * cosC);
-  if (cosC >= cosA) return false;  // r inside the cap
+  if (cosC >= cosA) return false;  // r inside the cone
   const double cosGap = cosC * cosA + sinC * sinA;
-  return cosGap <= 0 || (e + 1) * std::log(cosGap) < std::log(1e-6);
+  if (!(cosGap > 0)) return true;
+  const double y = (e + 1) * sinA * sinA / (1 + cosA), cosPowE = std::exp(e * std::log(cosGap));
+  const double azimuthShare = sinA < sinC ? std::asin(sinA / sinC) / kPiD : 1.0;
+  return cosPowE * std::min(cosGap * azimuthShare, y) * (1 + y) < tolerance * y;
 }
 
 double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, double sinA) {
-  if (lobeNegligible(r, e, toCap / length(toCap), sinA)) return 0;
+  // Below the fixed-order rule's own worst error (6e-5 of the unit mass; core/spherical.h).
+  constexpr double kCapCull = 1e-5;
+  if (lobeNegligible(r, e, toCap / length(toCap), sinA, kCapCull)) return 0;
   const double r3[3] = {r.x, r.y, r.z}, l3[3] = {toCap.x, toCap.y, toCap.z}, n3[3] = {ng.x, ng.y, ng.z};
   return phongLobeOverCapGauss(r3, e, l3, std::asin(sinA), n3);
 }

@@ -103,13 +103,15 @@ bool maskOutsidePolygon(ConeBuffer& buffer, const Vec3d* corners, int count);
 double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, const Vec3d& normal, double tMin,
                           double tMax);
 
-/// True when the lobe of exponent e about unit r carries less than 1e-6 of its mass within the cone of half-angle
-/// a (given by sin a) about unit `axis` (the bound cos(gamma - a)^(e+1) on the mass beyond the cone's nearest angle
-/// gamma - a).
-bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA);
+/// True when the lobe of exponent e about unit r provably carries less than `tolerance` times the largest mass a
+/// cone of half-angle a (given by sin a) can receive (1 - cos^(e+1) a, centred on r) within that cone about unit
+/// `axis`: the bound min(cos gap, (e+1)(1 - cos a)) cos^e(gap) on it (the lobe beyond the cone's nearest angle gap
+/// to r, or the peak density there times the solid angle) is below tolerance y / (1 + y) <= tolerance (1 -
+/// cos^(e+1) a), y = (e+1)(1 - cos a). The default stays below the planar lights' own error (1e-6 of the mass).
+bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, double tolerance = 1e-6);
 /// Mass of the normalized Phong lobe of exponent e about unit r, above unit ng, over the cap of half-angle a (given
 /// by sin a) about direction `toCap` (any length > 0): phongLobeOverCapGauss; 0 without evaluating it where
-/// lobeNegligible.
+/// lobeNegligible at 1e-5, below the rule's own error.
 double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, double sinA);
 
 }  // namespace ct
