@@ -41,9 +41,12 @@ bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, doub
   if (cosC >= cosA) return false;  // r inside the cone
   const double cosGap = cosC * cosA + sinC * sinA;
   if (!(cosGap > 0)) return true;
-  const double y = (e + 1) * sinA * sinA / (1 + cosA), cosPowE = std::exp(e * std::log(cosGap));
-  const double azimuthShare = sinA < sinC ? std::asin(sinA / sinC) / kPiD : 1.0;
-  return cosPowE * std::min(cosGap * azimuthShare, y) * (1 + y) < tolerance * y;
+  const double y = (e + 1) * sinA * sinA / (1 + cosA), limit = tolerance * y / (1 + y);
+  const double cosPowE = std::exp(e * std::log(cosGap));
+  if (cosPowE * std::min(cosGap, y) < limit) return true;
+  // The azimuth share is at most 1/2; the arcsine only where it can decide.
+  if (!(sinA < sinC) || 0.5 * cosPowE * cosGap >= limit) return false;
+  return cosPowE * cosGap * std::asin(sinA / sinC) / kPiD < limit;
 }
 
 double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, double sinA) {
