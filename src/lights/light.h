@@ -105,8 +105,8 @@ double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, co
 
 /// True when the lobe of exponent e about unit r provably carries less than `tolerance` times the largest mass a
 /// cone of half-angle a (given by sin a) can receive (1 - cos^(e+1) a, centred on r) within that cone about unit
-/// `axis`: the bound min(cos gap, (e+1)(1 - cos a)) cos^e(gap) on it (the lobe beyond the cone's nearest angle gap
-/// to r, or the peak density there times the solid angle) is below tolerance y / (1 + y) <= tolerance (1 -
+/// `axis`: a bound on that mass (the peak density at the cone's nearest angle gap to r times its solid angle, or
+/// the lobe beyond gap times the cone's share of azimuths about r) is below tolerance y / (1 + y) <= tolerance (1 -
 /// cos^(e+1) a), y = (e+1)(1 - cos a). The default stays below the planar lights' own error (1e-6 of the mass).
 bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, double tolerance = 1e-6);
 /// Mass of the normalized Phong lobe of exponent e about unit r, above unit ng, over the cap of half-angle a (given
