@@ -6,8 +6,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
+#include "core/spherical.h"
 #include "lights/light.h"
 
 using namespace ct;
@@ -149,4 +151,30 @@ TEST(LobeMass, DiskMatchesTheAreaIntegral) {
   std::string where;
   const double err = worstError(diskOfSize, diskReference, where);
   EXPECT_LT(err, 1e-4) << where;
+}
+
+// Sphere lights and the sun: lobeOverCap against the adaptive rule (core/spherical.h), on caps of every width with
+// the horizon cutting them and the lobe axis near their rim, where a fixed-order rule alone erred by up to 0.26 for
+// half-angles above 0.5 rad.
+TEST(LobeMass, CapOfAnyWidthMatchesTheAdaptiveRule) {
+  uint32_t state = 12345;
+  const auto uniform = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return double(state >> 8) / double(1u << 24);
+  };
+  const auto direction = [&](const Vec3& around, double spread) {
+    const Vec3 d{float(uniform() - 0.5), float(uniform() - 0.5), float(uniform() - 0.5)};
+    return normalize(around + d * float(2 * spread));
+  };
+  double worst = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const Vec3 r = direction({0, 0, 1}, 0.2);
+    const double a = 0.02 + 1.48 * uniform(), e = std::exp(std::log(2000.0) * uniform());
+    const Vec3 toCap = direction(r, a), ng = direction(r, 0.8);
+    const double r3[3] = {r.x, r.y, r.z}, l3[3] = {toCap.x, toCap.y, toCap.z}, n3[3] = {ng.x, ng.y, ng.z};
+    const double exact = phongLobeOverCap(r3, e, l3, a, n3);
+    worst = std::max(worst, std::fabs(lobeOverCap(r, ng, e, toCap, std::sin(a)) - exact));
+  }
+  std::printf("worst absolute error over 6000 caps: %.2e\n", worst);
+  EXPECT_LT(worst, 2e-4);
 }

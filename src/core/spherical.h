@@ -62,7 +62,9 @@ constexpr int kMaxGaussOrder = 64;
 /// lobe's measure is 2 q dq for every exponent (the piece reaching theta = pi/2 in theta itself). The error falls
 /// with the order, algebraically where a cap boundary passes close to the lobe axis (the share's pole at theta = 0
 /// lies near the piece): worst of 400 random configurations 1.7e-3, 6e-5, 3e-6, 2e-7 (absolute, of the lobe's unit
-/// mass) at orders 6, 8, 16, 32 (tests/spherical_test.cpp).
+/// mass) at orders 6, 8, 16, 32 (tests/spherical_test.cpp). These bounds hold for caps up to half-angle 0.5 rad:
+/// wider caps with the horizon cutting them and the lobe axis near their rim err by up to 0.26 at order 8, so
+/// callers take phongLobeOverCap there (lobeOverCap in lights/light.h).
 double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3], double a, const double n[3],
                              int order = 8);
 

@@ -54,6 +54,10 @@ double lobeOverCap(const Vec3& r, const Vec3& ng, double e, const Vec3& toCap, d
   constexpr double kCapCull = 1e-5;
   if (lobeNegligible(r, e, toCap / length(toCap), sinA, kCapCull)) return 0;
   const double r3[3] = {r.x, r.y, r.z}, l3[3] = {toCap.x, toCap.y, toCap.z}, n3[3] = {ng.x, ng.y, ng.z};
+  // The fixed-order rule holds its 7e-5 only for caps up to half-angle 0.5 rad (sin 0.479); wider caps, where the
+  // horizon and a cap boundary near the lobe axis make it err by up to 0.26, take the adaptive rule.
+  constexpr double kSinWidestGaussCap = 0.479;
+  if (sinA > kSinWidestGaussCap) return phongLobeOverCap(r3, e, l3, std::asin(sinA), n3, 1e-7);
   return phongLobeOverCapGauss(r3, e, l3, std::asin(sinA), n3);
 }
 
