@@ -1,6 +1,8 @@
 // The shadow-occlusion cone tracer in the renderer (issue 4): against exact answers and against many shadow rays.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "accel/ray_accel.h"
 #include "core/spherical.h"
 #include "render/camera.h"
@@ -121,6 +123,23 @@ RayDifference coneAgainstRays(Scene s, const Image& rays, int buffer, ConeSilhou
   r.mean /= cone.pixels.size();
   r.blocked /= cone.pixels.size();
   return r;
+}
+
+/// coneAgainstRays with silhouettes off and on at N = 32 and 64: the mean difference below 1/N and the largest
+/// below 4/N; `check` adds the caller's own expectations on each difference.
+template <typename Check>
+void expectConeMatchesRaysAsNGrows(const Scene& s, const Image& rays, const std::string& what, const Check& check) {
+  for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
+    for (const int n : {32, 64}) {
+      const RayDifference d = coneAgainstRays(s, rays, n, sil);
+      std::printf("%s, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit (rays' mean blocked share "
+                  "%.3f)\n", what.c_str(), sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial,
+                  d.blocked);
+      check(d);
+      EXPECT_LT(d.mean, 1.0 / n);
+      EXPECT_LT(d.max, 4.0 / n);
+    }
+  }
 }
 
 }  // namespace
@@ -288,17 +307,8 @@ TEST(ConeShadows, RingBesideSphereLightRimMatchesRays) {
   base.meshes.push_back(ringMesh(3.4f, 0.82f, 1.4f, 96, m));
   const Scene s = floorFromBelow(base, 20);
   const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
-  for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
-    for (const int n : {32, 64}) {
-      const RayDifference d = coneAgainstRays(s, rays, n, sil);
-      std::printf("ring beside a sphere light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit (rays' "
-                  "mean blocked share %.3f)\n", sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial,
-                  d.blocked);
-      EXPECT_GT(d.partial, 200);
-      EXPECT_LT(d.mean, 1.0 / n);
-      EXPECT_LT(d.max, 4.0 / n);
-    }
-  }
+  expectConeMatchesRaysAsNGrows(s, rays, "ring beside a sphere light",
+                                [](const RayDifference& d) { EXPECT_GT(d.partial, 200); });
 }
 
 // A planar light's shadow cone ends at the light's own plane (an oblique far plane), not at its nearest corner's depth:
@@ -326,16 +336,7 @@ TEST(ConeShadows, OccluderBetweenNearestCornerAndTiltedQuadLightMatchesRays) {
     }
     const Scene s = floorFromBelow(base, 20);
     const Image rays = render(s, ShadowMode::Rays, Aov::Visibility, 4096);
-    for (const ConeSilhouettes sil : {ConeSilhouettes::Off, ConeSilhouettes::On}) {
-      for (const int n : {32, 64}) {
-        const RayDifference d = coneAgainstRays(s, rays, n, sil);
-        std::printf("%s before a tilted quad light, silhouettes %s, N=%d: mean %.2e, max %.2e over %d partly lit "
-                    "(rays' mean blocked share %.3f)\n", occluder.c_str(),
-                    sil == ConeSilhouettes::On ? "on" : "off", n, d.mean, d.max, d.partial, d.blocked);
-        EXPECT_GT(d.blocked, 0.05);
-        EXPECT_LT(d.mean, 1.0 / n);
-        EXPECT_LT(d.max, 4.0 / n);
-      }
-    }
+    expectConeMatchesRaysAsNGrows(s, rays, occluder + " before a tilted quad light",
+                                  [](const RayDifference& d) { EXPECT_GT(d.blocked, 0.05); });
   }
 }
