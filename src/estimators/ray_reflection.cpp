@@ -1,5 +1,6 @@
 #include "estimators/ray_reflection.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "core/point_sets.h"
@@ -74,25 +75,30 @@ Color RayReflectionEstimator::lightSamples(const ShadingPoint& sp, const Materia
                                            const PathContext& path, ThreadScratch& scratch) const {
   const LightSource& light = m_access.light(k);
   if (light.contains(sp.spawn)) return {};
-  // Only intersection rays below (no recursion), so the shared point array is safe to use.
+  // Only intersection rays below (no recursion), so the shared point and sample arrays are safe to use.
   Vec2 single;
   const Vec2* u =
       stratifiedSet(m, path.sampler->streamSeed(SampleDim::GlossyLight, k, path.key), scratch.points, single);
   double weight = 0;
-  for (int i = 0; i < m; ++i) {
-    const std::optional<LightSample> s = light.sample(sp.spawn, u[i]);
-    if (!s || !(s->pdf > 0)) continue;
-    const Vec3 w = s->dir;
-    const float pdfLight = float(s->pdf);
-    if (dot(w, sp.ng) <= 0) continue;
-    const float pdfLobe = material.specularPdf(sp, w);
-    if (!(pdfLobe > 0)) continue;
-    ++scratch.counters.reflectionRays;
-    SurfaceHit hit;
-    if (!m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit)) continue;
-    if (!hit.light || hit.geom != k) continue;  // what blocks the light is the lobe's
-    // f / p_light * w_light = p_lobe L_e / p_light * p_light^2 / (p_lobe^2 + p_light^2)
-    weight += double(pdfLobe) * s->weight / pdfLight * powerWeight(pdfLight, pdfLobe);
+  LightSample* samples = scratch.lightSamples.data();
+  for (int i0 = 0; i0 < m; i0 += ThreadScratch::kLightBatch) {
+    const int n = std::min(ThreadScratch::kLightBatch, m - i0);
+    light.sampleBatch(sp.spawn, u + i0, n, samples);
+    for (int i = 0; i < n; ++i) {
+      const LightSample& s = samples[i];
+      if (!(s.pdf > 0)) continue;
+      const Vec3 w = s.dir;
+      const float pdfLight = float(s.pdf);
+      if (dot(w, sp.ng) <= 0) continue;
+      const float pdfLobe = material.specularPdf(sp, w);
+      if (!(pdfLobe > 0)) continue;
+      ++scratch.counters.reflectionRays;
+      SurfaceHit hit;
+      if (!m_access.rays.intersect(Ray{sp.spawn, w, 0.0f, INFINITY}, hit)) continue;
+      if (!hit.light || hit.geom != k) continue;  // what blocks the light is the lobe's
+      // f / p_light * w_light = p_lobe L_e / p_light * p_light^2 / (p_lobe^2 + p_light^2)
+      weight += double(pdfLobe) * s.weight / pdfLight * powerWeight(pdfLight, pdfLobe);
+    }
   }
   return light.radiance() * static_cast<float>(weight);
 }

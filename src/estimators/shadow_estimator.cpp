@@ -19,9 +19,9 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
 
   // The N rays share their origin and point towards one light: traced as coherent batches (RayAccel::occludedN),
   // summed in sample order so the estimate is the same as one ray at a time.
-  constexpr int kBatch = 64;
-  Ray rays[kBatch];
-  LightSample samples[kBatch];
+  constexpr int kBatch = ThreadScratch::kLightBatch;
+  Ray* rays = scratch.shadowRays.data();
+  LightSample* samples = scratch.lightSamples.data();
   double value[kBatch], solidAngle[kBatch];
   bool blocked[kBatch];
   double sum = 0, visibleOmega = 0, totalOmega = 0;

@@ -42,6 +42,11 @@ struct ThreadScratch {
   std::vector<Vec2> points;      ///< shadow sample points, grown once to the largest count needed
   std::vector<Vec2> lobePoints;  ///< glossy sample points of the first bounce
   std::vector<Vec2> pixelPoints; ///< pixel sample positions
+  /// Light samples and shadow rays are taken in batches of this many (rayLightEstimate, the glossy light strategy);
+  /// the two arrays hold one batch, allocated once rather than constructed on the stack per call.
+  static constexpr int kLightBatch = 64;
+  std::vector<LightSample> lightSamples;
+  std::vector<Ray> shadowRays;
   std::unique_ptr<ConeBuffer> shadowBuffer;           ///< set up by the cone shadow estimator (primary hits)
   std::unique_ptr<ConeBuffer> reflectedShadowBuffer;  ///< the same for points seen in reflections
   /// Reflection cone buffers, one per path depth (a cone at depth d only nests cones at depths > d).

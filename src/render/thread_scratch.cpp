@@ -5,7 +5,7 @@
 
 namespace ct {
 
-ThreadScratch::ThreadScratch() = default;
+ThreadScratch::ThreadScratch() : lightSamples(kLightBatch), shadowRays(kLightBatch) {}
 ThreadScratch::~ThreadScratch() = default;
 ThreadScratch::ThreadScratch(ThreadScratch&&) noexcept = default;
 
