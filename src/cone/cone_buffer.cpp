@@ -334,9 +334,8 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
   const double k = dot(m, m) - r * r;
   if (k <= 0) return drawEnclosingSphere(m, r);
   // A sphere reaching beyond the far plane covers a direction only where its entry lies before the plane.
-  const Vec3d& f = m_view.farNormal();
   const double fc = m_view.farOffset();
-  const bool straddles = std::isfinite(fc) && dot(f, m) + r > fc;
+  const bool straddles = std::isfinite(fc) && dot(m_view.farNormal(), m) + r > fc;
 
   const double s = 2 * m_view.spread();
   int j0 = 0, j1 = m_n;
@@ -350,8 +349,15 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
     spanOfInterval((-B - sq) / (2 * A), (-B + sq) / (2 * A), m_n, j0, j1);
   }
 
+  // Specialised on the far-plane cut so the common case (the whole sphere before the plane) stays a tight loop.
+  return straddles ? drawSphereRows<true>(m, k, j0, j1) : drawSphereRows<false>(m, k, j0, j1);
+}
+
+template <bool kCutAtFar>
+bool ConeBuffer::drawSphereRows(const Vec3d& m, double k, int j0, int j1) {
   // §4 Per row, direction w = (s X, s Y, 1) hits the sphere iff (w.m)^2 - k (w.w) >= 0 and w.m > 0:
   // a quadratic in X (the true conic outline) and a linear condition choosing the front nappe.
+  const double s = 2 * m_view.spread();
   bool changed = false;
   const double alpha = s * m.x;
   const double A = alpha * alpha - k * s * s;
@@ -366,17 +372,22 @@ bool ConeBuffer::drawSphere(const Vec3& center, float radius) {
     if (alpha > 0) llo = -beta / alpha;
     else if (alpha < 0) lhi = -beta / alpha;
     else if (!(beta > 0)) continue;
-    double clo[4] = {-INFINITY}, chi[4] = {INFINITY};  // the far plane's intervals (hit and (G >= 0 or F <= 0))
+    // The front nappe's interval, cut by the far plane's intervals (hit and (G >= 0 or F <= 0)).
+    double clo[4] = {llo}, chi[4] = {lhi};
     int clipCount = 1;
-    if (straddles) {
-      const FarRow row(m, k, s, Y, f, fc);
+    if constexpr (kCutAtFar) {
+      const FarRow row(m, k, s, Y, m_view.farNormal(), m_view.farOffset());
       clipCount = quadraticNonNegative(row.G[0], row.G[1], row.G[2], clo, chi);
       clipCount += quadraticNonNegative(-row.F[0], -row.F[1], -row.F[2], clo + clipCount, chi + clipCount);
+      for (int e = 0; e < clipCount; ++e) {
+        clo[e] = std::max(clo[e], llo);
+        chi[e] = std::min(chi[e], lhi);
+      }
     }
     for (int c = 0; c < count; ++c)
       for (int e = 0; e < clipCount; ++e) {
         int i0, i1;
-        spanOfInterval(std::max({lo[c], llo, clo[e]}), std::min({hi[c], lhi, chi[e]}), m_n, i0, i1);
+        spanOfInterval(std::max(lo[c], clo[e]), std::min(hi[c], chi[e]), m_n, i0, i1);
         changed |= orSpan(j, i0, i1);
       }
   }

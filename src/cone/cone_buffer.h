@@ -133,6 +133,10 @@ class ConeBuffer {
   bool orSpan(int j, int i0, int i1);
   /// drawSphere for an apex inside the sphere (centre m in the cone's frame, radius r).
   bool drawEnclosingSphere(const Vec3d& m, double r);
+  /// drawSphere's rows j0..j1 for an apex outside the sphere (k = |m|^2 - r^2 > 0); kCutAtFar when the sphere
+  /// reaches beyond the far plane.
+  template <bool kCutAtFar>
+  bool drawSphereRows(const Vec3d& m, double k, int j0, int j1);
   bool drawFixedTriangle(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
   bool drawFixedTriangleReference(const FixedPoint& a, const FixedPoint& b, const FixedPoint& c);
   bool drawTriangleImpl(const Vec3& a, const Vec3& b, const Vec3& c, bool reference);
