@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <utility>
@@ -154,6 +155,12 @@ TEST(Sampling, SampledDirectionsAreUnitWithPositivePdf) {
       ASSERT_GE(w.z, 0.0f);
       if (u.x > 0.0f) {  // u.x = 0 maps to the horizon, where the pdf is 0
         ASSERT_GT(phongLobePdf(e, w), 0.0f) << "exponent " << e << " u " << u.x;
+        // The sampler's own pdf (u.x / cos theta for cos^e) is the density at its direction, up to the rounding
+        // of log(u.x) / (e + 1) and of pow.
+        float pdf;
+        samplePhongLobe(e, u, pdf);
+        ASSERT_NEAR(pdf / phongLobePdf(e, w), 1.0f, 1e-6f * (1.0f - std::log(u.x)) + 2e-7f * e)
+            << "exponent " << e << " u " << u.x;
       }
     }
     if (u.x > 0.0f && u.x < 0.99999f) {

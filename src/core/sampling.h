@@ -31,15 +31,22 @@ inline float uniformCapPdf(float cosMax, const Vec3& localDir) {
 
 /// Direction from the normalized Phong lobe p(w) = (e+1)/(2 pi) max(0, w.z)^e about +z, exponent e > 0.
 /// u in [0,1)^2: cos theta = u.x^(1/(e+1)) (u.x = 0 is the horizon, u.x -> 1 the axis), phi = 2 pi u.y.
-/// Returns a unit vector with z >= 0.
-inline Vec3 samplePhongLobe(float exponent, Vec2 u) {
-  // cos theta = exp(log(u.x)/(e+1)); 1 - cos theta via expm1 keeps precision for sharp lobes (large e).
+/// Returns a unit vector with z >= 0 and sets pdf to its density, without a pow: cos^e = u.x / cos theta.
+inline Vec3 samplePhongLobe(float exponent, Vec2 u, float& pdf) {
+  // cos theta = exp(log(u.x)/(e+1)); 1 - cos theta via expm1 keeps precision for sharp lobes (large e). Below 60
+  // degrees from the axis cos theta = 1 - (1 - cos theta) keeps it too; nearer the horizon that would cancel.
   const float t = std::log(u.x) / (exponent + 1.0f);  // -inf when u.x == 0 -> cos theta = 0
   const float oneMinusCos = -std::expm1(t);
-  const float cosTheta = 1.0f - oneMinusCos;
+  const float cosTheta = oneMinusCos < 0.5f ? 1.0f - oneMinusCos : std::exp(t);
   const float sinTheta = std::sqrt(std::max(0.0f, oneMinusCos * (2.0f - oneMinusCos)));
   const float phi = kTwoPi * u.y;
+  pdf = cosTheta > 0.0f ? (exponent + 1.0f) * (0.5f * kInvPi) * (u.x / cosTheta) : 0.0f;
   return {sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta};
+}
+
+inline Vec3 samplePhongLobe(float exponent, Vec2 u) {
+  float pdf;
+  return samplePhongLobe(exponent, u, pdf);
 }
 
 /// Pdf of samplePhongLobe w.r.t. solid angle (1/sr): (e+1)/(2 pi) max(0, localDir.z)^e. localDir unit length.

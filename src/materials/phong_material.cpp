@@ -17,8 +17,9 @@ class PhongMaterial final : public MaterialModel {
     return {lambert(sp, wi, kd), above ? m_specular * specularPdf(sp, wi) : Color()};
   }
   std::optional<LobeSample> sampleSpecular(const ShadingPoint& sp, Vec2 u) const override {
-    const Vec3 local = samplePhongLobe(m_exponent, u);
-    return LobeSample{Frame::fromZ(mirrorDirection(sp)).toWorld(local), phongLobePdf(m_exponent, local)};
+    LobeSample s;
+    s.wi = Frame::fromZ(mirrorDirection(sp)).toWorld(samplePhongLobe(m_exponent, u, s.pdf));
+    return s;
   }
   float specularPdf(const ShadingPoint& sp, const Vec3& wi) const override {
     // The density depends on the lobe frame's z only: cos alpha = wi.r, no frame needed.
