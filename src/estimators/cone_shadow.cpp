@@ -105,13 +105,13 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
                                                            std::vector<DrawnPrimitive>* drawn, Counts* counts,
                                                            Groups* groups) const {
   Result result;
-  const std::optional<Cone> bounding = light.boundingCone(sp.spawn);
+  std::optional<Cone> bounding = light.boundingCone(sp.spawn);
   if (!bounding) {
     result.visibleCosine = 0;
     result.unresolved = true;
     return result;
   }
-  Cone cone = *bounding;
+  Cone& cone = *bounding;
   // Nothing nearer than a quarter of the spawn offset counts, so the receiver's own surface (an offset away) is
   // always in front of the near plane, however far the light.
   cone.tMin = 0.25f * spawnOffset(sp.p);

@@ -15,7 +15,7 @@ class SphereLight final : public LightSource {
  public:
   explicit SphereLight(const Light& l) : m_center(l.position), m_radius(l.radius), m_radiance(l.power) {}
   Color radiance() const override { return m_radiance; }
-  bool contains(const Vec3& p) const override { return length(m_center - p) <= m_radius; }
+  bool contains(const Vec3& p) const override { return lengthSquared(m_center - p) <= m_radius * m_radius; }
   std::optional<Cone> boundingCone(const Vec3& p) const override {
     if (contains(p)) return std::nullopt;
     return Cone::toSphere(p, m_center, m_radius);

@@ -71,9 +71,10 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     const int samples = path.primary() ? m_settings.shadowSamples : 1;
     const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility || lobeMass > 0, path, scratch);
     if (wantVisibility) *visibility = e.visibleFraction;
-    if (diffuse) L += kd * light.radiance() * static_cast<float>(kInvPi * e.cosIntegral);
+    const Color radiance = light.radiance();
+    if (diffuse) L += kd * radiance * static_cast<float>(kInvPi * e.cosIntegral);
     // The light's highlight: the lobe over the light, exact, times the visible fraction the shadow mode measured.
-    highlight += light.radiance() * static_cast<float>(lobeMass * e.visibleFraction);
+    if (lobeMass > 0) highlight += radiance * static_cast<float>(lobeMass * e.visibleFraction);
   }
 
   // L_spec, at most max_depth specular bounces.
