@@ -1,4 +1,4 @@
-// Silhouette-edge search for shadow cones (issue 9): a hierarchy over a mesh's edges that finds the edges whose
+// Silhouette-edge search for shadow cones: a hierarchy over a mesh's edges that finds the edges whose
 // adjacent faces differ in facing as seen from a cone's apex, so a cone draws a mesh's silhouette instead of its
 // triangles (after Sander et al. 2000 and Johnson and Cohen 2001: spatial bounds plus a normal cone per node).
 #pragma once

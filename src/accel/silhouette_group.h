@@ -1,4 +1,4 @@
-// Neighbouring shadow cones sharing one silhouette search (issue 9, docs/cone-tracing.md §4c): one walk of a
+// Neighbouring shadow cones sharing one silhouette search (docs/cone-tracing.md §4c): one walk of a
 // SilhouetteMesh's hierarchy for every apex in a small box, with its tests widened to the box and to the spread of
 // the cones' frames, leaves a flat list of candidate edges; each cone then runs only the exact per-edge tests on it.
 #pragma once

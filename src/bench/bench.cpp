@@ -58,7 +58,7 @@ BenchConfig BenchConfig::tiny() {
 }
 
 std::vector<BenchScene> suiteScenes(const std::string& suite) {
-  // Issue 13: the paper's bunny under a rectangle light and under a sun of 4 degrees, cone against rays.
+  // The paper's bunny under a rectangle light and under a sun of 4 degrees, cone against rays.
   if (suite == "lights")
     return {{"bunny-quad", "rectangle light", BenchKind::Shadows, std::nullopt},
             {"bunny-sun", "sun, 4 degrees", BenchKind::Shadows, std::nullopt}};

@@ -56,7 +56,7 @@ class ConeBuffer {
   /// A plane through the apex covers nothing (it projects to a line). Returns true on new coverage.
   bool drawPlane(const Vec3& point, const Vec3& unitNormal);
 
-  /// Silhouette edges (issue 9): adds the edge a -> b, counted `multiplicity` times, to the pending winding
+  /// Silhouette edges: adds the edge a -> b, counted `multiplicity` times, to the pending winding
   /// numbers (EdgeWinding). The caller guarantees that both endpoints lie within the depth range [zNear, tMax]
   /// (edges of triangles wholly inside it; others are ignored). The edge is clipped against the guard band's side
   /// planes exactly as drawTriangle clips the triangles sharing it, and a part beyond the right guard is
@@ -70,7 +70,7 @@ class ConeBuffer {
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
   bool fillEdges();
-  /// The light's outline as the mask (issue 13): covers every light pixel of row j outside the closed interval
+  /// The light's outline as the mask: covers every light pixel of row j outside the closed interval
   /// [xlo, xhi] of normalised image X that `insideSpan(Y, xlo, xhi)` gives for the row's centre Y (false: the row
   /// has none), for lights whose outline is convex and smaller than the cone's disc. Returns true on new coverage.
   template <class InsideSpan>

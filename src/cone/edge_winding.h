@@ -1,4 +1,4 @@
-// Scan-line edge-flag fill with the non-zero winding rule, for the silhouette edges of a cone buffer (issue 9).
+// Scan-line edge-flag fill with the non-zero winding rule, for the silhouette edges of a cone buffer.
 #pragma once
 
 #include <algorithm>

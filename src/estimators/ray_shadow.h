@@ -4,7 +4,7 @@
 
 namespace ct {
 
-/// Distributed ray tracing (issue 3): N occlusion rays per shading point, directions from the light's own sampler
+/// Distributed ray tracing: N occlusion rays per shading point, directions from the light's own sampler
 /// (uniform in solid angle over a sphere's or the sun's cap, over a rectangle's spherical rectangle) fed with
 /// stratified points (a k x k jittered grid when N = k^2, scrambled Sobol otherwise); see rayLightEstimate.
 class RayShadowEstimator final : public ShadowEstimator {

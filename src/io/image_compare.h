@@ -27,7 +27,7 @@ struct ImageMetrics {
 /// ("sizes differ: 64x32 vs 32x32", a's size first) or when the images are empty.
 ImageMetrics compareImages(const Image& a, const Image& b);
 
-/// Error figures that noise averages away and bias does not (issue 10), of a test image against a reference.
+/// Error figures that noise averages away and bias does not, of a test image against a reference.
 struct StructuredError {
   double blurredRmse = 0;  ///< RMSE (all channels) after a Gaussian blur of sigma `sigma` px of both images
   double blockP99 = 0;     ///< 99th percentile over blocks of their relative error

@@ -1,4 +1,4 @@
-// The light interface (issue 13): what every shadow and reflection mode asks of a light, after pbrt-v4's Light
+// The light interface: what every shadow and reflection mode asks of a light, after pbrt-v4's Light
 // (SampleLi / PDF_Li). One class per light type, one file each; the scene's Light structs are the plain data they
 // are made from (makeLights).
 #pragma once

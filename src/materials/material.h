@@ -1,4 +1,4 @@
-// The material interface (issue 13): what every shading and reflection mode asks of a surface's material. One
+// The material interface: what every shading and reflection mode asks of a surface's material. One
 // class per material, one file each; the scene's Material structs are the plain data they are made from
 // (makeMaterials), as the lights are made in lights/light.h.
 //
