@@ -25,6 +25,8 @@ struct LightSample {
   float distance = 0;     ///< to the emitter along dir (INFINITY for the sun): shadow rays end there
   double pdf = 1;         ///< solid-angle density of dir (per steradian); 1 for delta lights (one direction)
   double weight = 1;      ///< L(dir) / radiance(); for delta lights the falloff over distance^2 (1/m^2)
+  /// The entry of a batch (LightSource::sampleBatch) where p sees no direction: pdf 0.
+  static LightSample none() { return {Vec3(), 0.0f, 0.0, 0.0}; }
 };
 
 /// A light as the estimators see it. Every term is radiance() times a scalar integral in which the light's own
@@ -58,7 +60,7 @@ class LightSource {
   virtual void sampleBatch(const Vec3& p, const Vec2* u, int n, LightSample* out) const {
     for (int i = 0; i < n; ++i) {
       const std::optional<LightSample> s = sample(p, u[i]);
-      out[i] = s ? *s : LightSample{Vec3(), 0.0f, 0.0, 0.0};
+      out[i] = s ? *s : LightSample::none();
     }
   }
   /// Solid-angle pdf with which sample() gives unit direction w from p (0 outside the light).

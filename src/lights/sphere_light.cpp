@@ -34,7 +34,7 @@ class SphereLight final : public LightSource {
   void sampleBatch(const Vec3& p, const Vec2* u, int n, LightSample* out) const override {
     float cosMax, oneMinusCos;
     if (!cap(p, cosMax, oneMinusCos)) {
-      std::fill(out, out + n, LightSample{Vec3(), 0.0f, 0.0, 0.0});
+      std::fill(out, out + n, LightSample::none());
       return;
     }
     const Frame frame = Frame::fromZ(normalize(m_center - p));
