@@ -37,9 +37,8 @@ inline Vec3d clipPoint(const Vec3d& pin, const Vec3d& pout, double din, double d
 int clipAgainstPlane(ClipPolygon& poly, const ClipPlane& plane);
 
 /// The clip volume of a cone buffer: near plane z >= zNear, far plane (ConeView::farNormal: z <= zFar or a planar
-/// light's plane; when finite) and four
-/// side planes |X|, |Y| <= guard of the cone's-eye view (a guard band slightly wider than the buffer, so
-/// projected coordinates stay bounded and no clipped edge passes through a pixel centre).
+/// light's plane; when finite) and four side planes |X|, |Y| <= guard of the cone's-eye view (a guard band slightly
+/// wider than the buffer, so projected coordinates stay bounded and no clipped edge passes through a pixel centre).
 class ConeClipVolume {
  public:
   enum : uint32_t { kNear = 1, kFar = 2, kRight = 4, kLeft = 8, kTop = 16, kBottom = 32 };
