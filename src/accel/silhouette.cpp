@@ -1,6 +1,8 @@
 #include "accel/silhouette.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <numeric>
 
 #include "cone/cone_buffer.h"
@@ -9,7 +11,6 @@ namespace ct {
 namespace {
 
 constexpr uint32_t kLeafSize = 12;  // see docs/cone-tracing.md §4c for the measured alternatives
-constexpr int kMaxDepth = 60;
 /// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
 constexpr double kChordMargin = 1e-4;
 
@@ -47,6 +48,19 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
   if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
   layOutFaces();
+  std::vector<uint32_t> leafOf;
+  buildLeaves(leafOf);
+  if (!m_nodes.empty()) {
+    m_rootLo = m_nodes[0].lo;
+    m_rootHi = m_nodes[0].hi;
+    if (m_nodes[0].count > 0) {  // a lone leaf: one record of one lane
+      m_wide.emplace_back();
+      setLane(m_wide[0], 0, 0, leafOf);
+    } else {
+      buildWide(0, leafOf);
+    }
+  }
+  m_nodes = {};  // the search reads only the wide records
 }
 
 void SilhouetteMesh::layOutFaces() {
@@ -137,6 +151,93 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
   node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
+void SilhouetteMesh::buildLeaves(std::vector<uint32_t>& leafOf) {
+  leafOf.assign(m_nodes.size(), UINT32_MAX);
+  m_edgeFaces.assign(m_order.size(), EdgeFaces{{kGeneral, kGeneral}, {0, 0}});
+  for (uint32_t index = 0; index < m_nodes.size(); ++index) {
+    const Node& node = m_nodes[index];
+    if (node.count == 0) continue;
+    leafOf[index] = uint32_t(m_leaves.size());
+    Leaf leaf{node.first, node.count, uint32_t(m_leafFaces.size()), 0};
+    for (uint32_t k = node.first; k < node.first + node.count; ++k) {
+      const uint32_t first = m_slots[k].firstFace;
+      if (m_slots[k + 1].firstFace - first != 2) continue;
+      EdgeFaces ef{};
+      bool fits = true;
+      for (uint32_t j = 0; j < 2 && fits; ++j) {
+        const uint32_t ref = m_slotFaces[first + j], face = ref >> 2;
+        uint32_t local = 0;
+        while (local < leaf.faceCount && m_leafFaces[leaf.firstFace + local] != face) ++local;
+        if (local == leaf.faceCount) {
+          fits = leaf.faceCount < kMaxLeafFaces;
+          if (!fits) break;
+          m_leafFaces.push_back(face);
+          ++leaf.faceCount;
+        }
+        ef.face[j] = uint8_t(local);
+        ef.sign[j] = (ref & MeshEdges::kReversed) ? -1 : 1;
+      }
+      if (fits) m_edgeFaces[k] = ef;
+    }
+    m_leaves.push_back(leaf);
+  }
+}
+
+void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vector<uint32_t>& leafOf) const {
+  const Node& n = m_nodes[index];
+  const Vec3d lo = toD(n.lo), hi = toD(n.hi), c = (lo + hi) * 0.5;
+  const Vec3 cf{float(c.x), float(c.y), float(c.z)};
+  // The float centre's rounding delta widens the box, and the offsets n . (v0 - centre) by |n . delta| <= |delta|_1.
+  const Vec3d delta = absD(c - toD(cf)), half = (hi - lo) * 0.5 + delta;
+  const double shift = delta.x + delta.y + delta.z;
+  w.cx[i] = cf.x;
+  w.cy[i] = cf.y;
+  w.cz[i] = cf.z;
+  w.hx[i] = std::nextafter(float(half.x), INFINITY);
+  w.hy[i] = std::nextafter(float(half.y), INFINITY);
+  w.hz[i] = std::nextafter(float(half.z), INFINITY);
+  w.ax[i] = n.axis.x;
+  w.ay[i] = n.axis.y;
+  w.az[i] = n.axis.z;
+  w.chord[i] = n.chord;
+  w.offLo[i] = std::nextafter(float(double(n.offsetLo) - shift), -INFINITY);
+  w.offHi[i] = std::nextafter(float(double(n.offsetHi) + shift), INFINITY);
+  w.count[i] = n.count;
+  w.child[i] = n.count > 0 ? leafOf[index] : n.first;  // an inner lane's child is set by buildWide
+  w.lanes |= 1u << i;
+  if (n.skippable) w.skippable |= 1u << i;
+}
+
+uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& leafOf) {
+  static_assert(sizeof(WideNode) % 64 == 0, "records are whole cache lines");
+  // The lanes: the two children of `index`, then repeatedly the inner one of largest box area split into its two.
+  uint32_t lanes[4] = {index + 1, m_nodes[index].first};
+  int n = 2;
+  while (n < 4) {
+    int widest = -1;
+    double widestArea = -1;
+    for (int k = 0; k < n; ++k) {
+      const Node& c = m_nodes[lanes[k]];
+      const Vec3 d = c.hi - c.lo;
+      const double area = double(d.x) * d.y + double(d.y) * d.z + double(d.z) * d.x;
+      if (c.count == 0 && area > widestArea) widest = k, widestArea = area;
+    }
+    if (widest < 0) break;
+    const uint32_t split = lanes[widest];
+    lanes[widest] = split + 1;
+    lanes[n++] = m_nodes[split].first;
+  }
+  const uint32_t self = uint32_t(m_wide.size());
+  m_wide.emplace_back();
+  for (int k = 0; k < n; ++k) setLane(m_wide[self], k, lanes[k], leafOf);
+  for (int k = 0; k < n; ++k)
+    if (m_nodes[lanes[k]].count == 0) {
+      const uint32_t child = buildWide(lanes[k], leafOf);
+      m_wide[self].child[k] = child;  // after the call: it may reallocate m_wide
+    }
+  return self;
+}
+
 bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
                                 const ConeView& view) {
   const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
@@ -147,7 +248,7 @@ bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& 
   return zc - ze > view.zNear() + tol && fc + fe < view.farOffset() - ftol;
 }
 
-int SilhouetteMesh::uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half) {
+int SilhouetteMesh::uniformFacing(const NodeBound& node, const Vec3d& c, const Vec3d& half) {
   if (node.chord < 0) return 0;
   // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With r = x - centre,
   // n . (x - v0) = n . r - e, e = n . (v0 - centre) in [offsetLo, offsetHi], and n . r within chord |r| of
@@ -220,14 +321,142 @@ int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane
 }
 
 SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
-  if (m_nodes.empty()) return Side::None;
-  const Node& root = m_nodes[0];
-  const Vec3d lo = toD(root.lo), hi = toD(root.hi);
+  if (m_wide.empty()) return Side::None;
+  const Vec3d lo = toD(m_rootLo), hi = toD(m_rootHi);
   const Vec3d c = (lo + hi) * 0.5 - buffer.view().origin(), half = (hi - lo) * 0.5;
   const bool finiteFar = std::isfinite(buffer.view().zFar());
   for (int i = 0; i < ConeClipVolume::kPlanes; ++i)
     if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return Side::None;
   return worldPlane(buffer, 2).beyond(c, half) <= worldPlane(buffer, 3).beyond(c, half) ? Side::Right : Side::Left;
+}
+
+namespace {
+
+using F4 = float __attribute__((vector_size(16)));
+using I4 = int32_t __attribute__((vector_size(16)));
+
+F4 load(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+F4 splat(double x) {
+  const float f = float(x);
+  return F4{f, f, f, f};
+}
+F4 vabs(F4 v) { return (F4)((I4)v & 0x7fffffff); }
+uint32_t laneBits(I4 m) { return (m[0] ? 1u : 0u) | (m[1] ? 2u : 0u) | (m[2] ? 4u : 0u) | (m[3] ? 8u : 0u); }
+
+/// A plane n . (p - apex) + d >= 0 in float, broadcast to four lanes.
+struct LanePlane {
+  F4 nx, ny, nz, ax, ay, az, d, ad;
+  LanePlane() = default;
+  explicit LanePlane(const WorldPlane& p)
+      : nx(splat(p.n.x)), ny(splat(p.n.y)), nz(splat(p.n.z)), ax(splat(p.absN.x)), ay(splat(p.absN.y)),
+        az(splat(p.absN.z)), d(splat(p.d)), ad(splat(std::fabs(p.d))) {}
+  /// The lanes whose box (centre r from the apex, |r| componentwise ar, half extent h) reaches the inside, with a
+  /// relative tolerance a hundred times float rounding (WorldPlane::reaches in double uses 1e-7).
+  I4 reaches(const F4 r[3], const F4 ar[3], const F4 h[3]) const {
+    const F4 reach = ax * h[0] + ay * h[1] + az * h[2];
+    const F4 v = nx * r[0] + ny * r[1] + nz * r[2] + reach + d;
+    return v >= -1e-5f * (ax * ar[0] + ay * ar[1] + az * ar[2] + reach + ad);
+  }
+};
+
+}  // namespace
+
+/// The per-cone search's node tests (boxInDepth, uniformFacing and the region planes) for the four lanes of a
+/// WideNode at once, in float. Every tolerance is far above float rounding and errs towards visiting a node and
+/// towards "not within the depth range", so the search reaches every leaf the double tests reach: what is drawn is
+/// decided by the exact per-edge tests alone.
+class SilhouetteMesh::LaneTests {
+ public:
+  LaneTests(const ConeBuffer& buffer, const Vec3& apex, Side side, bool closed) : m_closed(closed ? 0xfu : 0u) {
+    WorldPlane planes[kRegionPlanes];
+    m_planeCount = regionPlanes(buffer, side, planes);
+    for (int k = 0; k < m_planeCount; ++k) m_planes[k] = LanePlane(planes[k]);
+    const ConeView& view = buffer.view();
+    const Vec3d axis = view.dirToWorld({0, 0, 1}), &far = view.farNormalWorld();
+    m_axis = {splat(axis.x), splat(axis.y), splat(axis.z)};
+    m_oblique = view.hasObliqueFar();
+    m_far = {splat(far.x), splat(far.y), splat(far.z)};
+    m_zNear = splat(view.zNear());
+    m_zFar = splat(view.zFar());
+    m_farOffset = splat(view.farOffset());
+    m_apex = {splat(apex.x), splat(apex.y), splat(apex.z)};
+  }
+
+  /// The lanes of `w` the search must enter; inDepth gets the lanes lying within the depth range.
+  uint32_t passing(const WideNode& w, uint32_t& inDepth) const {
+    const F4 h[3] = {load(w.hx), load(w.hy), load(w.hz)};
+    const F4 r[3] = {load(w.cx) - m_apex[0], load(w.cy) - m_apex[1], load(w.cz) - m_apex[2]};
+    const F4 ar[3] = {vabs(r[0]), vabs(r[1]), vabs(r[2])};
+    inDepth = laneBits(depth(r, h));
+    // uniformFacing with apex - centre = -r.
+    const F4 L2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    F4 L;
+    for (int i = 0; i < 4; ++i) L[i] = std::sqrt(L2[i]);
+    const F4 s = -(load(w.ax) * r[0] + load(w.ay) * r[1] + load(w.az) * r[2]);
+    const F4 chord = load(w.chord), spread = chord * L, tol = 2e-5f * (L + h[0] + h[1] + h[2]);
+    const I4 known = chord >= 0;
+    const uint32_t up = laneBits(known & (s - spread - load(w.offHi) > tol));
+    const uint32_t down = laneBits(known & (s + spread - load(w.offLo) < -tol));
+    const uint32_t skip = w.skippable & ((up & m_closed) | ((up | down) & inDepth));
+    uint32_t pass = w.lanes & ~skip;
+    for (int k = 0; k < m_planeCount && pass; ++k) pass &= laneBits(m_planes[k].reaches(r, ar, h));
+    return pass;
+  }
+
+ private:
+  static F4 dot3(const std::array<F4, 3>& n, const F4 v[3]) { return n[0] * v[0] + n[1] * v[1] + n[2] * v[2]; }
+  static F4 absDot3(const std::array<F4, 3>& n, const F4 v[3]) {
+    return vabs(n[0]) * v[0] + vabs(n[1]) * v[1] + vabs(n[2]) * v[2];
+  }
+  /// boxInDepth for the lanes.
+  I4 depth(const F4 r[3], const F4 h[3]) const {
+    const F4 zc = dot3(m_axis, r), ze = absDot3(m_axis, h);
+    I4 in = (zc - ze > m_zNear + 1e-5f * (vabs(zc) + ze)) & (zc + ze < m_zFar - 1e-5f * (vabs(zc) + ze));
+    if (m_oblique) {
+      const F4 fc = dot3(m_far, r), fe = absDot3(m_far, h);
+      in &= fc + fe < m_farOffset - 1e-5f * (vabs(fc) + fe);
+    }
+    return in;
+  }
+
+  uint32_t m_closed;
+  int m_planeCount = 0;
+  LanePlane m_planes[kRegionPlanes];
+  std::array<F4, 3> m_axis, m_far, m_apex;
+  bool m_oblique = false;
+  F4 m_zNear, m_zFar, m_farOffset;
+};
+
+void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
+                               Counts& counts, const std::function<void(uint32_t)>& onEdge,
+                               const std::function<void(uint32_t)>& onFallback) const {
+  const uint32_t end = leaf.firstSlot + leaf.slotCount;
+  if (!inDepth) {
+    for (uint32_t k = leaf.firstSlot; k < end; ++k)
+      visitEdge(k, false, leftward, buffer, apex, counts, onEdge, onFallback);
+    return;
+  }
+  const Vec3d x = toD(apex);
+  uint32_t facing = 0;
+  const uint32_t* faces = m_leafFaces.data() + leaf.firstFace;
+  for (uint32_t j = 0; j < leaf.faceCount; ++j) facing |= uint32_t(m_faces[faces[j]].plane.faces(x)) << j;
+  // visitEdge's count within the depth range: a face towards the apex is culled (closed mesh) or counted reversed.
+  const uint32_t counted = m_closed ? ~facing : ~0u;
+  for (uint32_t k = leaf.firstSlot; k < end; ++k) {
+    const EdgeFaces& ef = m_edgeFaces[k];
+    if (ef.face[0] == kGeneral) {
+      visitEdge(k, true, leftward, buffer, apex, counts, onEdge, onFallback);
+      continue;
+    }
+    int multiplicity = 0;
+    for (int j = 0; j < 2; ++j)
+      if (counted >> ef.face[j] & 1) multiplicity += (facing >> ef.face[j] & 1) ? -ef.sign[j] : ef.sign[j];
+    if (multiplicity != 0) drawEdge(k, multiplicity, leftward, buffer, counts, onEdge);
+  }
 }
 
 void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, bool bruteForce,
@@ -241,37 +470,20 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       visitEdge(slot, false, leftward, buffer, apex, counts, onEdge, onFallback);
     return;
   }
-  // The region that matters (see side()): planes near, far, top, bottom and the uncounted side's.
-  const ConeView& view = buffer.view();
-  WorldPlane planes[kRegionPlanes];
-  const int planeCount = regionPlanes(buffer, s, planes);
-  const Vec3d axis = view.dirToWorld({0, 0, 1}), absAxis = absD(axis);
-  const Vec3d ad = toD(apex);
-  uint32_t stack[2 * kMaxDepth + 4];
+  const LaneTests tests(buffer, apex, s, m_closed);
+  uint32_t stack[kSearchStack];
   int sp = 0;
   stack[sp++] = 0;
   while (sp > 0) {
-    const uint32_t index = stack[--sp];
-    const Node& node = m_nodes[index];
-    const Vec3d lo = toD(node.lo), hi = toD(node.hi);
-    const Vec3d c = (lo + hi) * 0.5 - ad, half = (hi - lo) * 0.5;
-    const bool inDepth = boxInDepth(c, half, axis, absAxis, view);
-    // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves no
-    // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
-    if (node.skippable) {
-      const int facing = uniformFacing(node, c, half);
-      if ((facing > 0 && m_closed) || (facing != 0 && inDepth)) continue;
-    }
-    // The region test after the facing test: the faster order (docs/cone-tracing.md §4c).
-    bool outside = false;
-    for (int k = 0; k < planeCount && !outside; ++k) outside = !planes[k].reaches(c, half);
-    if (outside) continue;
-    if (node.count > 0) {
-      for (uint32_t k = node.first; k < node.first + node.count; ++k)
-        visitEdge(k, inDepth, leftward, buffer, apex, counts, onEdge, onFallback);
-    } else {
-      stack[sp++] = node.first;
-      stack[sp++] = index + 1;
+    const WideNode& w = m_wide[stack[--sp]];
+    uint32_t inDepth = 0;
+    const uint32_t pass = tests.passing(w, inDepth);
+    for (int i = 0; i < 4; ++i) {
+      if (!(pass >> i & 1)) continue;
+      if (w.count[i] == 0)
+        stack[sp++] = w.child[i];
+      else
+        visitLeaf(m_leaves[w.child[i]], inDepth >> i & 1, leftward, buffer, apex, counts, onEdge, onFallback);
     }
   }
 }

@@ -30,15 +30,17 @@ struct FacePlane {
     const Vec3d ad{a.x, a.y, a.z};
     n = cross(Vec3d{b.x, b.y, b.z} - ad, Vec3d{c.x, c.y, c.z} - ad);
   }
-  bool faces(const Vec3& x) const { return dot(n, Vec3d{x.x - double(a.x), x.y - double(a.y), x.z - double(a.z)}) > 0; }
+  bool faces(const Vec3& x) const { return faces(Vec3d{x.x, x.y, x.z}); }
+  bool faces(const Vec3d& x) const { return dot(n, Vec3d{x.x - double(a.x), x.y - double(a.y), x.z - double(a.z)}) > 0; }
 };
 
 inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
   return FacePlane(a, b, c).faces(x);
 }
 
-/// One mesh prepared for silhouette cones: its edges (MeshEdges) in a binary hierarchy whose nodes bound the faces
-/// adjacent to their edges (a box), those faces' unit normals (an axis and a chord) and their planes' offsets.
+/// One mesh prepared for silhouette cones: its edges (MeshEdges) in a hierarchy (built binary, searched four nodes
+/// at a time) whose nodes bound the faces adjacent to their edges (a box), those faces' unit normals (an axis and a
+/// chord) and their planes' offsets.
 ///
 /// draw() gives a cone buffer the same coverage as drawing every triangle the triangle path draws (for closed,
 /// consistently oriented meshes the triangles not facing the apex, else all), by linearity of winding numbers:
@@ -84,12 +86,11 @@ class SilhouetteMesh {
   /// The mean length of the mesh's edges.
   double meanEdgeLength() const { return m_meanEdgeLength; }
   const Mesh& mesh() const { return *m_mesh; }
-  size_t nodeCount() const { return m_nodes.size(); }
   /// The diagonal of the box of the mesh's edges' faces (zero for a mesh without edges).
-  Vec3 diagonal() const { return m_nodes.empty() ? Vec3{0, 0, 0} : m_nodes[0].hi - m_nodes[0].lo; }
+  Vec3 diagonal() const { return m_rootHi - m_rootLo; }
 
  private:
-  /// One cache line. Nodes are stored in depth-first order: an inner node's left child follows it.
+  /// A node of the binary hierarchy (build only): one cache line, in depth-first order, the left child implicit.
   struct alignas(64) Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
     Vec3 axis;            ///< unit mean of their normals
@@ -100,9 +101,49 @@ class SilhouetteMesh {
     uint32_t count : 31 = 0;    ///< leaf: number of edges; 0 for inner nodes
     uint32_t skippable : 1 = 0; ///< no special edge and no degenerate face below this node
   };
+  /// A node as the scalar tests see it: its box as a centre and a half extent, and its facing bound (as in Node,
+  /// the offsets measured from this centre).
+  struct NodeBound {
+    Vec3 centre, half, axis;
+    float chord, offsetLo, offsetHi;
+    bool skippable;
+  };
+  /// The search's hierarchy: the binary one collapsed to up to four nodes per record, laid out by lane for the
+  /// per-cone search's vector tests. The box of lane i is a float centre with a half extent that absorbs the
+  /// centre's rounding, and the facing bound's offsets are widened by the same amount. Lane i is a leaf (m_leaves
+  /// index child[i]) when count[i] > 0, else the WideNode child[i].
+  struct alignas(64) WideNode {
+    float cx[4], cy[4], cz[4], hx[4], hy[4], hz[4];
+    float ax[4], ay[4], az[4], chord[4], offLo[4], offHi[4];
+    uint32_t child[4], count[4];
+    uint32_t lanes = 0;      ///< bit i: lane i holds a node
+    uint32_t skippable = 0;  ///< bit i: lane i's node is skippable
+    NodeBound bound(int i) const {
+      return {{cx[i], cy[i], cz[i]}, {hx[i], hy[i], hz[i]}, {ax[i], ay[i], az[i]}, chord[i], offLo[i], offHi[i],
+              (skippable >> i & 1) != 0};
+    }
+  };
+  /// A leaf: its edge slots [firstSlot, firstSlot + slotCount) and its distinct faces (m_leafFaces[firstFace,
+  /// firstFace + faceCount), indices into m_faces), so that each face's facing is found once per leaf.
+  struct Leaf {
+    uint32_t firstSlot, slotCount, firstFace, faceCount;
+  };
+  /// Per slot: the edge's two faces as indices into its leaf's faces, with their signs (+1 when the face runs along
+  /// the edge a -> b); face[0] == kGeneral for any other edge (one face, more than two, or a leaf of too many).
+  struct EdgeFaces {
+    uint8_t face[2];
+    int8_t sign[2];
+  };
+  static constexpr uint8_t kGeneral = 0xff;
+  static constexpr int kMaxDepth = 60;  ///< of the binary hierarchy
+  /// Entries a walk's stack needs: each record pops one and pushes at most four, one level down.
+  static constexpr int kSearchStack = 3 * kMaxDepth + 4;
+  static constexpr uint32_t kMaxLeafFaces = 32;  // the bits of one facing mask
+  class LaneTests;
+
   /// +1 when the node's facing bound proves that all its faces face the apex, -1 when it proves none does, 0
   /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
-  static int uniformFacing(const Node& node, const Vec3d& c, const Vec3d& half);
+  static int uniformFacing(const NodeBound& node, const Vec3d& c, const Vec3d& half);
   /// The box (centre c relative to the apex, half extent `half`) lies within the depth range of `view`, whose
   /// axis is `axis` (world): beyond its near plane and before its far plane (ConeView::farNormal).
   static bool boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
@@ -110,11 +151,19 @@ class SilhouetteMesh {
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
+  /// m_leaves and m_edgeFaces from the binary leaves (after layOutFaces); leafOf maps a leaf node to its Leaf.
+  void buildLeaves(std::vector<uint32_t>& leafOf);
+  /// Collapses the binary subtree below the inner node `index` into WideNodes; returns the first one's index.
+  uint32_t buildWide(uint32_t index, const std::vector<uint32_t>& leafOf);
+  void setLane(WideNode& wide, int lane, uint32_t index, const std::vector<uint32_t>& leafOf) const;
   friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
   void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
+                 const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
+  /// visitEdge for every edge of a leaf; within the depth range each face's facing is found once.
+  void visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
                  const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
 
   /// Adds the edge of `slot` to the buffer and counts it when the buffer takes it (ConeBuffer::addEdge).
@@ -131,6 +180,7 @@ class SilhouetteMesh {
   MeshEdges m_edges;
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
+  std::vector<Node> m_nodes;          ///< the binary hierarchy (build only)
   std::vector<uint32_t> m_order;      ///< edge indices in leaf order
   /// Leaf slot k (edge m_order[k]): its end vertices and its face references m_slotFaces[m_slots[k].firstFace,
   /// m_slots[k + 1].firstFace) (the last slot is a sentinel), each an index into m_faces shifted by 2 with the
@@ -145,7 +195,11 @@ class SilhouetteMesh {
     uint32_t triangle;
   };
   std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
-  std::vector<Node> m_nodes;
+  std::vector<WideNode> m_wide;  ///< the root first
+  std::vector<Leaf> m_leaves;
+  std::vector<uint32_t> m_leafFaces;
+  std::vector<EdgeFaces> m_edgeFaces;  ///< per slot
+  Vec3 m_rootLo{0, 0, 0}, m_rootHi{0, 0, 0};  ///< the box of the whole hierarchy
 };
 
 /// A clip plane of a cone buffer in world space: inside where n . (p - apex) + d >= 0.

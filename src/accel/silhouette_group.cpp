@@ -99,7 +99,7 @@ bool SilhouetteGroup::inDepth(const Box& b) const {
   return true;
 }
 
-int SilhouetteGroup::uniformFacing(const SilhouetteMesh::Node& node, const Box& b) const {
+int SilhouetteGroup::uniformFacing(const SilhouetteMesh::NodeBound& node, const Box& b) const {
   if (node.chord < 0) return 0;
   // SilhouetteMesh::uniformFacing with r = x - centre ranging over -b.r +- m_half: a . r within |a| . m_half of
   // its value at the apex box's centre, and |r| <= |b.r| + |m_half| <= b.reach (which also bounds |half|).
@@ -147,41 +147,45 @@ void SilhouetteGroup::collect() {
   m_simple.clear();
   m_general.clear();
   const SilhouetteMesh& m = *m_mesh;
-  if (m.m_nodes.empty()) return;
-  uint32_t stack[128];
+  if (m.m_wide.empty()) return;
+  uint32_t stack[SilhouetteMesh::kSearchStack];
   int sp = 0;
   stack[sp++] = 0;
   while (sp > 0) {
-    const uint32_t index = stack[--sp];
-    const SilhouetteMesh::Node& node = m.m_nodes[index];
-    const Vec3d lo = toD(node.lo), hi = toD(node.hi);
-    const Box b = relative((lo + hi) * 0.5, (hi - lo) * 0.5);
-    const bool depth = inDepth(b);
-    // The per-cone search's skips, proved for every served cone at once (see SilhouetteMesh::draw).
-    if (node.skippable) {
-      const int facing = uniformFacing(node, b);
-      if ((facing > 0 && m.m_closed) || (facing != 0 && depth)) continue;
-    }
-    bool outside = false;
-    for (int k = 0; k < m_planeCount && !outside; ++k) outside = planeMax(k, b) < -margin(k, b);
-    if (outside) continue;
-    if (node.count > 0) {
-      const Leaf leaf{index, uint32_t(m_simple.size()), uint32_t(m_general.size())};
-      for (uint32_t k = node.first; k < node.first + node.count; ++k) addCandidate(k, depth);
-      if (m_simple.size() > leaf.simple || m_general.size() > leaf.general) m_leaves.push_back(leaf);
-    } else {
-      stack[sp++] = node.first;
-      stack[sp++] = index + 1;
+    const SilhouetteMesh::WideNode& w = m.m_wide[stack[--sp]];
+    for (int i = 0; i < 4; ++i) {
+      bool depth = false;
+      if (!(w.lanes >> i & 1) || !reaches(w.bound(i), depth)) continue;
+      if (w.count[i] == 0) {
+        stack[sp++] = w.child[i];
+        continue;
+      }
+      const SilhouetteMesh::Leaf& leaf = m.m_leaves[w.child[i]];
+      const Leaf entry{w.bound(i), uint32_t(m_simple.size()), uint32_t(m_general.size())};
+      for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) addCandidate(k, depth);
+      if (m_simple.size() > entry.simple || m_general.size() > entry.general) m_leaves.push_back(entry);
     }
   }
 }
 
-bool SilhouetteGroup::leafMatters(const SilhouetteMesh::Node& node, const Vec3d& apex, const ConeView& view,
+bool SilhouetteGroup::reaches(const SilhouetteMesh::NodeBound& node, bool& depth) const {
+  const Box b = relative(toD(node.centre), toD(node.half));
+  depth = inDepth(b);
+  // The per-cone search's skips, proved for every served cone at once (see SilhouetteMesh::draw).
+  if (node.skippable) {
+    const int facing = uniformFacing(node, b);
+    if ((facing > 0 && m_mesh->m_closed) || (facing != 0 && depth)) return false;
+  }
+  for (int k = 0; k < m_planeCount; ++k)
+    if (planeMax(k, b) < -margin(k, b)) return false;
+  return true;
+}
+
+bool SilhouetteGroup::leafMatters(const SilhouetteMesh::NodeBound& node, const Vec3d& apex, const ConeView& view,
                                   const WorldPlane* planes, bool& inDepth) const {
   // SilhouetteMesh::draw's node tests for this cone: the group only spares it the walk down to the leaf.
   const Vec3d axis = view.dirToWorld({0, 0, 1});
-  const Vec3d lo = toD(node.lo), hi = toD(node.hi);
-  const Vec3d c = (lo + hi) * 0.5 - apex, half = (hi - lo) * 0.5;
+  const Vec3d c = toD(node.centre) - apex, half = toD(node.half);
   inDepth = SilhouetteMesh::boxInDepth(c, half, axis, absD(axis), view);
   if (node.skippable) {
     const int facing = SilhouetteMesh::uniformFacing(node, c, half);
@@ -205,7 +209,7 @@ void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh:
     const uint32_t simpleEnd = l + 1 < m_leaves.size() ? m_leaves[l + 1].simple : uint32_t(m_simple.size());
     const uint32_t generalEnd = l + 1 < m_leaves.size() ? m_leaves[l + 1].general : uint32_t(m_general.size());
     bool depth;
-    if (!leafMatters(m.m_nodes[leaf.node], x, buffer.view(), planes, depth)) continue;
+    if (!leafMatters(leaf.bound, x, buffer.view(), planes, depth)) continue;
     for (uint32_t k = leaf.simple; k < simpleEnd; ++k) {
       const SimpleEdge& e = m_simple[k];
       int multiplicity = 0;

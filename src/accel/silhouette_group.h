@@ -52,15 +52,18 @@ class SilhouetteGroup {
   double planeMin(int k, const Box& b) const;
   double margin(int k, const Box& b) const;
   /// Like SilhouetteMesh::uniformFacing, for every apex of the box.
-  int uniformFacing(const SilhouetteMesh::Node& node, const Box& b) const;
+  int uniformFacing(const SilhouetteMesh::NodeBound& node, const Box& b) const;
   /// Every face of the box lies within the depth range of every served cone.
   bool inDepth(const Box& b) const;
   /// Adds the edge of `slot` unless its faces provably cancel for every apex of the box.
   void addCandidate(uint32_t slot, bool inDepth);
   /// The per-cone search's tests of a leaf holding candidates, for the cone of `view` (apex `apex`, its region
   /// planes `planes`): false when that search would skip it; inDepth as it finds it.
-  bool leafMatters(const SilhouetteMesh::Node& node, const Vec3d& apex, const ConeView& view, const WorldPlane* planes,
+  bool leafMatters(const SilhouetteMesh::NodeBound& node, const Vec3d& apex, const ConeView& view, const WorldPlane* planes,
                    bool& inDepth) const;
+  /// The walk's tests of a node for every served cone: false when no served cone's search would enter it; depth:
+  /// it lies within every served cone's depth range.
+  bool reaches(const SilhouetteMesh::NodeBound& node, bool& depth) const;
   void collect();
 
   const SilhouetteMesh* m_mesh = nullptr;
@@ -74,10 +77,11 @@ class SilhouetteGroup {
   std::array<double, kRegionPlanes> m_offsetSlack; ///< bound on |d - d0| per plane
   std::vector<SimpleEdge> m_simple;
   std::vector<uint32_t> m_general;  ///< other candidate slots, drawn by SilhouetteMesh::visitEdge
-  /// A leaf holding candidates: its node and its first candidates in m_simple and m_general (they run to the next
+  /// A leaf holding candidates: its bound and its first candidates in m_simple and m_general (they run to the next
   /// leaf's).
   struct Leaf {
-    uint32_t node, simple, general;
+    SilhouetteMesh::NodeBound bound;
+    uint32_t simple, general;
   };
   std::vector<Leaf> m_leaves;
 };
