@@ -273,6 +273,43 @@ TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
   EXPECT_GT(c.partial, 10);
 }
 
+// Far from the origin, where the search's float node records round their box centres by up to half an ulp of the
+// coordinates (0.016 here, for a mesh of radius 10): flat patches seen from their own vertices and from points near
+// their planes, and cones towards the outline, 3e5 units from the origin. The search still finds everything the
+// scan finds, and the buffer equals the triangle path's.
+TEST(Silhouettes, SearchFarFromTheOriginFindsEverythingTheScanFinds) {
+  Rng rng(96);
+  const Vec3 centre{3e5f, -2e5f, 1.5e5f};
+  const float r = 10;
+  Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, r, 2, 0.3f, 7), 2);
+  for (Vec3& p : m.positions) p = p + centre;
+  const SilhouetteMesh sm(m);
+  int found = 0;
+  Comparison c;
+  for (int k = 0; k < 120; ++k) {
+    Cone cone;
+    if (k % 3 == 2) {
+      cone = coneTowards(rng, centre, r, k % 2 ? 0.0f : 1.1f, 4);
+    } else {
+      const auto& t = m.triangles[rng.nextU32() % m.triangles.size()];
+      const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &p = m.positions[t[2]];
+      const Vec3 apex = k % 3 == 0 ? a : a + (b - a) * (4 * rng.nextFloat() - 2) + (p - a) * (4 * rng.nextFloat() - 2);
+      const Vec3 toC = normalize(centre - apex), perp = normalize(cross(toC, randomDirection(rng)));
+      const float d = length(apex - centre) / r;
+      const float angle = (d > 1 ? std::asin(1 / d) : 0.5f * kPi) * (0.8f + 0.4f * rng.nextFloat());
+      cone = Cone::toSphere(apex, apex + (toC * std::cos(angle) + perp * std::sin(angle)) * (4 * r), (0.5f + rng.nextFloat()) * r);
+      cone.tMin = 1e-3f;
+    }
+    found += expectSearchFindsScan(sm, cone, "cone " + std::to_string(k));
+    compare({&sm}, cone, 64, c);
+  }
+  std::printf("3e5 from the origin: %d edges kept by the scan, %d partly covered cones of 120, %d mismatches\n",
+              found, c.partial, c.mismatches);
+  EXPECT_GT(found, 300);
+  EXPECT_GT(c.partial, 20);
+  EXPECT_EQ(c.mismatches, 0);
+}
+
 // Visible fractions behind tessellated spheres against the exact two-cap overlap, as for the triangle path.
 TEST(Silhouettes, TessellatedSpheresMatchExactCapOverlap) {
   const Vec3 light{0, 4, 0}, occ{0, 1.6f, 0};
