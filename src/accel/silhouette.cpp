@@ -5,6 +5,10 @@
 #include <cstring>
 #include <numeric>
 
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
 #include "cone/cone_buffer.h"
 
 namespace ct {
@@ -48,16 +52,15 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
   if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
   layOutFaces();
-  std::vector<uint32_t> leafOf;
-  buildLeaves(leafOf);
+  const std::vector<Leaf> leaves = buildLeaves();
   if (!m_nodes.empty()) {
     m_rootLo = m_nodes[0].lo;
     m_rootHi = m_nodes[0].hi;
     if (m_nodes[0].count > 0) {  // a lone leaf: one record of one lane
       m_wide.emplace_back();
-      setLane(m_wide[0], 0, 0, leafOf);
+      setLane(m_wide[0], 0, 0, leaves);
     } else {
-      buildWide(0, leafOf);
+      buildWide(0, leaves);
     }
   }
   m_nodes = {};  // the search reads only the wide records
@@ -151,14 +154,14 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
   node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
-void SilhouetteMesh::buildLeaves(std::vector<uint32_t>& leafOf) {
-  leafOf.assign(m_nodes.size(), UINT32_MAX);
+std::vector<SilhouetteMesh::Leaf> SilhouetteMesh::buildLeaves() {
+  std::vector<Leaf> leaves(m_nodes.size());
   m_edgeFaces.assign(m_order.size(), EdgeFaces{{kGeneral, kGeneral}, {0, 0}});
   for (uint32_t index = 0; index < m_nodes.size(); ++index) {
     const Node& node = m_nodes[index];
     if (node.count == 0) continue;
-    leafOf[index] = uint32_t(m_leaves.size());
-    Leaf leaf{node.first, node.count, uint32_t(m_leafFaces.size()), 0};
+    Leaf& leaf = leaves[index];
+    leaf = {node.first, node.count, uint32_t(m_leafFaces.size()), 0};
     for (uint32_t k = node.first; k < node.first + node.count; ++k) {
       const uint32_t first = m_slots[k].firstFace;
       if (m_slots[k + 1].firstFace - first != 2) continue;
@@ -179,11 +182,11 @@ void SilhouetteMesh::buildLeaves(std::vector<uint32_t>& leafOf) {
       }
       if (fits) m_edgeFaces[k] = ef;
     }
-    m_leaves.push_back(leaf);
   }
+  return leaves;
 }
 
-void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vector<uint32_t>& leafOf) const {
+void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vector<Leaf>& leaves) const {
   const Node& n = m_nodes[index];
   const Vec3d lo = toD(n.lo), hi = toD(n.hi), c = (lo + hi) * 0.5;
   const Vec3 cf{float(c.x), float(c.y), float(c.z)};
@@ -203,12 +206,14 @@ void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vect
   w.offLo[i] = std::nextafter(float(double(n.offsetLo) - shift), -INFINITY);
   w.offHi[i] = std::nextafter(float(double(n.offsetHi) + shift), INFINITY);
   w.count[i] = n.count;
-  w.child[i] = n.count > 0 ? leafOf[index] : n.first;  // an inner lane's child is set by buildWide
+  w.child[i] = n.first;  // an inner lane's child is set by buildWide
+  w.firstFace[i] = leaves[index].firstFace;
+  w.faceCount[i] = uint8_t(leaves[index].faceCount);
   w.lanes |= 1u << i;
   if (n.skippable) w.skippable |= 1u << i;
 }
 
-uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& leafOf) {
+uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<Leaf>& leaves) {
   static_assert(sizeof(WideNode) % 64 == 0, "records are whole cache lines");
   // The lanes: the two children of `index`, then repeatedly the inner one of largest box area split into its two.
   uint32_t lanes[4] = {index + 1, m_nodes[index].first};
@@ -229,10 +234,10 @@ uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& 
   }
   const uint32_t self = uint32_t(m_wide.size());
   m_wide.emplace_back();
-  for (int k = 0; k < n; ++k) setLane(m_wide[self], k, lanes[k], leafOf);
+  for (int k = 0; k < n; ++k) setLane(m_wide[self], k, lanes[k], leaves);
   for (int k = 0; k < n; ++k)
     if (m_nodes[lanes[k]].count == 0) {
-      const uint32_t child = buildWide(lanes[k], leafOf);
+      const uint32_t child = buildWide(lanes[k], leaves);
       m_wide[self].child[k] = child;  // after the call: it may reallocate m_wide
     }
   return self;
@@ -345,7 +350,13 @@ F4 splat(double x) {
   return F4{f, f, f, f};
 }
 F4 vabs(F4 v) { return (F4)((I4)v & 0x7fffffff); }
+#if defined(__SSE__)
+uint32_t laneBits(I4 m) { return uint32_t(_mm_movemask_ps(__m128(m))); }
+F4 vsqrt(F4 v) { return _mm_sqrt_ps(v); }
+#else
 uint32_t laneBits(I4 m) { return (m[0] ? 1u : 0u) | (m[1] ? 2u : 0u) | (m[2] ? 4u : 0u) | (m[3] ? 8u : 0u); }
+F4 vsqrt(F4 v) { return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])}; }
+#endif
 
 /// A plane n . (p - apex) + d >= 0 in float, broadcast to four lanes.
 struct LanePlane {
@@ -393,9 +404,7 @@ class SilhouetteMesh::LaneTests {
     const F4 ar[3] = {vabs(r[0]), vabs(r[1]), vabs(r[2])};
     inDepth = laneBits(depth(r, h));
     // uniformFacing with apex - centre = -r.
-    const F4 L2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    F4 L;
-    for (int i = 0; i < 4; ++i) L[i] = std::sqrt(L2[i]);
+    const F4 L = vsqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     const F4 s = -(load(w.ax) * r[0] + load(w.ay) * r[1] + load(w.az) * r[2]);
     const F4 chord = load(w.chord), spread = chord * L, tol = 2e-5f * (L + h[0] + h[1] + h[2]);
     const I4 known = chord >= 0;
@@ -483,7 +492,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       if (w.count[i] == 0)
         stack[sp++] = w.child[i];
       else
-        visitLeaf(m_leaves[w.child[i]], inDepth >> i & 1, leftward, buffer, apex, counts, onEdge, onFallback);
+        visitLeaf(w.leaf(i), inDepth >> i & 1, leftward, buffer, apex, counts, onEdge, onFallback);
     }
   }
 }

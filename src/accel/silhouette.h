@@ -108,25 +108,28 @@ class SilhouetteMesh {
     float chord, offsetLo, offsetHi;
     bool skippable;
   };
-  /// The search's hierarchy: the binary one collapsed to up to four nodes per record, laid out by lane for the
-  /// per-cone search's vector tests. The box of lane i is a float centre with a half extent that absorbs the
-  /// centre's rounding, and the facing bound's offsets are widened by the same amount. Lane i is a leaf (m_leaves
-  /// index child[i]) when count[i] > 0, else the WideNode child[i].
-  struct alignas(64) WideNode {
-    float cx[4], cy[4], cz[4], hx[4], hy[4], hz[4];
-    float ax[4], ay[4], az[4], chord[4], offLo[4], offHi[4];
-    uint32_t child[4], count[4];
-    uint32_t lanes = 0;      ///< bit i: lane i holds a node
-    uint32_t skippable = 0;  ///< bit i: lane i's node is skippable
-    NodeBound bound(int i) const {
-      return {{cx[i], cy[i], cz[i]}, {hx[i], hy[i], hz[i]}, {ax[i], ay[i], az[i]}, chord[i], offLo[i], offHi[i],
-              (skippable >> i & 1) != 0};
-    }
-  };
   /// A leaf: its edge slots [firstSlot, firstSlot + slotCount) and its distinct faces (m_leafFaces[firstFace,
   /// firstFace + faceCount), indices into m_faces), so that each face's facing is found once per leaf.
   struct Leaf {
     uint32_t firstSlot, slotCount, firstFace, faceCount;
+  };
+  /// The search's hierarchy: the binary one collapsed to up to four nodes per record, laid out by lane for the
+  /// per-cone search's vector tests. The box of lane i is a float centre with a half extent that absorbs the
+  /// centre's rounding, and the facing bound's offsets are widened by the same amount. Lane i is a leaf (leaf(i))
+  /// when count[i] > 0, else the WideNode child[i].
+  struct alignas(64) WideNode {
+    float cx[4], cy[4], cz[4], hx[4], hy[4], hz[4];
+    float ax[4], ay[4], az[4], chord[4], offLo[4], offHi[4];
+    uint32_t child[4], count[4];  ///< a leaf's first slot and slot count
+    uint32_t firstFace[4];        ///< a leaf's faces
+    uint8_t faceCount[4];
+    uint8_t lanes = 0;      ///< bit i: lane i holds a node
+    uint8_t skippable = 0;  ///< bit i: lane i's node is skippable
+    Leaf leaf(int i) const { return {child[i], count[i], firstFace[i], faceCount[i]}; }
+    NodeBound bound(int i) const {
+      return {{cx[i], cy[i], cz[i]}, {hx[i], hy[i], hz[i]}, {ax[i], ay[i], az[i]}, chord[i], offLo[i], offHi[i],
+              (skippable >> i & 1) != 0};
+    }
   };
   /// Per slot: the edge's two faces as indices into its leaf's faces, with their signs (+1 when the face runs along
   /// the edge a -> b); face[0] == kGeneral for any other edge (one face, more than two, or a leaf of too many).
@@ -151,11 +154,11 @@ class SilhouetteMesh {
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
-  /// m_leaves and m_edgeFaces from the binary leaves (after layOutFaces); leafOf maps a leaf node to its Leaf.
-  void buildLeaves(std::vector<uint32_t>& leafOf);
+  /// m_leafFaces and m_edgeFaces from the binary leaves (after layOutFaces); returns each leaf node's Leaf.
+  std::vector<Leaf> buildLeaves();
   /// Collapses the binary subtree below the inner node `index` into WideNodes; returns the first one's index.
-  uint32_t buildWide(uint32_t index, const std::vector<uint32_t>& leafOf);
-  void setLane(WideNode& wide, int lane, uint32_t index, const std::vector<uint32_t>& leafOf) const;
+  uint32_t buildWide(uint32_t index, const std::vector<Leaf>& leaves);
+  void setLane(WideNode& wide, int lane, uint32_t index, const std::vector<Leaf>& leaves) const;
   friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
@@ -196,7 +199,6 @@ class SilhouetteMesh {
   };
   std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<WideNode> m_wide;  ///< the root first
-  std::vector<Leaf> m_leaves;
   std::vector<uint32_t> m_leafFaces;
   std::vector<EdgeFaces> m_edgeFaces;  ///< per slot
   Vec3 m_rootLo{0, 0, 0}, m_rootHi{0, 0, 0};  ///< the box of the whole hierarchy
