@@ -156,7 +156,7 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
 
 std::vector<SilhouetteMesh::Leaf> SilhouetteMesh::buildLeaves() {
   std::vector<Leaf> leaves(m_nodes.size());
-  m_edgeFaces.assign(m_order.size(), EdgeFaces{{kGeneral, kGeneral}, {0, 0}});
+  m_edgeFaces.assign(m_order.size(), EdgeFaces{{kGeneral, kGeneral}, 0});
   for (uint32_t index = 0; index < m_nodes.size(); ++index) {
     const Node& node = m_nodes[index];
     if (node.count == 0) continue;
@@ -165,7 +165,9 @@ std::vector<SilhouetteMesh::Leaf> SilhouetteMesh::buildLeaves() {
     for (uint32_t k = node.first; k < node.first + node.count; ++k) {
       const uint32_t first = m_slots[k].firstFace;
       if (m_slots[k + 1].firstFace - first != 2) continue;
-      EdgeFaces ef{};
+      const uint32_t reversed = m_slotFaces[first] & MeshEdges::kReversed;
+      if ((m_slotFaces[first + 1] & MeshEdges::kReversed) == reversed) continue;
+      EdgeFaces ef{{0, 0}, int8_t(reversed ? -1 : 1)};
       bool fits = true;
       for (uint32_t j = 0; j < 2 && fits; ++j) {
         const uint32_t ref = m_slotFaces[first + j], face = ref >> 2;
@@ -178,7 +180,6 @@ std::vector<SilhouetteMesh::Leaf> SilhouetteMesh::buildLeaves() {
           ++leaf.faceCount;
         }
         ef.face[j] = uint8_t(local);
-        ef.sign[j] = (ref & MeshEdges::kReversed) ? -1 : 1;
       }
       if (fits) m_edgeFaces[k] = ef;
     }
@@ -453,18 +454,19 @@ void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, Co
   uint32_t facing = 0;
   const uint32_t* faces = m_leafFaces.data() + leaf.firstFace;
   for (uint32_t j = 0; j < leaf.faceCount; ++j) facing |= uint32_t(m_faces[faces[j]].plane.faces(x)) << j;
-  // visitEdge's count within the depth range: a face towards the apex is culled (closed mesh) or counted reversed.
-  const uint32_t counted = m_closed ? ~facing : ~0u;
+  // visitEdge's count within the depth range, for faces running opposite ways (signs s and -s): faces on one side
+  // cancel; otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an
+  // open one the face towards the apex counts reversed too (2 s).
+  const int scale = m_closed ? 1 : 2;
   for (uint32_t k = leaf.firstSlot; k < end; ++k) {
     const EdgeFaces& ef = m_edgeFaces[k];
     if (ef.face[0] == kGeneral) {
       visitEdge(k, true, leftward, buffer, apex, counts, onEdge, onFallback);
       continue;
     }
-    int multiplicity = 0;
-    for (int j = 0; j < 2; ++j)
-      if (counted >> ef.face[j] & 1) multiplicity += (facing >> ef.face[j] & 1) ? -ef.sign[j] : ef.sign[j];
-    if (multiplicity != 0) drawEdge(k, multiplicity, leftward, buffer, counts, onEdge);
+    const uint32_t first = facing >> ef.face[0] & 1;
+    if (first == (facing >> ef.face[1] & 1)) continue;
+    drawEdge(k, (first ? -ef.sign : ef.sign) * scale, leftward, buffer, counts, onEdge);
   }
 }
 

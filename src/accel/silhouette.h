@@ -131,11 +131,12 @@ class SilhouetteMesh {
               (skippable >> i & 1) != 0};
     }
   };
-  /// Per slot: the edge's two faces as indices into its leaf's faces, with their signs (+1 when the face runs along
-  /// the edge a -> b); face[0] == kGeneral for any other edge (one face, more than two, or a leaf of too many).
+  /// Per slot: the edge's two faces as indices into its leaf's faces and the first one's sign (+1 when it runs
+  /// along the edge a -> b; the second runs the other way); face[0] == kGeneral for any other edge (one face, more
+  /// than two, two running the same way, or a leaf of too many faces).
   struct EdgeFaces {
     uint8_t face[2];
-    int8_t sign[2];
+    int8_t sign;
   };
   static constexpr uint8_t kGeneral = 0xff;
   static constexpr int kMaxDepth = 60;  ///< of the binary hierarchy
