@@ -411,6 +411,8 @@ class SilhouetteMesh::LaneTests {
     const I4 known = chord >= 0;
     const uint32_t up = laneBits(known & (s - spread - load(w.offHi) > tol));
     const uint32_t down = laneBits(known & (s + spread - load(w.offLo) < -tol));
+    // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves that no
+    // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
     const uint32_t skip = w.skippable & ((up & m_closed) | ((up | down) & inDepth));
     uint32_t pass = w.lanes & ~skip;
     for (int k = 0; k < m_planeCount && pass; ++k) pass &= laneBits(m_planes[k].reaches(r, ar, h));
