@@ -169,7 +169,7 @@ std::vector<SilhouetteMesh::Leaf> SilhouetteMesh::buildLeaves() {
       if ((m_slotFaces[first + 1] & MeshEdges::kReversed) == reversed) continue;
       EdgeFaces ef{{0, 0}, int8_t(reversed ? -1 : 1)};
       bool fits = true;
-      for (uint32_t j = 0; j < 2 && fits; ++j) {
+      for (uint32_t j = 0; j < 2; ++j) {
         const uint32_t ref = m_slotFaces[first + j], face = ref >> 2;
         uint32_t local = 0;
         while (local < leaf.faceCount && m_leafFaces[leaf.firstFace + local] != face) ++local;
@@ -378,9 +378,10 @@ struct LanePlane {
 }  // namespace
 
 /// The per-cone search's node tests (boxInDepth, uniformFacing and the region planes) for the four lanes of a
-/// WideNode at once, in float. Every tolerance is far above float rounding and errs towards visiting a node and
-/// towards "not within the depth range", so the search reaches every leaf the double tests reach: what is drawn is
-/// decided by the exact per-edge tests alone.
+/// WideNode at once, in float. The box and the facing bound are taken about the lane's float centre (setLane), and
+/// every tolerance is far above float rounding and errs towards visiting a node and towards "not within the depth
+/// range": a node is skipped only on a proof that it draws nothing, so what is drawn is decided by the exact
+/// per-edge tests alone.
 class SilhouetteMesh::LaneTests {
  public:
   LaneTests(const ConeBuffer& buffer, const Vec3& apex, Side side, bool closed) : m_closed(closed ? 0xfu : 0u) {
@@ -393,7 +394,7 @@ class SilhouetteMesh::LaneTests {
     m_oblique = view.hasObliqueFar();
     m_far = {splat(far.x), splat(far.y), splat(far.z)};
     m_zNear = splat(view.zNear());
-    m_zFar = splat(view.zFar());
+    m_zFar = splat(m_oblique ? INFINITY : view.zFar());  // an oblique far plane replaces z = zFar
     m_farOffset = splat(view.farOffset());
     m_apex = {splat(apex.x), splat(apex.y), splat(apex.z)};
   }
@@ -403,7 +404,7 @@ class SilhouetteMesh::LaneTests {
     const F4 h[3] = {load(w.hx), load(w.hy), load(w.hz)};
     const F4 r[3] = {load(w.cx) - m_apex[0], load(w.cy) - m_apex[1], load(w.cz) - m_apex[2]};
     const F4 ar[3] = {vabs(r[0]), vabs(r[1]), vabs(r[2])};
-    inDepth = laneBits(depth(r, h));
+    inDepth = laneBits(depth(r, ar, h));
     // uniformFacing with apex - centre = -r.
     const F4 L = vsqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     const F4 s = -(load(w.ax) * r[0] + load(w.ay) * r[1] + load(w.az) * r[2]);
@@ -424,13 +425,14 @@ class SilhouetteMesh::LaneTests {
   static F4 absDot3(const std::array<F4, 3>& n, const F4 v[3]) {
     return vabs(n[0]) * v[0] + vabs(n[1]) * v[1] + vabs(n[2]) * v[2];
   }
-  /// boxInDepth for the lanes.
-  I4 depth(const F4 r[3], const F4 h[3]) const {
-    const F4 zc = dot3(m_axis, r), ze = absDot3(m_axis, h);
-    I4 in = (zc - ze > m_zNear + 1e-5f * (vabs(zc) + ze)) & (zc + ze < m_zFar - 1e-5f * (vabs(zc) + ze));
+  /// boxInDepth for the lanes. The tolerances scale with |axis| . |r|, not |axis . r|: the rounding of r and of the
+  /// dot product does, and a box far to the side of the axis has a small axis . r.
+  I4 depth(const F4 r[3], const F4 ar[3], const F4 h[3]) const {
+    const F4 zc = dot3(m_axis, r), ze = absDot3(m_axis, h), ztol = 1e-5f * (absDot3(m_axis, ar) + ze);
+    I4 in = (zc - ze > m_zNear + ztol) & (zc + ze < m_zFar - ztol);
     if (m_oblique) {
       const F4 fc = dot3(m_far, r), fe = absDot3(m_far, h);
-      in &= fc + fe < m_farOffset - 1e-5f * (vabs(fc) + fe);
+      in &= fc + fe < m_farOffset - 1e-5f * (absDot3(m_far, ar) + fe);
     }
     return in;
   }

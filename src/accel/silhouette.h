@@ -31,7 +31,9 @@ struct FacePlane {
     n = cross(Vec3d{b.x, b.y, b.z} - ad, Vec3d{c.x, c.y, c.z} - ad);
   }
   bool faces(const Vec3& x) const { return faces(Vec3d{x.x, x.y, x.z}); }
-  bool faces(const Vec3d& x) const { return dot(n, Vec3d{x.x - double(a.x), x.y - double(a.y), x.z - double(a.z)}) > 0; }
+  bool faces(const Vec3d& x) const {
+    return dot(n, Vec3d{x.x - double(a.x), x.y - double(a.y), x.z - double(a.z)}) > 0;
+  }
 };
 
 inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {

@@ -161,7 +161,7 @@ void SilhouetteGroup::collect() {
         continue;
       }
       const SilhouetteMesh::Leaf leaf = w.leaf(i);
-      const Leaf entry{w.bound(i), uint32_t(m_simple.size()), uint32_t(m_general.size())};
+      const CandidateLeaf entry{w.bound(i), uint32_t(m_simple.size()), uint32_t(m_general.size())};
       for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) addCandidate(k, depth);
       if (m_simple.size() > entry.simple || m_general.size() > entry.general) m_leaves.push_back(entry);
     }
@@ -205,7 +205,7 @@ void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh:
   WorldPlane planes[kRegionPlanes];
   regionPlanes(buffer, m_side, planes);
   for (size_t l = 0; l < m_leaves.size(); ++l) {
-    const Leaf& leaf = m_leaves[l];
+    const CandidateLeaf& leaf = m_leaves[l];
     const uint32_t simpleEnd = l + 1 < m_leaves.size() ? m_leaves[l + 1].simple : uint32_t(m_simple.size());
     const uint32_t generalEnd = l + 1 < m_leaves.size() ? m_leaves[l + 1].general : uint32_t(m_general.size());
     bool depth;

@@ -57,10 +57,11 @@ class SilhouetteGroup {
   bool inDepth(const Box& b) const;
   /// Adds the edge of `slot` unless its faces provably cancel for every apex of the box.
   void addCandidate(uint32_t slot, bool inDepth);
-  /// The per-cone search's tests of a leaf holding candidates, for the cone of `view` (apex `apex`, its region
-  /// planes `planes`): false when that search would skip it; inDepth as it finds it.
-  bool leafMatters(const SilhouetteMesh::NodeBound& node, const Vec3d& apex, const ConeView& view, const WorldPlane* planes,
-                   bool& inDepth) const;
+  /// The per-cone tests of a leaf holding candidates (SilhouetteMesh::boxInDepth, uniformFacing and the region
+  /// planes, in double), for the cone of `view` (apex `apex`, its region planes `planes`): false when they prove it
+  /// draws nothing; inDepth as they find it.
+  bool leafMatters(const SilhouetteMesh::NodeBound& node, const Vec3d& apex, const ConeView& view,
+                   const WorldPlane* planes, bool& inDepth) const;
   /// The walk's tests of a node for every served cone: false when no served cone's search would enter it; depth:
   /// it lies within every served cone's depth range.
   bool reaches(const SilhouetteMesh::NodeBound& node, bool& depth) const;
@@ -79,11 +80,11 @@ class SilhouetteGroup {
   std::vector<uint32_t> m_general;  ///< other candidate slots, drawn by SilhouetteMesh::visitEdge
   /// A leaf holding candidates: its bound and its first candidates in m_simple and m_general (they run to the next
   /// leaf's).
-  struct Leaf {
+  struct CandidateLeaf {
     SilhouetteMesh::NodeBound bound;
     uint32_t simple, general;
   };
-  std::vector<Leaf> m_leaves;
+  std::vector<CandidateLeaf> m_leaves;
 };
 
 /// A thread's groups for one mesh, reused by consecutive cones (the pixels of a tile): the last few groups are
