@@ -11,7 +11,7 @@ jobs=$(nproc)
 # intercept_tls_get_addr=0: clang 14's runtime can mistake a dynamic TLS block (the dlopen'ed texture plugin's
 # threads) for a glibc 2.19 one by its address alone and then crash LeakSanitizer's tracer at exit, after a
 # passing test ("Tracer caught signal 11"); the interceptor only serves that mistaken case on glibc >= 2.25
-# (google/sanitizers#1322).
+# (google/sanitizers#1322). The sanitize test preset (CMakePresets.json) sets the same options for ctest.
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:intercept_tls_get_addr=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 
