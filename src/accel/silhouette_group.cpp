@@ -154,14 +154,16 @@ void SilhouetteGroup::collect() {
   while (sp > 0) {
     const SilhouetteMesh::WideNode& w = m.m_wide[stack[--sp]];
     for (int i = 0; i < 4; ++i) {
+      if (!(w.lanes >> i & 1)) continue;
+      const SilhouetteMesh::NodeBound bound = w.bound(i);
       bool depth = false;
-      if (!(w.lanes >> i & 1) || !reaches(w.bound(i), depth)) continue;
+      if (!reaches(bound, depth)) continue;
       if (w.count[i] == 0) {
         stack[sp++] = w.child[i];
         continue;
       }
       const SilhouetteMesh::Leaf leaf = w.leaf(i);
-      const CandidateLeaf entry{w.bound(i), uint32_t(m_simple.size()), uint32_t(m_general.size())};
+      const CandidateLeaf entry{bound, uint32_t(m_simple.size()), uint32_t(m_general.size())};
       for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) addCandidate(k, depth);
       if (m_simple.size() > entry.simple || m_general.size() > entry.general) m_leaves.push_back(entry);
     }
