@@ -52,15 +52,15 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
   if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
   layOutFaces();
-  const std::vector<Leaf> leaves = buildLeaves();
+  const std::vector<uint32_t> leafOf = buildLeaves();
   if (!m_nodes.empty()) {
     m_rootLo = m_nodes[0].lo;
     m_rootHi = m_nodes[0].hi;
     if (m_nodes[0].count > 0) {  // a lone leaf: one record of one lane
       m_wide.emplace_back();
-      setLane(m_wide[0], 0, 0, leaves);
+      setLane(m_wide[0], 0, 0, leafOf);
     } else {
-      buildWide(0, leaves);
+      buildWide(0, leafOf);
     }
   }
   m_nodes = {};  // the search reads only the wide records
@@ -154,40 +154,65 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
   node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
-std::vector<SilhouetteMesh::Leaf> SilhouetteMesh::buildLeaves() {
-  std::vector<Leaf> leaves(m_nodes.size());
-  m_edgeFaces.assign(m_order.size(), EdgeFaces{{kGeneral, kGeneral}, 0});
+std::vector<uint32_t> SilhouetteMesh::buildLeaves() {
+  std::vector<uint32_t> leafOf(m_nodes.size(), UINT32_MAX);
   for (uint32_t index = 0; index < m_nodes.size(); ++index) {
-    const Node& node = m_nodes[index];
-    if (node.count == 0) continue;
-    Leaf& leaf = leaves[index];
-    leaf = {node.first, node.count, uint32_t(m_leafFaces.size()), 0};
-    for (uint32_t k = node.first; k < node.first + node.count; ++k) {
-      const uint32_t first = m_slots[k].firstFace;
-      if (m_slots[k + 1].firstFace - first != 2) continue;
-      const uint32_t reversed = m_slotFaces[first] & MeshEdges::kReversed;
-      if ((m_slotFaces[first + 1] & MeshEdges::kReversed) == reversed) continue;
-      EdgeFaces ef{{0, 0}, int8_t(reversed ? -1 : 1)};
-      bool fits = true;
-      for (uint32_t j = 0; j < 2; ++j) {
-        const uint32_t ref = m_slotFaces[first + j], face = ref >> 2;
-        uint32_t local = 0;
-        while (local < leaf.faceCount && m_leafFaces[leaf.firstFace + local] != face) ++local;
-        if (local == leaf.faceCount) {
-          fits = leaf.faceCount < kMaxLeafFaces;
-          if (!fits) break;
-          m_leafFaces.push_back(face);
-          ++leaf.faceCount;
-        }
-        ef.face[j] = uint8_t(local);
-      }
-      if (fits) m_edgeFaces[k] = ef;
-    }
+    if (m_nodes[index].count == 0) continue;
+    leafOf[index] = uint32_t(m_leaves.size());
+    m_leaves.push_back(makeLeaf(m_nodes[index]));
   }
-  return leaves;
+  return leafOf;
 }
 
-void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vector<Leaf>& leaves) const {
+SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
+  Leaf leaf{node.first, node.count, uint32_t(m_faceQuads.size()), 0, 0, 0};
+  if (node.count > kMaxLeafSlots) {
+    leaf.general = ~0u;
+    return leaf;
+  }
+  std::vector<uint32_t> faces, first, second;  // the leaf's distinct faces (indices into m_faces), their edge masks
+  for (uint32_t k = 0; k < node.count; ++k) {
+    const uint32_t slot = node.first + k, begin = m_slots[slot].firstFace;
+    const uint32_t reversed = m_slotFaces[begin] & MeshEdges::kReversed;
+    if (m_slots[slot + 1].firstFace - begin != 2 || (m_slotFaces[begin + 1] & MeshEdges::kReversed) == reversed) {
+      leaf.general |= 1u << k;
+      continue;
+    }
+    if (reversed) leaf.reversed |= 1u << k;
+    for (uint32_t j = 0; j < 2; ++j) {
+      const uint32_t face = m_slotFaces[begin + j] >> 2;
+      const size_t local = size_t(std::find(faces.begin(), faces.end(), face) - faces.begin());
+      if (local == faces.size()) {
+        faces.push_back(face);
+        first.push_back(0);
+        second.push_back(0);
+      }
+      (j == 0 ? first : second)[local] |= 1u << k;
+    }
+  }
+  leaf.faceCount = uint32_t(faces.size());
+  for (size_t j = 0; j < faces.size(); ++j) {
+    if (j % 4 == 0) m_faceQuads.emplace_back();
+    FaceQuad& q = m_faceQuads.back();
+    const size_t l = j % 4;
+    const FacePlane& plane = m_faces[faces[j]].plane;
+    q.ax[l] = plane.a.x;
+    q.ay[l] = plane.a.y;
+    q.az[l] = plane.a.z;
+    // The filter's error bound needs each float component to carry the double's relative precision: zero or normal.
+    const auto exact = [](double v) { return v == 0 || std::isnormal(float(v)); };
+    const bool filterable = exact(plane.n.x) && exact(plane.n.y) && exact(plane.n.z);
+    q.nx[l] = filterable ? float(plane.n.x) : NAN;
+    q.ny[l] = filterable ? float(plane.n.y) : NAN;
+    q.nz[l] = filterable ? float(plane.n.z) : NAN;
+    q.face[l] = faces[j];
+    q.first[l] = first[j];
+    q.second[l] = second[j];
+  }
+  return leaf;
+}
+
+void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vector<uint32_t>& leafOf) const {
   const Node& n = m_nodes[index];
   const Vec3d lo = toD(n.lo), hi = toD(n.hi), c = (lo + hi) * 0.5;
   const Vec3 cf{float(c.x), float(c.y), float(c.z)};
@@ -207,14 +232,12 @@ void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vect
   w.offLo[i] = std::nextafter(float(double(n.offsetLo) - shift), -INFINITY);
   w.offHi[i] = std::nextafter(float(double(n.offsetHi) + shift), INFINITY);
   w.count[i] = n.count;
-  w.child[i] = n.first;  // an inner lane's child is set by buildWide
-  w.firstFace[i] = leaves[index].firstFace;
-  w.faceCount[i] = uint8_t(leaves[index].faceCount);
+  w.child[i] = n.count > 0 ? leafOf[index] : 0;  // an inner lane's child is set by buildWide
   w.lanes |= 1u << i;
   if (n.skippable) w.skippable |= 1u << i;
 }
 
-uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<Leaf>& leaves) {
+uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& leafOf) {
   static_assert(sizeof(WideNode) % 64 == 0, "records are whole cache lines");
   // The lanes: the two children of `index`, then repeatedly the inner one of largest box area split into its two.
   uint32_t lanes[4] = {index + 1, m_nodes[index].first};
@@ -235,10 +258,10 @@ uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<Leaf>& leav
   }
   const uint32_t self = uint32_t(m_wide.size());
   m_wide.emplace_back();
-  for (int k = 0; k < n; ++k) setLane(m_wide[self], k, lanes[k], leaves);
+  for (int k = 0; k < n; ++k) setLane(m_wide[self], k, lanes[k], leafOf);
   for (int k = 0; k < n; ++k)
     if (m_nodes[lanes[k]].count == 0) {
-      const uint32_t child = buildWide(lanes[k], leaves);
+      const uint32_t child = buildWide(lanes[k], leafOf);
       m_wide[self].child[k] = child;  // after the call: it may reallocate m_wide
     }
   return self;
@@ -346,6 +369,16 @@ F4 load(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+I4 loadU(const uint32_t* p) {
+  I4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+/// kLaneMask[bits]: all ones in the lanes whose bit is set.
+constexpr I4 kLaneMask[16] = {
+    {0, 0, 0, 0},    {-1, 0, 0, 0},    {0, -1, 0, 0},    {-1, -1, 0, 0},    {0, 0, -1, 0},    {-1, 0, -1, 0},
+    {0, -1, -1, 0},  {-1, -1, -1, 0},  {0, 0, 0, -1},    {-1, 0, 0, -1},    {0, -1, 0, -1},   {-1, -1, 0, -1},
+    {0, 0, -1, -1},  {-1, 0, -1, -1},  {0, -1, -1, -1},  {-1, -1, -1, -1}};
 F4 splat(double x) {
   const float f = float(x);
   return F4{f, f, f, f};
@@ -445,32 +478,59 @@ class SilhouetteMesh::LaneTests {
   F4 m_zNear, m_zFar, m_farOffset;
 };
 
+void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first, uint32_t& second) const {
+  // The filter: with r = x - a and the products in float, |F - n . (x - a)| stays below 5 float roundings times
+  // S = |n| . |r| (componentwise), and the double FacePlane::faces computes within 3 double roundings of S; so where
+  // |F| exceeds kFilter S (six times the sum) plus a floor for underflow, sign(F) is the double test's sign.
+  constexpr float kFilter = 2e-6f, kFloor = 1e-30f;
+  const F4 x4[3] = {splat(x.x), splat(x.y), splat(x.z)};
+  const Vec3d xd = toD(x);
+  I4 a4{0, 0, 0, 0}, b4{0, 0, 0, 0};
+  const FaceQuad* quads = m_faceQuads.data() + leaf.firstQuad;
+  for (uint32_t j = 0; j < leaf.faceCount; j += 4) {
+    const FaceQuad& q = quads[j / 4];
+    const F4 rx = x4[0] - load(q.ax), ry = x4[1] - load(q.ay), rz = x4[2] - load(q.az);
+    const F4 nx = load(q.nx), ny = load(q.ny), nz = load(q.nz);
+    const F4 f = nx * rx + ny * ry + nz * rz;
+    const F4 bound = kFilter * (vabs(nx) * vabs(rx) + vabs(ny) * vabs(ry) + vabs(nz) * vabs(rz)) + kFloor;
+    const uint32_t valid = leaf.faceCount - j >= 4 ? 0xfu : (1u << (leaf.faceCount - j)) - 1;
+    uint32_t facing = laneBits(f > bound) & valid;
+    uint32_t unsure = ~(facing | laneBits(f < -bound)) & valid;
+    for (; unsure; unsure &= unsure - 1) {
+      const int l = __builtin_ctz(unsure);
+      if (m_faces[q.face[l]].plane.faces(xd)) facing |= 1u << l;
+    }
+    const I4 m = kLaneMask[facing];
+    a4 |= loadU(q.first) & m;
+    b4 |= loadU(q.second) & m;
+  }
+  first = uint32_t(a4[0] | a4[1] | a4[2] | a4[3]);
+  second = uint32_t(b4[0] | b4[1] | b4[2] | b4[3]);
+}
+
 void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
                                Counts& counts, const std::function<void(uint32_t)>& onEdge,
                                const std::function<void(uint32_t)>& onFallback) const {
-  const uint32_t end = leaf.firstSlot + leaf.slotCount;
   if (!inDepth) {
-    for (uint32_t k = leaf.firstSlot; k < end; ++k)
+    for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k)
       visitEdge(k, false, leftward, buffer, apex, counts, onEdge, onFallback);
     return;
   }
-  const Vec3d x = toD(apex);
-  uint32_t facing = 0;
-  const uint32_t* faces = m_leafFaces.data() + leaf.firstFace;
-  for (uint32_t j = 0; j < leaf.faceCount; ++j) facing |= uint32_t(m_faces[faces[j]].plane.faces(x)) << j;
-  // visitEdge's count within the depth range, for faces running opposite ways (signs s and -s): faces on one side
-  // cancel; otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an
-  // open one the face towards the apex counts reversed too (2 s).
+  uint32_t first = 0, second = 0;
+  leafFacing(leaf, apex, first, second);
+  // visitEdge's count within the depth range, for a simple edge (faces of signs s and -s): faces on one side cancel;
+  // otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an open one
+  // the face towards the apex counts reversed too (2 s).
   const int scale = m_closed ? 1 : 2;
-  for (uint32_t k = leaf.firstSlot; k < end; ++k) {
-    const EdgeFaces& ef = m_edgeFaces[k];
-    if (ef.face[0] == kGeneral) {
-      visitEdge(k, true, leftward, buffer, apex, counts, onEdge, onFallback);
+  for (uint32_t todo = (first ^ second) | leaf.general; todo; todo &= todo - 1) {
+    const int k = __builtin_ctz(todo);
+    const uint32_t slot = leaf.firstSlot + uint32_t(k);
+    if (leaf.general >> k & 1) {
+      visitEdge(slot, true, leftward, buffer, apex, counts, onEdge, onFallback);
       continue;
     }
-    const uint32_t first = facing >> ef.face[0] & 1;
-    if (first == (facing >> ef.face[1] & 1)) continue;
-    drawEdge(k, (first ? -ef.sign : ef.sign) * scale, leftward, buffer, counts, onEdge);
+    const int sign = (leaf.reversed >> k & 1) ? -1 : 1;
+    drawEdge(slot, ((first >> k & 1) ? -sign : sign) * scale, leftward, buffer, counts, onEdge);
   }
 }
 
@@ -498,7 +558,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       if (w.count[i] == 0)
         stack[sp++] = w.child[i];
       else
-        visitLeaf(w.leaf(i), inDepth >> i & 1, leftward, buffer, apex, counts, onEdge, onFallback);
+        visitLeaf(m_leaves[w.child[i]], inDepth >> i & 1, leftward, buffer, apex, counts, onEdge, onFallback);
     }
   }
 }

@@ -110,41 +110,41 @@ class SilhouetteMesh {
     float chord, offsetLo, offsetHi;
     bool skippable;
   };
-  /// A leaf: its edge slots [firstSlot, firstSlot + slotCount) and its distinct faces (m_leafFaces[firstFace,
-  /// firstFace + faceCount), indices into m_faces), so that each face's facing is found once per leaf.
+  /// A leaf: its edge slots [firstSlot, firstSlot + slotCount) and the faces of its simple edges (faceCount of them in
+  /// m_faceQuads from firstQuad on), so that each face's facing is found once per leaf. A simple edge has two faces
+  /// running opposite ways; bit k of `general` marks slot firstSlot + k as any other edge (one face, more than two,
+  /// two running the same way), drawn by visitEdge; bit k of `reversed` marks a simple edge whose first face runs
+  /// b -> a.
   struct Leaf {
-    uint32_t firstSlot, slotCount, firstFace, faceCount;
+    uint32_t firstSlot, slotCount, firstQuad, faceCount;
+    uint32_t general, reversed;
+  };
+  static constexpr uint32_t kMaxLeafSlots = 32;  // the bits of one edge mask; larger leaves are all general
+  /// Four faces of a leaf for its facing tests: each face's vertex a and winding normal n rounded to float (a filter
+  /// with an error bound; NaN normal: always exact), its index in m_faces (FacePlane::faces, exact, where the filter
+  /// cannot decide), and the leaf's simple edges it is the first / second face of (bit k: slot firstSlot + k).
+  struct alignas(16) FaceQuad {
+    float ax[4], ay[4], az[4], nx[4], ny[4], nz[4];
+    uint32_t face[4], first[4], second[4];
   };
   /// The search's hierarchy: the binary one collapsed to up to four nodes per record, laid out by lane for the
   /// per-cone search's vector tests. The box of lane i is a float centre with a half extent that absorbs the
-  /// centre's rounding, and the facing bound's offsets are widened by the same amount. Lane i is a leaf (leaf(i))
-  /// when count[i] > 0, else the WideNode child[i].
+  /// centre's rounding, and the facing bound's offsets are widened by the same amount. Lane i is the leaf
+  /// m_leaves[child[i]] when count[i] > 0, else the WideNode child[i].
   struct alignas(64) WideNode {
     float cx[4], cy[4], cz[4], hx[4], hy[4], hz[4];
     float ax[4], ay[4], az[4], chord[4], offLo[4], offHi[4];
-    uint32_t child[4], count[4];  ///< a leaf's first slot and slot count
-    uint32_t firstFace[4];        ///< a leaf's faces
-    uint8_t faceCount[4];
+    uint32_t child[4], count[4];  ///< count: a leaf's slot count
     uint8_t lanes = 0;      ///< bit i: lane i holds a node
     uint8_t skippable = 0;  ///< bit i: lane i's node is skippable
-    Leaf leaf(int i) const { return {child[i], count[i], firstFace[i], faceCount[i]}; }
     NodeBound bound(int i) const {
       return {{cx[i], cy[i], cz[i]}, {hx[i], hy[i], hz[i]}, {ax[i], ay[i], az[i]}, chord[i], offLo[i], offHi[i],
               (skippable >> i & 1) != 0};
     }
   };
-  /// Per slot: the edge's two faces as indices into its leaf's faces and the first one's sign (+1 when it runs
-  /// along the edge a -> b; the second runs the other way); face[0] == kGeneral for any other edge (one face, more
-  /// than two, two running the same way, or a leaf of too many faces).
-  struct EdgeFaces {
-    uint8_t face[2];
-    int8_t sign;
-  };
-  static constexpr uint8_t kGeneral = 0xff;
   static constexpr int kMaxDepth = 60;  ///< of the binary hierarchy
   /// Entries a walk's stack needs: each record pops one and pushes at most four, one level down.
   static constexpr int kSearchStack = 3 * kMaxDepth + 4;
-  static constexpr uint32_t kMaxLeafFaces = 32;  // the bits of one facing mask
   class LaneTests;
 
   /// +1 when the node's facing bound proves that all its faces face the apex, -1 when it proves none does, 0
@@ -157,11 +157,17 @@ class SilhouetteMesh {
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   uint32_t build(uint32_t first, uint32_t count, int depth);
-  /// m_leafFaces and m_edgeFaces from the binary leaves (after layOutFaces); returns each leaf node's Leaf.
-  std::vector<Leaf> buildLeaves();
+  /// m_leaves and m_faceQuads from the binary leaves (after layOutFaces); returns each binary node's index in
+  /// m_leaves (for leaves).
+  std::vector<uint32_t> buildLeaves();
+  /// The leaf of the binary leaf `node`: its simple edges' faces appended to m_faceQuads.
+  Leaf makeLeaf(const Node& node);
   /// Collapses the binary subtree below the inner node `index` into WideNodes; returns the first one's index.
-  uint32_t buildWide(uint32_t index, const std::vector<Leaf>& leaves);
-  void setLane(WideNode& wide, int lane, uint32_t index, const std::vector<Leaf>& leaves) const;
+  uint32_t buildWide(uint32_t index, const std::vector<uint32_t>& leafOf);
+  void setLane(WideNode& wide, int lane, uint32_t index, const std::vector<uint32_t>& leafOf) const;
+  /// The OR of the first / second edge masks of the leaf's faces that face the apex x, each face's facing exactly
+  /// FacePlane::faces'.
+  void leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first, uint32_t& second) const;
   friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
@@ -202,8 +208,8 @@ class SilhouetteMesh {
   };
   std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<WideNode> m_wide;  ///< the root first
-  std::vector<uint32_t> m_leafFaces;
-  std::vector<EdgeFaces> m_edgeFaces;  ///< per slot
+  std::vector<Leaf> m_leaves;
+  std::vector<FaceQuad> m_faceQuads;
   Vec3 m_rootLo{0, 0, 0}, m_rootHi{0, 0, 0};  ///< the box of the whole hierarchy
 };
 

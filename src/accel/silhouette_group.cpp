@@ -162,7 +162,7 @@ void SilhouetteGroup::collect() {
         stack[sp++] = w.child[i];
         continue;
       }
-      const SilhouetteMesh::Leaf leaf = w.leaf(i);
+      const SilhouetteMesh::Leaf& leaf = m.m_leaves[w.child[i]];
       const CandidateLeaf entry{bound, uint32_t(m_simple.size()), uint32_t(m_general.size())};
       for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) addCandidate(k, depth);
       if (m_simple.size() > entry.simple || m_general.size() > entry.general) m_leaves.push_back(entry);
