@@ -399,12 +399,15 @@ struct LanePlane {
   explicit LanePlane(const WorldPlane& p)
       : nx(splat(p.n.x)), ny(splat(p.n.y)), nz(splat(p.n.z)), ax(splat(p.absN.x)), ay(splat(p.absN.y)),
         az(splat(p.absN.z)), d(splat(p.d)), ad(splat(std::fabs(p.d))) {}
-  /// The lanes whose box (centre r from the apex, |r| componentwise ar, half extent h) reaches the inside, with a
-  /// relative tolerance a hundred times float rounding (WorldPlane::reaches in double uses 1e-7).
-  I4 reaches(const F4 r[3], const F4 ar[3], const F4 h[3]) const {
+  /// The lanes whose box (centre r from the apex, |r| componentwise ar, half extent h) reaches the inside (the
+  /// result), and those it lies wholly inside (`inside`), with a relative tolerance a hundred times float rounding
+  /// (WorldPlane::reaches in double uses 1e-7) that errs towards reaching and against lying inside.
+  I4 reaches(const F4 r[3], const F4 ar[3], const F4 h[3], I4& inside) const {
     const F4 reach = ax * h[0] + ay * h[1] + az * h[2];
-    const F4 v = nx * r[0] + ny * r[1] + nz * r[2] + reach + d;
-    return v >= -1e-5f * (ax * ar[0] + ay * ar[1] + az * ar[2] + reach + ad);
+    const F4 v = nx * r[0] + ny * r[1] + nz * r[2] + d;
+    const F4 tol = 1e-5f * (ax * ar[0] + ay * ar[1] + az * ar[2] + reach + ad);
+    inside = v - reach >= tol;
+    return v + reach >= -tol;
   }
 };
 
@@ -432,24 +435,36 @@ class SilhouetteMesh::LaneTests {
     m_apex = {splat(apex.x), splat(apex.y), splat(apex.z)};
   }
 
-  /// The lanes of `w` the search must enter; inDepth gets the lanes lying within the depth range.
-  uint32_t passing(const WideNode& w, uint32_t& inDepth) const {
+  /// Per lane of a record, what its parent lane proved, so that the lane's children need not test it again:
+  /// bit k (k < kRegionPlanes) the box lies wholly inside region plane k, kInDepth it lies within the depth range.
+  static constexpr uint32_t kInDepth = 1u << kRegionPlanes;
+
+  /// The lanes of `w` the search must enter, given what the parent proved (`known`, as above); proved[i] gets what
+  /// lane i's children inherit. Skipping a proved test only spares work: a child's faces are among its parent's.
+  uint32_t passing(const WideNode& w, uint32_t known, uint32_t proved[4]) const {
     const F4 h[3] = {load(w.hx), load(w.hy), load(w.hz)};
     const F4 r[3] = {load(w.cx) - m_apex[0], load(w.cy) - m_apex[1], load(w.cz) - m_apex[2]};
     const F4 ar[3] = {vabs(r[0]), vabs(r[1]), vabs(r[2])};
-    inDepth = laneBits(depth(r, ar, h));
+    const uint32_t inDepth = (known & kInDepth) ? 0xfu : laneBits(depth(r, ar, h));
     // uniformFacing with apex - centre = -r.
     const F4 L = vsqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     const F4 s = -(load(w.ax) * r[0] + load(w.ay) * r[1] + load(w.az) * r[2]);
     const F4 chord = load(w.chord), spread = chord * L, tol = 2e-5f * (L + h[0] + h[1] + h[2]);
-    const I4 known = chord >= 0;
-    const uint32_t up = laneBits(known & (s - spread - load(w.offHi) > tol));
-    const uint32_t down = laneBits(known & (s + spread - load(w.offLo) < -tol));
+    const I4 bounded = chord >= 0;
+    const uint32_t up = laneBits(bounded & (s - spread - load(w.offHi) > tol));
+    const uint32_t down = laneBits(bounded & (s + spread - load(w.offLo) < -tol));
     // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves that no
     // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
     const uint32_t skip = w.skippable & ((up & m_closed) | ((up | down) & inDepth));
     uint32_t pass = w.lanes & ~skip;
-    for (int k = 0; k < m_planeCount && pass; ++k) pass &= laneBits(m_planes[k].reaches(r, ar, h));
+    for (int i = 0; i < 4; ++i) proved[i] = known | ((inDepth >> i & 1) ? kInDepth : 0);
+    for (int k = 0; k < m_planeCount && pass; ++k) {
+      if (known >> k & 1) continue;
+      I4 inside;
+      pass &= laneBits(m_planes[k].reaches(r, ar, h, inside));
+      const uint32_t in = laneBits(inside);
+      for (int i = 0; i < 4; ++i) proved[i] |= (in >> i & 1) << k;
+    }
     return pass;
   }
 
@@ -546,19 +561,24 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     return;
   }
   const LaneTests tests(buffer, apex, s, m_closed);
-  uint32_t stack[kSearchStack];
+  struct Entry {
+    uint32_t node, known;
+  };
+  Entry stack[kSearchStack];
   int sp = 0;
-  stack[sp++] = 0;
+  stack[sp++] = {0, 0};
   while (sp > 0) {
-    const WideNode& w = m_wide[stack[--sp]];
-    uint32_t inDepth = 0;
-    const uint32_t pass = tests.passing(w, inDepth);
+    const Entry e = stack[--sp];
+    const WideNode& w = m_wide[e.node];
+    uint32_t proved[4];
+    const uint32_t pass = tests.passing(w, e.known, proved);
     for (int i = 0; i < 4; ++i) {
       if (!(pass >> i & 1)) continue;
       if (w.count[i] == 0)
-        stack[sp++] = w.child[i];
+        stack[sp++] = {w.child[i], proved[i]};
       else
-        visitLeaf(m_leaves[w.child[i]], inDepth >> i & 1, leftward, buffer, apex, counts, onEdge, onFallback);
+        visitLeaf(m_leaves[w.child[i]], (proved[i] & LaneTests::kInDepth) != 0, leftward, buffer, apex, counts,
+                  onEdge, onFallback);
     }
   }
 }
