@@ -290,20 +290,33 @@ int SilhouetteMesh::uniformFacing(const NodeBound& node, const Vec3d& c, const V
   return s + spread - node.offsetLo < -tol ? -1 : 0;
 }
 
-void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
-                               Counts& counts,
-                               const std::function<void(uint32_t)>& onEdge,
-                               const std::function<void(uint32_t)>& onFallback) const {
+SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, bool leftward_, Counts& counts_,
+                                 const std::function<void(uint32_t)>& onEdge_,
+                                 const std::function<void(uint32_t)>& onFallback_)
+    : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_) {
+  std::fill(std::begin(m_index), std::end(m_index), UINT32_MAX);
+}
+
+ConeBuffer::EdgeVertex SilhouetteMesh::Drawing::vertex(uint32_t index, const Vec3& position) {
+  const uint32_t k = index & (kCached - 1);
+  if (m_index[k] != index) {
+    m_index[k] = index;
+    m_vertex[k] = buffer.edgeVertex(position);
+  }
+  return m_vertex[k];
+}
+
+void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
   int multiplicity = 0;
   for (uint32_t k = m_slots[slot].firstFace; k < m_slots[slot + 1].firstFace; ++k) {
     const uint32_t ref = m_slotFaces[k];
     const Face& face = m_faces[ref >> 2];
-    const bool facing = face.plane.faces(apex);
+    const bool facing = face.plane.faces(d.apex);
     if (m_closed && facing) continue;  // the triangle path culls it too
     if (!inDepth) {
-      const ConeClipVolume& clip = buffer.clipVolume();
-      const ConeView& view = buffer.view();
+      const ConeClipVolume& clip = d.buffer.clipVolume();
+      const ConeView& view = d.buffer.view();
       const auto& tri = m_mesh->triangles[face.triangle];
       const Vec3 &v0 = m_mesh->positions[tri[0]], &v1 = m_mesh->positions[tri[1]], &v2 = m_mesh->positions[tri[2]];
       const uint32_t c0 = clip.outcode(view.toLocal(v0)), c1 = clip.outcode(view.toLocal(v1)),
@@ -311,10 +324,10 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
       if ((c0 | c1 | c2) & kDepth) {
         // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside the
         // region (then it covers nothing; testing it here keeps the triangles drawn independent of the search).
-        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & regionCodes(leftward))) {
-          buffer.drawTriangle(v0, v1, v2);
-          ++counts.fallbacks;
-          if (onFallback) onFallback(face.triangle);
+        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & regionCodes(d.leftward))) {
+          d.buffer.drawTriangle(v0, v1, v2);
+          ++d.counts.fallbacks;
+          if (d.onFallback) d.onFallback(face.triangle);
         }
         continue;
       }
@@ -325,15 +338,16 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeB
     multiplicity += facing ? -sign : sign;
   }
   if (multiplicity == 0) return;
-  drawEdge(slot, multiplicity, leftward, buffer, counts, onEdge);
+  drawEdge(slot, multiplicity, d);
 }
 
-void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, bool leftward, ConeBuffer& buffer, Counts& counts,
-                              const std::function<void(uint32_t)>& onEdge) const {
-  if (!buffer.addEdge(m_mesh->positions[m_slots[slot].a], m_mesh->positions[m_slots[slot].b], multiplicity, leftward))
+void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, Drawing& d) const {
+  const Slot& s = m_slots[slot];
+  if (!d.buffer.addEdge(d.vertex(s.a, m_mesh->positions[s.a]), d.vertex(s.b, m_mesh->positions[s.b]), multiplicity,
+                        d.leftward))
     return;
-  ++counts.edges;
-  if (onEdge) onEdge(m_order[slot]);
+  ++d.counts.edges;
+  if (d.onEdge) d.onEdge(m_order[slot]);
 }
 
 WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
@@ -523,16 +537,14 @@ void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first
   second = uint32_t(b4[0] | b4[1] | b4[2] | b4[3]);
 }
 
-void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex,
-                               Counts& counts, const std::function<void(uint32_t)>& onEdge,
-                               const std::function<void(uint32_t)>& onFallback) const {
+void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const {
   if (!inDepth) {
     for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k)
-      visitEdge(k, false, leftward, buffer, apex, counts, onEdge, onFallback);
+      visitEdge(k, false, d);
     return;
   }
   uint32_t first = 0, second = 0;
-  leafFacing(leaf, apex, first, second);
+  leafFacing(leaf, d.apex, first, second);
   // visitEdge's count within the depth range, for a simple edge (faces of signs s and -s): faces on one side cancel;
   // otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an open one
   // the face towards the apex counts reversed too (2 s).
@@ -541,11 +553,11 @@ void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, Co
     const int k = __builtin_ctz(todo);
     const uint32_t slot = leaf.firstSlot + uint32_t(k);
     if (leaf.general >> k & 1) {
-      visitEdge(slot, true, leftward, buffer, apex, counts, onEdge, onFallback);
+      visitEdge(slot, true, d);
       continue;
     }
     const int sign = (leaf.reversed >> k & 1) ? -1 : 1;
-    drawEdge(slot, ((first >> k & 1) ? -sign : sign) * scale, leftward, buffer, counts, onEdge);
+    drawEdge(slot, ((first >> k & 1) ? -sign : sign) * scale, d);
   }
 }
 
@@ -555,9 +567,9 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   const Side s = side(buffer);
   if (s == Side::None) return;
   const bool leftward = s == Side::Left;
+  Drawing d(buffer, apex, leftward, counts, onEdge, onFallback);
   if (bruteForce) {
-    for (uint32_t slot = 0; slot < m_order.size(); ++slot)
-      visitEdge(slot, false, leftward, buffer, apex, counts, onEdge, onFallback);
+    for (uint32_t slot = 0; slot < m_order.size(); ++slot) visitEdge(slot, false, d);
     return;
   }
   const LaneTests tests(buffer, apex, s, m_closed);
@@ -577,8 +589,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       if (w.count[i] == 0)
         stack[sp++] = {w.child[i], proved[i]};
       else
-        visitLeaf(m_leaves[w.child[i]], (proved[i] & LaneTests::kInDepth) != 0, leftward, buffer, apex, counts,
-                  onEdge, onFallback);
+        visitLeaf(m_leaves[w.child[i]], (proved[i] & LaneTests::kInDepth) != 0, d);
     }
   }
 }

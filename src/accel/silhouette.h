@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "cone/clip.h"
+#include "cone/cone_buffer.h"
 #include "core/math.h"
 #include "scene/mesh_topology.h"
 #include "scene/scene.h"
 
 namespace ct {
 
-class ConeBuffer;
 class ConeView;
 class SilhouetteGroup;
 
@@ -170,17 +170,35 @@ class SilhouetteMesh {
   void leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first, uint32_t& second) const;
   friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
 
+  /// One cone's drawing of this mesh (draw's state; SilhouetteGroup::draw makes one too): the buffer, the apex and
+  /// the counted side, what is drawn, and the cone-frame end vertices computed so far, by vertex index (a
+  /// silhouette is a chain of edges, so most end vertices are shared by two drawn edges).
+  class Drawing {
+   public:
+    Drawing(ConeBuffer& buffer, const Vec3& apex, bool leftward, Counts& counts,
+            const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback);
+    ConeBuffer& buffer;
+    const Vec3 apex;
+    const bool leftward;
+    Counts& counts;
+    const std::function<void(uint32_t)>& onEdge;
+    const std::function<void(uint32_t)>& onFallback;
+    /// ConeBuffer::edgeVertex of vertex `index` at `position` (a copy: the next call may replace the cached one).
+    ConeBuffer::EdgeVertex vertex(uint32_t index, const Vec3& position);
+
+   private:
+    static constexpr uint32_t kCached = 128;  // a power of two, direct-mapped
+    uint32_t m_index[kCached];
+    ConeBuffer::EdgeVertex m_vertex[kCached];
+  };
+
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
-  void visitEdge(uint32_t slot, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
-                 const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
+  void visitEdge(uint32_t slot, bool inDepth, Drawing& d) const;
   /// visitEdge for every edge of a leaf; within the depth range each face's facing is found once.
-  void visitLeaf(const Leaf& leaf, bool inDepth, bool leftward, ConeBuffer& buffer, const Vec3& apex, Counts& counts,
-                 const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback) const;
-
+  void visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const;
   /// Adds the edge of `slot` to the buffer and counts it when the buffer takes it (ConeBuffer::addEdge).
-  void drawEdge(uint32_t slot, int multiplicity, bool leftward, ConeBuffer& buffer, Counts& counts,
-                const std::function<void(uint32_t)>& onEdge) const;
+  void drawEdge(uint32_t slot, int multiplicity, Drawing& d) const;
 
   /// Lays the facing data out in leaf order (m_slots, m_slotFaces, m_faces), so that a leaf's edges and their
   /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.

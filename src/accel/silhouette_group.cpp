@@ -202,8 +202,9 @@ void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh:
                            const std::function<void(uint32_t)>& onEdge,
                            const std::function<void(uint32_t)>& onFallback) const {
   const SilhouetteMesh& m = *m_mesh;
-  const bool leftward = m_side == SilhouetteMesh::Side::Left, closed = m.m_closed;
+  const bool closed = m.m_closed;
   const Vec3d x = toD(apex);
+  SilhouetteMesh::Drawing d(buffer, apex, m_side == SilhouetteMesh::Side::Left, counts, onEdge, onFallback);
   WorldPlane planes[kRegionPlanes];
   regionPlanes(buffer, m_side, planes);
   for (size_t l = 0; l < m_leaves.size(); ++l) {
@@ -219,10 +220,10 @@ void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh:
         const bool facing = dot(e.n[f], x - e.a[f]) > 0;  // FacePlane::faces
         if (!(closed && facing)) multiplicity += facing ? -e.sign[f] : e.sign[f];
       }
-      if (multiplicity != 0) m.drawEdge(e.slot, multiplicity, leftward, buffer, counts, onEdge);
+      if (multiplicity != 0) m.drawEdge(e.slot, multiplicity, d);
     }
     for (uint32_t k = leaf.general; k < generalEnd; ++k)
-      m.visitEdge(m_general[k], depth, leftward, buffer, apex, counts, onEdge, onFallback);
+      m.visitEdge(m_general[k], depth, d);
   }
 }
 
