@@ -1,6 +1,7 @@
 #include "accel/silhouette.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <array>
 #include <cstring>
 #include <numeric>
@@ -200,8 +201,8 @@ SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
     q.ay[l] = plane.a.y;
     q.az[l] = plane.a.z;
     // The filter's error bound needs each float component to carry the double's relative precision: zero or normal.
-    const auto exact = [](double v) { return v == 0 || std::isnormal(float(v)); };
-    const bool filterable = exact(plane.n.x) && exact(plane.n.y) && exact(plane.n.z);
+    const auto keepsPrecision = [](double v) { return v == 0 || std::isnormal(float(v)); };
+    const bool filterable = keepsPrecision(plane.n.x) && keepsPrecision(plane.n.y) && keepsPrecision(plane.n.z);
     q.nx[l] = filterable ? float(plane.n.x) : NAN;
     q.ny[l] = filterable ? float(plane.n.y) : NAN;
     q.nz[l] = filterable ? float(plane.n.z) : NAN;
@@ -449,12 +450,14 @@ class SilhouetteMesh::LaneTests {
     m_apex = {splat(apex.x), splat(apex.y), splat(apex.z)};
   }
 
-  /// Per lane of a record, what its parent lane proved, so that the lane's children need not test it again:
-  /// bit k (k < kRegionPlanes) the box lies wholly inside region plane k, kInDepth it lies within the depth range.
+  /// What a node's test proved, handed with its child record down the walk so that the descendants skip those
+  /// tests: bit k (k < kRegionPlanes) its box lies wholly inside region plane k, kInDepth its faces lie within the
+  /// depth range. A descendant's faces are among the node's, so both proofs hold for it; and skipping a plane test
+  /// could only make the walk enter more nodes, never fewer.
   static constexpr uint32_t kInDepth = 1u << kRegionPlanes;
 
-  /// The lanes of `w` the search must enter, given what the parent proved (`known`, as above); proved[i] gets what
-  /// lane i's children inherit. Skipping a proved test only spares work: a child's faces are among its parent's.
+  /// The lanes of `w` the search must enter, given what its ancestors proved (`known`, as above); proved[i] gets
+  /// what lane i's descendants inherit.
   uint32_t passing(const WideNode& w, uint32_t known, uint32_t proved[4]) const {
     const F4 h[3] = {load(w.hx), load(w.hy), load(w.hz)};
     const F4 r[3] = {load(w.cx) - m_apex[0], load(w.cy) - m_apex[1], load(w.cz) - m_apex[2]};
@@ -508,10 +511,12 @@ class SilhouetteMesh::LaneTests {
 };
 
 void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first, uint32_t& second) const {
-  // The filter: with r = x - a and the products in float, |F - n . (x - a)| stays below 5 float roundings times
-  // S = |n| . |r| (componentwise), and the double FacePlane::faces computes within 3 double roundings of S; so where
-  // |F| exceeds kFilter S (six times the sum) plus a floor for underflow, sign(F) is the double test's sign.
-  constexpr float kFilter = 2e-6f, kFloor = 1e-30f;
+  // The filter: with r = x - a and the products in float, |F - n . (x - a)| stays below 5 float roundings of
+  // S = |n| . |r| (componentwise), and the double FacePlane::faces lies within 3 double roundings of n . (x - a);
+  // so where |F| exceeds kFilter S (about 6.7 times 5 roundings) the float sign is the double test's sign. Two more
+  // terms keep this true under flush-to-zero (which a host may set): a component of r below the smallest normal
+  // float may be lost (|n| times FLT_MIN each), and so may a product (the floor).
+  constexpr float kFilter = 2e-6f, kFlushed = 2 * FLT_MIN, kFloor = 1e-30f;
   const F4 x4[3] = {splat(x.x), splat(x.y), splat(x.z)};
   const Vec3d xd = toD(x);
   I4 a4{0, 0, 0, 0}, b4{0, 0, 0, 0};
@@ -521,7 +526,8 @@ void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first
     const F4 rx = x4[0] - load(q.ax), ry = x4[1] - load(q.ay), rz = x4[2] - load(q.az);
     const F4 nx = load(q.nx), ny = load(q.ny), nz = load(q.nz);
     const F4 f = nx * rx + ny * ry + nz * rz;
-    const F4 bound = kFilter * (vabs(nx) * vabs(rx) + vabs(ny) * vabs(ry) + vabs(nz) * vabs(rz)) + kFloor;
+    const F4 anx = vabs(nx), any = vabs(ny), anz = vabs(nz);
+    const F4 bound = kFilter * (anx * vabs(rx) + any * vabs(ry) + anz * vabs(rz)) + kFlushed * (anx + any + anz) + kFloor;
     const uint32_t valid = leaf.faceCount - j >= 4 ? 0xfu : (1u << (leaf.faceCount - j)) - 1;
     uint32_t facing = laneBits(f > bound) & valid;
     uint32_t unsure = ~(facing | laneBits(f < -bound)) & valid;
@@ -538,9 +544,8 @@ void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first
 }
 
 void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const {
-  if (!inDepth) {
-    for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k)
-      visitEdge(k, false, d);
+  if (!inDepth || leaf.slotCount > kMaxLeafSlots) {  // beyond the masks' bits: every edge on its own
+    for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) visitEdge(k, inDepth, d);
     return;
   }
   uint32_t first = 0, second = 0;
