@@ -295,16 +295,10 @@ SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, bool le
                                  const std::function<void(uint32_t)>& onEdge_,
                                  const std::function<void(uint32_t)>& onFallback_)
     : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_) {
-  std::fill(std::begin(m_index), std::end(m_index), UINT32_MAX);
-}
-
-ConeBuffer::EdgeVertex SilhouetteMesh::Drawing::vertex(uint32_t index, const Vec3& position) {
-  const uint32_t k = index & (kCached - 1);
-  if (m_index[k] != index) {
-    m_index[k] = index;
-    m_vertex[k] = buffer.edgeVertex(position);
-  }
-  return m_vertex[k];
+  // The floating-point environment as this thread has it now (a host may set flush-to-zero or denormals-are-zero):
+  // half the smallest normal float survives a product, and a stored subnormal is read as itself.
+  volatile float smallest = FLT_MIN, half = FLT_MIN / 2;
+  gradualUnderflow = smallest * 0.5f != 0 && half * 2.0f == FLT_MIN;
 }
 
 void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
@@ -344,8 +338,7 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
 
 void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, Drawing& d) const {
   const Slot& s = m_slots[slot];
-  if (!d.buffer.addEdge(d.vertex(s.a, m_mesh->positions[s.a]), d.vertex(s.b, m_mesh->positions[s.b]), multiplicity,
-                        d.leftward))
+  if (!d.buffer.addEdge(m_mesh->positions[s.a], m_mesh->positions[s.b], multiplicity, d.leftward))
     return;
   ++d.counts.edges;
   if (d.onEdge) d.onEdge(m_order[slot]);
@@ -510,13 +503,13 @@ class SilhouetteMesh::LaneTests {
   F4 m_zNear, m_zFar, m_farOffset;
 };
 
-void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first, uint32_t& second) const {
+void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, bool filter, uint32_t& first, uint32_t& second) const {
   // The filter: with r = x - a and the products in float, |F - n . (x - a)| stays below 5 float roundings of
   // S = |n| . |r| (componentwise), and the double FacePlane::faces lies within 3 double roundings of n . (x - a);
-  // so where |F| exceeds kFilter S (about 6.7 times 5 roundings) the float sign is the double test's sign. Two more
-  // terms keep this true under flush-to-zero (which a host may set): a component of r below the smallest normal
-  // float may be lost (|n| times FLT_MIN each), and so may a product (the floor).
-  constexpr float kFilter = 2e-6f, kFlushed = 2 * FLT_MIN, kFloor = 1e-30f;
+  // so where |F| exceeds kFilter S (about 6.7 times 5 roundings) plus a floor for underflowing products, the float
+  // sign is the double test's sign. Under flush-to-zero a component of r below the smallest normal float could be
+  // lost: the caller then passes filter = false and every face takes the double test.
+  constexpr float kFilter = 2e-6f, kFloor = 1e-30f;
   const F4 x4[3] = {splat(x.x), splat(x.y), splat(x.z)};
   const Vec3d xd = toD(x);
   I4 a4{0, 0, 0, 0}, b4{0, 0, 0, 0};
@@ -526,11 +519,10 @@ void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first
     const F4 rx = x4[0] - load(q.ax), ry = x4[1] - load(q.ay), rz = x4[2] - load(q.az);
     const F4 nx = load(q.nx), ny = load(q.ny), nz = load(q.nz);
     const F4 f = nx * rx + ny * ry + nz * rz;
-    const F4 anx = vabs(nx), any = vabs(ny), anz = vabs(nz);
-    const F4 bound = kFilter * (anx * vabs(rx) + any * vabs(ry) + anz * vabs(rz)) + kFlushed * (anx + any + anz) + kFloor;
+    const F4 bound = kFilter * (vabs(nx) * vabs(rx) + vabs(ny) * vabs(ry) + vabs(nz) * vabs(rz)) + kFloor;
     const uint32_t valid = leaf.faceCount - j >= 4 ? 0xfu : (1u << (leaf.faceCount - j)) - 1;
-    uint32_t facing = laneBits(f > bound) & valid;
-    uint32_t unsure = ~(facing | laneBits(f < -bound)) & valid;
+    uint32_t facing = filter ? laneBits(f > bound) & valid : 0;
+    uint32_t unsure = filter ? ~(facing | laneBits(f < -bound)) & valid : valid;
     for (; unsure; unsure &= unsure - 1) {
       const int l = __builtin_ctz(unsure);
       if (m_faces[q.face[l]].plane.faces(xd)) facing |= 1u << l;
@@ -549,7 +541,7 @@ void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const
     return;
   }
   uint32_t first = 0, second = 0;
-  leafFacing(leaf, d.apex, first, second);
+  leafFacing(leaf, d.apex, d.gradualUnderflow, first, second);
   // visitEdge's count within the depth range, for a simple edge (faces of signs s and -s): faces on one side cancel;
   // otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an open one
   // the face towards the apex counts reversed too (2 s).

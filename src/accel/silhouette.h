@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "cone/clip.h"
-#include "cone/cone_buffer.h"
 #include "core/math.h"
 #include "scene/mesh_topology.h"
 #include "scene/scene.h"
 
 namespace ct {
 
+class ConeBuffer;
 class ConeView;
 class SilhouetteGroup;
 
@@ -167,14 +167,13 @@ class SilhouetteMesh {
   void setLane(WideNode& wide, int lane, uint32_t index, const std::vector<uint32_t>& leafOf) const;
   /// The OR of the first / second edge masks of the leaf's faces that face the apex x, each face's facing exactly
   /// FacePlane::faces'.
-  void leafFacing(const Leaf& leaf, const Vec3& x, uint32_t& first, uint32_t& second) const;
+  /// filter: decide in float where the error bound allows (valid only with gradual underflow).
+  void leafFacing(const Leaf& leaf, const Vec3& x, bool filter, uint32_t& first, uint32_t& second) const;
   friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
 
   /// One cone's drawing of this mesh (draw's state; SilhouetteGroup::draw makes one too): the buffer, the apex and
-  /// the counted side, what is drawn, and the cone-frame end vertices computed so far, by vertex index (a
-  /// silhouette is a chain of edges, so most end vertices are shared by two drawn edges).
-  class Drawing {
-   public:
+  /// the counted side, and what is drawn.
+  struct Drawing {
     Drawing(ConeBuffer& buffer, const Vec3& apex, bool leftward, Counts& counts,
             const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback);
     ConeBuffer& buffer;
@@ -183,13 +182,7 @@ class SilhouetteMesh {
     Counts& counts;
     const std::function<void(uint32_t)>& onEdge;
     const std::function<void(uint32_t)>& onFallback;
-    /// ConeBuffer::edgeVertex of vertex `index` at `position` (a copy: the next call may replace the cached one).
-    ConeBuffer::EdgeVertex vertex(uint32_t index, const Vec3& position);
-
-   private:
-    static constexpr uint32_t kCached = 128;  // a power of two, direct-mapped
-    uint32_t m_index[kCached];
-    ConeBuffer::EdgeVertex m_vertex[kCached];
+    bool gradualUnderflow;  ///< the thread's float arithmetic keeps subnormals (no flush-to-zero)
   };
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.

@@ -162,10 +162,10 @@ void ConeBuffer::reset(const Cone& cone) {
   m_winding.clear();
 }
 
-bool ConeBuffer::addEdge(const EdgeVertex& a, const EdgeVertex& b, int multiplicity, bool leftward) {
-  if (multiplicity == 0 || a.code == kNotFinite || b.code == kNotFinite) return false;
-  Vec3d p[2] = {a.p, b.p};
-  const uint32_t o0 = a.code, o1 = b.code;
+bool ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward) {
+  if (multiplicity == 0 || !isFinite(a) || !isFinite(b)) return false;
+  Vec3d p[2] = {m_view.toLocal(a), m_view.toLocal(b)};
+  const uint32_t o0 = m_clip.outcode(p[0]), o1 = m_clip.outcode(p[1]);
   using CV = ConeClipVolume;
   if ((o0 | o1) & (CV::kNear | CV::kFar)) return false;  // outside the precondition
   // The counted side's guard plane: parts beyond it are projected onto it; parts beyond the other side planes cross

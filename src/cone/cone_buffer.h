@@ -66,22 +66,7 @@ class ConeBuffer {
   /// Returns false when the edge cannot count (multiplicity 0, not finite, an endpoint outside the depth range, or
   /// both beyond one of the top, bottom and uncounted side planes): whatever finds the edges, the ones drawn are
   /// then the same.
-  bool addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false) {
-    return addEdge(edgeVertex(a), edgeVertex(b), multiplicity, leftward);
-  }
-  /// An end vertex as addEdge sees it: in the cone's frame, with its clip outcode (kNotFinite when not finite).
-  /// Silhouette edges form chains, so a caller drawing many may compute each vertex once.
-  struct EdgeVertex {
-    Vec3d p;
-    uint32_t code;
-  };
-  static constexpr uint32_t kNotFinite = ~0u;
-  EdgeVertex edgeVertex(const Vec3& v) const {
-    if (!isFinite(v)) return {{0, 0, 0}, kNotFinite};
-    const Vec3d p = m_view.toLocal(v);
-    return {p, m_clip.outcode(p)};
-  }
-  bool addEdge(const EdgeVertex& a, const EdgeVertex& b, int multiplicity, bool leftward = false);
+  bool addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false);
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
   bool fillEdges();
