@@ -25,7 +25,8 @@ Vec3d absD(const Vec3d& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v
 }  // namespace
 
 SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
-    : m_mesh(&mesh), m_closed(isClosedOriented(mesh)), m_edges(buildMeshEdges(mesh)) {
+    : m_mesh(&mesh), m_edges(buildMeshEdges(mesh)) {
+  m_closed = isClosedOriented(mesh, m_edges);
   m_faceNormals.resize(mesh.triangles.size());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];

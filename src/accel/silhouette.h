@@ -198,7 +198,7 @@ class SilhouetteMesh {
   void layOutFaces();
 
   const Mesh* m_mesh;
-  bool m_closed;
+  bool m_closed = false;
   double m_meanEdgeLength = 0;
   MeshEdges m_edges;
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)

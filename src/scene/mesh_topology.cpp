@@ -5,24 +5,15 @@
 
 namespace ct {
 
-bool isClosedOriented(const Mesh& mesh) {
+bool isClosedOriented(const Mesh& mesh) { return isClosedOriented(mesh, buildMeshEdges(mesh)); }
+
+bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
   if (mesh.triangles.size() < 4) return false;
-  // Sort all directed edges; each must be unique, and its reverse must be present.
-  std::vector<uint64_t> edges;
-  edges.reserve(mesh.triangles.size() * 3);
   for (const auto& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (a == b) return false;  // a collapsed triangle: no clean 2-manifold
-      edges.push_back((uint64_t(a) << 32) | b);
-    }
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
-  for (const uint64_t e : edges) {
-    const uint64_t reverse = (e << 32) | (e >> 32);
-    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
-  }
-  return true;
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return false;  // a collapsed triangle: no clean 2-manifold
+  // Every directed edge unique with its reverse present is: every undirected edge has exactly two faces, running
+  // along it in opposite directions.
+  return std::none_of(edges.edges.begin(), edges.edges.end(), [](const MeshEdges::Edge& e) { return e.special; });
 }
 
 }  // namespace ct
@@ -48,8 +39,23 @@ MeshEdges buildMeshEdges(const Mesh& mesh) {
       records.push_back({(uint64_t(lo) << 32) | hi, ref});
     }
   }
-  std::sort(records.begin(), records.end(),
-            [](const Record& x, const Record& y) { return x.key < y.key || (x.key == y.key && x.ref < y.ref); });
+  // Sorted by (key, ref): a counting sort by the lower vertex (linear in the records), then each vertex's few
+  // records by the higher vertex and the reference.
+  uint64_t vertices = 0;
+  for (const Record& r : records) vertices = std::max(vertices, (r.key >> 32) + 1);
+  std::vector<uint32_t> start(vertices + 1, 0);
+  for (const Record& r : records) ++start[(r.key >> 32) + 1];
+  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<Record> sorted(records.size());
+  {
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (const Record& r : records) sorted[next[r.key >> 32]++] = r;
+  }
+  records = {};
+  for (size_t v = 0; v + 1 < start.size(); ++v)
+    std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
+              [](const Record& x, const Record& y) { return x.key < y.key || (x.key == y.key && x.ref < y.ref); });
+  records = std::move(sorted);
   MeshEdges out;
   out.faceRefs.reserve(records.size());
   for (size_t i = 0; i < records.size();) {

@@ -13,6 +13,9 @@ namespace ct {
 /// or outside) crosses exactly one triangle facing away from the ray's origin per entry/exit pair, so occlusion can
 /// be decided from the triangles of one facing alone (back-face culling for shadow cones).
 bool isClosedOriented(const Mesh& mesh);
+struct MeshEdges;
+/// The same from the mesh's edges (buildMeshEdges(mesh)), without building them again.
+bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
 
 /// The undirected edges of a mesh with their adjacent faces (for silhouette extraction).
 struct MeshEdges {
