@@ -4,7 +4,10 @@
 #include <cfloat>
 #include <array>
 #include <cstring>
+#include <map>
 #include <numeric>
+
+#include <tbb/parallel_invoke.h>
 
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -16,6 +19,7 @@ namespace ct {
 namespace {
 
 constexpr uint32_t kLeafSize = 12;  // see docs/cone-tracing.md §4c for the measured alternatives
+constexpr uint32_t kParallelEdges = 1u << 16;  // subtrees of this many edges build their two halves in parallel
 /// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
 constexpr double kChordMargin = 1e-4;
 
@@ -51,8 +55,12 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   }
   m_order.resize(m_edges.edges.size());
   std::iota(m_order.begin(), m_order.end(), 0u);
-  m_nodes.reserve(2 * m_order.size() / kLeafSize + 1);
-  if (!m_order.empty()) build(0, uint32_t(m_order.size()), 0);
+  if (!m_order.empty()) {
+    std::map<uint32_t, uint32_t> nodes;
+    nodeCount(uint32_t(m_order.size()), nodes);
+    m_nodes.resize(nodes[uint32_t(m_order.size())]);
+    build(0, 0, uint32_t(m_order.size()), nodes);
+  }
   layOutFaces();
   const std::vector<uint32_t> leafOf = buildLeaves();
   if (!m_nodes.empty()) {
@@ -91,10 +99,16 @@ void SilhouetteMesh::layOutFaces() {
   m_edgeBounds = {};
 }
 
-uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
+uint32_t SilhouetteMesh::nodeCount(uint32_t count, std::map<uint32_t, uint32_t>& nodes) {
+  const auto known = nodes.find(count);
+  if (known != nodes.end()) return known->second;
+  const uint32_t n = count <= kLeafSize ? 1 : 1 + nodeCount(count / 2, nodes) + nodeCount(count - count / 2, nodes);
+  nodes[count] = n;
+  return n;
+}
+
+void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const std::map<uint32_t, uint32_t>& nodes) {
   static_assert(sizeof(Node) == 64, "a node is one cache line");
-  const uint32_t index = uint32_t(m_nodes.size());
-  m_nodes.emplace_back();
   Node node;
   Bounds3 box, centroids;
   Vec3d sum{};
@@ -119,11 +133,11 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
     node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
     setFacingBound(node, first, count);
   }
-  if (count <= kLeafSize || depth >= kMaxDepth) {
+  if (count <= kLeafSize) {
     node.first = first;
     node.count = count;
     m_nodes[index] = node;
-    return index;
+    return;
   }
   // Median split of the edge centroids along the widest axis.
   const Vec3 ext = centroids.diagonal();
@@ -131,10 +145,17 @@ uint32_t SilhouetteMesh::build(uint32_t first, uint32_t count, int depth) {
   const uint32_t half = count / 2;
   std::nth_element(m_order.begin() + first, m_order.begin() + first + half, m_order.begin() + first + count,
                    [&](uint32_t x, uint32_t y) { return m_edgeBounds[x].center()[axis] < m_edgeBounds[y].center()[axis]; });
-  build(first, half, depth + 1);  // index + 1
-  node.first = build(first + half, count - half, depth + 1);
+  // The left child follows its parent; the right one follows the left subtree, whose size the counts fix.
+  node.first = index + 1 + nodes.at(half);
   m_nodes[index] = node;
-  return index;
+  const auto left = [&] { build(index + 1, first, half, nodes); };
+  const auto right = [&] { build(node.first, first + half, count - half, nodes); };
+  if (count >= kParallelEdges) {
+    tbb::parallel_invoke(left, right);
+  } else {
+    left();
+    right();
+  }
 }
 
 void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) const {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <vector>
 
 #include "cone/clip.h"
@@ -142,7 +143,8 @@ class SilhouetteMesh {
               (skippable >> i & 1) != 0};
     }
   };
-  static constexpr int kMaxDepth = 60;  ///< of the binary hierarchy
+  /// Bounds the binary hierarchy's depth: median splits of at most 2^32 edges stop within 32 levels.
+  static constexpr int kMaxDepth = 33;
   /// Entries a walk's stack needs: each record pops one and pushes at most four, one level down.
   static constexpr int kSearchStack = 3 * kMaxDepth + 4;
   class LaneTests;
@@ -156,7 +158,11 @@ class SilhouetteMesh {
                          const ConeView& view);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
-  uint32_t build(uint32_t first, uint32_t count, int depth);
+  /// The binary hierarchy's node count over `count` edges (split at the median down to kLeafSize), memoised.
+  static uint32_t nodeCount(uint32_t count, std::map<uint32_t, uint32_t>& nodes);
+  /// Builds the node `index` over the edges m_order[first, first + count) and its subtree (halves of many edges in
+  /// parallel); `nodes` holds nodeCount of every count that occurs.
+  void build(uint32_t index, uint32_t first, uint32_t count, const std::map<uint32_t, uint32_t>& nodes);
   /// m_leaves and m_faceQuads from the binary leaves (after layOutFaces); returns each binary node's index in
   /// m_leaves (for leaves).
   std::vector<uint32_t> buildLeaves();
