@@ -20,14 +20,17 @@ bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
 
 namespace ct {
 
-MeshEdges buildMeshEdges(const Mesh& mesh) {
-  // One record per (triangle, edge): the undirected key, then the face reference; sorted, equal keys are one edge.
-  struct Record {
-    uint64_t key;
-    uint32_t ref;
-  };
-  std::vector<Record> records;
-  records.reserve(mesh.triangles.size() * 3);
+namespace {
+
+/// One (triangle, edge) pair: the undirected key (lower vertex, higher vertex) and the face reference.
+struct EdgeRecord {
+  uint64_t key;
+  uint32_t ref;
+};
+
+/// Calls f(record) for every edge of every triangle that joins two distinct vertices, in triangle order.
+template <class F>
+void forEachEdgeRecord(const Mesh& mesh, F&& f) {
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     bool owned = false;
     for (int k = 0; k < 3; ++k) {
@@ -36,26 +39,34 @@ MeshEdges buildMeshEdges(const Mesh& mesh) {
       const uint32_t lo = std::min(a, b), hi = std::max(a, b);
       const uint32_t ref = (uint32_t(t) << 2) | (a > b ? MeshEdges::kReversed : 0u) | (owned ? 0u : MeshEdges::kOwner);
       owned = true;
-      records.push_back({(uint64_t(lo) << 32) | hi, ref});
+      f(EdgeRecord{(uint64_t(lo) << 32) | hi, ref});
     }
   }
-  // Sorted by (key, ref): a counting sort by the lower vertex (linear in the records), then each vertex's few
-  // records by the higher vertex and the reference.
+}
+
+/// Every edge record sorted by (key, ref): a counting sort by the lower vertex straight from the triangles (linear,
+/// no unsorted copy), then each vertex's few records by the higher vertex and the reference.
+std::vector<EdgeRecord> sortedEdgeRecords(const Mesh& mesh) {
   uint64_t vertices = 0;
-  for (const Record& r : records) vertices = std::max(vertices, (r.key >> 32) + 1);
+  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { vertices = std::max(vertices, (r.key >> 32) + 1); });
   std::vector<uint32_t> start(vertices + 1, 0);
-  for (const Record& r : records) ++start[(r.key >> 32) + 1];
+  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { ++start[(r.key >> 32) + 1]; });
   for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
-  std::vector<Record> sorted(records.size());
-  {
-    std::vector<uint32_t> next(start.begin(), start.end() - 1);
-    for (const Record& r : records) sorted[next[r.key >> 32]++] = r;
-  }
-  records = {};
+  std::vector<EdgeRecord> sorted(start.back());
+  std::vector<uint32_t> next(start.begin(), start.end() - 1);
+  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { sorted[next[r.key >> 32]++] = r; });
   for (size_t v = 0; v + 1 < start.size(); ++v)
-    std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
-              [](const Record& x, const Record& y) { return x.key < y.key || (x.key == y.key && x.ref < y.ref); });
-  records = std::move(sorted);
+    std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1], [](const EdgeRecord& x, const EdgeRecord& y) {
+      return x.key < y.key || (x.key == y.key && x.ref < y.ref);
+    });
+  return sorted;
+}
+
+}  // namespace
+
+MeshEdges buildMeshEdges(const Mesh& mesh) {
+  // Equal keys are one edge.
+  const std::vector<EdgeRecord> records = sortedEdgeRecords(mesh);
   MeshEdges out;
   out.faceRefs.reserve(records.size());
   for (size_t i = 0; i < records.size();) {
