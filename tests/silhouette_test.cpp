@@ -5,6 +5,10 @@
 #include <set>
 #include <string>
 
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
 #include "accel/silhouette.h"
 #include "accel/silhouette_group.h"
 #include "cap_reference.h"
@@ -272,6 +276,32 @@ TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
   EXPECT_EQ(c.mismatches, 0);
   EXPECT_GT(c.partial, 10);
 }
+
+#if defined(__SSE__)
+// Under flush-to-zero or denormals-are-zero (which a host process may set), the leaves' float facing filter loses
+// its error bound: the search detects it and decides every face by the double test, and still matches the
+// triangle path bit for bit.
+TEST(Silhouettes, FlushToZeroIsDetectedAndTheExactFacingTestStillMatches) {
+  const unsigned saved = _mm_getcsr();
+  ASSERT_TRUE(gradualUnderflow());
+  for (const unsigned mode : {0x8000u, 0x0040u, 0x8040u}) {  // FTZ, DAZ, both
+    _mm_setcsr(saved | mode);
+    const bool detected = !gradualUnderflow();
+    _mm_setcsr(saved);
+    EXPECT_TRUE(detected) << "MXCSR bits " << mode;
+  }
+  Rng rng(96);
+  const Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 5), 2);
+  const SilhouetteMesh sm(m);
+  Comparison c;
+  _mm_setcsr(saved | 0x8040u);
+  for (int k = 0; k < 40; ++k) compare({&sm}, coneTowards(rng, {0, 0, 0}, 1.3f, 1.05f, 3), 64, c);
+  _mm_setcsr(saved);
+  std::printf("flush-to-zero: %d partly covered cones of 40, %d mismatches\n", c.partial, c.mismatches);
+  EXPECT_EQ(c.mismatches, 0);
+  EXPECT_GT(c.partial, 5);
+}
+#endif
 
 // Far from the origin, where the search's float node records round their box centres by up to half an ulp of the
 // coordinates (0.016 here, for a mesh of radius 10): flat patches seen from their own vertices and from points near

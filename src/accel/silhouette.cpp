@@ -1,7 +1,6 @@
 #include "accel/silhouette.h"
 
 #include <algorithm>
-#include <cfloat>
 #include <array>
 #include <cstring>
 #include <map>
@@ -316,12 +315,8 @@ int SilhouetteMesh::uniformFacing(const NodeBound& node, const Vec3d& c, const V
 SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, bool leftward_, Counts& counts_,
                                  const std::function<void(uint32_t)>& onEdge_,
                                  const std::function<void(uint32_t)>& onFallback_)
-    : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_) {
-  // The floating-point environment as this thread has it now (a host may set flush-to-zero or denormals-are-zero):
-  // half the smallest normal float survives a product, and a stored subnormal is read as itself.
-  volatile float smallest = FLT_MIN, half = FLT_MIN / 2;
-  gradualUnderflow = smallest * 0.5f != 0 && half * 2.0f == FLT_MIN;
-}
+    : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_),
+      gradualUnderflow(ct::gradualUnderflow()) {}
 
 void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;

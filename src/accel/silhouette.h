@@ -188,7 +188,7 @@ class SilhouetteMesh {
     Counts& counts;
     const std::function<void(uint32_t)>& onEdge;
     const std::function<void(uint32_t)>& onFallback;
-    bool gradualUnderflow;  ///< the thread's float arithmetic keeps subnormals (no flush-to-zero)
+    const bool gradualUnderflow;  ///< ct::gradualUnderflow() as the thread has it now
   };
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.

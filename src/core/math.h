@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 
@@ -56,6 +57,14 @@ inline Vec3 vmax(const Vec3& a, const Vec3& b) {
 inline float maxAbsComponent(const Vec3& a) {
   return std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
 }
+/// True when this thread's float arithmetic keeps subnormal numbers, i.e. neither flush-to-zero nor
+/// denormals-are-zero is set (a host, such as a Python process with a fast-math extension loaded, may set them):
+/// half the smallest normal float survives a product, and a stored subnormal is read as itself.
+inline bool gradualUnderflow() {
+  volatile float smallest = FLT_MIN, half = FLT_MIN / 2;
+  return smallest * 0.5f != 0 && half * 2.0f == FLT_MIN;
+}
+
 inline bool isFinite(const Vec3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
