@@ -506,11 +506,13 @@ void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results
       run.pixels = Image();
       if (spec == &cone) {
         row.coneSeconds = run.seconds;
+        row.coneSetupSeconds = run.setupSeconds;
         row.primitivesPerCone = run.primitivesPerCone;
         row.edgesPerCone = run.edgesPerCone;
         if (scored) row.coneRmse = run.rmse;
       } else if (spec == &rays) {
         row.raySeconds = run.seconds;
+        row.raySetupSeconds = run.setupSeconds;
         if (scored) row.rayRmse = run.rmse;
       } else {
         row.rays1024Seconds = run.seconds;

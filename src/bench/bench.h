@@ -125,6 +125,7 @@ struct ScalingRow {
   std::string scene;
   size_t triangles = 0;
   double coneSeconds = 0, raySeconds = 0;
+  double coneSetupSeconds = 0, raySetupSeconds = 0;  ///< acceleration-structure setup of each run (first render)
   double primitivesPerCone = 0;  ///< of the cone run: triangles (and other primitives) drawn per cone
   double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per cone
   /// Generated rows only: RMSE against the reference of the cone run, the ray run and a 1024-ray run.

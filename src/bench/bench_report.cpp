@@ -285,7 +285,9 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
               {"primitives_per_cone", r.primitivesPerCone},
               {"edges_per_cone", r.edgesPerCone},
               {"ray_samples", c.scalingRaySamples},
-              {"rays_seconds", r.raySeconds}};
+              {"rays_seconds", r.raySeconds},
+              {"cone_setup_seconds", r.coneSetupSeconds},
+              {"rays_setup_seconds", r.raySetupSeconds}};
     if (r.coneRmse) o["cone_rmse"] = *r.coneRmse;
     if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
     if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
@@ -432,14 +434,17 @@ void writeReport(const BenchResults& results, const std::string& path) {
   if (!results.scaling.empty()) {
     md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
                       "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
-                      "reference, with a 1024-ray run beside.\n\n| Scene | Triangles | Cone seconds | Triangles / cone "
-                      "| Edges / cone | Rays seconds | RMSE cone / rays / 1024 rays |\n|---|---|---|---|---|---|---|\n",
+                      "reference, with a 1024-ray run beside. Setup (building the acceleration structures, not in "
+                      "the render times) is that of the cone and the ray run.\n\n| Scene | Triangles | Cone seconds | "
+                      "Triangles / cone | Edges / cone | Rays seconds | RMSE cone / rays / 1024 rays | Setup cone / rays "
+                      "|\n|---|---|---|---|---|---|---|---|\n",
                       c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
     for (const ScalingRow& r : results.scaling)
-      md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} |\n", r.scene, r.triangles, r.coneSeconds,
-                        r.primitivesPerCone, r.edgesPerCone, r.raySeconds,
+      md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {:.3f} / {:.3f} s |\n", r.scene,
+                        r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds,
                         r.coneRmse ? fmt::format("{:.5f} / {:.5f} / {:.5f}", *r.coneRmse, *r.rayRmse, *r.rays1024Rmse)
-                                   : "-");
+                                   : "-",
+                        r.coneSetupSeconds, r.raySetupSeconds);
     if (results.scalingExponent)
       md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
                         *results.scalingExponent);
