@@ -126,6 +126,15 @@ TEST(MeshEdges, PairsFacesAndFlagsBoundaryAndNonManifoldEdges) {
   EXPECT_EQ(owners, int(fin.triangles.size()));
 }
 
+TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  EXPECT_THROW(buildMeshEdges(m), std::out_of_range);
+  m.triangles.pop_back();
+  EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
+}
+
 TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
   Rng rng(91);
   for (int level = 0; level <= 6; ++level) {
@@ -281,22 +290,38 @@ TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
 // Under flush-to-zero or denormals-are-zero (which a host process may set), the leaves' float facing filter loses
 // its error bound: the search detects it and decides every face by the double test, and still matches the
 // triangle path bit for bit.
+/// Sets MXCSR's flush-to-zero / denormals-are-zero bits for its lifetime (restored even when a test throws).
+class FloatModeGuard {
+ public:
+  static constexpr unsigned kFlushToZero = 0x8000, kDenormalsAreZero = 0x0040;  // MXCSR bits 15 and 6
+  explicit FloatModeGuard(unsigned bits) : m_saved(_mm_getcsr()) { _mm_setcsr(m_saved | bits); }
+  ~FloatModeGuard() { _mm_setcsr(m_saved); }
+  FloatModeGuard(const FloatModeGuard&) = delete;
+  FloatModeGuard& operator=(const FloatModeGuard&) = delete;
+
+ private:
+  unsigned m_saved;
+};
+
 TEST(Silhouettes, FlushToZeroIsDetectedAndTheExactFacingTestStillMatches) {
-  const unsigned saved = _mm_getcsr();
-  ASSERT_TRUE(gradualUnderflow());
-  for (const unsigned mode : {0x8000u, 0x0040u, 0x8040u}) {  // FTZ, DAZ, both
-    _mm_setcsr(saved | mode);
-    const bool detected = !gradualUnderflow();
-    _mm_setcsr(saved);
+  if (!gradualUnderflow()) GTEST_SKIP() << "this process already runs with flush-to-zero or denormals-are-zero";
+  constexpr unsigned kBoth = FloatModeGuard::kFlushToZero | FloatModeGuard::kDenormalsAreZero;
+  for (const unsigned mode : {FloatModeGuard::kFlushToZero, FloatModeGuard::kDenormalsAreZero, kBoth}) {
+    bool detected;
+    {
+      const FloatModeGuard guard(mode);
+      detected = !gradualUnderflow();
+    }
     EXPECT_TRUE(detected) << "MXCSR bits " << mode;
   }
   Rng rng(96);
   const Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 5), 2);
   const SilhouetteMesh sm(m);
   Comparison c;
-  _mm_setcsr(saved | 0x8040u);
-  for (int k = 0; k < 40; ++k) compare({&sm}, coneTowards(rng, {0, 0, 0}, 1.3f, 1.05f, 3), 64, c);
-  _mm_setcsr(saved);
+  {
+    const FloatModeGuard guard(kBoth);
+    for (int k = 0; k < 40; ++k) compare({&sm}, coneTowards(rng, {0, 0, 0}, 1.3f, 1.05f, 3), 64, c);
+  }
   std::printf("flush-to-zero: %d partly covered cones of 40, %d mismatches\n", c.partial, c.mismatches);
   EXPECT_EQ(c.mismatches, 0);
   EXPECT_GT(c.partial, 5);

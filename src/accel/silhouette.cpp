@@ -27,6 +27,21 @@ Vec3d absD(const Vec3d& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v
 
 }  // namespace
 
+/// The binary hierarchy's node counts over the edge counts that occur in it (median splits down to kLeafSize).
+struct SilhouetteMesh::NodeCounts {
+  std::map<uint32_t, uint32_t> nodes;
+  /// Nodes of the subtree over `count` edges, memoised.
+  uint32_t of(uint32_t count) {
+    const auto known = nodes.find(count);
+    if (known != nodes.end()) return known->second;
+    const uint32_t n = count <= kLeafSize ? 1 : 1 + of(count / 2) + of(count - count / 2);
+    nodes[count] = n;
+    return n;
+  }
+  /// A count `of` met.
+  uint32_t at(uint32_t count) const { return nodes.at(count); }
+};
+
 SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
     : m_mesh(&mesh), m_edges(buildMeshEdges(mesh)) {
   m_closed = isClosedOriented(mesh, m_edges);
@@ -55,9 +70,8 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   m_order.resize(m_edges.edges.size());
   std::iota(m_order.begin(), m_order.end(), 0u);
   if (!m_order.empty()) {
-    std::map<uint32_t, uint32_t> nodes;
-    nodeCount(uint32_t(m_order.size()), nodes);
-    m_nodes.resize(nodes[uint32_t(m_order.size())]);
+    NodeCounts nodes;
+    m_nodes.resize(nodes.of(uint32_t(m_order.size())));
     build(0, 0, uint32_t(m_order.size()), nodes);
   }
   layOutFaces();
@@ -98,15 +112,7 @@ void SilhouetteMesh::layOutFaces() {
   m_edgeBounds = {};
 }
 
-uint32_t SilhouetteMesh::nodeCount(uint32_t count, std::map<uint32_t, uint32_t>& nodes) {
-  const auto known = nodes.find(count);
-  if (known != nodes.end()) return known->second;
-  const uint32_t n = count <= kLeafSize ? 1 : 1 + nodeCount(count / 2, nodes) + nodeCount(count - count / 2, nodes);
-  nodes[count] = n;
-  return n;
-}
-
-void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const std::map<uint32_t, uint32_t>& nodes) {
+void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes) {
   static_assert(sizeof(Node) == 64, "a node is one cache line");
   Node node;
   Bounds3 box, centroids;
@@ -187,11 +193,8 @@ std::vector<uint32_t> SilhouetteMesh::buildLeaves() {
 }
 
 SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
+  static_assert(kLeafSize <= kMaxLeafSlots, "a leaf's edges fit the masks' bits");
   Leaf leaf{node.first, node.count, uint32_t(m_faceQuads.size()), 0, 0, 0};
-  if (node.count > kMaxLeafSlots) {
-    leaf.general = ~0u;
-    return leaf;
-  }
   std::vector<uint32_t> faces, first, second;  // the leaf's distinct faces (indices into m_faces), their edge masks
   for (uint32_t k = 0; k < node.count; ++k) {
     const uint32_t slot = node.first + k, begin = m_slots[slot].firstFace;
@@ -553,8 +556,8 @@ void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, bool filter, ui
 }
 
 void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const {
-  if (!inDepth || leaf.slotCount > kMaxLeafSlots) {  // beyond the masks' bits: every edge on its own
-    for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) visitEdge(k, inDepth, d);
+  if (!inDepth) {
+    for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) visitEdge(k, false, d);
     return;
   }
   uint32_t first = 0, second = 0;

@@ -5,7 +5,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <vector>
 
 #include "cone/clip.h"
@@ -120,7 +119,7 @@ class SilhouetteMesh {
     uint32_t firstSlot, slotCount, firstQuad, faceCount;
     uint32_t general, reversed;
   };
-  static constexpr uint32_t kMaxLeafSlots = 32;  // the bits of one edge mask; larger leaves visit each edge alone
+  static constexpr uint32_t kMaxLeafSlots = 32;  // the bits of one edge mask
   /// Four faces of a leaf for its facing tests: each face's vertex a and winding normal n rounded to float (a filter
   /// with an error bound; a NaN normal leaves every decision to FacePlane::faces), its index in m_faces (for
   /// FacePlane::faces, where the filter cannot decide), and the leaf's simple edges it is the first / second face of (bit k: slot firstSlot + k).
@@ -158,11 +157,10 @@ class SilhouetteMesh {
                          const ConeView& view);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
-  /// The binary hierarchy's node count over `count` edges (split at the median down to kLeafSize), memoised.
-  static uint32_t nodeCount(uint32_t count, std::map<uint32_t, uint32_t>& nodes);
+  struct NodeCounts;
   /// Builds the node `index` over the edges m_order[first, first + count) and its subtree (halves of many edges in
-  /// parallel); `nodes` holds nodeCount of every count that occurs.
-  void build(uint32_t index, uint32_t first, uint32_t count, const std::map<uint32_t, uint32_t>& nodes);
+  /// parallel), each node placed by the sizes of the subtrees before it (`nodes`).
+  void build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes);
   /// m_leaves and m_faceQuads from the binary leaves (after layOutFaces); returns each binary node's index in
   /// m_leaves (for leaves).
   std::vector<uint32_t> buildLeaves();

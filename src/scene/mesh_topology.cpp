@@ -1,6 +1,8 @@
 #include "scene/mesh_topology.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace ct {
@@ -44,16 +46,23 @@ void forEachEdgeRecord(const Mesh& mesh, F&& f) {
   }
 }
 
-/// Every edge record sorted by (key, ref): a counting sort by the lower vertex straight from the triangles (linear,
-/// no unsorted copy), then each vertex's few records by the higher vertex and the reference.
+/// Every edge record sorted by (key, ref): a counting sort by the lower vertex straight from the triangles
+/// (linear), then each vertex's few records by the higher vertex and the reference.
 std::vector<EdgeRecord> sortedEdgeRecords(const Mesh& mesh) {
-  uint64_t vertices = 0;
-  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { vertices = std::max(vertices, (r.key >> 32) + 1); });
-  std::vector<uint32_t> start(vertices + 1, 0);
-  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { ++start[(r.key >> 32) + 1]; });
+  // Face references hold the triangle index in 30 bits; vertex indices must name positions (the loaders check).
+  if (mesh.triangles.size() >= (size_t(1) << 30))
+    throw std::length_error("mesh edges: a mesh of 2^30 triangles or more is not supported");
+  const size_t vertices = mesh.positions.size();
+  std::vector<size_t> start(vertices + 1, 0);
+  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) {
+    if ((r.key & 0xffffffffu) >= vertices)
+      throw std::out_of_range("mesh edges: a triangle names vertex " + std::to_string(r.key & 0xffffffffu) +
+                              " of " + std::to_string(vertices));
+    ++start[(r.key >> 32) + 1];
+  });
   for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
   std::vector<EdgeRecord> sorted(start.back());
-  std::vector<uint32_t> next(start.begin(), start.end() - 1);
+  std::vector<size_t> next(start.begin(), start.end() - 1);
   forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { sorted[next[r.key >> 32]++] = r; });
   for (size_t v = 0; v + 1 < start.size(); ++v)
     std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1], [](const EdgeRecord& x, const EdgeRecord& y) {
@@ -69,6 +78,7 @@ MeshEdges buildMeshEdges(const Mesh& mesh) {
   const std::vector<EdgeRecord> records = sortedEdgeRecords(mesh);
   MeshEdges out;
   out.faceRefs.reserve(records.size());
+  out.edges.reserve(records.size() / 2 + 1);  // two faces per edge in a closed mesh
   for (size_t i = 0; i < records.size();) {
     size_t j = i;
     while (j < records.size() && records[j].key == records[i].key) ++j;

@@ -13,9 +13,6 @@ namespace ct {
 /// or outside) crosses exactly one triangle facing away from the ray's origin per entry/exit pair, so occlusion can
 /// be decided from the triangles of one facing alone (back-face culling for shadow cones).
 bool isClosedOriented(const Mesh& mesh);
-struct MeshEdges;
-/// The same from the mesh's edges (buildMeshEdges(mesh)), without building them again.
-bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
 
 /// The undirected edges of a mesh with their adjacent faces (for silhouette extraction).
 struct MeshEdges {
@@ -39,6 +36,10 @@ struct MeshEdges {
 
 /// Every undirected edge of `mesh` with its adjacent faces. Edges of a triangle with a repeated vertex that join a
 /// vertex to itself are left out (they have no length).
+/// Throws std::out_of_range for a vertex index beyond the positions, std::length_error for 2^30 triangles or more.
 MeshEdges buildMeshEdges(const Mesh& mesh);
+
+/// isClosedOriented from the mesh's edges (buildMeshEdges(mesh)), without building them again.
+bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
 
 }  // namespace ct
