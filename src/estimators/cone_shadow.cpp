@@ -7,6 +7,7 @@
 #include "accel/silhouette_group.h"
 #include "cone/cone_buffer.h"
 #include "shapes/primitive_draw.h"
+#include "shapes/shape.h"
 
 namespace ct {
 
@@ -22,10 +23,18 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(scene.meshes[m]));
     skip[m] = true;
   }
-  if (!m_silhouettes.empty()) {
-    m_rest = std::make_unique<ConeBvh>(scene, ConeBvhOptions{}, skip);
-    m_bvh = m_rest.get();
+  // The shared cone BVH serves when no mesh is drawn by silhouettes; otherwise (or when there is none: the renderer
+  // builds it only for glossy reflection cones) one over the scene's shapes less the silhouette meshes.
+  if (m_silhouettes.empty() && m_bvh) return;
+  std::vector<bool> skipShapes;
+  for (size_t m = 0; m < skip.size(); ++m) {
+    if (!skip[m]) continue;
+    const uint32_t i = shapeIndexOfMesh(scene, m);
+    if (skipShapes.size() <= i) skipShapes.resize(i + 1, false);
+    skipShapes[i] = true;
   }
+  m_rest = std::make_unique<ConeBvh>(access.shapes(), ConeBvhOptions{}, skipShapes);
+  m_bvh = m_rest.get();
 }
 
 ConeShadowEstimator::~ConeShadowEstimator() = default;

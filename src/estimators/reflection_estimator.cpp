@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "estimators/cone_reflection.h"
 #include "estimators/mirror_reflection.h"
@@ -14,12 +15,10 @@ std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode
   switch (mode) {
     case ReflectionMode::Mirror: return std::make_unique<MirrorReflectionEstimator>();
     case ReflectionMode::Rays: return std::make_unique<RayReflectionEstimator>(access, settings.glossySamples);
-    case ReflectionMode::Cone: {
-      if (!access.cones) break;
+    case ReflectionMode::Cone:
       return std::make_unique<ConeReflectionEstimator>(access, settings, ConeReflectionOptions::fromSettings(settings));
-    }
   }
-  throw std::invalid_argument(std::string("reflection mode '") + toString(mode) + "' needs the cone BVH");
+  throw std::invalid_argument(std::string("unknown reflection mode ") + std::to_string(int(mode)));
 }
 
 }  // namespace ct

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "core/point_sets.h"
 #include "estimators/cone_shadow.h"
@@ -59,11 +60,9 @@ std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const Scen
   switch (mode) {
     case ShadowMode::Hard: return std::make_unique<HardShadowEstimator>(access);
     case ShadowMode::Rays: return std::make_unique<RayShadowEstimator>(access);
-    case ShadowMode::Cone:
-      if (!access.cones) break;
-      return std::make_unique<ConeShadowEstimator>(access, resolution, silhouettes);
+    case ShadowMode::Cone: return std::make_unique<ConeShadowEstimator>(access, resolution, silhouettes);
   }
-  throw std::invalid_argument(std::string("shadow mode '") + toString(mode) + "' needs the cone BVH");
+  throw std::invalid_argument(std::string("unknown shadow mode ") + std::to_string(int(mode)));
 }
 
 }  // namespace ct

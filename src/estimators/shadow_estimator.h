@@ -14,7 +14,7 @@ class ConeBvh;
 struct SceneAccess {
   const Scene& scene;
   const RayAccel& rays;
-  const ConeBvh* cones = nullptr;  ///< present when a cone mode is used
+  const ConeBvh* cones = nullptr;  ///< present when reflection cones are traced (cone reflections, a glossy surface)
   /// Light i of the scene as an object (the ray accelerator holds them).
   const LightSource& light(uint32_t i) const { return rays.light(i); }
   /// Material i of the scene as an object, and the material of a shading point (the ray accelerator holds them).

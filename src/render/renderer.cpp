@@ -67,7 +67,11 @@ TileRenderer::TileRenderer(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& rs = scene.render;
   m.arena.execute([&] {
     m.rays.emplace(scene);
-    if (rs.shadows == ShadowMode::Cone || rs.reflections == ReflectionMode::Cone) m.cones.emplace(m.rays->shapes(), ConeBvhOptions{});
+    // The shared cone BVH serves reflection cones, which only glossy surfaces trace, and the shadow cones when it
+    // exists (without it they build the one they need).
+    bool glossy = false;
+    for (uint32_t i = 0; i < scene.materials.size(); ++i) glossy |= m.rays->material(i).specularLobe().isGlossy();
+    if (rs.reflections == ReflectionMode::Cone && glossy) m.cones.emplace(m.rays->shapes(), ConeBvhOptions{});
   });
   m.integrator.emplace(SceneAccess{scene, *m.rays, m.cones ? &*m.cones : nullptr}, rs);
   m.setupSeconds = secondsSince(setupStart);
