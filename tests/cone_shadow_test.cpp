@@ -271,12 +271,19 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
 // Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's; the narrow
 // view of bunny-full (its pixels' points far closer than its edges) has neighbouring cones share their searches.
 TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
-  for (const std::string name : {"bunny-full", "bunny-dense", "bunny-full narrow"}) {
+  // "glossy": every material made glossy, so that reflection cones use the shared cone BVH while shadow cones draw
+  // the bunny by its silhouette from their own.
+  for (const std::string name : {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy"}) {
     Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name.substr(0, name.find(' ')) + ".json");
     if (name.ends_with("narrow")) {
       s.camera.fovDeg = 8;
       s.camera.lookAt = {0.5f, 0.0f, -0.1f};
     }
+    if (name.ends_with("glossy"))
+      for (Material& m : s.materials) {
+        m.specular = Color(0.3f);
+        m.exponent = 30.0f;
+      }
     s.render.width = 64;
     s.render.height = 36;
     s.render.spp = 1;
