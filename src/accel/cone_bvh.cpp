@@ -189,23 +189,8 @@ struct ConeBvhBuilder {
   }
 };
 
-namespace {
-
-std::vector<bool> meshesToShapes(const Scene& scene, const std::vector<bool>& skipMeshes) {
-  std::vector<bool> skip;
-  for (size_t m = 0; m < skipMeshes.size() && m < scene.meshes.size(); ++m) {
-    if (!skipMeshes[m]) continue;
-    const uint32_t i = shapeIndexOfMesh(scene, m);
-    if (skip.size() <= i) skip.resize(i + 1, false);
-    skip[i] = true;
-  }
-  return skip;
-}
-
-}  // namespace
-
 ConeBvh::ConeBvh(const Scene& scene, const ConeBvhOptions& options, const std::vector<bool>& skipMeshes)
-    : ConeBvh(makeShapes(scene), options, meshesToShapes(scene, skipMeshes)) {}
+    : ConeBvh(makeShapes(scene), options, shapesOfMeshes(scene, skipMeshes)) {}
 
 ConeBvh::ConeBvh(const ShapeList& shapes, const ConeBvhOptions& options, const std::vector<bool>& skipShapes)
     : m_cullPrimitives(options.cullPrimitives) {

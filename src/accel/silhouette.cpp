@@ -216,6 +216,8 @@ SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
     }
   }
   leaf.faceCount = uint32_t(faces.size());
+  // The filter's error bound needs each float component to carry the double's relative precision: zero or normal.
+  const auto keepsPrecision = [](double v) { return v == 0 || std::isnormal(float(v)); };
   for (size_t j = 0; j < faces.size(); ++j) {
     if (j % 4 == 0) m_faceQuads.emplace_back();
     FaceQuad& q = m_faceQuads.back();
@@ -224,8 +226,6 @@ SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
     q.ax[l] = plane.a.x;
     q.ay[l] = plane.a.y;
     q.az[l] = plane.a.z;
-    // The filter's error bound needs each float component to carry the double's relative precision: zero or normal.
-    const auto keepsPrecision = [](double v) { return v == 0 || std::isnormal(float(v)); };
     const bool filterable = keepsPrecision(plane.n.x) && keepsPrecision(plane.n.y) && keepsPrecision(plane.n.z);
     q.nx[l] = filterable ? float(plane.n.x) : NAN;
     q.ny[l] = filterable ? float(plane.n.y) : NAN;

@@ -122,7 +122,8 @@ class SilhouetteMesh {
   static constexpr uint32_t kMaxLeafSlots = 32;  // the bits of one edge mask
   /// Four faces of a leaf for its facing tests: each face's vertex a and winding normal n rounded to float (a filter
   /// with an error bound; a NaN normal leaves every decision to FacePlane::faces), its index in m_faces (for
-  /// FacePlane::faces, where the filter cannot decide), and the leaf's simple edges it is the first / second face of (bit k: slot firstSlot + k).
+  /// FacePlane::faces, where the filter cannot decide), and the leaf's simple edges it is the first / second face
+  /// of (bit k: slot firstSlot + k).
   struct alignas(16) FaceQuad {
     float ax[4], ay[4], az[4], nx[4], ny[4], nz[4];
     uint32_t face[4], first[4], second[4];

@@ -26,14 +26,7 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
   // The shared cone BVH serves when no mesh is drawn by silhouettes; otherwise (or when there is none: the renderer
   // builds it only for glossy reflection cones) one over the scene's shapes less the silhouette meshes.
   if (m_silhouettes.empty() && m_bvh) return;
-  std::vector<bool> skipShapes;
-  for (size_t m = 0; m < skip.size(); ++m) {
-    if (!skip[m]) continue;
-    const uint32_t i = shapeIndexOfMesh(scene, m);
-    if (skipShapes.size() <= i) skipShapes.resize(i + 1, false);
-    skipShapes[i] = true;
-  }
-  m_rest = std::make_unique<ConeBvh>(access.shapes(), ConeBvhOptions{}, skipShapes);
+  m_rest = std::make_unique<ConeBvh>(access.shapes(), ConeBvhOptions{}, shapesOfMeshes(scene, skip));
   m_bvh = m_rest.get();
 }
 

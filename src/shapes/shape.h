@@ -121,6 +121,8 @@ using ShapeList = std::vector<std::unique_ptr<Shape>>;
 ShapeList makeShapes(const Scene& scene);
 /// Index in makeShapes(scene) of scene.meshes[m].
 uint32_t shapeIndexOfMesh(const Scene& scene, size_t m);
+/// The shapes (indices in makeShapes(scene)) of the meshes m with meshes[m] set, as flags.
+std::vector<bool> shapesOfMeshes(const Scene& scene, const std::vector<bool>& meshes);
 
 /// The constructors the table calls, one per file.
 std::unique_ptr<Shape> makeSphereShape(const Sphere& sphere);
