@@ -66,7 +66,7 @@ void BM_ShadowConeBunny(benchmark::State& state, const std::string& sceneName) {
   size_t i = 0;
   double visible = 0;
   for (auto _ : state) {
-    visible += estimator.traceInto(points[i], access.light(0), buffer, false, nullptr, nullptr).visibleCosine;
+    visible += estimator.traceInto(points[i], access.light(0), buffer, LightQuery{}, nullptr, nullptr).visibleCosine;
     i = (i + 1) & 63;
   }
   state.counters["triangles"] = static_cast<double>(scene.triangleCount());

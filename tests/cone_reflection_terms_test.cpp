@@ -80,22 +80,24 @@ void expectTerm(Term term, const char* name, double maxBlockP99, double maxBlurr
 }  // namespace
 
 TEST(ConeReflectionTerms, HighlightOfTheLightInAGlossySphereSeenInAGlossyFloor) {
-  // Measured: p99 15.2 %, blurred RMSE 4.2 % of the mean (the small image's blocks hold the whole highlight).
-  expectTerm(Term::LightInGlossySphere, "light in a glossy sphere", 0.22, 0.06);
+  // Measured: p99 9.1 %, blurred RMSE 2.1 % of the mean (the small image's blocks hold the whole highlight); 13.0 %
+  // and 3.0 % while the reflection cone's own buffer gave the light's highlight.
+  expectTerm(Term::LightInGlossySphere, "light in a glossy sphere", 0.12, 0.028);
 }
 
 TEST(ConeReflectionTerms, DiffuseSphereSeenInAGlossyFloor) {
-  // Measured: p99 7.9 %, blurred 1.7 % (where the sphere meets its reflection, at the shading grid's scale).
-  expectTerm(Term::DiffuseSphere, "diffuse sphere in a glossy floor", 0.12, 0.026);
+  // Measured: p99 2.5 %, blurred 0.4 % (where the sphere meets its reflection, at the shading grid's scale); 7.6 %
+  // and 1.7 % while the buffer gave the light's highlight in the floor.
+  expectTerm(Term::DiffuseSphere, "diffuse sphere in a glossy floor", 0.05, 0.01);
 }
 
 TEST(ConeReflectionTerms, GlossySphereSeenInAGlossySphere) {
-  // Measured: p99 6.6 %, blurred 1.2 %.
-  expectTerm(Term::GlossyInGlossy, "glossy sphere in a glossy sphere", 0.10, 0.019);
+  // Measured: p99 5.2 %, blurred 1.2 % (5.8 % and 1.2 % while the buffer gave the light's highlight).
+  expectTerm(Term::GlossyInGlossy, "glossy sphere in a glossy sphere", 0.08, 0.017);
 }
 
 // Convergence: the worst 8x8 block at glossy_buffer 64 / glossy_grid 8 is at most half of that at 16 / 2
-// (measured 17.3 % -> 7.7 %; one secondary cone per object stayed flat).
+// (measured 14.1 % -> 4.3 %; one secondary cone per object stayed flat).
 TEST(ConeReflectionTerms, BlockErrorFallsAsTheBufferAndGridGrow) {
   const Scene s = termScene(Term::LightInGlossySphere);
   const Image ref = render(s, ReflectionMode::Rays);

@@ -23,6 +23,7 @@ namespace {
 struct Errors {
   double mean = 0, max = 0;
   int pixels = 0;
+  double worstOfPeak = 0;  ///< largest |error| of any floor pixel, over the largest exact value
 };
 
 /// Glossy floor (kd 0, ks 0.9, exponent e) under one sphere light, cone reflections with buffer N: the relative
@@ -62,6 +63,8 @@ Errors glossyFloorErrors(float e, int n, int width, int height) {
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const double x = exact[size_t(j) * width + i];
+      if (x < 0) continue;
+      err.worstOfPeak = std::max(err.worstOfPeak, std::fabs(img.at(i, j).r - x) / peak);
       if (x < 0.05 * peak) continue;
       const double rel = std::fabs(img.at(i, j).r - x) / x;
       err.mean += rel;
@@ -74,17 +77,21 @@ Errors glossyFloorErrors(float e, int n, int width, int height) {
 
 }  // namespace
 
-// Issue 5's first accuracy target: every highlight pixel within 3 % (mean) of the exact lobe integral. With the
-// light's outline given area shares (SurfaceBuffer::drawLight) measured: mean 0.9-1.0 %, max 2.7-3.2 % at every N.
+// The light's highlight in a glossy surface is the lobe's exact mass over the light's cap (the cone leaves the
+// light to Integrator::shade), so every pixel matches it to the fixed-order rule's and float's precision (measured
+// 2e-4 relative), at every buffer size, also where the light lies in the lobe's tail outside the cone's aperture
+// (e = 8: the aperture holds 99 % of the lobe, 53 deg; e = 3: capped at 65 deg, 18 % outside).
 TEST(ConeReflection, GlossyFloorMatchesLobeIntegralOverTheLight) {
-  for (int n : {32, 64, 128}) {
-    const Errors e = glossyFloorErrors(40.0f, n, 48, 28);
-    std::printf("glossy floor e=40, N=%d: %d highlight pixels, mean rel error %.4f, max %.4f\n", n, e.pixels,
-                e.mean, e.max);
-    EXPECT_GT(e.pixels, 40);
-    EXPECT_LT(e.mean, 0.015) << "N " << n;
-    EXPECT_LT(e.max, 0.045) << "N " << n;
-  }
+  for (float exponent : {40.0f, 8.0f, 3.0f})
+    for (int n : {32, 64, 128}) {
+      const Errors e = glossyFloorErrors(exponent, n, 48, 28);
+      std::printf("glossy floor e=%g, N=%d: %d highlight pixels, mean rel error %.5f, max %.5f, worst pixel %.5f "
+                  "of the peak\n", exponent, n, e.pixels, e.mean, e.max, e.worstOfPeak);
+      EXPECT_GT(e.pixels, 40);
+      EXPECT_LT(e.mean, 1e-3) << "e " << exponent << ", N " << n;
+      EXPECT_LT(e.max, 2e-3) << "e " << exponent << ", N " << n;
+      EXPECT_LT(e.worstOfPeak, 1e-3) << "e " << exponent << ", N " << n;
+    }
 }
 
 namespace {

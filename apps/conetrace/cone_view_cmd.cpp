@@ -62,6 +62,15 @@ std::string addReflectionViews(const Scene& scene, const SceneAccess& access, co
              " + tail rays ({:.5f}, {:.5f}, {:.5f})\n",
              dbg.shadePoints, dbg.cells, dbg.cells, in.r, in.g, in.b, dbg.inAperture.r, dbg.inAperture.g,
              dbg.inAperture.b, dbg.tail.r, dbg.tail.g, dbg.tail.b);
+  // The lights are not in the cone's result: the shade point adds their exact highlights.
+  const double e = access.material(sp).specularLobe().exponent;
+  for (uint32_t k = 0; k < scene.lights.size(); ++k) {
+    const double mass = access.light(k).lobeMass(sp.p, mirrorDirection(sp), sp.ng, e);
+    if (!(mass > 0)) continue;
+    const Color h = access.light(k).radiance() * float(mass);
+    fmt::print("  light {}: highlight lobe mass {:.5f}, unshadowed ({:.5f}, {:.5f}, {:.5f}), added at shading times "
+               "its visible share\n", k, mass, h.r, h.g, h.b);
+  }
   fmt::print("  {} secondary cones{}\n", dbg.secondaries.size(), dbg.secondaries.empty() ? "" : ":");
   for (const std::string& line : dbg.secondaries) fmt::print("    {}\n", line);
   Image colour(n * m, n * m), depth(n * m, n * m);
@@ -191,7 +200,7 @@ int runConeView(const ConeViewArgs& a) {
   const ConeShadowEstimator estimator(access, resolution, silhouettes);
   ConeBuffer buffer(resolution);
   std::vector<ConeShadowEstimator::DrawnPrimitive> drawn;
-  const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, true, &drawn, nullptr);
+  const ConeShadowEstimator::Result r = estimator.traceInto(sp, light, buffer, LightQuery{true, std::nullopt}, &drawn, nullptr);
   const Cone cone = *light.boundingCone(sp.spawn);
   fmt::print("shadow cone to light {}: origin {}, axis {}, spread h = {:.6g} (half-angle {:.4g} deg), "
              "t in [{:.3g}, {:.5g}]\n",

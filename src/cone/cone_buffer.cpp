@@ -727,5 +727,35 @@ double ConeBuffer::visibleCosineFractionExact(const Vec3d& nLocal) const {
   return total > 0 ? std::min(1.0, visible / total) : 0.0;
 }
 
+double ConeBuffer::visibleLobeFraction(const Vec3d& axisLocal, double exponent, const Vec3d& ngLocal) const {
+  if (!m_any) return 1.0;
+  if (isFull()) return 0.0;
+  // A pixel's direction d = (h X', h Y', 1) has solid angle ~ |d|^-3 and lobe cosine (axis.d) / |d|. The weights are
+  // taken relative to the largest cosine any direction of the cone (half-angle atan(h sqrt 2) at the corners) can
+  // have, cos(max(0, angle(axis, cone axis) - that)), so that sharp lobes do not underflow.
+  const double h = m_view.spread(), h2 = h * h;
+  const double toAxis = std::acos(std::clamp(axisLocal.z, -1.0, 1.0));
+  const double nearest = std::max(0.0, toAxis - std::atan(h * std::sqrt(2.0)));
+  const double logRef = std::log(std::max(1e-300, std::cos(nearest)));
+  double visible = 0, total = 0;
+  for (int j = 0; j < m_n; ++j) {
+    const int lo = m_discLo[j], hi = m_discHi[j];
+    if (lo >= hi) continue;
+    const double y = 2 * m_view.pixelCenter(j), y2 = y * y;
+    const double rowAxis = axisLocal.y * h * y + axisLocal.z, rowNormal = ngLocal.y * h * y + ngLocal.z;
+    const uint64_t* row = &m_bits[size_t(j) * m_words];
+    const bool full = m_rowFull[j] != 0;
+    for (int i = lo; i < hi; ++i) {
+      const double x = 2 * m_view.pixelCenter(i);
+      const double ad = axisLocal.x * h * x + rowAxis;
+      if (!(ad > 0) || !(ngLocal.x * h * x + rowNormal > 0)) continue;
+      const double q = 1.0 / (1.0 + h2 * (x * x + y2)), sq = std::sqrt(q);
+      const double w = std::exp(exponent * (std::log(ad * sq) - logRef)) * q * sq;
+      total += w;
+      if (!full && !((row[i >> 6] >> (i & 63)) & 1u)) visible += w;
+    }
+  }
+  return total > 0 ? std::min(1.0, visible / total) : visibleFraction();
+}
 
 }  // namespace ct

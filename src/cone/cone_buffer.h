@@ -114,6 +114,12 @@ class ConeBuffer {
   double visibleCosineFraction(const Vec3d& nLocal) const;
   /// The same by the exact per-pixel sum: the reference for tests, and the path for wide cones.
   double visibleCosineFractionExact(const Vec3d& nLocal) const;
+  /// Visible share weighted by a Phong lobe: the sum over uncovered light pixels above the plane of unit normal
+  /// `ngLocal` of dOmega max(0, axis.w)^exponent, divided by the same sum over all light pixels above it (unit
+  /// vectors in the cone's frame). Times the lobe's exact mass over the cap above the surface it converges to the
+  /// visible mass, the factor of a highlight. Exactly 1 when nothing is covered; the unweighted visible fraction
+  /// where no light pixel has lobe weight. Per pixel: for partly covered buffers only.
+  double visibleLobeFraction(const Vec3d& axisLocal, double exponent, const Vec3d& ngLocal) const;
   /// Unweighted fraction coveredPixels / lightPixels.
   double coveredPixelFraction() const { return double(coveredPixels()) / double(m_lightPixels); }
 

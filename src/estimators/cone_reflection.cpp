@@ -115,7 +115,6 @@ struct ConeReflectionEstimator::Gather {
   int64_t ownObject = -1;
   int ownSide = 0;
   bool renormalize = false;
-  bool lightsApart = false;     ///< the sphere lights' weights are not summed (secondary cones)
   double weight = 1;            ///< the pixel share its result carries (path weight times specular reflectance)
 };
 
@@ -471,24 +470,41 @@ void ConeReflectionEstimator::forEachEntryPixel(const ReflectionConeScratch& L, 
 }
 
 void ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
-                                             const float* W, double* lightMass, GlossyRegion* region) const {
+                                             const float* W, double* lightMass, HighlightLobe* lightLobe,
+                                             GlossyRegion* region) const {
   const size_t nLights = m_access.scene.lights.size();
   const double e = m_access.material(en.sp).specularLobe().exponent;
   double weight = 0;
   std::fill(lightMass, lightMass + nLights, 0.0);
+  // The mass-weighted sums of the mirror directions ride in the lobes' axes until they are normalised.
+  std::fill(lightLobe, lightLobe + nLights, HighlightLobe{});
   forEachEntryPixel(L, en, W, [&](double w, const Vec3& p, const Vec3& r, const Vec3& ng) {
     weight += w;
     if (region) region->add(w, p, r, ng);
-    for (uint32_t k = 0; k < nLights; ++k) lightMass[k] += w * m_access.light(k).lobeMass(p, r, ng, e);
+    for (uint32_t k = 0; k < nLights; ++k) {
+      const double m = w * m_access.light(k).lobeMass(p, r, ng, e);
+      lightMass[k] += m;
+      lightLobe[k].axis += r * float(m);
+    }
   });
+  const Vec3 own = mirrorDirection(en.sp);
   if (weight > 0) {
-    for (size_t k = 0; k < nLights; ++k) lightMass[k] /= weight;
+    for (size_t k = 0; k < nLights; ++k) {
+      const double len = length(lightLobe[k].axis);
+      // rho^2 = 2 (1 - |mean r|), the directions' spread, widens the lobe as a secondary cone's (makeSecondaryCone).
+      const double rho2 = lightMass[k] > 0 ? 2 * (1 - std::min(1.0, len / lightMass[k])) : 0.0;
+      lightLobe[k] = len > 0 ? HighlightLobe{lightLobe[k].axis / float(len), 1 / (1 / e + 0.5 * rho2)}
+                             : HighlightLobe{own, e};
+      lightMass[k] /= weight;
+    }
     return;
   }
   // Only outline pixels: the shade point alone.
-  if (region) region->add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
-  for (uint32_t k = 0; k < nLights; ++k)
-    lightMass[k] = m_access.light(k).lobeMass(en.sp.p, mirrorDirection(en.sp), en.sp.ng, e);
+  if (region) region->add(en.w, en.sp.p, own, en.sp.ng);
+  for (uint32_t k = 0; k < nLights; ++k) {
+    lightMass[k] = m_access.light(k).lobeMass(en.sp.p, own, en.sp.ng, e);
+    lightLobe[k] = {own, e};
+  }
 }
 
 void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L,
@@ -505,18 +521,20 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
   L.regionOfEntry.assign(L.entries.size(), -1);
   const size_t nLights = scene.lights.size();
   L.entryLightMass.assign(L.entries.size() * nLights, 0.0);
+  L.entryLightLobe.assign(L.entries.size() * nLights, HighlightLobe{});
   for (size_t e = 0; e < L.entries.size(); ++e) {
     const ReflectionConeScratch::Entry& en = L.entries[e];
     if (!en.valid || !m_access.material(en.sp).specularLobe().isGlossy()) continue;
     double* mass = L.entryLightMass.data() + e * nLights;
+    HighlightLobe* lobe = L.entryLightLobe.data() + e * nLights;
     if (m_options.conePerCell && path.depth == 0) {
       L.regionOfEntry[e] = int(L.regions.size());
-      entryHighlight(L, en, g.lobe, mass, &L.regions.emplace_back());
+      entryHighlight(L, en, g.lobe, mass, lobe, &L.regions.emplace_back());
       L.regionObject.push_back(en.object);
       L.regionSide.push_back(windingSide(en.sp));
       continue;
     }
-    entryHighlight(L, en, g.lobe, mass);
+    entryHighlight(L, en, g.lobe, mass, lobe);
     int& r = L.regionOf[en.object];
     if (r < 0) {
       r = int(L.regions.size());
@@ -557,7 +575,6 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
       cg.cone = shape.fitStartDisc(cg.cone, sc.normal);
     }
     cg.renormalize = true;
-    cg.lightsApart = true;
     cg.mass = child.lobeLayout.fill(cg.cone.spread, sc.exponent, child.lobe.data());
     rowPrefixSums(child.lobe.data(), child.buffer.resolution(), child.lobePrefix.data());
     cg.lobe = child.lobe.data();
@@ -588,7 +605,8 @@ Color ConeReflectionEstimator::shadeEntries(const Gather& g, double entryScale, 
     SpecularPreset presetValue;
     const SpecularPreset* preset = nullptr;
     if (deeper && m_access.material(en.sp).specularLobe().isGlossy() && L.regionOfEntry[e] >= 0) {
-      presetValue = {L.regionIncoming[L.regionOfEntry[e]], L.entryLightMass.data() + e * m_access.scene.lights.size()};
+      const size_t at = e * m_access.scene.lights.size();
+      presetValue = {L.regionIncoming[L.regionOfEntry[e]], L.entryLightMass.data() + at, L.entryLightLobe.data() + at};
       preset = &presetValue;
     }
     PathContext child = path.child((uint64_t(en.cell) << 20) + en.object);
@@ -621,12 +639,8 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   L.sumCells(g.lobe, M, h.aboveTotal, path.depth == 0 ? m_options.cellWarp : 0.0);
   makeShadePoints(L);
   Color sum = scene.background * float(std::max(0.0, L.backgroundWeight));
-  // A secondary cone's lights are left out (drawn: they hide what is behind them): Integrator::shade adds each
-  // light's exact highlight at every shade point its result is preset for.
-  if (!g.lightsApart)
-    for (uint32_t k = 0; k < scene.lights.size(); ++k)
-      if (L.lightWeight[k] > 0) sum += m_access.light(k).emittedTowards(g.cone.origin) * float(L.lightWeight[k]);
-
+  // The lights are drawn (they hide what lies behind them) but their weights are left out: Integrator::shade adds
+  // each light's exact highlight (leavesHighlights).
   const bool deeper = path.depth + 1 < m_settings.maxDepth;
   const double entryScale = h.scale / (g.renormalize && g.mass > 0 ? g.mass : 1.0);
   L.regions.clear();
@@ -650,16 +664,22 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   return g.renormalize && g.mass > 0 ? sum / float(g.mass) : sum;
 }
 
+bool ConeReflectionEstimator::gathers(const ShadingPoint& sp, const PathContext& path) const {
+  const MaterialModel& mat = m_access.material(sp);
+  if (!mat.specularLobe().isGlossy() || !m_access.cones) return false;
+  return path.primary() || path.weight * mat.specularReflectance().maxComponent() >= m_options.minPathWeight;
+}
+
 Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integrator& integrator,
                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
   const SpecularLobe lobe = m_access.material(sp).specularLobe();
   if (!lobe.isGlossy() || !m_access.cones) return mirrorIncoming(sp, integrator, path, scratch);
+  if (!gathers(sp, path)) return m_rays.incoming(sp, integrator, path, scratch);
   const Table& t = m_tables[sp.hit.material];
   const double e = lobe.exponent;
   const Vec3 r = mirrorDirection(sp);
   const bool first = path.primary();
   const double weight = path.weight * m_access.material(sp).specularReflectance().maxComponent();
-  if (!first && weight < m_options.minPathWeight) return m_rays.incoming(sp, integrator, path, scratch);
 
   Gather g;
   g.weight = weight;
@@ -697,7 +717,13 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
       const Vec3 w = lobe.toWorld({float(sn * std::cos(phi)), float(sn * std::sin(phi)), float(c)});
       if (dot(w, sp.ng) <= 0) continue;
       ++scratch.counters.reflectionRays;
-      outside += integrator.radiance(Ray{sp.spawn, w, 0.0f, INFINITY}, path.child(kBranchTail + s), scratch);
+      // A light hit brings nothing: the caller's exact highlight holds the light over the whole lobe.
+      SurfaceHit hit;
+      const Ray ray{sp.spawn, w, 0.0f, INFINITY};
+      const bool found = m_access.rays.intersect(ray, hit);
+      if (found && hit.light) continue;
+      outside += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(kBranchTail + s), scratch, nullptr,
+                                          found ? ray.widthAt(hit.t) : 0);
     }
     outside = outside * float((1 - t.mass) / k);
   }

@@ -146,13 +146,17 @@ struct ReflectionConeScratch {
   std::vector<int> regionSide;     ///< per region: the winding side its first shade point is seen from
   std::vector<int> regionOfEntry;  ///< entry -> its secondary cone's region (-1)
   std::vector<double> entryLightMass;  ///< entry x light: the lobe's mass over the light's cap, averaged
+  /// entry x light: the lobe its highlight's visibility is weighed with (mean mirror direction, widened exponent)
+  std::vector<HighlightLobe> entryLightLobe;
 };
 
 /// reflections: "cone" (paper §5): one reflection cone about the mirror direction whose aperture holds the Phong
 /// lobe; the colour cone buffer (SurfaceBuffer) finds what it sees; emitters and the background are summed exactly
 /// per pixel with the lobe weights; surfaces are shaded once per shading cell (an M x M grid) and object, at the
 /// pixel nearest their weighted centroid (midpoint rule), with the scene's shadow mode; glossy surfaces seen get
-/// one secondary cone per object (makeSecondaryCone) whose result is their specular term.
+/// one secondary cone per object (makeSecondaryCone) whose result is their specular term. Area lights are drawn
+/// (they hide what lies behind them) but never summed: their highlights are the lobe's exact mass over each light
+/// times its lobe-weighted visible share, added by Integrator::shade (leavesHighlights).
 /// Truncation: the buffer's weights sum to the exact lobe mass inside the aperture. Where the cap truncates the
 /// aperture at the first bounce (exponents below ~8 at the defaults), the lobe outside it is estimated with a few
 /// stratified rays from the lobe restricted to larger angles (unbiased). Elsewhere the result is divided by the
@@ -164,6 +168,8 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
                           const ConeReflectionOptions& options = {});
   Color incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                  ThreadScratch& scratch) const override;
+  /// True wherever incoming() gathers a cone: every cone leaves the lights' highlights to the caller.
+  bool leavesHighlights(const ShadingPoint& sp, const PathContext& path) const override { return gathers(sp, path); }
 
   /// What the debug view reports about one cone.
   struct Debug {
@@ -198,6 +204,8 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
     std::vector<double> prefix[3];
   };
   struct Gather;
+  /// Whether incoming() traces a cone at sp (a glossy lobe, a cone BVH, a path weight worth it) rather than rays.
+  bool gathers(const ShadingPoint& sp, const PathContext& path) const;
   Color incomingImpl(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                      ThreadScratch& scratch, Debug* debug) const;
   /// One cone's result: draw, findHorizon, mapItems, sumCells, makeShadePoints, emitters and background,
@@ -225,10 +233,12 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   void forEachEntryPixel(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
                          const Visit& visit) const;
   /// Per light, the lobe's mass over its cap averaged with the weights over the entry's pixels (at its shade point
-  /// when it has none), into lightMass; in the same pass, when `region` is given, the entry's glossy region (the
-  /// lobe-weighted points, mirror directions and normals of its pixels) for its secondary cone.
+  /// when it has none), into lightMass, and the lobe that weighs the highlight's visibility into lightLobe: about
+  /// the pixels' mirror directions averaged with weight times mass, its exponent widened by their spread as a
+  /// secondary cone's is. In the same pass, when `region` is given, the entry's glossy region (the lobe-weighted
+  /// points, mirror directions and normals of its pixels) for its secondary cone.
   void entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
-                      double* lightMass, GlossyRegion* region = nullptr) const;
+                      double* lightMass, HighlightLobe* lightLobe, GlossyRegion* region = nullptr) const;
   ReflectionConeScratch& level(ThreadScratch& scratch, int depth) const;
   /// Depth class of a cone at path depth d (0, 1 or 2 = the third bounce on) and its buffer N and grid M.
   static int depthClass(int depth) { return std::min(depth, 2); }

@@ -103,7 +103,7 @@ void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::v
 }
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
-                                                           ConeBuffer& buffer, bool wantVisibility,
+                                                           ConeBuffer& buffer, const LightQuery& query,
                                                            std::vector<DrawnPrimitive>* drawn, Counts* counts,
                                                            Groups* groups) const {
   Result result;
@@ -128,7 +128,12 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   const float cosToAxis = dot(sp.ng, cone.axis);
   const float sinA = cone.spread / std::sqrt(1.0f + cone.spread * cone.spread);
   const bool horizonCuts = cosToAxis > -sinA && cosToAxis < sinA;
-  double maskVisible = 1, maskCosine = 1;
+  const Vec3d ngLocal = buffer.view().dirToLocal(sp.ng);
+  const Vec3d lobeLocal = query.highlight ? buffer.view().dirToLocal(query.highlight->axis) : Vec3d{};
+  const auto lobeShare = [&] {
+    return buffer.visibleLobeFraction(lobeLocal, query.highlight->exponent, ngLocal);
+  };
+  double maskVisible = 1, maskCosine = 1, maskLobe = 1;
   if (light.hasOutline()) {
     // (`drawn` asks for the picture too, outline included.)
     if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn) {
@@ -141,7 +146,8 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
       result.unresolved = true;
       return result;
     }
-    if (wantVisibility) maskVisible = buffer.visibleFraction();
+    if (query.visibility) maskVisible = buffer.visibleFraction();
+    if (query.highlight) maskLobe = lobeShare();
     maskCosine = buffer.visibleCosineFraction(nLocal);
     if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
     const int outlinePixels = buffer.coveredPixels();
@@ -152,7 +158,9 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     }
   }
   // The visibility AOV: the unweighted share of the light the scene leaves open.
-  if (wantVisibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
+  if (query.visibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
+  // The highlight's share: the lobe-weighted one above the surface (the horizon enters per pixel, not drawn).
+  if (query.highlight) result.highlightVisible = shareOf(lobeShare(), maskLobe);
 
   // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
@@ -169,7 +177,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
 }
 
 LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples,
-                                            bool wantVisibility, const PathContext& path,
+                                            const LightQuery& query, const PathContext& path,
                                             ThreadScratch& scratch) const {
   const LightSource& light = m_access.light(lightIndex);
   LightEstimate e;
@@ -182,7 +190,8 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   // the buffer's pixels (Result::unresolved): distributed rays.
   const auto rays = [&] {
     return rayLightEstimate(sp, m_access, light, samples,
-                            path.sampler->streamSeed(SampleDim::Light, lightIndex, path.key), scratch);
+                            path.sampler->streamSeed(SampleDim::Light, lightIndex, path.key), query.highlight,
+                            scratch);
   };
   // Points seen in reflections use a quarter of the buffer resolution: the lobe averages their shadows over many
   // points, as distributed rays spend one shadow ray there instead of shadow_samples.
@@ -192,12 +201,13 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
   Counts counts;
-  const Result r = traceInto(sp, light, *buffer, wantVisibility, nullptr, &counts, &scratch.silhouetteGroups);
+  const Result r = traceInto(sp, light, *buffer, query, nullptr, &counts, &scratch.silhouetteGroups);
   if (r.unresolved) return rays();
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;
   scratch.counters.coneFallbacks += counts.fallbacks;
   e.visibleFraction = r.visibleFraction;
+  e.highlightVisible = r.highlightVisible;
   e.cosIntegral = unoccluded * r.visibleCosine;
   return e;
 }

@@ -27,7 +27,7 @@ class ConeShadowEstimator final : public ShadowEstimator {
   ConeShadowEstimator(const SceneAccess& access, int resolution,
                       ConeSilhouettes silhouettes = ConeSilhouettes::Auto);
   ~ConeShadowEstimator() override;
-  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const LightQuery& query,
                          const PathContext& path, ThreadScratch& scratch) const override;
 
   /// What one cone drew, for the debug view.
@@ -45,6 +45,7 @@ class ConeShadowEstimator final : public ShadowEstimator {
     double visibleFraction = 1;  ///< unblocked share of the cap's solid angle (the visibility AOV), if asked for
     bool horizonCut = false;     ///< the receiver's tangent plane cuts the cap (it was drawn over the scene)
     double visibleCosine = 0;    ///< cosine-weighted unblocked share, horizon included: scales the unoccluded term
+    double highlightVisible = 1; ///< lobe-weighted unblocked share above the surface, if asked for
     bool unresolved = false;     ///< no cone holds the light from here, or its outline holds no pixel centre
   };
   /// A thread's SilhouetteGroups, one per silhouette mesh (created on first use).
@@ -54,7 +55,7 @@ class ConeShadowEstimator final : public ShadowEstimator {
   /// ends holding the scene, over the light's outline (rectangle, disc) unless the scene covered nothing and `drawn`
   /// is not given (then the outline is not drawn: the shares are 1 either way).
   /// With `groups` (and no `drawn`), neighbouring cones share their silhouette searches; the result is the same.
-  Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, bool wantVisibility,
+  Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, const LightQuery& query,
                    std::vector<DrawnPrimitive>* drawn, Counts* counts, Groups* groups = nullptr) const;
 
  private:

@@ -3,7 +3,7 @@
 
 namespace ct {
 
-LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, bool,
+LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const LightQuery&,
                                             const PathContext&, ThreadScratch& scratch) const {
   const LightSource& light = m_access.light(lightIndex);
   LightEstimate e;
@@ -14,7 +14,7 @@ LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   }
   ++scratch.counters.shadowRays;
   const bool blocked = m_access.rays.occluded(Ray{sp.spawn, s->dir, 0.0f, s->distance});
-  e.visibleFraction = blocked ? 0.0 : 1.0;
+  e.visibleFraction = e.highlightVisible = blocked ? 0.0 : 1.0;
   e.cosIntegral = blocked ? 0.0 : light.unoccludedCosine(sp.p, sp.ns);
   return e;
 }

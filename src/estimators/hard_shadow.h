@@ -8,7 +8,7 @@ namespace ct {
 class HardShadowEstimator final : public ShadowEstimator {
  public:
   explicit HardShadowEstimator(const SceneAccess& access) : m_access(access) {}
-  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const LightQuery& query,
                          const PathContext& path, ThreadScratch& scratch) const override;
 
  private:

@@ -10,7 +10,7 @@ namespace ct {
 class RayShadowEstimator final : public ShadowEstimator {
  public:
   explicit RayShadowEstimator(const SceneAccess& access) : m_access(access) {}
-  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+  LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const LightQuery& query,
                          const PathContext& path, ThreadScratch& scratch) const override;
 
  private:

@@ -18,6 +18,10 @@ class ReflectionEstimator {
   /// multiplies by ks and checks max_depth.
   virtual Color incoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
                          ThreadScratch& scratch) const = 0;
+  /// Whether incoming(sp, path) leaves out the radiance arriving directly from the area lights, for the caller to
+  /// add as each light's highlight: the lobe's exact mass over the light times the visible share its shadow
+  /// estimate measured (Integrator::shade).
+  virtual bool leavesHighlights(const ShadingPoint& /*sp*/, const PathContext& /*path*/) const { return false; }
 };
 
 /// Name -> constructor table of the reflection modes.

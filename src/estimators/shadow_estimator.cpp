@@ -12,7 +12,7 @@
 namespace ct {
 
 LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,
-                               uint64_t seed, ThreadScratch& scratch) {
+                               uint64_t seed, const std::optional<HighlightLobe>& highlight, ThreadScratch& scratch) {
   n = std::max(1, n);
   if (scratch.points.size() < static_cast<size_t>(n)) scratch.points.resize(n);
   Vec2* u = scratch.points.data();
@@ -23,9 +23,9 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
   constexpr int kBatch = ThreadScratch::kLightBatch;
   Ray* rays = scratch.shadowRays.data();
   LightSample* samples = scratch.lightSamples.data();
-  double value[kBatch], solidAngle[kBatch];
+  double value[kBatch], solidAngle[kBatch], lobe[kBatch];
   bool blocked[kBatch];
-  double sum = 0, visibleOmega = 0, totalOmega = 0;
+  double sum = 0, visibleOmega = 0, totalOmega = 0, visibleLobe = 0, totalLobe = 0;
   for (int i0 = 0; i0 < n; i0 += kBatch) {
     const int m = std::min(kBatch, n - i0);
     light.sampleBatch(sp.spawn, u + i0, m, samples);
@@ -36,6 +36,11 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
       value[traced] = s.weight / s.pdf;
       solidAngle[traced] = 1 / s.pdf;
       totalOmega += solidAngle[traced];
+      if (highlight) {
+        const float c = dot(highlight->axis, s.dir);
+        lobe[traced] = c > 0 && dot(sp.ng, s.dir) > 0 ? std::pow(double(c), highlight->exponent) / s.pdf : 0.0;
+        totalLobe += lobe[traced];
+      }
       // The ray ends just before the emitter.
       rays[traced++] = Ray{sp.spawn, s.dir, 0.0f, s.distance * (1.0f - 1e-5f)};
     }
@@ -44,6 +49,7 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
     for (int k = 0; k < traced; ++k) {
       if (blocked[k]) continue;
       visibleOmega += solidAngle[k];
+      if (highlight) visibleLobe += lobe[k];
       sum += value[k] * std::max(0.0f, dot(sp.ns, rays[k].dir));
     }
   }
@@ -52,6 +58,8 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
   // The share of the light's solid angle (samples weighted by 1 / pdf: the plain count for uniform solid-angle
   // samplers, the right share for a disc sampled by area).
   e.visibleFraction = totalOmega > 0 ? visibleOmega / totalOmega : 0.0;
+  // The lobe's share the same way (the unweighted share where no sample has lobe weight).
+  e.highlightVisible = totalLobe > 0 ? visibleLobe / totalLobe : e.visibleFraction;
   return e;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include "materials/material.h"
 #include "render/shading_point.h"
@@ -26,22 +27,38 @@ struct SceneAccess {
   const std::vector<uint32_t>& unboundedShapes() const { return rays.unboundedShapes(); }
 };
 
+/// The Phong lobe of a highlight: unit axis (the mirror direction) and exponent.
+struct HighlightLobe {
+  Vec3 axis;
+  double exponent = 1;
+};
+
+/// What an estimate is asked for besides the cosine integral.
+struct LightQuery {
+  bool visibility = false;                 ///< the unweighted visible share (the visibility AOV)
+  std::optional<HighlightLobe> highlight;  ///< the visible share weighted by this lobe
+};
+
 /// Result for one area light at one shading point.
 struct LightEstimate {
   /// Estimate of the integral over the light's directions of V(w) weight(w) max(0, ns.w) dw, in steradians (see
   /// LightSource::unoccludedCosine). Multiply by radiance() * kd / pi for the light's reflected radiance.
   double cosIntegral = 0;
-  /// Fraction of the light's solid angle not blocked (unweighted), in [0, 1].
+  /// Fraction of the light's solid angle not blocked (unweighted), in [0, 1]; filled when LightQuery::visibility
+  /// asks for it.
   double visibleFraction = 1;
+  /// Share of the highlight lobe's weight over the light's directions above the geometric surface that is not
+  /// blocked, in [0, 1]: what scales the lobe's exact mass over the light. Filled when LightQuery::highlight asks.
+  double highlightVisible = 1;
 };
 
 class ShadowEstimator {
  public:
   virtual ~ShadowEstimator() = default;
   /// Estimate for area light `lightIndex` (not a delta light) seen from sp. `samples` is the ray budget (the scene's
-  /// shadow_samples at the primary hit, 1 at deeper hits; ignored by hard and cone shadows). visibleFraction is
-  /// only required to be filled when `wantVisibility` (the visibility AOV) asks for it.
-  virtual LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, bool wantVisibility,
+  /// shadow_samples at the primary hit, 1 at deeper hits; ignored by hard and cone shadows). The visible shares are
+  /// only required to be filled where `query` asks for them.
+  virtual LightEstimate estimate(const ShadingPoint& sp, uint32_t lightIndex, int samples, const LightQuery& query,
                                  const PathContext& path, ThreadScratch& scratch) const = 0;
 };
 
@@ -51,9 +68,10 @@ std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const Scen
                                                      ConeSilhouettes silhouettes = ConeSilhouettes::Auto);
 
 /// Distributed-ray estimate of `light` from sp with n >= 1 stratified samples from `seed`: (1/n) sum of
-/// V(w_i) weight(w_i) max(0, ns.w_i) / pdf(w_i). The rays mode, and the cone mode's fallback for lights no
-/// single cone holds.
+/// V(w_i) weight(w_i) max(0, ns.w_i) / pdf(w_i); the visible shares as ratios of the samples' sums (solid angle
+/// 1 / pdf, and for `highlight` lobe(w_i) / pdf above the geometric surface). The rays mode, and the cone mode's
+/// fallback for lights no single cone holds.
 LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,
-                               uint64_t seed, ThreadScratch& scratch);
+                               uint64_t seed, const std::optional<HighlightLobe>& highlight, ThreadScratch& scratch);
 
 }  // namespace ct

@@ -42,15 +42,22 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
   const bool specular = !ks.isBlack();
   Color L = mat.emission() + kd * scene.ambient;
 
-  // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0 or a
-  // preset specular term asks for the lights' highlights.
+  // L_direct. With kd = 0 it is 0 and no shadow work is done, unless the visibility AOV asks for light 0 or the
+  // lights' highlights are asked for.
   const bool diffuse = !kd.isBlack();
-  const bool highlights = preset && specular && path.depth < m_settings.maxDepth;
+  const bool reflects = specular && path.depth < m_settings.maxDepth;
+  // The lights' highlights are the lobe over each light, exact, times the share of it the shadow estimate finds
+  // visible: from the preset's masses, or at sp itself where the reflection estimator leaves them out.
+  const bool ownHighlights = reflects && !preset && m_reflections->leavesHighlights(sp, path);
+  const bool highlights = reflects && (preset || ownHighlights);
+  const HighlightLobe lobe{ownHighlights ? mirrorDirection(sp) : Vec3{}, mat.specularLobe().exponent};
   Color highlight;
   for (uint32_t i = 0; i < scene.lights.size(); ++i) {
     const bool wantVisibility = visibility && i == 0;
     const LightSource& light = m_access.light(i);
-    const double lobeMass = highlights ? preset->lightMass[i] : 0.0;
+    const double lobeMass = !highlights ? 0.0
+                            : preset    ? preset->lightMass[i]
+                                        : light.lobeMass(sp.p, lobe.axis, sp.ng, lobe.exponent);
     if (!diffuse && !wantVisibility && !(lobeMass > 0)) continue;
     if (light.isDelta()) {
       // Geometry from the surface point itself; only the occlusion ray starts from the offset origin.
@@ -69,17 +76,18 @@ Color Integrator::shade(const ShadingPoint& sp, const PathContext& path, ThreadS
     // Area light: skip the estimator where the whole light is below the horizon (the term is exactly 0).
     if (!wantVisibility && !(lobeMass > 0) && light.unoccludedCosine(sp.p, sp.ns) <= 0) continue;
     const int samples = path.primary() ? m_settings.shadowSamples : 1;
-    const LightEstimate e = m_shadows->estimate(sp, i, samples, wantVisibility || lobeMass > 0, path, scratch);
+    LightQuery query;
+    query.visibility = wantVisibility;
+    if (lobeMass > 0) query.highlight = preset ? preset->lightLobe[i] : lobe;
+    const LightEstimate e = m_shadows->estimate(sp, i, samples, query, path, scratch);
     if (wantVisibility) *visibility = e.visibleFraction;
     const Color radiance = light.radiance();
     if (diffuse) L += kd * radiance * static_cast<float>(kInvPi * e.cosIntegral);
-    // The light's highlight: the lobe over the light, exact, times the visible fraction the shadow mode measured.
-    if (lobeMass > 0) highlight += radiance * static_cast<float>(lobeMass * e.visibleFraction);
+    if (lobeMass > 0) highlight += radiance * static_cast<float>(lobeMass * e.highlightVisible);
   }
 
   // L_spec, at most max_depth specular bounces.
-  if (specular && path.depth < m_settings.maxDepth)
-    L += ks * (preset ? preset->incoming + highlight : m_reflections->incoming(sp, *this, path, scratch));
+  if (reflects) L += ks * (highlight + (preset ? preset->incoming : m_reflections->incoming(sp, *this, path, scratch)));
   return L;
 }
 

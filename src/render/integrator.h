@@ -16,6 +16,7 @@ namespace ct {
 struct SpecularPreset {
   Color incoming;
   const double* lightMass = nullptr;  ///< one per light of the scene (0 for point lights)
+  const HighlightLobe* lightLobe = nullptr;  ///< one per light: the lobe its highlight's visibility is weighed with
 };
 
 class Integrator {

@@ -1,0 +1,105 @@
+// The visible share of a light weighted by a highlight's Phong lobe (LightEstimate::highlightVisible), which scales
+// the lobe's exact mass over the light: in every shadow mode against a brute-force quadrature of the lobe over the
+// unblocked directions of the light's cap, in the penumbra of a sphere in front of a sphere light.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "accel/ray_accel.h"
+#include "estimators/shadow_estimator.h"
+#include "test_scenes.h"
+
+using namespace ct;
+using namespace ct::test;
+
+namespace {
+
+/// A floor y = 0 under a sphere light (centre (0, 3, -2), radius 0.8) half hidden by a sphere in front of it.
+Scene penumbraScene() {
+  Scene s;
+  const uint32_t floor = addMaterial(s, "floor", Color(0.5f), Color(0.5f), 30);
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, floor);
+  addSphere(s, {0.45f, 1.5f, -1.0f}, 0.4f, floor);
+  addSphereLight(s, {0, 3, -2}, 0.8f, Color(1));
+  return s;
+}
+
+/// The lobe-weighted visible share from p by a polar grid over the light's cap (cells of their solid angle), each
+/// direction tested against the occluder sphere in closed form; directions below the floor weigh nothing.
+double exactShare(const Scene& s, const Vec3& p, const HighlightLobe& lobe) {
+  const Vec3d c{0, 3, -2}, o{0.45, 1.5, -1.0}, pd{p.x, p.y, p.z};
+  const Vec3d toC = c - pd;
+  const double a = std::asin(0.8 / length(toC));
+  const Vec3d z = normalize(toC);
+  const Vec3d x = normalize(std::fabs(z.x) < 0.9 ? cross(z, Vec3d{1, 0, 0}) : cross(z, Vec3d{0, 1, 0}));
+  const Vec3d y = cross(z, x);
+  const Vec3d r{lobe.axis.x, lobe.axis.y, lobe.axis.z};
+  const int nt = 600, np = 600;
+  double visible = 0, total = 0;
+  for (int i = 0; i < nt; ++i) {
+    // Uniform in cos(theta) over [cos a, 1]: equal solid angle per ring.
+    const double ct = 1 - (1 - std::cos(a)) * (i + 0.5) / nt, st = std::sqrt(1 - ct * ct);
+    for (int j = 0; j < np; ++j) {
+      const double phi = 2 * kPiD * (j + 0.5) / np;
+      const Vec3d w = x * (st * std::cos(phi)) + y * (st * std::sin(phi)) + z * ct;
+      const double cw = dot(w, r);
+      if (!(cw > 0) || !(w.y > 0)) continue;
+      const double weight = std::pow(cw, lobe.exponent);
+      total += weight;
+      // The occluder lies between p and the light: blocked where the ray meets it.
+      const Vec3d po = o - pd;
+      const double b = dot(po, w), d2 = dot(po, po) - b * b;
+      if (!(b > 0 && d2 < 0.16)) visible += weight;
+    }
+  }
+  (void)s;
+  return total > 0 ? visible / total : 1.0;
+}
+
+}  // namespace
+
+// Floor points across the penumbra, each with two lobes (e 30 and 300) about axes towards the light's lit and hidden
+// parts. The cone's share at N = 32, 64, 128 against the exact one: within 2.5 / N and falling with N overall;
+// rays' ratio estimate at 4096 samples within 0.02; hard shadows 0 or 1 as their one ray decides.
+TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
+  const Scene s = penumbraScene();
+  const RayAccel rays(s);
+  const SceneAccess access{s, rays, nullptr};
+  ThreadScratch scratch;
+  const Sampler sampler(3, 0, 0, 0);
+  const PathContext path{&sampler, 0, 0};
+  double sumError[3] = {0, 0, 0};
+  int partial = 0, cases = 0;
+  for (const float px : {-0.6f, -0.2f, 0.1f, 0.3f, 0.5f}) {
+    const Vec3 p{px, 0, 0.2f};
+    SurfaceHit hit;
+    ASSERT_TRUE(rays.intersect(Ray{p + Vec3{0, 1, 0}, {0, -1, 0}, 0.0f, INFINITY}, hit));
+    const ShadingPoint sp = makeShadingPoint(hit, {0, -1, 0});
+    for (const Vec3 target : {Vec3{0.5f, 3.2f, -2}, Vec3{-0.5f, 2.8f, -2}})
+      for (const double e : {30.0, 300.0}) {
+        LightQuery query;
+        query.highlight = HighlightLobe{normalize(target - p), e};
+        const double exact = exactShare(s, p, *query.highlight);
+        partial += exact > 0.05 && exact < 0.95;
+        ++cases;
+        for (int k = 0; k < 3; ++k) {
+          const int n = 32 << k;
+          const auto cone = makeShadowEstimator(ShadowMode::Cone, access, n, ConeSilhouettes::Auto);
+          const double v = cone->estimate(sp, 0, 1, query, path, scratch).highlightVisible;
+          std::printf("x %.1f, e %.0f, axis y %.1f: exact %.4f, cone N=%d %.4f\n", px, e, target.y, exact, n, v);
+          EXPECT_NEAR(v, exact, 2.5 / n) << "x " << px << ", e " << e << ", N " << n;
+          sumError[k] += std::fabs(v - exact);
+        }
+        const auto ray = makeShadowEstimator(ShadowMode::Rays, access, 64);
+        const double vr = ray->estimate(sp, 0, 4096, query, path, scratch).highlightVisible;
+        EXPECT_NEAR(vr, exact, 0.02) << "rays, x " << px << ", e " << e;
+        const auto hard = makeShadowEstimator(ShadowMode::Hard, access, 64);
+        const double vh = hard->estimate(sp, 0, 1, query, path, scratch).highlightVisible;
+        EXPECT_TRUE(vh == 0.0 || vh == 1.0) << vh;
+      }
+  }
+  std::printf("mean |error| of the cone's share at N = 32, 64, 128: %.4f, %.4f, %.4f over %d cases (%d in the "
+              "penumbra)\n", sumError[0] / cases, sumError[1] / cases, sumError[2] / cases, cases, partial);
+  EXPECT_GE(partial, 8);
+  EXPECT_LT(sumError[2], sumError[0]);
+}
