@@ -41,7 +41,7 @@ struct BenchConfig {
   int threads = 0;                   ///< 0 = all cores
   int referenceShadowSamples = 4096;
   int referenceGlossySamples = 4096;
-  std::vector<int> sweep = {4, 8, 16, 32, 64, 128, 256, 512, 1024};  ///< ray counts of the distributed sweep
+  std::vector<int> sweep = {4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048};  ///< ray counts of the distributed sweep
   std::vector<int> coneBuffers = {16, 32, 64};
   int headlineConeBuffer = 64;       ///< the cone run the targets and the pictures use
   int glossySweepShadowSamples = 64; ///< shadow rays held fixed while a glossy sweep varies glossy rays
@@ -58,7 +58,7 @@ struct BenchConfig {
   /// Receives one progress line per run ("[3/27] bunny: rays 16 shadow samples"); empty = silent.
   std::function<void(const std::string&)> progress;
 
-  /// The paper suite: full (320 wide, sweep 4..1024) or quick (160 wide, sweep 4..256).
+  /// The paper suite: full (320 wide, sweep 4..2048) or quick (160 wide, sweep 4..256).
   static BenchConfig paper(bool quick);
   /// A tiny configuration for smoke tests: 32 wide, references at 256 / 64 rays, sweep {4, 16}, buffers {16}.
   static BenchConfig tiny();
