@@ -60,7 +60,7 @@ double exactShare(const Scene& s, const Vec3& p, const HighlightLobe& lobe) {
 
 // Floor points across the penumbra, each with two lobes (e 30 and 300) about axes towards the light's lit and hidden
 // parts. The cone's share at N = 32, 64, 128 against the exact one: within 2.5 / N and falling with N overall;
-// rays' ratio estimate at 4096 samples within 0.02; hard shadows 0 or 1 as their one ray decides.
+// rays' ratio estimate at 4096 samples within 0.02; hard shadows 1 or 0 as the centre ray.
 TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
   const Scene s = penumbraScene();
   const RayAccel rays(s);
@@ -93,9 +93,11 @@ TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
         const auto ray = makeShadowEstimator(ShadowMode::Rays, access, 64);
         const double vr = ray->estimate(sp, 0, 4096, query, path, scratch).highlightVisible;
         EXPECT_NEAR(vr, exact, 0.02) << "rays, x " << px << ", e " << e;
+        // Hard shadows: the light's centre ray decides, for the highlight as for everything else.
         const auto hard = makeShadowEstimator(ShadowMode::Hard, access, 64);
-        const double vh = hard->estimate(sp, 0, 1, query, path, scratch).highlightVisible;
-        EXPECT_TRUE(vh == 0.0 || vh == 1.0) << vh;
+        const Vec3 toCentre = Vec3{0, 3, -2} - sp.spawn;
+        const bool centreLit = !rays.occluded(Ray{sp.spawn, normalize(toCentre), 0.0f, length(toCentre) - 0.8f});
+        EXPECT_EQ(hard->estimate(sp, 0, 1, query, path, scratch).highlightVisible, centreLit ? 1.0 : 0.0);
       }
   }
   std::printf("mean |error| of the cone's share at N = 32, 64, 128: %.4f, %.4f, %.4f over %d cases (%d in the "

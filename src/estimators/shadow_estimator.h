@@ -69,8 +69,11 @@ std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const Scen
 
 /// Distributed-ray estimate of `light` from sp with n >= 1 stratified samples from `seed`: (1/n) sum of
 /// V(w_i) weight(w_i) max(0, ns.w_i) / pdf(w_i); the visible shares as ratios of the samples' sums (solid angle
-/// 1 / pdf, and for `highlight` lobe(w_i) / pdf above the geometric surface). The rays mode, and the cone mode's
-/// fallback for lights no single cone holds.
+/// 1 / pdf, and for `highlight` lobe(w_i) / pdf above the geometric surface): consistent as n grows, and at n = 1
+/// (reflected points) the unweighted share, V of the one sample. (The unbiased estimate, the mean of V lobe / pdf
+/// over the exact mass, was measured: a uniform sample of a cap much wider than the lobe makes fireflies, and the
+/// blurred error of a glossy sphere seen in a glossy sphere tripled.) The rays mode, and the cone mode's fallback
+/// for lights no single cone holds.
 LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,
                                uint64_t seed, const std::optional<HighlightLobe>& highlight, ThreadScratch& scratch);
 

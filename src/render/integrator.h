@@ -34,9 +34,10 @@ class Integrator {
                       double* visibility = nullptr, float footprint = 0) const;
 
   /// L at a surface point (not on a light). `preset`, when given, replaces the reflection estimator's incoming
-  /// radiance of the specular term: preset->incoming plus, per sphere light, L_e times preset->lightMass times
-  /// the light's visible fraction from the scene's shadow mode (an analytic light times a visibility ratio, as
-  /// Heitz, Hill & McGuire 2018). The max_depth check still applies.
+  /// radiance of the specular term: preset->incoming plus, per area light, L_e times preset->lightMass times the
+  /// light's visible share weighted by preset->lightLobe, from the scene's shadow mode (an analytic light times a
+  /// visibility ratio, as Heitz, Hill & McGuire 2018). Without a preset, where the reflection estimator leaves the
+  /// lights out (leavesHighlights), the same with the lobe's mass and lobe at sp. The max_depth check still applies.
   Color shade(const ShadingPoint& sp, const PathContext& path, ThreadScratch& scratch,
               double* visibility = nullptr, const SpecularPreset* preset = nullptr) const;
 
