@@ -737,6 +737,10 @@ double ConeBuffer::visibleLobeFraction(const Vec3d& axisLocal, double exponent, 
   const double toAxis = std::acos(std::clamp(axisLocal.z, -1.0, 1.0));
   const double nearest = std::max(0.0, toAxis - std::atan(h * std::sqrt(2.0)));
   const double logRef = std::log(std::max(1e-300, std::cos(nearest)));
+  // Pixels whose weight is below e^-40 of that largest one are left out (and cost no logarithm); the rest take
+  // float arithmetic (relative error ~1e-6 in a weight).
+  const double cosMin = std::exp(logRef - 40 / std::max(exponent, 1e-9));
+  const float e = float(exponent), logRefF = float(logRef);
   double visible = 0, total = 0;
   for (int j = 0; j < m_n; ++j) {
     const int lo = m_discLo[j], hi = m_discHi[j];
@@ -750,7 +754,8 @@ double ConeBuffer::visibleLobeFraction(const Vec3d& axisLocal, double exponent, 
       const double ad = axisLocal.x * h * x + rowAxis;
       if (!(ad > 0) || !(ngLocal.x * h * x + rowNormal > 0)) continue;
       const double q = 1.0 / (1.0 + h2 * (x * x + y2)), sq = std::sqrt(q);
-      const double w = std::exp(exponent * (std::log(ad * sq) - logRef)) * q * sq;
+      if (!(ad * sq > cosMin)) continue;
+      const double w = double(std::exp(e * (std::log(float(ad * sq)) - logRefF))) * q * sq;
       total += w;
       if (!full && !((row[i >> 6] >> (i & 63)) & 1u)) visible += w;
     }
