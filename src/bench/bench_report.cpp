@@ -75,7 +75,8 @@ std::string speedupWhy(const BenchResults& results, const SceneSummary& s, const
     return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, a secondary cone per shading cell "
                        "and glossy object it sees, and a shadow cone for every shading cell of every reflection "
                        "buffer), and the exact highlight of the light integrates the lobe over the light's cap at "
-                       "every pixel of a secondary cone's cell (about 60 % of the time, measured with perf); "
+                       "every pixel of a secondary cone's cell (about half of glossy.json's instructions, a third "
+                       "in the lobe-over-cap rule itself, measured with callgrind); "
                        "distributed rays with MIS find the light by light sampling at two rays per glossy sample.",
                        cone->conesPerPixel);
   return cone ? fmt::format("{:.1f} primitives drawn per cone.", cone->primitivesPerCone) : std::string();
