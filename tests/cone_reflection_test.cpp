@@ -94,6 +94,32 @@ TEST(ConeReflection, GlossyFloorMatchesLobeIntegralOverTheLight) {
     }
 }
 
+// Two sphere lights one behind the other as a glossy floor sees them: the front one hides the back one in the
+// reflection, as glossy rays see it (the highlight's visible share counts other lights in front as occluders).
+// Image sums, cone against 1024 MIS glossy rays: measured 1.000; 1.41 while both highlights were added in full.
+TEST(ConeReflection, ALightInFrontHidesTheLightBehindItInTheHighlight) {
+  Scene s;
+  s.camera = Camera{{0, 2, 4}, {0, 0, 0}, {0, 1, 0}, 40};
+  s.render.width = 48;
+  s.render.height = 28;
+  s.render.spp = 1;
+  s.render.shadows = ShadowMode::Cone;
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(0.9f), 40));
+  addSphereLight(s, {0, 1.5f, -3}, 0.6f, Color(5));
+  addSphereLight(s, {0, 2.6f, -5.5f}, 1.0f, Color(5));
+  auto sum = [&](ReflectionMode mode) {
+    Scene t = s;
+    t.render.reflections = mode;
+    t.render.glossySamples = 1024;
+    double total = 0;
+    for (const Color& c : renderScene(t, RenderOptions{}).image.pixels) total += c.r;
+    return total;
+  };
+  const double cone = sum(ReflectionMode::Cone), rays = sum(ReflectionMode::Rays);
+  std::printf("two lights in line: image sum cone %.3f, rays %.3f (ratio %.4f)\n", cone, rays, cone / rays);
+  EXPECT_NEAR(cone / rays, 1.0, 0.03);
+}
+
 namespace {
 
 /// A glossy floor y = 0 (kd 0, ks, exponent e) seen by a camera at `eye` under a uniform background.

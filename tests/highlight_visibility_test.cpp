@@ -1,6 +1,7 @@
 // The visible share of a light weighted by a highlight's Phong lobe (LightEstimate::highlightVisible), which scales
 // the lobe's exact mass over the light: in every shadow mode against a brute-force quadrature of the lobe over the
-// unblocked directions of the light's cap, in the penumbra of a sphere in front of a sphere light.
+// unblocked directions of the light's cap, in the penumbra of a sphere in front of a sphere light; the sphere an
+// object, or a second light (which hides the first in reflections, and casts no shadow).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,13 +15,15 @@ using namespace ct::test;
 
 namespace {
 
-/// A floor y = 0 under a sphere light (centre (0, 3, -2), radius 0.8) half hidden by a sphere in front of it.
-Scene penumbraScene() {
+/// A floor y = 0 under a sphere light (centre (0, 3, -2), radius 0.8) half hidden by a sphere in front of it: an
+/// object, or (occluderIsLight) a second sphere light, which hides the first in reflections but not in shadows.
+Scene penumbraScene(bool occluderIsLight = false) {
   Scene s;
   const uint32_t floor = addMaterial(s, "floor", Color(0.5f), Color(0.5f), 30);
   addPlane(s, {0, 0, 0}, {0, 1, 0}, floor);
-  addSphere(s, {0.45f, 1.5f, -1.0f}, 0.4f, floor);
   addSphereLight(s, {0, 3, -2}, 0.8f, Color(1));
+  if (occluderIsLight) addSphereLight(s, {0.45f, 1.5f, -1.0f}, 0.4f, Color(1));
+  else addSphere(s, {0.45f, 1.5f, -1.0f}, 0.4f, floor);
   return s;
 }
 
@@ -56,13 +59,11 @@ double exactShare(const Scene& s, const Vec3& p, const HighlightLobe& lobe) {
   return total > 0 ? visible / total : 1.0;
 }
 
-}  // namespace
-
 // Floor points across the penumbra, each with two lobes (e 30 and 300) about axes towards the light's lit and hidden
 // parts. The cone's share at N = 32, 64, 128 against the exact one: within 2.5 / N and falling with N overall;
 // rays' ratio estimate at 4096 samples within 0.02; hard shadows 1 or 0 as the centre ray.
-TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
-  const Scene s = penumbraScene();
+void expectSharesMatchTheExactOne(bool occluderIsLight) {
+  const Scene s = penumbraScene(occluderIsLight);
   const RayAccel rays(s);
   const SceneAccess access{s, rays, nullptr};
   ThreadScratch scratch;
@@ -96,7 +97,8 @@ TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
         // Hard shadows: the light's centre ray decides, for the highlight as for everything else.
         const auto hard = makeShadowEstimator(ShadowMode::Hard, access, 64);
         const Vec3 toCentre = Vec3{0, 3, -2} - sp.spawn;
-        const bool centreLit = !rays.occluded(Ray{sp.spawn, normalize(toCentre), 0.0f, length(toCentre) - 0.8f});
+        const Ray centre{sp.spawn, normalize(toCentre), 0.0f, length(toCentre) - 0.8f};
+        const bool centreLit = !rays.occluded(centre) && !(occluderIsLight && rays.light(1).intersect(centre) > 0);
         EXPECT_EQ(hard->estimate(sp, 0, 1, query, path, scratch).highlightVisible, centreLit ? 1.0 : 0.0);
       }
   }
@@ -104,4 +106,38 @@ TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
               "penumbra)\n", sumError[0] / cases, sumError[1] / cases, sumError[2] / cases, cases, partial);
   EXPECT_GE(partial, 8);
   EXPECT_LT(sumError[2], sumError[0]);
+}
+
+}  // namespace
+
+TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) { expectSharesMatchTheExactOne(false); }
+
+// The same with the occluder a second light: lights hide one another in reflections (as glossy rays see them),
+// so each mode's highlight share is the same as behind an object; the diffuse term ignores it (lights never
+// shadow), exactly as without it.
+TEST(HighlightVisibility, ALightInFrontHidesTheHighlightButCastsNoShadow) {
+  expectSharesMatchTheExactOne(true);
+  const Scene withLight = penumbraScene(true);
+  Scene alone = withLight;
+  alone.lights.pop_back();
+  const RayAccel a(withLight), b(alone);
+  const SceneAccess accessA{withLight, a, nullptr}, accessB{alone, b, nullptr};
+  ThreadScratch scratch;
+  const Sampler sampler(3, 0, 0, 0);
+  const PathContext path{&sampler, 0, 0};
+  for (const float px : {-0.2f, 0.1f, 0.3f}) {
+    SurfaceHit hit;
+    ASSERT_TRUE(a.intersect(Ray{Vec3{px, 1, 0.2f}, {0, -1, 0}, 0.0f, INFINITY}, hit));
+    const ShadingPoint sp = makeShadingPoint(hit, {0, -1, 0});
+    LightQuery query;
+    query.highlight = HighlightLobe{normalize(Vec3{0.5f, 3.2f, -2} - sp.p), 30.0};
+    for (const ShadowMode mode : {ShadowMode::Cone, ShadowMode::Rays, ShadowMode::Hard}) {
+      const double withOther = makeShadowEstimator(mode, accessA, 64)->estimate(sp, 0, 256, query, path, scratch)
+                                   .cosIntegral;
+      const double without = makeShadowEstimator(mode, accessB, 64)->estimate(sp, 0, 256, query, path, scratch)
+                                 .cosIntegral;
+      EXPECT_DOUBLE_EQ(withOther, without) << toString(mode) << ", x " << px;
+      EXPECT_GT(without, 0);
+    }
+  }
 }

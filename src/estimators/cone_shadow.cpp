@@ -134,9 +134,11 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     return buffer.visibleLobeFraction(lobeLocal, query.highlight->exponent, ngLocal);
   };
   double maskVisible = 1, maskCosine = 1, maskLobe = 1;
+  // Other lights may hide part of this one from the highlight: then no shortcut below may skip the buffer.
+  const bool othersMayHide = query.highlight && m_access.scene.lights.size() > 1;
   if (light.hasOutline()) {
     // (`drawn` asks for the picture too, outline included.)
-    if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn) {
+    if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn && !othersMayHide) {
       result.visibleCosine = 1;
       return result;
     }
@@ -152,15 +154,13 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
     const int outlinePixels = buffer.coveredPixels();
     drawScene(cone, buffer, nullptr, nullptr, groups);
-    if (buffer.coveredPixels() == outlinePixels && !horizonCuts && cosToAxis > -sinA) {
+    if (buffer.coveredPixels() == outlinePixels && !horizonCuts && cosToAxis > -sinA && !othersMayHide) {
       result.visibleCosine = 1;  // the scene covers only pixels outside the outline
       return result;
     }
   }
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (query.visibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
-  // The highlight's share: the lobe-weighted one above the surface (the horizon enters per pixel, not drawn).
-  if (query.highlight) result.highlightVisible = shareOf(lobeShare(), maskLobe);
 
   // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
@@ -173,6 +173,15 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // The share that scales the unoccluded integral is weighted by the cosine as that integral is, so the product
   // converges to the integral of V(w) max(0, n.w) dw (the shading model) as the buffer grows.
   result.visibleCosine = shareOf(buffer.visibleCosineFraction(nLocal), maskCosine);
+  // The highlight's share, last: the lobe-weighted one above the surface (the horizon's pixels are left out of it
+  // per pixel), with the other lights drawn first, which hide this one in reflections but not in the shadow
+  // shares above.
+  if (query.highlight) {
+    if (othersMayHide)
+      for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
+        if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
+    result.highlightVisible = shareOf(lobeShare(), maskLobe);
+  }
   return result;
 }
 

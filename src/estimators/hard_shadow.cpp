@@ -3,7 +3,7 @@
 
 namespace ct {
 
-LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const LightQuery&,
+LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lightIndex, int, const LightQuery& query,
                                             const PathContext&, ThreadScratch& scratch) const {
   const LightSource& light = m_access.light(lightIndex);
   LightEstimate e;
@@ -13,8 +13,10 @@ LightEstimate HardShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
     return e;
   }
   ++scratch.counters.shadowRays;
-  const bool blocked = m_access.rays.occluded(Ray{sp.spawn, s->dir, 0.0f, s->distance});
-  e.visibleFraction = e.highlightVisible = blocked ? 0.0 : 1.0;
+  const Ray ray{sp.spawn, s->dir, 0.0f, s->distance};
+  const bool blocked = m_access.rays.occluded(ray);
+  e.visibleFraction = blocked ? 0.0 : 1.0;
+  e.highlightVisible = blocked || (query.highlight && hiddenByAnotherLight(m_access, light, ray)) ? 0.0 : 1.0;
   e.cosIntegral = blocked ? 0.0 : light.unoccludedCosine(sp.p, sp.ns);
   return e;
 }

@@ -11,6 +11,12 @@
 
 namespace ct {
 
+bool hiddenByAnotherLight(const SceneAccess& access, const LightSource& light, const Ray& ray) {
+  for (uint32_t j = 0; j < access.scene.lights.size(); ++j)
+    if (&access.light(j) != &light && access.light(j).intersect(ray) > 0) return true;
+  return false;
+}
+
 LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,
                                uint64_t seed, const std::optional<HighlightLobe>& highlight, ThreadScratch& scratch) {
   n = std::max(1, n);
@@ -49,7 +55,7 @@ LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access
     for (int k = 0; k < traced; ++k) {
       if (blocked[k]) continue;
       visibleOmega += solidAngle[k];
-      if (highlight) visibleLobe += lobe[k];
+      if (highlight && lobe[k] > 0 && !hiddenByAnotherLight(access, light, rays[k])) visibleLobe += lobe[k];
       sum += value[k] * std::max(0.0f, dot(sp.ns, rays[k].dir));
     }
   }

@@ -67,6 +67,10 @@ class ShadowEstimator {
 std::unique_ptr<ShadowEstimator> makeShadowEstimator(ShadowMode mode, const SceneAccess& access, int resolution,
                                                      ConeSilhouettes silhouettes = ConeSilhouettes::Auto);
 
+/// Whether another of the scene's lights than `light` meets the ray within its range: lights hide one another in
+/// reflections (a highlight's visible share), never in shadows.
+bool hiddenByAnotherLight(const SceneAccess& access, const LightSource& light, const Ray& ray);
+
 /// Distributed-ray estimate of `light` from sp with n >= 1 stratified samples from `seed`: (1/n) sum of
 /// V(w_i) weight(w_i) max(0, ns.w_i) / pdf(w_i); the visible shares as ratios of the samples' sums (solid angle
 /// 1 / pdf, and for `highlight` lobe(w_i) / pdf above the geometric surface): consistent as n grows, and at n = 1

@@ -68,11 +68,11 @@ class DiskLight final : public LightSource {
   bool hasOutline() const override { return true; }
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     if (!facing(cone.origin)) return;
-    // A polygon of the disc's own area, so the light's share of the buffer converges to the disc's.
-    const double r = m_radius * std::sqrt(2 * kPiD / (kDrawSides * std::sin(2 * kPiD / kDrawSides)));
-    for (int i = 0; i < kDrawSides; ++i)
-      buffer.drawTriangle(toF(m_center), toF(rim(2 * kPiD * i / kDrawSides, r)),
-                          toF(rim(2 * kPiD * (i + 1) / kDrawSides, r)), item);
+    forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c, item); });
+  }
+  void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
+    if (!facing(cone.origin)) return;
+    forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c); });
   }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     const std::optional<Cone> bound = boundingCone(p);
@@ -109,6 +109,14 @@ class DiskLight final : public LightSource {
   bool facing(const Vec3& p) const { return dot(toD(p) - m_center, m_normal) > 0; }
   Vec3d rim(double phi, double radius) const {
     return m_center + (m_u * std::cos(phi) + m_w * std::sin(phi)) * radius;
+  }
+  /// draw(a, b, c) for the fan of triangles a buffer draws the disc as: a polygon of the disc's own area, so the
+  /// light's share of the buffer converges to the disc's.
+  template <class Draw>
+  void forEachDrawnTriangle(Draw&& draw) const {
+    const double r = m_radius * std::sqrt(2 * kPiD / (kDrawSides * std::sin(2 * kPiD / kDrawSides)));
+    for (int i = 0; i < kDrawSides; ++i)
+      draw(toF(m_center), toF(rim(2 * kPiD * i / kDrawSides, r)), toF(rim(2 * kPiD * (i + 1) / kDrawSides, r)));
   }
   double hitDistance(const Vec3d& o, const Vec3d& d, double tMin, double tMax) const {
     const double t = frontPlaneDistance(o, d, m_center, m_normal, tMin, tMax);

@@ -77,6 +77,10 @@ class LightSource {
   virtual bool hasOutline() const { return false; }
   /// Draws the emitter into a reflection colour buffer reset with `cone` (after every surface).
   virtual void drawEmitter(const Cone& /*cone*/, SurfaceBuffer& /*buffer*/, const SurfaceItem& /*item*/) const {}
+  /// Draws the emitter's emitting side, as seen from the cone's apex, into another light's shadow cone buffer:
+  /// lights hide one another in reflections (a highlight's visible share; intersect sees them), never in shadows.
+  /// The buffer's depth range clips what lies beyond that light.
+  virtual void drawOccluder(const Cone& /*cone*/, ConeBuffer& /*buffer*/) const {}
   /// Mass of the normalized Phong lobe of exponent e about unit mirror direction r at p, above unit geometric
   /// normal ng, over the light's directions (weighted as unoccludedCosine weighs them); 0 for delta lights.
   virtual double lobeMass(const Vec3& /*p*/, const Vec3& /*r*/, const Vec3& /*ng*/, double /*e*/) const { return 0; }

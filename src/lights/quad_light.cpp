@@ -69,6 +69,11 @@ class QuadLight final : public LightSource {
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]), item);
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]), item);
   }
+  void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
+    if (!facing(cone.origin)) return;
+    buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]));
+    buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]));
+  }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     if (!facing(p)) return 0;
     const std::optional<Cone> bound = boundingCone(p);

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "accel/ray_accel.h"
+#include "cone/cone_buffer.h"
 #include "cone/cone_hit.h"
 #include "cone/surface_buffer.h"
 #include "core/sampling.h"
@@ -63,6 +64,9 @@ class SphereLight final : public LightSource {
   }
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     if (coneIntersectsSphere(cone, m_center, m_radius)) buffer.drawLight(m_center, m_radius, item);
+  }
+  void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
+    if (coneIntersectsSphere(cone, m_center, m_radius)) buffer.drawSphere(m_center, m_radius);
   }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     const Vec3 toLight = m_center - p;
