@@ -146,7 +146,7 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
 
   const nlohmann::json j = readJson(out / "results.json");
   ASSERT_TRUE(j.at("runs").is_array());
-  const std::set<std::string> scenes = {"three-spheres", "bunny", "glossy"};
+  const std::set<std::string> scenes = {"three-spheres", "bunny", "glossy", "glossy-interreflection"};
   std::set<std::string> seen;
   for (const auto& run : j.at("runs")) {
     for (const char* k : {"scene", "mode", "samples", "buffer", "seconds", "rmse", "ssim"})
@@ -172,7 +172,7 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   }
   EXPECT_EQ(seen, scenes);
   // Per scene: reference + sweep + cones + hard + the equal-time run.
-  EXPECT_EQ(r.runs.size(), 3 * (1 + config.sweep.size() + config.coneBuffers.size() + 2) + 6);
+  EXPECT_EQ(r.runs.size(), scenes.size() * (1 + config.sweep.size() + config.coneBuffers.size() + 2) + 6);
   for (const std::string& s : scenes) {
     const auto& sum = j.at("summary").at(s);
     for (const char* k : {"equal_quality_speedup", "speedup_is_lower_bound", "equal_time_error_ratio",
@@ -208,7 +208,7 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   const BenchResults again = runBench(config);
   int cached = 0;
   for (const BenchRun& run : again.runs) cached += run.cached;
-  EXPECT_EQ(cached, 3);
+  EXPECT_EQ(cached, int(scenes.size()));
   fs::remove_all(out);
 }
 

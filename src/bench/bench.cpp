@@ -64,11 +64,13 @@ std::vector<BenchScene> suiteScenes(const std::string& suite) {
             {"bunny-sun", "sun, 4 degrees", BenchKind::Shadows, std::nullopt}};
   if (suite != "paper")
     throw std::invalid_argument(fmt::format("unknown bench suite '{}' (expected: paper, lights)", suite));
-  // The paper's times (Brandt, Figures 1, 8 and 10): distributed ray tracing vs cone tracing.
+  // The paper's times (Brandt, Figures 1, 8 and 10): distributed ray tracing vs cone tracing; and glossy spheres
+  // that see each other over a glossy floor, where reflections inside reflections carry the image.
   return {
-      {"three-spheres", "Figure 8", BenchKind::Shadows, PaperFigures{"4:59", "1:03", 299.0 / 63.0, 10.0}},
-      {"bunny", "Figure 1", BenchKind::Shadows, PaperFigures{"91 min", "19 min", 91.0 / 19.0, 20.0}},
-      {"glossy", "Figure 10", BenchKind::Glossy, PaperFigures{"5:24:52", "8:04", 19492.0 / 484.0, 10.0}},
+      {"three-spheres", "Figure 8", BenchKind::Shadows, PaperFigures{"4:59", "1:03", 299.0 / 63.0}, 10.0},
+      {"bunny", "Figure 1", BenchKind::Shadows, PaperFigures{"91 min", "19 min", 91.0 / 19.0}, 20.0},
+      {"glossy", "Figure 10", BenchKind::Glossy, PaperFigures{"5:24:52", "8:04", 19492.0 / 484.0}, 10.0},
+      {"glossy-interreflection", "glossy spheres seeing each other", BenchKind::Glossy, std::nullopt, 10.0},
   };
 }
 

@@ -15,21 +15,21 @@ namespace ct {
 /// What the sweep of a scene varies: shadow rays (diffuse scenes) or glossy rays (glossy scenes).
 enum class BenchKind { Shadows, Glossy };
 
-/// A paper scene's own figures (Brandt, Figures 1, 8 and 10) and issue 6's targets for it.
+/// A paper scene's own figures (Brandt, Figures 1, 8 and 10).
 struct PaperFigures {
   std::string rays;          ///< the paper's distributed-ray time, as printed ("91 min")
   std::string cone;          ///< the paper's cone time ("19 min")
   double ratio = 0;          ///< rays / cone in seconds
-  std::optional<double> targetSpeedup;  ///< equal-quality speed-up target (issue 6), if any
 };
 
-/// One scene of a suite. Only paper scenes carry paper figures; issue 6's targets (the speed-up and, for
-/// diffuse scenes, cone <= 3x hard) apply to those alone.
+/// One scene of a suite. Only paper scenes carry paper figures, and issue 6's cone <= 3x hard target applies to
+/// their diffuse ones alone; any scene may carry an equal-quality speed-up target.
 struct BenchScene {
   std::string name;          ///< "bunny": also the file stem (scenes/bunny.json) and the output prefix
   std::string figure;        ///< "Figure 1", or what the scene shows ("rectangle light")
   BenchKind kind = BenchKind::Shadows;
   std::optional<PaperFigures> paper;  ///< empty for the lights suite: no paper row, no paper target
+  std::optional<double> targetSpeedup;  ///< equal-quality speed-up target (issues 6 and 10), if any
 };
 
 struct BenchConfig {

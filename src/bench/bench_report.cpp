@@ -136,9 +136,8 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
   std::vector<TargetCheck> out;
   const int hb = results.config.headlineConeBuffer;
   for (const SceneSummary& s : results.summaries) {
-    if (!s.info.paper) continue;  // issue 6's targets are the paper scenes'
     const ConeFigures* f = headlineFigures(s, hb);
-    const std::optional<double> targetSpeedup = s.info.paper->targetSpeedup;
+    const std::optional<double> targetSpeedup = s.info.targetSpeedup;
     if (targetSpeedup) {
       TargetCheck t;
       t.name = fmt::format("{}: equal-quality speed-up (cone buffer {})", s.scene, hb);
@@ -171,7 +170,8 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
       }
       out.push_back(t);
     }
-    if (s.info.kind == BenchKind::Shadows && f && f->costVsHard) {
+    // Issue 6's cost against hard shadows: the paper's diffuse scenes.
+    if (s.info.paper && s.info.kind == BenchKind::Shadows && f && f->costVsHard) {
       const BenchRun* cone = findCone(results, s.scene, f->buffer);
       const bool met = *f->costVsHard <= 3.0;
       out.push_back({fmt::format("{}: cone soft shadows vs hard shadows (time)", s.scene), "<= 3x",
@@ -343,7 +343,8 @@ void summaryTable(const BenchResults& results, std::ostringstream& md) {
   }
 }
 
-/// The targets of issue 6 (paper scenes) and issue 9 (scaling row); a suite without any says so.
+/// The targets of issues 6 and 10 (paper scenes, the glossy inter-reflection scene) and issue 9 (scaling row); a
+/// suite without any says so.
 void targetsSection(const BenchResults& results, std::ostringstream& md) {
   md << "\n## Targets\n\n";
   if (results.targets.empty()) {
@@ -351,7 +352,8 @@ void targetsSection(const BenchResults& results, std::ostringstream& md) {
           "paper suite; issue 13 asks for the figures above, cone against rays at equal quality and equal time.\n";
     return;
   }
-  md << "Issue 6's for the paper's scenes, issue 9's for the scaling row.\n\n"
+  md << "Issue 6's for the paper's scenes, issue 10's for the glossy scenes' speed-up, issue 9's for the scaling "
+        "row.\n\n"
         "| Target | Goal | Measured | Status | Why, where not met |\n|---|---|---|---|---|\n";
   for (const TargetCheck& t : results.targets)
     md << fmt::format("| {} | {} | {} | **{}** | {} |\n", t.name, t.target, t.measured, t.status, t.why);
