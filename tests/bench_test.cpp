@@ -192,6 +192,16 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
   ASSERT_EQ(j.at("scaling").size(), 3u);
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
+  // Issue 10's target for the inter-reflection scene, which has no paper figures (and so no cone-vs-hard one).
+  int interreflectionTargets = 0;
+  for (const auto& t : j.at("targets"))
+    if (t.at("name").get<std::string>().rfind("glossy-interreflection:", 0) == 0) {
+      ++interreflectionTargets;
+      EXPECT_NE(t.at("target").get<std::string>().find(">= 10x with RMSE at or below 64 glossy rays"), std::string::npos)
+          << t;
+    }
+  EXPECT_EQ(interreflectionTargets, 1);
+  EXPECT_TRUE(j.at("summary").at("glossy-interreflection").at("paper").is_null());
   for (const auto& t : j.at("targets")) {
     const std::string status = t.at("status");
     EXPECT_TRUE(status == "met" || status == "missed" || status == "lower bound below target" ||

@@ -15,15 +15,29 @@ using namespace ct::test;
 
 namespace {
 
-/// A floor y = 0 under a sphere light (centre (0, 3, -2), radius 0.8) half hidden by a sphere in front of it: an
-/// object, or (occluderIsLight) a second sphere light, which hides the first in reflections but not in shadows.
-Scene penumbraScene(bool occluderIsLight = false) {
+/// What stands in front of the light: an object, or a second light (a sphere light, or a spot light with an
+/// emitting sphere), which hides the first in reflections but not in shadows.
+enum class Occluder { Object, SphereLight, SpotLight };
+
+/// A floor y = 0 under a sphere light (centre (0, 3, -2), radius 0.8) half hidden by a sphere of radius 0.4 in
+/// front of it.
+Scene penumbraScene(Occluder occluder = Occluder::Object) {
   Scene s;
   const uint32_t floor = addMaterial(s, "floor", Color(0.5f), Color(0.5f), 30);
   addPlane(s, {0, 0, 0}, {0, 1, 0}, floor);
   addSphereLight(s, {0, 3, -2}, 0.8f, Color(1));
-  if (occluderIsLight) addSphereLight(s, {0.45f, 1.5f, -1.0f}, 0.4f, Color(1));
-  else addSphere(s, {0.45f, 1.5f, -1.0f}, 0.4f, floor);
+  const Vec3 c{0.45f, 1.5f, -1.0f};
+  if (occluder == Occluder::Object) addSphere(s, c, 0.4f, floor);
+  if (occluder == Occluder::SphereLight) addSphereLight(s, c, 0.4f, Color(1));
+  if (occluder == Occluder::SpotLight) {
+    Light spot;
+    spot.type = Light::Type::Spot;
+    spot.position = c;
+    spot.radius = 0.4f;
+    spot.power = Color(1);
+    spot.angleDeg = 40;
+    pushLight(s, spot);
+  }
   return s;
 }
 
@@ -62,8 +76,9 @@ double exactShare(const Scene& s, const Vec3& p, const HighlightLobe& lobe) {
 // Floor points across the penumbra, each with two lobes (e 30 and 300) about axes towards the light's lit and hidden
 // parts. The cone's share at N = 32, 64, 128 against the exact one: within 2.5 / N and falling with N overall;
 // rays' ratio estimate at 4096 samples within 0.02; hard shadows 1 or 0 as the centre ray.
-void expectSharesMatchTheExactOne(bool occluderIsLight) {
-  const Scene s = penumbraScene(occluderIsLight);
+void expectSharesMatchTheExactOne(Occluder occluder) {
+  const Scene s = penumbraScene(occluder);
+  const bool occluderIsLight = occluder != Occluder::Object;
   const RayAccel rays(s);
   const SceneAccess access{s, rays, nullptr};
   ThreadScratch scratch;
@@ -108,16 +123,9 @@ void expectSharesMatchTheExactOne(bool occluderIsLight) {
   EXPECT_LT(sumError[2], sumError[0]);
 }
 
-}  // namespace
-
-TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) { expectSharesMatchTheExactOne(false); }
-
-// The same with the occluder a second light: lights hide one another in reflections (as glossy rays see them),
-// so each mode's highlight share is the same as behind an object; the diffuse term ignores it (lights never
-// shadow), exactly as without it.
-TEST(HighlightVisibility, ALightInFrontHidesTheHighlightButCastsNoShadow) {
-  expectSharesMatchTheExactOne(true);
-  const Scene withLight = penumbraScene(true);
+/// The diffuse term (and the visibility AOV) of light 0 is the same with the light in front as without it.
+void expectNoShadowFromTheLightInFront(Occluder occluder) {
+  const Scene withLight = penumbraScene(occluder);
   Scene alone = withLight;
   alone.lights.pop_back();
   const RayAccel a(withLight), b(alone);
@@ -130,14 +138,61 @@ TEST(HighlightVisibility, ALightInFrontHidesTheHighlightButCastsNoShadow) {
     ASSERT_TRUE(a.intersect(Ray{Vec3{px, 1, 0.2f}, {0, -1, 0}, 0.0f, INFINITY}, hit));
     const ShadingPoint sp = makeShadingPoint(hit, {0, -1, 0});
     LightQuery query;
+    query.visibility = true;
     query.highlight = HighlightLobe{normalize(Vec3{0.5f, 3.2f, -2} - sp.p), 30.0};
     for (const ShadowMode mode : {ShadowMode::Cone, ShadowMode::Rays, ShadowMode::Hard}) {
-      const double withOther = makeShadowEstimator(mode, accessA, 64)->estimate(sp, 0, 256, query, path, scratch)
-                                   .cosIntegral;
-      const double without = makeShadowEstimator(mode, accessB, 64)->estimate(sp, 0, 256, query, path, scratch)
-                                 .cosIntegral;
-      EXPECT_DOUBLE_EQ(withOther, without) << toString(mode) << ", x " << px;
-      EXPECT_GT(without, 0);
+      const LightEstimate withOther = makeShadowEstimator(mode, accessA, 64)->estimate(sp, 0, 256, query, path, scratch);
+      const LightEstimate without = makeShadowEstimator(mode, accessB, 64)->estimate(sp, 0, 256, query, path, scratch);
+      EXPECT_DOUBLE_EQ(withOther.cosIntegral, without.cosIntegral) << toString(mode) << ", x " << px;
+      EXPECT_DOUBLE_EQ(withOther.visibleFraction, without.visibleFraction) << toString(mode) << ", x " << px;
+      EXPECT_GT(without.cosIntegral, 0);
     }
+  }
+}
+
+}  // namespace
+
+TEST(HighlightVisibility, LobeWeightedShareMatchesTheExactOneInEveryMode) {
+  expectSharesMatchTheExactOne(Occluder::Object);
+}
+
+// The same with the occluder a second light: lights hide one another in reflections (as glossy rays see them),
+// so each mode's highlight share is the same as behind an object; the diffuse term ignores it (lights never
+// shadow), exactly as without it.
+TEST(HighlightVisibility, ALightInFrontHidesTheHighlightButCastsNoShadow) {
+  for (const Occluder occluder : {Occluder::SphereLight, Occluder::SpotLight}) {
+    expectSharesMatchTheExactOne(occluder);
+    expectNoShadowFromTheLightInFront(occluder);
+  }
+}
+
+// A rectangle light too thin for the buffer's pixels, with nothing of the scene in its cone: its diffuse term is the
+// exact unoccluded one whether or not another light stands in its cone (which the highlight asks about), at a
+// primary and at a reflected point (a 16 x 16 buffer), where the thin outline would otherwise send it to rays.
+TEST(HighlightVisibility, AThinLightKeepsItsExactDiffuseTermBesideALightInFront) {
+  Scene s;
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "floor", Color(0.5f), Color(0.5f), 30));
+  addQuadLight(s, {-1, 2, -0.001f}, {2, 0, 0}, {0, 0, 0.002f}, Color(1));  // faces down
+  Scene withSphere = s;
+  addSphereLight(withSphere, {0, 1, 0}, 0.1f, Color(1));  // in the thin light's cone from the origin
+  const RayAccel a(s), b(withSphere);
+  const SceneAccess accessA{s, a, nullptr}, accessB{withSphere, b, nullptr};
+  ThreadScratch scratch;
+  const Sampler sampler(3, 0, 0, 0);
+  SurfaceHit hit;
+  ASSERT_TRUE(a.intersect(Ray{Vec3{0, 1, 0.5f}, normalize(Vec3{0, -1, -0.5f}), 0.0f, INFINITY}, hit));
+  const ShadingPoint sp = makeShadingPoint(hit, normalize(Vec3{0, -1, -0.5f}));
+  LightQuery query;
+  query.visibility = true;
+  query.highlight = HighlightLobe{normalize(Vec3{0, 2, 0} - sp.p), 30.0};
+  const double exact = a.light(0).unoccludedCosine(sp.p, sp.ns);
+  ASSERT_GT(exact, 0);
+  for (const int depth : {0, 1}) {
+    const PathContext path{&sampler, uint64_t(depth), depth};
+    const LightEstimate alone = makeShadowEstimator(ShadowMode::Cone, accessA, 64)->estimate(sp, 0, 1, query, path, scratch);
+    const LightEstimate beside = makeShadowEstimator(ShadowMode::Cone, accessB, 64)->estimate(sp, 0, 1, query, path, scratch);
+    EXPECT_DOUBLE_EQ(alone.cosIntegral, exact) << "depth " << depth;
+    EXPECT_DOUBLE_EQ(beside.cosIntegral, exact) << "depth " << depth;
+    EXPECT_EQ(beside.visibleFraction, 1.0) << "depth " << depth;
   }
 }

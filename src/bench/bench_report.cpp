@@ -74,9 +74,9 @@ std::string speedupWhy(const BenchResults& results, const SceneSummary& s, const
   if (s.info.kind == BenchKind::Glossy && cone)
     return fmt::format("Each glossy pixel traces {:.1f} cones (the reflection cone, a secondary cone per shading cell "
                        "and glossy object it sees, and a shadow cone for every shading cell of every reflection "
-                       "buffer), and the exact highlight of the light integrates the lobe over the light's cap at "
-                       "every pixel of a secondary cone's cell (about half of glossy.json's instructions, a third "
-                       "in the lobe-over-cap rule itself, measured with callgrind); "
+                       "buffer), and the exact highlights of the lights integrate the lobe over each light's cap at "
+                       "every pixel of a secondary cone's cell (on glossy.json about half of the instructions, a "
+                       "third in the lobe-over-cap rule itself, measured with callgrind); "
                        "distributed rays with MIS find the light by light sampling at two rays per glossy sample.",
                        cone->conesPerPixel);
   return cone ? fmt::format("{:.1f} primitives drawn per cone.", cone->primitivesPerCone) : std::string();

@@ -134,18 +134,32 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
     return buffer.visibleLobeFraction(lobeLocal, query.highlight->exponent, ngLocal);
   };
   double maskVisible = 1, maskCosine = 1, maskLobe = 1;
-  // Other lights may hide part of this one from the highlight: then no shortcut below may skip the buffer.
-  const bool othersMayHide = query.highlight && m_access.scene.lights.size() > 1;
+  // Other lights in the cone may hide part of this one from the highlight: then no shortcut below may skip the
+  // buffer. The highlight's share is taken last, with them drawn (they hide it in reflections, not in shadows).
+  bool othersMayHide = false;
+  if (query.highlight)
+    for (uint32_t k = 0; k < m_access.scene.lights.size() && !othersMayHide; ++k)
+      othersMayHide = &m_access.light(k) != &light && m_access.light(k).mayOcclude(cone);
+  const auto highlightShare = [&] {
+    if (othersMayHide)
+      for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
+        if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
+    return shareOf(lobeShare(), maskLobe);
+  };
   if (light.hasOutline()) {
     // (`drawn` asks for the picture too, outline included.)
-    if (buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn && !othersMayHide) {
+    const bool sceneMissesLight = buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn;
+    if (sceneMissesLight && !othersMayHide) {
       result.visibleCosine = 1;
       return result;
     }
     buffer.reset(cone);
     light.maskOutside(buffer);
     if (buffer.isFull()) {
-      result.unresolved = true;
+      // An outline too thin for the buffer: rays, unless nothing of the scene is in the cone (the shares are 1
+      // then; the lights in front go unseen by the highlight, which no pixel could show).
+      if (sceneMissesLight) result.visibleCosine = 1;
+      else result.unresolved = true;
       return result;
     }
     if (query.visibility) maskVisible = buffer.visibleFraction();
@@ -164,7 +178,11 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
 
   // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
-  if (cosToAxis <= -sinA) return result;  // wholly below: nothing of the light reaches the point
+  // Wholly below: nothing of the light reaches the point. A highlight asked for here is a secondary cone's, whose
+  // mass comes from its cell's pixels, each above its own horizon; this point's surface (which the cone meets
+  // first) says nothing about them, so the share stays 1 (measured on glossy-interreflection.json: the scene's
+  // share, mostly the receiver itself, raised the RMSE from 0.00701 to 0.00706 and the worst block to 11.6 %).
+  if (cosToAxis <= -sinA) return result;
   if (horizonCuts) {
     result.horizonCut = true;
     buffer.drawPlane(sp.p, sp.ng);
@@ -173,15 +191,9 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // The share that scales the unoccluded integral is weighted by the cosine as that integral is, so the product
   // converges to the integral of V(w) max(0, n.w) dw (the shading model) as the buffer grows.
   result.visibleCosine = shareOf(buffer.visibleCosineFraction(nLocal), maskCosine);
-  // The highlight's share, last: the lobe-weighted one above the surface (the horizon's pixels are left out of it
-  // per pixel), with the other lights drawn first, which hide this one in reflections but not in the shadow
-  // shares above.
-  if (query.highlight) {
-    if (othersMayHide)
-      for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
-        if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
-    result.highlightVisible = shareOf(lobeShare(), maskLobe);
-  }
+  // The highlight's share: the lobe-weighted one above the surface (the horizon's pixels are left out of it per
+  // pixel, drawn or not).
+  if (query.highlight) result.highlightVisible = highlightShare();
   return result;
 }
 

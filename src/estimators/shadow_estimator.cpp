@@ -13,7 +13,11 @@ namespace ct {
 
 bool hiddenByAnotherLight(const SceneAccess& access, const LightSource& light, const Ray& ray) {
   for (uint32_t j = 0; j < access.scene.lights.size(); ++j)
-    if (&access.light(j) != &light && access.light(j).intersect(ray) > 0) return true;
+    if (&access.light(j) != &light) {
+      // A hit at the ray's end is not in front (a sun behind a sun: both at infinity).
+      const double t = access.light(j).intersect(ray);
+      if (t > 0 && t < ray.tMax) return true;
+    }
   return false;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "cone/cone_buffer.h"
+#include "cone/cone_hit.h"
 #include "cone/surface_buffer.h"
 #include "core/sampling.h"
 #include "lights/light.h"
@@ -70,8 +71,12 @@ class DiskLight final : public LightSource {
     if (!facing(cone.origin)) return;
     forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c, item); });
   }
+  bool mayOcclude(const Cone& cone) const override {
+    // The drawn polygon reaches a little beyond the disc (its area is the disc's).
+    return facing(cone.origin) && coneIntersectsSphere(cone, toF(m_center), float(m_radius) * 1.01f);
+  }
   void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
-    if (!facing(cone.origin)) return;
+    if (!mayOcclude(cone)) return;
     forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c); });
   }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {

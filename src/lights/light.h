@@ -81,6 +81,8 @@ class LightSource {
   /// lights hide one another in reflections (a highlight's visible share; intersect sees them), never in shadows.
   /// The buffer's depth range clips what lies beyond that light.
   virtual void drawOccluder(const Cone& /*cone*/, ConeBuffer& /*buffer*/) const {}
+  /// False when drawOccluder with `cone` can draw nothing (a cheap test: it may say true in vain).
+  virtual bool mayOcclude(const Cone& /*cone*/) const { return false; }
   /// Mass of the normalized Phong lobe of exponent e about unit mirror direction r at p, above unit geometric
   /// normal ng, over the light's directions (weighted as unoccludedCosine weighs them); 0 for delta lights.
   virtual double lobeMass(const Vec3& /*p*/, const Vec3& /*r*/, const Vec3& /*ng*/, double /*e*/) const { return 0; }

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "cone/cone_buffer.h"
+#include "cone/cone_hit.h"
 #include "cone/surface_buffer.h"
 #include "lights/light.h"
 #include "render/camera.h"
@@ -69,8 +70,13 @@ class QuadLight final : public LightSource {
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]), item);
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]), item);
   }
+  bool mayOcclude(const Cone& cone) const override {
+    const Vec3d centre = m_origin + (m_e1 + m_e2) * 0.5;
+    const double reach = 0.5 * std::max(length(m_e1 + m_e2), length(m_e1 - m_e2));  // half the longer diagonal
+    return facing(cone.origin) && coneIntersectsSphere(cone, toF(centre), float(reach) * 1.001f);
+  }
   void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
-    if (!facing(cone.origin)) return;
+    if (!mayOcclude(cone)) return;
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]));
     buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]));
   }

@@ -66,8 +66,9 @@ class SphereLight final : public LightSource {
     if (coneIntersectsSphere(cone, m_center, m_radius)) buffer.drawLight(m_center, m_radius, item);
   }
   void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
-    if (coneIntersectsSphere(cone, m_center, m_radius)) buffer.drawSphere(m_center, m_radius);
+    if (mayOcclude(cone)) buffer.drawSphere(m_center, m_radius);
   }
+  bool mayOcclude(const Cone& cone) const override { return coneIntersectsSphere(cone, m_center, m_radius); }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     const Vec3 toLight = m_center - p;
     const double d = length(toLight);

@@ -42,6 +42,8 @@ class SpotLight final : public LightSource {
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     m_shape->drawEmitter(cone, buffer, item);
   }
+  void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override { m_shape->drawOccluder(cone, buffer); }
+  bool mayOcclude(const Cone& cone) const override { return m_shape->mayOcclude(cone); }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     const double f = falloff(p);
     return f > 0 ? f * m_shape->lobeMass(p, r, ng, e) : 0.0;
