@@ -26,9 +26,9 @@ struct Errors {
   double worstOfPeak = 0;  ///< largest |error| of any floor pixel, over the largest exact value
 };
 
-/// Glossy floor (kd 0, ks 0.9, exponent e) under one sphere light, cone reflections with buffer N: the relative
-/// error of every highlight pixel (lobe mass over the cap > 5 % of the largest) against ks L_e phongLobeOverCap.
-Errors glossyFloorErrors(float e, int n, int width, int height) {
+/// A glossy floor y = 0 (kd 0, ks, exponent e) seen from (0, 2, 4) at width x height, one sample per pixel, cone
+/// shadows and cone reflections; no light.
+Scene glossyFloorScene(float e, float ks, int width, int height) {
   Scene s;
   s.camera = Camera{{0, 2, 4}, {0, 0, 0}, {0, 1, 0}, 40};
   s.render.width = width;
@@ -36,10 +36,17 @@ Errors glossyFloorErrors(float e, int n, int width, int height) {
   s.render.spp = 1;
   s.render.shadows = ShadowMode::Cone;
   s.render.reflections = ReflectionMode::Cone;
+  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(ks), e));
+  return s;
+}
+
+/// glossyFloorScene (ks 0.9) under one sphere light, cone reflections with buffer N: the relative error of every
+/// highlight pixel (lobe mass over the cap > 5 % of the largest) against ks L_e phongLobeOverCap.
+Errors glossyFloorErrors(float e, int n, int width, int height) {
+  const float ks = 0.9f, Le = 5.0f;
+  Scene s = glossyFloorScene(e, ks, width, height);
   s.render.coneBuffer = 2 * n;
   s.render.glossyBuffer = n;  // the reflection buffer
-  const float ks = 0.9f, Le = 5.0f;
-  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(ks), e));
   const Vec3 c{0, 1.5f, -3};
   const float R = 0.6f;
   addSphereLight(s, c, R, Color(Le));
@@ -98,13 +105,7 @@ TEST(ConeReflection, GlossyFloorMatchesLobeIntegralOverTheLight) {
 // reflection, as glossy rays see it (the highlight's visible share counts other lights in front as occluders).
 // Image sums, cone against 1024 MIS glossy rays: measured 1.000; 1.41 while both highlights were added in full.
 TEST(ConeReflection, ALightInFrontHidesTheLightBehindItInTheHighlight) {
-  Scene s;
-  s.camera = Camera{{0, 2, 4}, {0, 0, 0}, {0, 1, 0}, 40};
-  s.render.width = 48;
-  s.render.height = 28;
-  s.render.spp = 1;
-  s.render.shadows = ShadowMode::Cone;
-  addPlane(s, {0, 0, 0}, {0, 1, 0}, addMaterial(s, "glossy", Color(0), Color(0.9f), 40));
+  Scene s = glossyFloorScene(40, 0.9f, 48, 28);
   addSphereLight(s, {0, 1.5f, -3}, 0.6f, Color(5));
   addSphereLight(s, {0, 2.6f, -5.5f}, 1.0f, Color(5));
   auto sum = [&](ReflectionMode mode) {
