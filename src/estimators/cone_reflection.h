@@ -126,7 +126,7 @@ struct ReflectionConeScratch {
   std::vector<int> cellX, cellY;      ///< the shading grid's pixel edges (placeCells)
   std::vector<double> marginal;       ///< placeCells' working marginal
   std::vector<uint32_t> itemObject;  ///< buffer item -> object index (lights: 0x80000000 + light index)
-  std::vector<double> lightWeight;   ///< per light: the weight of its pixels
+  std::vector<double> lightWeight;   ///< per light: the weight of its pixels (left out: the shade point adds its highlight)
   double backgroundWeight = 0;       ///< the weight of the background's pixels
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
   std::vector<int> regionOf;    ///< object -> glossy region (-1)

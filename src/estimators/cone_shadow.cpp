@@ -102,6 +102,17 @@ void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::v
   if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts, groups);
 }
 
+bool ConeShadowEstimator::anotherLightMayHide(const LightSource& light, const Cone& cone) const {
+  for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
+    if (&m_access.light(k) != &light && m_access.light(k).mayOcclude(cone)) return true;
+  return false;
+}
+
+void ConeShadowEstimator::drawOtherLights(const LightSource& light, const Cone& cone, ConeBuffer& buffer) const {
+  for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
+    if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
+}
+
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
                                                            ConeBuffer& buffer, const LightQuery& query,
                                                            std::vector<DrawnPrimitive>* drawn, Counts* counts,
@@ -136,16 +147,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   double maskVisible = 1, maskCosine = 1, maskLobe = 1;
   // Other lights in the cone may hide part of this one from the highlight: then no shortcut below may skip the
   // buffer. The highlight's share is taken last, with them drawn (they hide it in reflections, not in shadows).
-  bool othersMayHide = false;
-  if (query.highlight)
-    for (uint32_t k = 0; k < m_access.scene.lights.size() && !othersMayHide; ++k)
-      othersMayHide = &m_access.light(k) != &light && m_access.light(k).mayOcclude(cone);
-  const auto highlightShare = [&] {
-    if (othersMayHide)
-      for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
-        if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
-    return shareOf(lobeShare(), maskLobe);
-  };
+  const bool othersMayHide = query.highlight && anotherLightMayHide(light, cone);
   if (light.hasOutline()) {
     // (`drawn` asks for the picture too, outline included.)
     const bool sceneMissesLight = buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn;
@@ -179,9 +181,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
   // Wholly below: nothing of the light reaches the point. A highlight asked for here is a secondary cone's, whose
-  // mass comes from its cell's pixels, each above its own horizon; this point's surface (which the cone meets
-  // first) says nothing about them, so the share stays 1 (measured on glossy-interreflection.json: the scene's
-  // share, mostly the receiver itself, raised the RMSE from 0.00701 to 0.00706 and the worst block to 11.6 %).
+  // mass comes from its cell's other pixels, each above its own horizon: the share stays 1 (docs §7, fifth round).
   if (cosToAxis <= -sinA) return result;
   if (horizonCuts) {
     result.horizonCut = true;
@@ -192,8 +192,11 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // converges to the integral of V(w) max(0, n.w) dw (the shading model) as the buffer grows.
   result.visibleCosine = shareOf(buffer.visibleCosineFraction(nLocal), maskCosine);
   // The highlight's share: the lobe-weighted one above the surface (the horizon's pixels are left out of it per
-  // pixel, drawn or not).
-  if (query.highlight) result.highlightVisible = highlightShare();
+  // pixel, drawn or not), with the other lights drawn.
+  if (query.highlight) {
+    if (othersMayHide) drawOtherLights(light, cone, buffer);
+    result.highlightVisible = shareOf(lobeShare(), maskLobe);
+  }
   return result;
 }
 

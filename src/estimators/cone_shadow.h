@@ -59,6 +59,10 @@ class ConeShadowEstimator final : public ShadowEstimator {
                    std::vector<DrawnPrimitive>* drawn, Counts* counts, Groups* groups = nullptr) const;
 
  private:
+  /// Whether a light other than `light` may meet `cone` (LightSource::mayOcclude).
+  bool anotherLightMayHide(const LightSource& light, const Cone& cone) const;
+  /// Draws every light other than `light` into `buffer` as an occluder: lights hide one another in reflections.
+  void drawOtherLights(const LightSource& light, const Cone& cone, ConeBuffer& buffer) const;
   /// Draws the scene into `buffer` (reset with `cone`): infinite planes, the cone BVH's primitives, the silhouette
   /// meshes; stops once the buffer is full.
   void drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts,
