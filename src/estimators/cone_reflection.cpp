@@ -94,7 +94,8 @@ ReflectionConeScratch::ReflectionConeScratch(int resolution, size_t objects)
       aboveLo(buffer.resolution()),
       aboveHi(buffer.resolution()),
       entryOf(objects, -1),
-      regionOf(objects, -1) {
+      regionOf(objects, -1),
+      objectWeight(objects, 0.0) {
   entries.reserve(256);
   regions.reserve(16);
   regionIncoming.reserve(16);
@@ -450,6 +451,28 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
   }
 }
 
+namespace {
+
+/// Whether pixel (i, j) of the entry's cell shows its object above the horizon with lobe weight.
+bool showsEntry(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W, int i, int j) {
+  const uint32_t id = L.buffer.itemAt(i, j);
+  return id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object &&
+         W[size_t(j) * L.buffer.resolution() + i] > 0;
+}
+
+/// The sum of the lobe weights of the pixels forEachEntryPixel visits, in its order.
+double entryPixelWeight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W) {
+  const int N = L.buffer.resolution();
+  const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
+  double weight = 0;
+  for (int j = c.j0; j < c.j1; ++j)
+    for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i)
+      if (showsEntry(L, en, W, i, j)) weight += double(W[size_t(j) * N + i]);
+  return weight;
+}
+
+}  // namespace
+
 template <typename Visit>
 void ConeReflectionEstimator::forEachEntryPixel(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
                                                 const float* W, const Visit& visit) const {
@@ -458,11 +481,8 @@ void ConeReflectionEstimator::forEachEntryPixel(const ReflectionConeScratch& L, 
   const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
   for (int j = c.j0; j < c.j1; ++j)
     for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i) {
-      const uint32_t id = B.itemAt(i, j);
       SurfaceHit hit;
-      if (id == SurfaceBuffer::kBackground || L.itemObject[id] != en.object || !(W[size_t(j) * N + i] > 0) ||
-          !pixelHit(B, i, j, hit))
-        continue;
+      if (!showsEntry(L, en, W, i, j) || !pixelHit(B, i, j, hit)) continue;
       const Vec3 d = B.view().pixelDirectionWorld(i, j);
       const Vec3 ng = dot(hit.ng, d) > 0 ? -hit.ng : hit.ng, ns = dot(hit.ns, d) > 0 ? -hit.ns : hit.ns;
       visit(double(W[size_t(j) * N + i]), hit.p, reflect(d, ns), ng);
@@ -507,27 +527,41 @@ void ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, con
   }
 }
 
-void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L,
-                                             const Integrator& integrator, const PathContext& path,
-                                             ThreadScratch& scratch, Debug* debug) const {
-  // §5.1 Glossy surfaces seen: one secondary cone per shading cell and object (from the mirror directions and
-  // positions of the entry's pixels), or per object over the whole buffer (from its shade points), evaluated
-  // before shading so that its result is the specular term of the entry's (the object's) shade points.
-  const Scene& scene = m_access.scene;
+double ConeReflectionEstimator::regionPathWeight(const Gather& g, double entryScale, double regionWeight,
+                                                 uint32_t object) const {
+  const MaterialModel& mat = m_access.material(m_access.shape(object).material());
+  return g.weight * regionWeight * entryScale * mat.specularReflectance().maxComponent();
+}
+
+void ConeReflectionEstimator::collectRegions(const Gather& g, double entryScale, ReflectionConeScratch& L,
+                                             int depth) const {
   L.regions.clear();
   L.regionIncoming.clear();
   L.regionObject.clear();
   L.regionSide.clear();
   L.regionOfEntry.assign(L.entries.size(), -1);
-  const size_t nLights = scene.lights.size();
+  const size_t nLights = m_access.scene.lights.size();
   L.entryLightMass.assign(L.entries.size() * nLights, 0.0);
   L.entryLightLobe.assign(L.entries.size() * nLights, HighlightLobe{});
+  const bool perCell = m_options.conePerCell && depth == 0;
+  const auto glossy = [&](const ReflectionConeScratch::Entry& en) {
+    return en.valid && m_access.material(en.sp).specularLobe().isGlossy();
+  };
+  // A region's weight is known before its pixels are visited: per object the sum of its entries', per cell its
+  // pixels' (only outline pixels: the entry's). Regions below minPathWeight get no secondary cone (their shade
+  // points' reflections go to rays), so their entries skip the highlight's per-pixel work.
+  if (!perCell)
+    for (const ReflectionConeScratch::Entry& en : L.entries)
+      if (glossy(en)) L.objectWeight[en.object] += en.w;
   for (size_t e = 0; e < L.entries.size(); ++e) {
     const ReflectionConeScratch::Entry& en = L.entries[e];
-    if (!en.valid || !m_access.material(en.sp).specularLobe().isGlossy()) continue;
+    if (!glossy(en)) continue;
+    const double pixels = perCell ? entryPixelWeight(L, en, g.lobe) : 0.0;
+    const double regionWeight = !perCell ? L.objectWeight[en.object] : pixels > 0 ? pixels : en.w;
+    if (regionPathWeight(g, entryScale, regionWeight, en.object) < m_options.minPathWeight) continue;
     double* mass = L.entryLightMass.data() + e * nLights;
     HighlightLobe* lobe = L.entryLightLobe.data() + e * nLights;
-    if (m_options.conePerCell && path.depth == 0) {
+    if (perCell) {
       L.regionOfEntry[e] = int(L.regions.size());
       entryHighlight(L, en, g.lobe, mass, lobe, &L.regions.emplace_back());
       L.regionObject.push_back(en.object);
@@ -545,21 +579,26 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
     L.regionOfEntry[e] = r;
     L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
   }
+  if (!perCell)
+    for (const ReflectionConeScratch::Entry& en : L.entries) L.objectWeight[en.object] = 0;
+}
+
+void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L,
+                                             const Integrator& integrator, const PathContext& path,
+                                             ThreadScratch& scratch, Debug* debug) const {
+  // §5.1 Glossy surfaces seen: one secondary cone per shading cell and object (from the mirror directions and
+  // positions of the entry's pixels), or per object over the whole buffer (from its shade points), evaluated
+  // before shading so that its result is the specular term of the entry's (the object's) shade points.
+  collectRegions(g, entryScale, L, path.depth);
+  const Scene& scene = m_access.scene;
   for (size_t r = 0; r < L.regions.size(); ++r) {
     const uint32_t obj = L.regionObject[r];
     const Shape& shape = m_access.shape(obj);
     const uint32_t material = shape.material();
     const MaterialModel& mat = m_access.material(material);
-    // The region's shade points carry this share of the pixel; below the threshold their own reflections go to
-    // rays (shadeEntries gives them no preset).
+    // The region's shade points carry this share of the pixel (collectRegions kept it above minPathWeight).
     const double share = g.weight * L.regions[r].weight * entryScale;
-    const double weight = share * mat.specularReflectance().maxComponent();
-    if (weight < m_options.minPathWeight) {
-      L.regionIncoming.emplace_back();
-      for (int& re : L.regionOfEntry)
-        if (re == int(r)) re = -1;
-      continue;
-    }
+    const double weight = regionPathWeight(g, entryScale, L.regions[r].weight, obj);
     const SecondaryCone sc = makeSecondaryCone(L.regions[r], mat.specularLobe().exponent, m_options);
     ReflectionConeScratch& child = level(scratch, path.depth + 1);
     Gather cg;

@@ -130,6 +130,7 @@ struct ReflectionConeScratch {
   double backgroundWeight = 0;       ///< the weight of the background's pixels
   std::vector<int> entryOf;     ///< object -> entry in the current cell (-1)
   std::vector<int> regionOf;    ///< object -> glossy region (-1)
+  std::vector<double> objectWeight;  ///< object -> the summed weight of its entries (0 between uses)
   /// One surface in one shading cell: the sum of its pixels' weights, their weighted centroid (pixel units) and
   /// the shading point at its representative pixel.
   struct Entry {
@@ -221,6 +222,12 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   void makeShadePoints(ReflectionConeScratch& L) const;
   /// §5.1 One secondary cone per glossy object seen: regionIncoming / regionOf for shadeEntries.
   /// entryScale: an entry weight's factor in the cone's result (the horizon scale, over the mass if renormalised).
+  /// The glossy regions of the cone's entries (per shading cell at the first bounce, else per object), with each
+  /// entry's highlight (entryHighlight); regions whose path weight falls below minPathWeight are left out.
+  void collectRegions(const Gather& g, double entryScale, ReflectionConeScratch& L, int depth) const;
+  /// The share of the pixel a region of lobe weight `regionWeight` on `object` carries, times its specular
+  /// reflectance: what minPathWeight is compared with.
+  double regionPathWeight(const Gather& g, double entryScale, double regionWeight, uint32_t object) const;
   void secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L, const Integrator& integrator,
                       const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
   /// Sum of the entries' radiance times their weights (glossy ones with their secondary cone's preset).
