@@ -220,14 +220,14 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   /// The shading point of each entry's chosen pixel (valid = false where it has none), its footprint the width of
   /// one of the M x M shading cells at the hit.
   void makeShadePoints(ReflectionConeScratch& L) const;
-  /// §5.1 One secondary cone per glossy object seen: regionIncoming / regionOf for shadeEntries.
-  /// entryScale: an entry weight's factor in the cone's result (the horizon scale, over the mass if renormalised).
   /// The glossy regions of the cone's entries (per shading cell at the first bounce, else per object), with each
   /// entry's highlight (entryHighlight); regions whose path weight falls below minPathWeight are left out.
   void collectRegions(const Gather& g, double entryScale, ReflectionConeScratch& L, int depth) const;
   /// The share of the pixel a region of lobe weight `regionWeight` on `object` carries, times its specular
   /// reflectance: what minPathWeight is compared with.
   double regionPathWeight(const Gather& g, double entryScale, double regionWeight, uint32_t object) const;
+  /// §5.1 One secondary cone per glossy region (collectRegions): regionIncoming / regionOf for shadeEntries.
+  /// entryScale: an entry weight's factor in the cone's result (the horizon scale, over the mass if renormalised).
   void secondaryCones(const Gather& g, double entryScale, ReflectionConeScratch& L, const Integrator& integrator,
                       const PathContext& path, ThreadScratch& scratch, Debug* debug) const;
   /// Sum of the entries' radiance times their weights (glossy ones with their secondary cone's preset).
