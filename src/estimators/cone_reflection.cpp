@@ -453,7 +453,8 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
 
 namespace {
 
-/// Whether pixel (i, j) of the entry's cell shows its object above the horizon with lobe weight.
+/// Whether pixel (i, j) shows the entry's object with lobe weight (the callers keep to the cell's spans above the
+/// horizon).
 bool showsEntry(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W, int i, int j) {
   const uint32_t id = L.buffer.itemAt(i, j);
   return id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object &&
