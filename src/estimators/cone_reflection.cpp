@@ -331,9 +331,20 @@ void ReflectionConeScratch::moveOutlineShares(const float* W, const Cell& c) {
   }
 }
 
+namespace {
+
+/// Whether pixel (i, j) shows the entry's object with lobe weight (the callers keep to the spans above the
+/// horizon).
+bool showsEntry(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W, int i, int j) {
+  const uint32_t id = L.buffer.itemAt(i, j);
+  return id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object &&
+         W[size_t(j) * L.buffer.resolution() + i] > 0;
+}
+
+}  // namespace
+
 void ReflectionConeScratch::choosePixels(const float* W, const Cell& c, size_t first) {
   const SurfaceBuffer& B = buffer;
-  const int N = B.resolution();
   for (size_t e = first; e < entries.size(); ++e) {
     Entry& en = entries[e];
     entryOf[en.object] = -1;
@@ -341,11 +352,7 @@ void ReflectionConeScratch::choosePixels(const float* W, const Cell& c, size_t f
     if (!(en.w > 0)) continue;  // only light-outline pixels, all but given to the light: no shade point
     const double fi = en.ci / en.w, fj = en.cj / en.w;
     int bi = std::clamp(int(std::lround(fi)), c.i0, c.i1 - 1), bj = std::clamp(int(std::lround(fj)), c.j0, c.j1 - 1);
-    auto shows = [&](int i, int j) {
-      const uint32_t id = B.itemAt(i, j);
-      return i >= aboveLo[j] && i < aboveHi[j] && W[size_t(j) * N + i] > 0 && id != SurfaceBuffer::kBackground &&
-             itemObject[id] == en.object;
-    };
+    auto shows = [&](int i, int j) { return i >= aboveLo[j] && i < aboveHi[j] && showsEntry(*this, en, W, i, j); };
     if (!shows(bi, bj)) {
       double best = INFINITY;
       bi = -1;
@@ -453,22 +460,22 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
 
 namespace {
 
-/// Whether pixel (i, j) shows the entry's object with lobe weight (the callers keep to the cell's spans above the
-/// horizon).
-bool showsEntry(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W, int i, int j) {
-  const uint32_t id = L.buffer.itemAt(i, j);
-  return id != SurfaceBuffer::kBackground && L.itemObject[id] == en.object &&
-         W[size_t(j) * L.buffer.resolution() + i] > 0;
+/// f(i, j, w) for each pixel of the entry's cell above the horizon that shows its object with lobe weight w, row by
+/// row: the pixels forEachEntryPixel visits, in its order.
+template <class F>
+void forEachEntryPixelIndex(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W,
+                            const F& f) {
+  const int N = L.buffer.resolution();
+  const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
+  for (int j = c.j0; j < c.j1; ++j)
+    for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i)
+      if (showsEntry(L, en, W, i, j)) f(i, j, double(W[size_t(j) * N + i]));
 }
 
 /// The sum of the lobe weights of the pixels forEachEntryPixel visits, in its order.
 double entryPixelWeight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en, const float* W) {
-  const int N = L.buffer.resolution();
-  const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
   double weight = 0;
-  for (int j = c.j0; j < c.j1; ++j)
-    for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i)
-      if (showsEntry(L, en, W, i, j)) weight += double(W[size_t(j) * N + i]);
+  forEachEntryPixelIndex(L, en, W, [&](int, int, double w) { weight += w; });
   return weight;
 }
 
@@ -478,16 +485,13 @@ template <typename Visit>
 void ConeReflectionEstimator::forEachEntryPixel(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
                                                 const float* W, const Visit& visit) const {
   const SurfaceBuffer& B = L.buffer;
-  const int N = B.resolution();
-  const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
-  for (int j = c.j0; j < c.j1; ++j)
-    for (int i = std::max(c.i0, L.aboveLo[j]); i < std::min(c.i1, L.aboveHi[j]); ++i) {
-      SurfaceHit hit;
-      if (!showsEntry(L, en, W, i, j) || !pixelHit(B, i, j, hit)) continue;
-      const Vec3 d = B.view().pixelDirectionWorld(i, j);
-      const Vec3 ng = dot(hit.ng, d) > 0 ? -hit.ng : hit.ng, ns = dot(hit.ns, d) > 0 ? -hit.ns : hit.ns;
-      visit(double(W[size_t(j) * N + i]), hit.p, reflect(d, ns), ng);
-    }
+  forEachEntryPixelIndex(L, en, W, [&](int i, int j, double w) {
+    SurfaceHit hit;
+    if (!pixelHit(B, i, j, hit)) return;
+    const Vec3 d = B.view().pixelDirectionWorld(i, j);
+    const Vec3 ng = dot(hit.ng, d) > 0 ? -hit.ng : hit.ng, ns = dot(hit.ns, d) > 0 ? -hit.ns : hit.ns;
+    visit(w, hit.p, reflect(d, ns), ng);
+  });
 }
 
 void ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, const ReflectionConeScratch::Entry& en,
