@@ -617,20 +617,29 @@ double ConeBuffer::blockedFractionReference() const {
   return coveredShare(c, S);
 }
 
+template <class Weight>
+ConeBuffer::PixelSums ConeBuffer::sumOverLightPixels(const Weight& weight) const {
+  PixelSums s;
+  for (int j = 0; j < m_n; ++j) {
+    const double y = 2 * m_view.pixelCenter(j);
+    for (int i = m_discLo[j]; i < m_discHi[j]; ++i) {
+      const double w = weight(i, j, 2 * m_view.pixelCenter(i), y);
+      s.total += w;
+      (isCovered(i, j) ? s.covered : s.uncovered) += w;
+    }
+  }
+  return s;
+}
+
 double ConeBuffer::blockedFractionExact() const {
   if (!m_any) return 0.0;
   if (isFull()) return 1.0;
   const double h2 = m_view.spread() * m_view.spread();
-  double num = 0, den = 0;
-  for (int j = 0; j < m_n; ++j)
-    for (int i = m_discLo[j]; i < m_discHi[j]; ++i) {
-      const double wgt = weightOf(h2, 4 * m_view.pixelCenter(i) * m_view.pixelCenter(i) + m_rowY2[j]);
-      den += wgt;
-      if (isCovered(i, j)) num += wgt;
-    }
-  return std::clamp(num / den, 0.0, 1.0);
+  const PixelSums s = sumOverLightPixels([&](int i, int j, double, double) {
+    return weightOf(h2, 4 * m_view.pixelCenter(i) * m_view.pixelCenter(i) + m_rowY2[j]);
+  });
+  return std::clamp(s.covered / s.total, 0.0, 1.0);
 }
-
 
 double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
   if (!m_any) return 1.0;
@@ -709,22 +718,11 @@ double ConeBuffer::visibleCosineFractionExact(const Vec3d& nLocal) const {
   if (isFull()) return 0.0;
   const double h = m_view.spread(), h2 = h * h;
   const double a = nLocal.x * h, b = nLocal.y * h, c = nLocal.z;
-  double visible = 0, total = 0;
-  for (int j = 0; j < m_n; ++j) {
-    const int lo = m_discLo[j], hi = m_discHi[j];
-    if (lo >= hi) continue;
-    const double y = 2 * m_view.pixelCenter(j), y2 = y * y, rowConst = b * y + c;
-    const uint64_t* row = &m_bits[size_t(j) * m_words];
-    const bool full = m_rowFull[j] != 0;
-    for (int i = lo; i < hi; ++i) {
-      const double x = 2 * m_view.pixelCenter(i);
-      const double q = 1.0 / (1.0 + h2 * (x * x + y2));
-      const double w = std::max(0.0, a * x + rowConst) * q * q;
-      total += w;
-      if (!full && !((row[i >> 6] >> (i & 63)) & 1u)) visible += w;
-    }
-  }
-  return total > 0 ? std::min(1.0, visible / total) : 0.0;
+  const PixelSums s = sumOverLightPixels([&](int, int, double x, double y) {
+    const double q = 1.0 / (1.0 + h2 * (x * x + y * y));
+    return std::max(0.0, a * x + (b * y + c)) * q * q;
+  });
+  return s.total > 0 ? std::min(1.0, s.uncovered / s.total) : 0.0;
 }
 
 double ConeBuffer::visibleLobeFraction(const Vec3d& axisLocal, double exponent, const Vec3d& ngLocal) const {
@@ -741,26 +739,14 @@ double ConeBuffer::visibleLobeFraction(const Vec3d& axisLocal, double exponent, 
   // float arithmetic (relative error ~1e-6 in a weight).
   const double cosMin = std::exp(logRef - 40 / std::max(exponent, 1e-9));
   const float e = float(exponent), logRefF = float(logRef);
-  double visible = 0, total = 0;
-  for (int j = 0; j < m_n; ++j) {
-    const int lo = m_discLo[j], hi = m_discHi[j];
-    if (lo >= hi) continue;
-    const double y = 2 * m_view.pixelCenter(j), y2 = y * y;
-    const double rowAxis = axisLocal.y * h * y + axisLocal.z, rowNormal = ngLocal.y * h * y + ngLocal.z;
-    const uint64_t* row = &m_bits[size_t(j) * m_words];
-    const bool full = m_rowFull[j] != 0;
-    for (int i = lo; i < hi; ++i) {
-      const double x = 2 * m_view.pixelCenter(i);
-      const double ad = axisLocal.x * h * x + rowAxis;
-      if (!(ad > 0) || !(ngLocal.x * h * x + rowNormal > 0)) continue;
-      const double q = 1.0 / (1.0 + h2 * (x * x + y2)), sq = std::sqrt(q);
-      if (!(ad * sq > cosMin)) continue;
-      const double w = double(std::exp(e * (std::log(float(ad * sq)) - logRefF))) * q * sq;
-      total += w;
-      if (!full && !((row[i >> 6] >> (i & 63)) & 1u)) visible += w;
-    }
-  }
-  return total > 0 ? std::min(1.0, visible / total) : visibleFraction();
+  const PixelSums s = sumOverLightPixels([&](int, int, double x, double y) {
+    const double ad = axisLocal.x * h * x + (axisLocal.y * h * y + axisLocal.z);
+    if (!(ad > 0) || !(ngLocal.x * h * x + (ngLocal.y * h * y + ngLocal.z) > 0)) return 0.0;
+    const double q = 1.0 / (1.0 + h2 * (x * x + y * y)), sq = std::sqrt(q);
+    if (!(ad * sq > cosMin)) return 0.0;
+    return double(std::exp(e * (std::log(float(ad * sq)) - logRefF))) * q * sq;
+  });
+  return s.total > 0 ? std::min(1.0, s.uncovered / s.total) : visibleFraction();
 }
 
 }  // namespace ct

@@ -135,6 +135,14 @@ class ConeBuffer {
   const ConeView& view() const { return m_view; }
 
  private:
+  /// Sums of a per-pixel weight over the light pixels: the covered ones, the others, and all.
+  struct PixelSums {
+    double covered = 0, uncovered = 0, total = 0;
+  };
+  /// weight(i, j, X', Y') summed over the light pixels row by row (X' = 2X, Y' = 2Y: the pixel centre's direction
+  /// is (h X', h Y', 1)); the exact per-pixel sums behind the shares below.
+  template <class Weight>
+  PixelSums sumOverLightPixels(const Weight& weight) const;
   /// ORs the span [i0, i1) of row j (clamped to the light's disc); true when a bit changed.
   bool orSpan(int j, int i0, int i1);
   /// drawSphere for an apex inside the sphere (centre m in the cone's frame, radius r).
