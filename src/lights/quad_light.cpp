@@ -67,8 +67,7 @@ class QuadLight final : public LightSource {
   bool hasOutline() const override { return true; }
   void drawEmitter(const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item) const override {
     if (!facing(cone.origin)) return;
-    buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]), item);
-    buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]), item);
+    forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c, item); });
   }
   bool mayOcclude(const Cone& cone) const override {
     const Vec3d centre = m_origin + (m_e1 + m_e2) * 0.5;
@@ -77,8 +76,7 @@ class QuadLight final : public LightSource {
   }
   void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
     if (!mayOcclude(cone)) return;
-    buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]));
-    buffer.drawTriangle(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]));
+    forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c); });
   }
   double lobeMass(const Vec3& p, const Vec3& r, const Vec3& ng, double e) const override {
     if (!facing(p)) return 0;
@@ -100,6 +98,12 @@ class QuadLight final : public LightSource {
   }
 
  private:
+  /// draw(a, b, c) for the two triangles a buffer draws the rectangle as.
+  template <class Draw>
+  void forEachDrawnTriangle(Draw&& draw) const {
+    draw(toF(m_corners[0]), toF(m_corners[1]), toF(m_corners[2]));
+    draw(toF(m_corners[0]), toF(m_corners[2]), toF(m_corners[3]));
+  }
   /// p is strictly on the emitting side.
   bool facing(const Vec3& p) const { return dot(toD(p) - m_origin, m_normal) > 0; }
   /// The front-side hit of the ray (unit d) with the rectangle within (tMin, tMax], or -1.
