@@ -28,6 +28,9 @@ class QuadLight final : public LightSource {
     m_corners[1] = m_origin + m_e1;
     m_corners[2] = m_origin + m_e1 + m_e2;
     m_corners[3] = m_origin + m_e2;
+    m_centre = toF(m_origin + (m_e1 + m_e2) * 0.5);
+    // Half the longer diagonal, widened for the float centre and radius.
+    m_reach = float(0.5 * std::max(length(m_e1 + m_e2), length(m_e1 - m_e2))) * 1.001f;
   }
   Color radiance() const override { return m_radiance; }
   std::optional<Cone> boundingCone(const Vec3& p) const override {
@@ -70,9 +73,7 @@ class QuadLight final : public LightSource {
     forEachDrawnTriangle([&](const Vec3& a, const Vec3& b, const Vec3& c) { buffer.drawTriangle(a, b, c, item); });
   }
   bool mayOcclude(const Cone& cone) const override {
-    const Vec3d centre = m_origin + (m_e1 + m_e2) * 0.5;
-    const double reach = 0.5 * std::max(length(m_e1 + m_e2), length(m_e1 - m_e2));  // half the longer diagonal
-    return facing(cone.origin) && coneIntersectsSphere(cone, toF(centre), float(reach) * 1.001f);
+    return facing(cone.origin) && coneIntersectsSphere(cone, m_centre, m_reach);
   }
   void drawOccluder(const Cone& cone, ConeBuffer& buffer) const override {
     if (!mayOcclude(cone)) return;
@@ -117,6 +118,8 @@ class QuadLight final : public LightSource {
 
   Vec3d m_origin, m_e1, m_e2, m_normal;
   Vec3d m_corners[4];
+  Vec3 m_centre;        ///< bounding sphere of the rectangle (mayOcclude)
+  float m_reach = 0;
   Color m_radiance;
 };
 
