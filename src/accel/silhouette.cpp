@@ -318,8 +318,7 @@ int SilhouetteMesh::uniformFacing(const NodeBound& node, const Vec3d& c, const V
 SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, bool leftward_, Counts& counts_,
                                  const std::function<void(uint32_t)>& onEdge_,
                                  const std::function<void(uint32_t)>& onFallback_)
-    : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_),
-      gradualUnderflow(ct::gradualUnderflow()) {}
+    : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_) {}
 
 void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
@@ -555,13 +554,13 @@ void SilhouetteMesh::leafFacing(const Leaf& leaf, const Vec3& x, bool filter, ui
   second = uint32_t(b4[0] | b4[1] | b4[2] | b4[3]);
 }
 
-void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const {
+void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool filter, Drawing& d) const {
   if (!inDepth) {
     for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) visitEdge(k, false, d);
     return;
   }
   uint32_t first = 0, second = 0;
-  leafFacing(leaf, d.apex, d.gradualUnderflow, first, second);
+  leafFacing(leaf, d.apex, filter, first, second);
   // visitEdge's count within the depth range, for a simple edge (faces of signs s and -s): faces on one side cancel;
   // otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an open one
   // the face towards the apex counts reversed too (2 s).
@@ -590,6 +589,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     return;
   }
   const LaneTests tests(buffer, apex, s, m_closed);
+  // The float facing filter's error bound holds only with gradual underflow (leafFacing).
+  const bool filter = gradualUnderflow();
   struct Entry {
     uint32_t node, known;
   };
@@ -606,7 +607,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
       if (w.count[i] == 0)
         stack[sp++] = {w.child[i], proved[i]};
       else
-        visitLeaf(m_leaves[w.child[i]], (proved[i] & LaneTests::kInDepth) != 0, d);
+        visitLeaf(m_leaves[w.child[i]], (proved[i] & LaneTests::kInDepth) != 0, filter, d);
     }
   }
 }

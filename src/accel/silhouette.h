@@ -187,14 +187,14 @@ class SilhouetteMesh {
     Counts& counts;
     const std::function<void(uint32_t)>& onEdge;
     const std::function<void(uint32_t)>& onFallback;
-    const bool gradualUnderflow;  ///< ct::gradualUnderflow() as the thread has it now
   };
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).
   void visitEdge(uint32_t slot, bool inDepth, Drawing& d) const;
-  /// visitEdge for every edge of a leaf; within the depth range each face's facing is found once.
-  void visitLeaf(const Leaf& leaf, bool inDepth, Drawing& d) const;
+  /// visitEdge for every edge of a leaf; within the depth range each face's facing is found once (in float where
+  /// `filter`: leafFacing).
+  void visitLeaf(const Leaf& leaf, bool inDepth, bool filter, Drawing& d) const;
   /// Adds the edge of `slot` to the buffer and counts it when the buffer takes it (ConeBuffer::addEdge).
   void drawEdge(uint32_t slot, int multiplicity, Drawing& d) const;
 
