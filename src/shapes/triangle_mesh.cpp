@@ -27,7 +27,12 @@ Cone discAbovePlane(const Cone& cone, const Vec3& n) {
 
 }  // namespace
 
-TriangleMeshShape::TriangleMeshShape(const Mesh& mesh) : m_mesh(mesh), m_closed(isClosedOriented(mesh)) {}
+TriangleMeshShape::TriangleMeshShape(const Mesh& mesh) : m_mesh(mesh) {}
+
+bool TriangleMeshShape::closed() const {
+  std::call_once(m_closedOnce, [this] { m_closed = isClosedOriented(m_mesh); });
+  return m_closed;
+}
 
 Bounds3 TriangleMeshShape::bounds() const {
   Bounds3 b;
@@ -109,7 +114,7 @@ ConePrimitive TriangleMeshShape::primitive(uint32_t prim) const {
   const auto& tri = m_mesh.triangles[prim];
   ConePrimitive p;
   p.kind = ConePrimitive::Kind::Triangle;
-  p.closedMesh = m_closed;
+  p.closedMesh = closed();
   p.prim = prim;
   p.v0 = m_mesh.positions.at(tri[0]);
   p.v1 = m_mesh.positions.at(tri[1]);

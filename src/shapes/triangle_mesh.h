@@ -1,6 +1,8 @@
 // The triangle mesh: Embree's triangle geometry, one cone primitive per triangle (paper §3.2, §4).
 #pragma once
 
+#include <mutex>
+
 #include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
 #include "cone/surface_buffer.h"
@@ -49,8 +51,12 @@ class TriangleMeshShape final : public Shape {
 
  private:
   ConePrimitive primitive(uint32_t prim) const;
+  /// Closed and consistently oriented (isClosedOriented), found on first use: only shadow cones that draw the mesh's
+  /// triangles need it, and the edges it takes are most of a dense mesh's setup.
+  bool closed() const;
   const Mesh& m_mesh;
-  bool m_closed = false;  ///< closed and consistently oriented (isClosedOriented)
+  mutable std::once_flag m_closedOnce;
+  mutable bool m_closed = false;
 };
 
 }  // namespace ct
