@@ -113,6 +113,52 @@ void ConeShadowEstimator::drawOtherLights(const LightSource& light, const Cone& 
     if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
 }
 
+/// What traceInto's stages need to know of one cone: the receiver's normals and the highlight's lobe axis in the
+/// cone's frame, where its tangent plane lies against the cone, and whether other lights may hide this one.
+struct ConeShadowEstimator::ConeFacts {
+  Vec3d nLocal, ngLocal, lobeLocal;
+  float cosToAxis = 0, sinA = 0;
+  bool horizonCuts = false, othersMayHide = false;
+  /// The highlight's lobe-weighted visible share of the buffer as it is (query.highlight set).
+  double lobeShare(const ConeBuffer& buffer, const LightQuery& query) const {
+    return buffer.visibleLobeFraction(lobeLocal, query.highlight->exponent, ngLocal);
+  }
+};
+
+std::optional<ConeShadowEstimator::Result> ConeShadowEstimator::outlineStage(
+    const LightSource& light, const Cone& cone, ConeBuffer& buffer, const LightQuery& query, const ConeFacts& f,
+    std::vector<DrawnPrimitive>* drawn, Groups* groups, Shares& mask) const {
+  Result result;
+  // (`drawn` asks for the picture too, outline included.)
+  const bool sceneMissesLight = buffer.isEmpty() && !f.horizonCuts && f.cosToAxis > -f.sinA && !drawn;
+  if (sceneMissesLight && !f.othersMayHide) {
+    result.visibleCosine = 1;
+    return result;
+  }
+  // The outline first, then the scene again over it: coverage is a union (the same bits as the other order), and
+  // the outline's own shares come free.
+  buffer.reset(cone);
+  light.maskOutside(buffer);
+  if (buffer.isFull()) {
+    // An outline too thin for the buffer: rays, unless nothing of the scene is in the cone (the shares are 1
+    // then; the lights in front go unseen by the highlight, which no pixel could show).
+    if (sceneMissesLight) result.visibleCosine = 1;
+    else result.unresolved = true;
+    return result;
+  }
+  if (query.visibility) mask.visible = buffer.visibleFraction();
+  if (query.highlight) mask.lobe = f.lobeShare(buffer, query);
+  mask.cosine = buffer.visibleCosineFraction(f.nLocal);
+  if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
+  const int outlinePixels = buffer.coveredPixels();
+  drawScene(cone, buffer, nullptr, nullptr, groups);
+  if (buffer.coveredPixels() == outlinePixels && !f.horizonCuts && f.cosToAxis > -f.sinA && !f.othersMayHide) {
+    result.visibleCosine = 1;  // the scene covers only pixels outside the outline
+    return result;
+  }
+  return std::nullopt;
+}
+
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
                                                            ConeBuffer& buffer, const LightQuery& query,
                                                            std::vector<DrawnPrimitive>* drawn, Counts* counts,
@@ -130,72 +176,43 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
   drawScene(cone, buffer, drawn, counts, groups);
+  ConeFacts f;
+  f.nLocal = buffer.view().dirToLocal(sp.ns);
+  f.ngLocal = buffer.view().dirToLocal(sp.ng);
+  f.lobeLocal = query.highlight ? buffer.view().dirToLocal(query.highlight->axis) : Vec3d{};
+  f.cosToAxis = dot(sp.ng, cone.axis);
+  f.sinA = cone.spread / std::sqrt(1.0f + cone.spread * cone.spread);
+  f.horizonCuts = f.cosToAxis > -f.sinA && f.cosToAxis < f.sinA;
+  // Other lights in the cone may hide part of this one from the highlight: then no shortcut may skip the buffer.
+  // The highlight's share is taken last, with them drawn (they hide it in reflections, not in shadows).
+  f.othersMayHide = query.highlight && anotherLightMayHide(light, cone);
   // The light's outline: the buffer's pixels outside it are covered, and the shares below are taken relative to
-  // what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover). When the scene
-  // covers nothing and the horizon cuts nothing, every share is 1 with or without the outline, so it is not drawn:
-  // a lit point costs an outlined light what it costs a sphere. Otherwise the outline is drawn first and the scene
-  // again over it (coverage is a union: the same bits as the other order, and the outline's own shares come free).
-  const Vec3d nLocal = buffer.view().dirToLocal(sp.ns);
-  const float cosToAxis = dot(sp.ng, cone.axis);
-  const float sinA = cone.spread / std::sqrt(1.0f + cone.spread * cone.spread);
-  const bool horizonCuts = cosToAxis > -sinA && cosToAxis < sinA;
-  const Vec3d ngLocal = buffer.view().dirToLocal(sp.ng);
-  const Vec3d lobeLocal = query.highlight ? buffer.view().dirToLocal(query.highlight->axis) : Vec3d{};
-  const auto lobeShare = [&] {
-    return buffer.visibleLobeFraction(lobeLocal, query.highlight->exponent, ngLocal);
-  };
-  double maskVisible = 1, maskCosine = 1, maskLobe = 1;
-  // Other lights in the cone may hide part of this one from the highlight: then no shortcut below may skip the
-  // buffer. The highlight's share is taken last, with them drawn (they hide it in reflections, not in shadows).
-  const bool othersMayHide = query.highlight && anotherLightMayHide(light, cone);
-  if (light.hasOutline()) {
-    // (`drawn` asks for the picture too, outline included.)
-    const bool sceneMissesLight = buffer.isEmpty() && !horizonCuts && cosToAxis > -sinA && !drawn;
-    if (sceneMissesLight && !othersMayHide) {
-      result.visibleCosine = 1;
-      return result;
-    }
-    buffer.reset(cone);
-    light.maskOutside(buffer);
-    if (buffer.isFull()) {
-      // An outline too thin for the buffer: rays, unless nothing of the scene is in the cone (the shares are 1
-      // then; the lights in front go unseen by the highlight, which no pixel could show).
-      if (sceneMissesLight) result.visibleCosine = 1;
-      else result.unresolved = true;
-      return result;
-    }
-    if (query.visibility) maskVisible = buffer.visibleFraction();
-    if (query.highlight) maskLobe = lobeShare();
-    maskCosine = buffer.visibleCosineFraction(nLocal);
-    if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
-    const int outlinePixels = buffer.coveredPixels();
-    drawScene(cone, buffer, nullptr, nullptr, groups);
-    if (buffer.coveredPixels() == outlinePixels && !horizonCuts && cosToAxis > -sinA && !othersMayHide) {
-      result.visibleCosine = 1;  // the scene covers only pixels outside the outline
-      return result;
-    }
-  }
+  // what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover).
+  Shares mask;
+  if (light.hasOutline())
+    if (const std::optional<Result> done = outlineStage(light, cone, buffer, query, f, drawn, groups, mask))
+      return *done;
   // The visibility AOV: the unweighted share of the light the scene leaves open.
-  if (query.visibility) result.visibleFraction = shareOf(buffer.visibleFraction(), maskVisible);
+  if (query.visibility) result.visibleFraction = shareOf(buffer.visibleFraction(), mask.visible);
 
   // The horizon. Where the receiver's tangent plane cuts the light's cone, the part below it is hidden by the
   // surface itself (rays towards it hit the surface): it is drawn last, over the scene.
   // Wholly below: nothing of the light reaches the point. A highlight asked for here is a secondary cone's, whose
   // mass comes from its cell's other pixels, each above its own horizon: the share stays 1 (docs §7, fifth round).
-  if (cosToAxis <= -sinA) return result;
-  if (horizonCuts) {
+  if (f.cosToAxis <= -f.sinA) return result;
+  if (f.horizonCuts) {
     result.horizonCut = true;
     buffer.drawPlane(sp.p, sp.ng);
     if (drawn) drawn->push_back({"horizon (tangent plane of the receiver), drawn last", true});
   }
   // The share that scales the unoccluded integral is weighted by the cosine as that integral is, so the product
   // converges to the integral of V(w) max(0, n.w) dw (the shading model) as the buffer grows.
-  result.visibleCosine = shareOf(buffer.visibleCosineFraction(nLocal), maskCosine);
+  result.visibleCosine = shareOf(buffer.visibleCosineFraction(f.nLocal), mask.cosine);
   // The highlight's share: the lobe-weighted one above the surface (the horizon's pixels are left out of it per
   // pixel, drawn or not), with the other lights drawn.
   if (query.highlight) {
-    if (othersMayHide) drawOtherLights(light, cone, buffer);
-    result.highlightVisible = shareOf(lobeShare(), maskLobe);
+    if (f.othersMayHide) drawOtherLights(light, cone, buffer);
+    result.highlightVisible = shareOf(f.lobeShare(buffer, query), mask.lobe);
   }
   return result;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,19 @@ class ConeShadowEstimator final : public ShadowEstimator {
                    std::vector<DrawnPrimitive>* drawn, Counts* counts, Groups* groups = nullptr) const;
 
  private:
+  struct ConeFacts;
+  /// The light's own shares of the buffer (1 for lights whose outline is the cone's disc).
+  struct Shares {
+    double visible = 1, cosine = 1, lobe = 1;
+  };
+  /// traceInto's stage for lights with an outline (rectangle, disc): covers the buffer outside the outline, takes
+  /// the outline's shares into `mask` and draws the scene again over it. Returns the result when it is known
+  /// without the rest (nothing of the scene inside the outline and no horizon, or an outline too thin for the
+  /// buffer), else nullopt with the buffer holding outline and scene. When the scene covered nothing and `drawn`
+  /// is not given, the outline is not drawn: a lit point costs an outlined light what it costs a sphere.
+  std::optional<Result> outlineStage(const LightSource& light, const Cone& cone, ConeBuffer& buffer,
+                                     const LightQuery& query, const ConeFacts& f,
+                                     std::vector<DrawnPrimitive>* drawn, Groups* groups, Shares& mask) const;
   /// Whether a light other than `light` may meet `cone` (LightSource::mayOcclude).
   bool anotherLightMayHide(const LightSource& light, const Cone& cone) const;
   /// Draws every light other than `light` into `buffer` as an occluder: lights hide one another in reflections.
