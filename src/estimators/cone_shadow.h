@@ -68,8 +68,9 @@ class ConeShadowEstimator final : public ShadowEstimator {
   /// traceInto's stage for lights with an outline (rectangle, disc): covers the buffer outside the outline, takes
   /// the outline's shares into `mask` and draws the scene again over it. Returns the result when it is known
   /// without the rest (nothing of the scene inside the outline and no horizon, or an outline too thin for the
-  /// buffer), else nullopt with the buffer holding outline and scene. When the scene covered nothing and `drawn`
-  /// is not given, the outline is not drawn: a lit point costs an outlined light what it costs a sphere.
+  /// buffer), else nullopt with the buffer holding outline and scene. When the scene covered nothing, the light lies
+  /// wholly above the horizon, no other light may hide it and `drawn` is not given, every share is 1 with or without
+  /// the outline, so it is not drawn: a lit point costs an outlined light what it costs a sphere.
   std::optional<Result> outlineStage(const LightSource& light, const Cone& cone, ConeBuffer& buffer,
                                      const LightQuery& query, const ConeFacts& f,
                                      std::vector<DrawnPrimitive>* drawn, Groups* groups, Shares& mask) const;

@@ -51,8 +51,9 @@ class TriangleMeshShape final : public Shape {
 
  private:
   ConePrimitive primitive(uint32_t prim) const;
-  /// Closed and consistently oriented (isClosedOriented), found on first use: only shadow cones that draw the mesh's
-  /// triangles need it, and the edges it takes are most of a dense mesh's setup.
+  /// Closed and consistently oriented (isClosedOriented), found on first use (the first cone BVH that holds the
+  /// mesh): ray shadows and meshes drawn by silhouettes without glossy cones never build the edges it takes, most
+  /// of a dense mesh's setup.
   bool closed() const;
   const Mesh& m_mesh;
   mutable std::once_flag m_closedOnce;
