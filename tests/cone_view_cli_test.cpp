@@ -52,3 +52,21 @@ TEST_F(ConeViewCli, ShortWriteLeavesNoOutput) {
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_EQ(outputs(), std::vector<std::string>{});
 }
+
+// The reflection view traces the render's cones: the buffer follows glossy_buffer (default 3/8 of the cone buffer)
+// and the grid glossy_grid, from the scene or the flags render takes.
+TEST_F(ConeViewCli, ReflectionViewUsesTheRendersGlossySettings) {
+  const std::string scene = quoted(writeScene("s.json", kGlossyScene));
+  const RunResult byDefault = run("cone-view " + scene + " --pixel 8 8 -o " + quoted(file("a.png")));
+  ASSERT_EQ(byDefault.exitCode, 0) << byDefault.err;
+  EXPECT_NE(byDefault.out.find("buffer 24x24"), std::string::npos) << byDefault.out;  // 3/8 of 64
+  EXPECT_NE(byDefault.out.find("in 4x4 cells"), std::string::npos) << byDefault.out;
+  const RunResult flags =
+      run("cone-view " + scene + " --pixel 8 8 --cone-buffer 32 --glossy-grid 3 -o " + quoted(file("b.png")));
+  ASSERT_EQ(flags.exitCode, 0) << flags.err;
+  EXPECT_NE(flags.out.find("buffer 12x12"), std::string::npos) << flags.out;  // 3/8 of 32
+  EXPECT_NE(flags.out.find("in 3x3 cells"), std::string::npos) << flags.out;
+  const RunResult buffer = run("cone-view " + scene + " --pixel 8 8 --glossy-buffer 20 -o " + quoted(file("c.png")));
+  ASSERT_EQ(buffer.exitCode, 0) << buffer.err;
+  EXPECT_NE(buffer.out.find("buffer 20x20"), std::string::npos) << buffer.out;
+}

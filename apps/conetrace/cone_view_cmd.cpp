@@ -24,7 +24,7 @@ struct ConeViewArgs {
   std::vector<int> pixel;
   std::string output;
   int light = 0;
-  std::optional<int> coneBuffer;
+  std::optional<int> coneBuffer, glossyBuffer, glossyGrid;
   std::optional<std::string> coneSilhouettes;
   int magnify = 8;
 };
@@ -40,14 +40,13 @@ std::string sibling(const std::string& out, const std::string& tag) {
 /// The reflection cone buffer of a glossy primary hit: colour (what each pixel brings, dimmed where the lobe
 /// weight is 0 below the surface) and depth (near white to far dark, background black), plus the secondary cones.
 /// Both images are added to `outputs`; returns the line to print once they are written.
-std::string addReflectionViews(const Scene& scene, const SceneAccess& access, const ShadingPoint& sp, int resolution,
-                               int magnify, const std::string& output, OutputFiles& outputs) {
+std::string addReflectionViews(const Scene& scene, const SceneAccess& access, const ShadingPoint& sp, int magnify,
+                               const std::string& output, OutputFiles& outputs) {
   RenderSettings settings = scene.render;
   settings.reflections = ReflectionMode::Cone;
   const Integrator integrator(access, settings);
-  ConeReflectionOptions options;
-  options.resolution = resolution;
-  const ConeReflectionEstimator estimator(access, settings, options);
+  // The render's own reflection cones: buffer, grid and the deeper levels from the same settings.
+  const ConeReflectionEstimator estimator(access, settings, ConeReflectionOptions::fromSettings(settings));
   ThreadScratch scratch;
   const Sampler sampler(settings.seed, 0, 0, 0);
   const PathContext path{&sampler, 0, 0};
@@ -123,7 +122,7 @@ std::string addReflectionViews(const Scene& scene, const SceneAccess& access, co
 /// glossy hit, the reflection views, all or none (one OutputFiles set); exit 1 with the reason when any fails.
 int writeConeViews(const ConeViewArgs& a, const ConeBuffer& buffer,
                    const std::vector<ConeShadowEstimator::DrawnPrimitive>& drawn, const Scene& scene,
-                   const SceneAccess& access, const ShadingPoint& sp, int resolution) {
+                   const SceneAccess& access, const ShadingPoint& sp) {
   try {
     OutputFiles outputs;
     std::vector<std::string> wrote;
@@ -138,7 +137,7 @@ int writeConeViews(const ConeViewArgs& a, const ConeBuffer& buffer,
       wrote.push_back(fmt::format("wrote {} (the silhouette edges drawn, in red)", silhouettePath));
     }
     if (access.material(sp).specularLobe().isGlossy())
-      wrote.push_back(addReflectionViews(scene, access, sp, std::max(8, resolution / 2), a.magnify, a.output, outputs));
+      wrote.push_back(addReflectionViews(scene, access, sp, a.magnify, a.output, outputs));
     outputs.commit();
     for (const std::string& line : wrote) fmt::print("{}\n", line);
   } catch (const std::exception& e) {
@@ -170,7 +169,11 @@ int runConeView(const ConeViewArgs& a) {
     fmt::print(stderr, "conetrace cone-view: cannot write '{}': the output must end in .png or .exr\n", a.output);
     return kExitBadInput;
   }
-  const int resolution = a.coneBuffer.value_or(scene.render.coneBuffer);
+  // The flags as render takes them: the reflection view's buffer and grid follow from the same settings.
+  if (a.coneBuffer) scene.render.coneBuffer = *a.coneBuffer;
+  if (a.glossyBuffer) scene.render.glossyBuffer = *a.glossyBuffer;
+  if (a.glossyGrid) scene.render.glossyGrid = *a.glossyGrid;
+  const int resolution = scene.render.coneBuffer;
 
   const RayAccel rays(scene);
   const ConeBvh cones(rays.shapes(), ConeBvhOptions{});
@@ -215,7 +218,7 @@ int runConeView(const ConeViewArgs& a) {
     fmt::print("  {}{}\n", d.what, d.covered ? "" : d.isEdge ? "  (the edges' fill covered nothing new)" : "  (covered nothing new)");
   fmt::print("visible fraction {:.6f}; cosine-weighted visible share {:.6f}{}\n", r.visibleFraction,
              r.visibleCosine, r.horizonCut ? " (the receiver's horizon cuts the light)" : "");
-  return writeConeViews(a, buffer, drawn, scene, access, sp, resolution);
+  return writeConeViews(a, buffer, drawn, scene, access, sp);
 }
 
 }  // namespace
@@ -228,6 +231,7 @@ void registerConeView(CLI::App& app, CommandAction& action) {
   cmd->add_option("-o,--output", args->output, "Image of the shadow cone buffer (.png or .exr)")->required();
   cmd->add_option("--light", args->light, "Which sphere light (index in `lights`)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--cone-buffer", args->coneBuffer, "Buffer resolution N")->check(CLI::Range(4, 256));
+  addGlossyConeOptions(cmd, args->glossyBuffer, args->glossyGrid);
   cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
                   "How the shadow cone draws meshes: silhouette edges (on), triangles (off) or auto")
       ->check(CLI::IsMember(coneSilhouettesNames()));

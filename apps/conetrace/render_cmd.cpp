@@ -190,12 +190,7 @@ void registerRender(CLI::App& app, CommandAction& action) {
   cmd->add_option("--glossy-samples", args->glossySamples, "Glossy rays at the first bounce (rays mode)")
       ->check(CLI::Range(1, 65536));
   cmd->add_option("--cone-buffer", args->coneBuffer, "Cone buffer resolution N (N x N)")->check(CLI::Range(4, 256));
-  cmd->add_option("--glossy-buffer", args->glossyBuffer,
-                  "Reflection cone buffer N at the first glossy bounce (cone reflections; default 3/8 of the cone buffer)")
-      ->check(CLI::Range(8, 256));
-  cmd->add_option("--glossy-grid", args->glossyGrid,
-                  "Shading grid M x M of the reflection cone buffer (cone reflections; default 4)")
-      ->check(CLI::Range(1, 256));
+  addGlossyConeOptions(cmd, args->glossyBuffer, args->glossyGrid);
   cmd->add_option("--cone-silhouettes", args->coneSilhouettes,
                   fmt::format("Shadow cones draw meshes by silhouette edges (on), by triangles (off, the reference), "
                               "or by silhouettes from {} triangles up (auto, the default)",
