@@ -72,6 +72,13 @@ ConeBuffer::ConeBuffer(int resolution) {
   unit.spread = 1;
   m_view.set(unit, m_n);
 
+  layOutDisc();
+  buildWeightTables();
+  invertChebyshevVandermonde();
+  reset(unit);
+}
+
+void ConeBuffer::layOutDisc() {
   // Light pixels: centre inside the disc of radius 0.5; each row's are one contiguous span.
   m_lightPixels = 0;
   for (int j = 0; j < m_n; ++j) {
@@ -86,7 +93,9 @@ ConeBuffer::ConeBuffer(int resolution) {
     m_discHi[j] = lo < hi ? hi : 0;
     m_lightPixels += std::max(0, hi - lo);
   }
+}
 
+void ConeBuffer::buildWeightTables() {
   // Weight tables (see blockedFraction): prefix sums of X'^(2m) over columns, Y'^2 per row, disc moments.
   m_prefix.assign(size_t(m_n + 1) * kTerms, 0.0);
   for (int i = 0; i < m_n; ++i) {
@@ -122,7 +131,9 @@ ConeBuffer::ConeBuffer(int resolution) {
     addRowMoments(j, q, S);
     for (int k = 0; k < kTerms; ++k) m_rowMoments[size_t(j) * kTerms + k] = S[k];
   }
+}
 
+void ConeBuffer::invertChebyshevVandermonde() {
   // Chebyshev nodes on [0, 1] and the inverse of their Vandermonde matrix (Gauss–Jordan, once).
   std::array<double, kTerms * 2 * kTerms> aug{};
   for (int l = 0; l < kTerms; ++l) {
@@ -146,8 +157,6 @@ ConeBuffer::ConeBuffer(int resolution) {
   }
   for (int k = 0; k < kTerms; ++k)
     for (int l = 0; l < kTerms; ++l) m_vinv[k * kTerms + l] = aug[k * 2 * kTerms + kTerms + l];
-
-  reset(unit);
 }
 
 void ConeBuffer::reset(const Cone& cone) {

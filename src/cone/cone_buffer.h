@@ -172,6 +172,12 @@ class ConeBuffer {
   void addRowMoments(int j, const std::array<double, kWeightDegree + 1>& q, std::array<double, kWeightDegree + 1>& S) const;
 
   static constexpr int kTerms = kWeightDegree + 1;
+  /// The constructor's stages, all depending on N alone (m_view set to a unit cone): the light pixels (per row one
+  /// span of pixel centres inside the disc); the weight tables of blockedFraction and visibleCosineFraction (column
+  /// prefix sums, row powers, disc and full-row moments); the inverse Vandermonde matrix of the Chebyshev nodes.
+  void layOutDisc();
+  void buildWeightTables();
+  void invertChebyshevVandermonde();
   /// sum_k c_k S_k over sum_k c_k (disc moments): the covered share from the covered moments S, clamped to [0, 1].
   double coveredShare(const std::array<double, kTerms>& c, const std::array<double, kTerms>& S) const;
   int m_n = 0, m_words = 1;
