@@ -184,20 +184,23 @@ bool SurfaceBuffer::drawSphere(const Vec3& center, float radius, const SurfaceIt
   return finish(won);
 }
 
-bool SurfaceBuffer::drawLight(const Vec3& center, float radius, const SurfaceItem& item) {
-  if (!isFinite(center) || !(radius > 0) || !std::isfinite(radius)) return false;
-  const Vec3d m = m_view.toLocal(center);
-  const double r = radius;
-  if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
-  const double k = dot(m, m) - r * r;
+namespace {
+
+/// Depth along a pixel's direction w of the light sphere's point it shows: its nearer intersection in front of the
+/// near plane, else its farther one; where the direction misses the sphere (an outline pixel), the direction's
+/// point nearest the centre. wm = w.m, ww = w.w, disc = wm^2 - k ww, k = |m|^2 - r^2 (m the centre).
+double lightDepth(double wm, double ww, double disc, double k, double zNear) {
+  if (disc < 0) return wm / ww;
+  const double q = wm + std::copysign(std::sqrt(disc), wm);
+  double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
+  if (z0 > z1) std::swap(z0, z1);
+  return z0 >= zNear ? z0 : z1;
+}
+
+}  // namespace
+
+void SurfaceBuffer::lightRowSpans(const Vec3d& m, double k, double alpha, double A) {
   const double s = 2 * m_view.spread();
-  const double alpha = s * m.x;
-  const double A = alpha * alpha - k * s * s;
-  // The outline is the ellipse disc(X, Y) = (w.m)^2 - k (w.w) = 0; only a bounded one (apex outside, A < 0) gets
-  // the ramp, anything else is drawn point-sampled.
-  if (!(k > 0) || !(A < 0) || m.z <= 0) return drawSphere(center, radius, item);
-  // Rows: the ellipse's span widened by 2 pixels, and the union with both neighbours' (the top and bottom rows of
-  // the outline lie in rows whose centre line misses the ellipse).
   for (int j = 0; j < m_n; ++j) {
     const double Y = m_view.pixelCenter(j);
     const double beta = s * Y * m.y + m.z, gamma = s * s * Y * Y + 1;
@@ -212,6 +215,23 @@ bool SurfaceBuffer::drawLight(const Vec3& center, float radius, const SurfaceIte
     m_spanLo[j] = a0 - 2;
     m_spanHi[j] = a1 + 2;
   }
+}
+
+bool SurfaceBuffer::drawLight(const Vec3& center, float radius, const SurfaceItem& item) {
+  if (!isFinite(center) || !(radius > 0) || !std::isfinite(radius)) return false;
+  const Vec3d m = m_view.toLocal(center);
+  const double r = radius;
+  if (m.z + r < m_view.zNear() || m.z - r > m_view.zFar()) return false;
+  const double k = dot(m, m) - r * r;
+  const double s = 2 * m_view.spread();
+  const double alpha = s * m.x;
+  const double A = alpha * alpha - k * s * s;
+  // The outline is the ellipse disc(X, Y) = (w.m)^2 - k (w.w) = 0; only a bounded one (apex outside, A < 0) gets
+  // the ramp, anything else is drawn point-sampled.
+  if (!(k > 0) || !(A < 0) || m.z <= 0) return drawSphere(center, radius, item);
+  // Rows: the ellipse's spans, each row taking the union with both neighbours' (the top and bottom rows of the
+  // outline lie in rows whose centre line misses the ellipse).
+  lightRowSpans(m, k, alpha, A);
   const double mm = dot(m, m);
   const double side = s / m_n;  // pixel side on the plane z = 1
   // A unit-width ramp across a circle's edge covers pi (R^2 + 1/12) pixels instead of pi R^2 (R in pixels,
@@ -250,15 +270,7 @@ bool SurfaceBuffer::drawLight(const Vec3& center, float radius, const SurfaceIte
       const double pixelAngle = side / std::pow(ww, 0.75);
       const double share = std::clamp(0.5 + inside / pixelAngle, 0.0, 1.0) * shareScale;
       if (share <= 0) continue;
-      double z;
-      if (disc >= 0) {
-        const double q = wm + std::copysign(std::sqrt(disc), wm);
-        double z0 = q != 0 ? k / q : 0.0, z1 = q / ww;
-        if (z0 > z1) std::swap(z0, z1);
-        z = z0 >= m_view.zNear() ? z0 : z1;
-      } else {
-        z = wm / ww;  // the ray's point nearest the centre
-      }
+      const double z = lightDepth(wm, ww, disc, k, m_view.zNear());
       if (share >= 1) {
         rowWon |= write(i, j, z, id);
         continue;

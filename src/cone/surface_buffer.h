@@ -107,6 +107,10 @@ class SurfaceBuffer {
     m_rowLo[j] = std::min(m_rowLo[j], i0);
     m_rowHi[j] = std::max(m_rowHi[j], i1);
   }
+  /// drawLight's rows: per row the span of the outline ellipse (centre m in the cone's frame, k = |m|^2 - r^2, its
+  /// quadratic's alpha and A) widened by 2 pixels, into m_spanLo / m_spanHi (empty where the row's centre line
+  /// misses it: drawLight takes the union with both neighbours').
+  void lightRowSpans(const Vec3d& m, double k, double alpha, double A);
 
   int m_n = 0, m_discPixels = 0;
   ConeView m_view;
