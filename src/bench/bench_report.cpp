@@ -190,21 +190,10 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
   return out;
 }
 
-void writeResultsJson(const BenchResults& results, const std::string& path) {
-  const BenchConfig& c = results.config;
-  Json j;
-  j["suite"] = c.suite;
-  j["quick"] = c.quick;
-  j["width"] = c.width;
-  j["height"] = results.height;
-  j["spp"] = 1;
-  j["threads"] = results.threads;
-  j["cpu"] = cpuModel();
-  j["wall_seconds"] = results.wallSeconds;
-  j["reference"] = {{"shadow_samples", c.referenceShadowSamples}, {"glossy_samples", c.referenceGlossySamples}};
-  j["timing"] = fmt::format("render seconds from the renderer's timer (setup excluded), after one untimed warm-up "
-                            "render per scene; runs under {} s rendered twice, minimum kept",
-                            c.shortRunSeconds);
+namespace {
+
+/// results.json's "runs": every render the bench made, with its settings, time and scores.
+Json runsJson(const BenchResults& results) {
   Json runs = Json::array();
   for (const BenchRun& r : results.runs) {
     Json o;
@@ -235,7 +224,12 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["image"] = r.image.empty() ? Json(nullptr) : Json(r.image);
     runs.push_back(o);
   }
-  j["runs"] = runs;
+  return runs;
+}
+
+/// results.json's "summary": per scene the derived figures (speed-ups, equal-time errors) and its pictures.
+Json summaryJson(const BenchResults& results) {
+  const BenchConfig& c = results.config;
   Json summary = Json::object();
   for (const SceneSummary& s : results.summaries) {
     Json o;
@@ -275,7 +269,12 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     o["plot_image"] = s.plotImage.empty() ? Json(nullptr) : Json(s.plotImage);
     summary[s.scene] = o;
   }
-  j["summary"] = summary;
+  return summary;
+}
+
+/// results.json's "scaling": the cone and ray runs per triangle count.
+Json scalingJson(const BenchResults& results) {
+  const BenchConfig& c = results.config;
   Json scaling = Json::array();
   for (const ScalingRow& r : results.scaling)
   {
@@ -295,7 +294,29 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
     if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
     scaling.push_back(o);
   }
-  j["scaling"] = scaling;
+  return scaling;
+}
+
+}  // namespace
+
+void writeResultsJson(const BenchResults& results, const std::string& path) {
+  const BenchConfig& c = results.config;
+  Json j;
+  j["suite"] = c.suite;
+  j["quick"] = c.quick;
+  j["width"] = c.width;
+  j["height"] = results.height;
+  j["spp"] = 1;
+  j["threads"] = results.threads;
+  j["cpu"] = cpuModel();
+  j["wall_seconds"] = results.wallSeconds;
+  j["reference"] = {{"shadow_samples", c.referenceShadowSamples}, {"glossy_samples", c.referenceGlossySamples}};
+  j["timing"] = fmt::format("render seconds from the renderer's timer (setup excluded), after one untimed warm-up "
+                            "render per scene; runs under {} s rendered twice, minimum kept",
+                            c.shortRunSeconds);
+  j["runs"] = runsJson(results);
+  j["summary"] = summaryJson(results);
+  j["scaling"] = scalingJson(results);
   if (results.scalingExponent) j["scaling_exponent"] = *results.scalingExponent;
   Json targets = Json::array();
   for (const TargetCheck& t : results.targets)
@@ -365,9 +386,81 @@ void targetsSection(const BenchResults& results, std::ostringstream& md) {
 
 }  // namespace
 
+namespace {
+
+/// The report's section of one scene: its pictures, its runs and its cone figures.
+void sceneSection(const BenchResults& results, const SceneSummary& s, std::ostringstream& md) {
+  const int hb = results.config.headlineConeBuffer;
+  md << fmt::format("\n## {} ({})\n\n", s.scene, s.info.figure);
+  md << fmt::format("The sweep varies `{}`; {}.\n\n", s.sweepVaries, s.sweepFixed);
+  if (!s.coneNote.empty()) md << "> " << s.coneNote << "\n\n";
+  const ConeFigures* f = headlineFigures(s, hb);
+  const BenchRun* eq = findRun(results, s.scene, "rays-equal-time", std::nullopt);
+  if (!s.compareImage.empty() && f && eq) {
+    md << fmt::format("![{0}: cone | rays at equal time | reference]({1})\n\n", s.scene, s.compareImage);
+    md << fmt::format("*Left:* {} ({}, RMSE {:.5f}). *Middle:* distributed rays at equal time, {} {} samples "
+                      "({}, RMSE {:.5f}). *Right:* the reference.\n\n",
+                      s.coneNote.empty() ? fmt::format("cone, buffer {}", f->buffer) : "stand-in (cone shadows + ray reflections)",
+                      formatDuration(f->seconds), f->rmse, *eq->samples,
+                      s.info.kind == BenchKind::Glossy ? "glossy" : "shadow", formatDuration(eq->seconds), eq->rmse);
+    md << fmt::format("![{} error heatmaps]({})\n\n*Luminance error against the reference, same colour scale in "
+                      "both (black = none, red = the larger of the two 99th percentiles). Left: cone; right: rays "
+                      "at equal time.*\n\n",
+                      s.scene, s.heatmapImage);
+    if (!s.cropImage.empty())
+      md << fmt::format("![{} floor reflections]({})\n\n*The floor's reflections zoomed: cone, rays at equal time, "
+                        "reference.*\n\n",
+                        s.scene, s.cropImage);
+  }
+  if (!s.plotImage.empty())
+    md << fmt::format("![{} RMSE against time]({})\n\n*RMSE against render time, log-log: the distributed-ray "
+                      "sweep (line), cone runs and the hard-shadow run (points). Lower-left is better.*\n\n",
+                      s.scene, s.plotImage);
+  md << "| Run | Samples / buffer | Seconds | RMSE | RMSE after 2-px blur | 8x8 blocks p99 / worst | SSIM | "
+        "Timed renders |\n|---|---|---|---|---|---|---|---|\n";
+  for (const BenchRun& r : results.runs) {
+    if (r.scene != s.scene || r.group != "paper") continue;
+    const std::string sb = r.buffer ? fmt::format("buffer {}", *r.buffer)
+                                    : (r.samples ? std::to_string(*r.samples) : std::string("-"));
+    md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.5f} | {:.1f} % / {:.1f} % | {:.4f} | {} |\n", r.label, sb,
+                      r.seconds, r.cached ? " (cached)" : "", r.rmse, r.blurredRmse, 100 * r.blockP99,
+                      100 * r.blockMax, r.ssim, r.repeats);
+  }
+  if (!s.cones.empty()) {
+    md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const ConeFigures& cf : s.cones)
+      md << fmt::format("| {} | {:.4f} | {:.5f} | {} | {}{} | {} |\n", cf.buffer, cf.seconds, cf.rmse,
+                        speedupText(cf), ratio(cf.equalTimeErrorRatio), cf.equalTimeExtrapolated ? " (extrap.)" : "",
+                        cf.costVsHard ? ratio(*cf.costVsHard) : "-");
+  }
+}
+
+/// The report's scaling table (cone against rays per triangle count) and the fitted exponent.
+void scalingSection(const BenchResults& results, std::ostringstream& md) {
+  const BenchConfig& c = results.config;
+  md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
+                    "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
+                    "reference, with a 1024-ray run beside. Setup (building the acceleration structures, not in "
+                    "the render times) is that of the cone and the ray run.\n\n| Scene | Triangles | Cone seconds | "
+                    "Triangles / cone | Edges / cone | Rays seconds | RMSE cone / rays / 1024 rays | Setup cone / rays "
+                    "|\n|---|---|---|---|---|---|---|---|\n",
+                    c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
+  for (const ScalingRow& r : results.scaling)
+    md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {:.3f} / {:.3f} s |\n", r.scene,
+                      r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds,
+                      r.coneRmse ? fmt::format("{:.5f} / {:.5f} / {:.5f}", *r.coneRmse, *r.rayRmse, *r.rays1024Rmse)
+                                 : "-",
+                      r.coneSetupSeconds, r.raySetupSeconds);
+  if (results.scalingExponent)
+    md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
+                      *results.scalingExponent);
+}
+
+}  // namespace
+
 void writeReport(const BenchResults& results, const std::string& path) {
   const BenchConfig& c = results.config;
-  const int hb = c.headlineConeBuffer;
   std::ostringstream md;
   md << "# conetrace bench: cone tracing against distributed ray tracing\n\n";
   md << fmt::format("Suite `{}`{}, {}x{} pixels, 1 sample per pixel (pixel centres: primary visibility is identical "
@@ -388,70 +481,8 @@ void writeReport(const BenchResults& results, const std::string& path) {
   summaryTable(results, md);
   targetsSection(results, md);
 
-  for (const SceneSummary& s : results.summaries) {
-    md << fmt::format("\n## {} ({})\n\n", s.scene, s.info.figure);
-    md << fmt::format("The sweep varies `{}`; {}.\n\n", s.sweepVaries, s.sweepFixed);
-    if (!s.coneNote.empty()) md << "> " << s.coneNote << "\n\n";
-    const ConeFigures* f = headlineFigures(s, hb);
-    const BenchRun* eq = findRun(results, s.scene, "rays-equal-time", std::nullopt);
-    if (!s.compareImage.empty() && f && eq) {
-      md << fmt::format("![{0}: cone | rays at equal time | reference]({1})\n\n", s.scene, s.compareImage);
-      md << fmt::format("*Left:* {} ({}, RMSE {:.5f}). *Middle:* distributed rays at equal time, {} {} samples "
-                        "({}, RMSE {:.5f}). *Right:* the reference.\n\n",
-                        s.coneNote.empty() ? fmt::format("cone, buffer {}", f->buffer) : "stand-in (cone shadows + ray reflections)",
-                        formatDuration(f->seconds), f->rmse, *eq->samples,
-                        s.info.kind == BenchKind::Glossy ? "glossy" : "shadow", formatDuration(eq->seconds), eq->rmse);
-      md << fmt::format("![{} error heatmaps]({})\n\n*Luminance error against the reference, same colour scale in "
-                        "both (black = none, red = the larger of the two 99th percentiles). Left: cone; right: rays "
-                        "at equal time.*\n\n",
-                        s.scene, s.heatmapImage);
-      if (!s.cropImage.empty())
-        md << fmt::format("![{} floor reflections]({})\n\n*The floor's reflections zoomed: cone, rays at equal time, "
-                          "reference.*\n\n",
-                          s.scene, s.cropImage);
-    }
-    if (!s.plotImage.empty())
-      md << fmt::format("![{} RMSE against time]({})\n\n*RMSE against render time, log-log: the distributed-ray "
-                        "sweep (line), cone runs and the hard-shadow run (points). Lower-left is better.*\n\n",
-                        s.scene, s.plotImage);
-    md << "| Run | Samples / buffer | Seconds | RMSE | RMSE after 2-px blur | 8x8 blocks p99 / worst | SSIM | "
-          "Timed renders |\n|---|---|---|---|---|---|---|---|\n";
-    for (const BenchRun& r : results.runs) {
-      if (r.scene != s.scene || r.group != "paper") continue;
-      const std::string sb = r.buffer ? fmt::format("buffer {}", *r.buffer)
-                                      : (r.samples ? std::to_string(*r.samples) : std::string("-"));
-      md << fmt::format("| {} | {} | {:.4f}{} | {:.5f} | {:.5f} | {:.1f} % / {:.1f} % | {:.4f} | {} |\n", r.label, sb,
-                        r.seconds, r.cached ? " (cached)" : "", r.rmse, r.blurredRmse, 100 * r.blockP99,
-                        100 * r.blockMax, r.ssim, r.repeats);
-    }
-    if (!s.cones.empty()) {
-      md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n"
-            "|---|---|---|---|---|---|\n";
-      for (const ConeFigures& cf : s.cones)
-        md << fmt::format("| {} | {:.4f} | {:.5f} | {} | {}{} | {} |\n", cf.buffer, cf.seconds, cf.rmse,
-                          speedupText(cf), ratio(cf.equalTimeErrorRatio), cf.equalTimeExtrapolated ? " (extrap.)" : "",
-                          cf.costVsHard ? ratio(*cf.costVsHard) : "-");
-    }
-  }
-
-  if (!results.scaling.empty()) {
-    md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
-                      "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
-                      "reference, with a 1024-ray run beside. Setup (building the acceleration structures, not in "
-                      "the render times) is that of the cone and the ray run.\n\n| Scene | Triangles | Cone seconds | "
-                      "Triangles / cone | Edges / cone | Rays seconds | RMSE cone / rays / 1024 rays | Setup cone / rays "
-                      "|\n|---|---|---|---|---|---|---|---|\n",
-                      c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
-    for (const ScalingRow& r : results.scaling)
-      md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {:.3f} / {:.3f} s |\n", r.scene,
-                        r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds,
-                        r.coneRmse ? fmt::format("{:.5f} / {:.5f} / {:.5f}", *r.coneRmse, *r.rayRmse, *r.rays1024Rmse)
-                                   : "-",
-                        r.coneSetupSeconds, r.raySetupSeconds);
-    if (results.scalingExponent)
-      md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
-                        *results.scalingExponent);
-  }
+  for (const SceneSummary& s : results.summaries) sceneSection(results, s, md);
+  if (!results.scaling.empty()) scalingSection(results, md);
   if (!results.skipped.empty()) {
     md << "\n## Runs not made\n\n";
     for (const std::string& s : results.skipped) md << "- " << s << "\n";
