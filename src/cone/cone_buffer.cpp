@@ -122,14 +122,22 @@ void ConeBuffer::buildWeightTables() {
     }
 
   // S_k of each wholly covered row: the same per-row expansion blockedFraction applies to runs, over the disc span.
+  // The same for the odd moments X' u'^k, for visibleCosineFraction's rows the horizon leaves whole.
   m_rowMoments.assign(size_t(m_n) * kTerms, 0.0);
+  m_rowMomentsOdd.assign(size_t(m_n) * kTerms, 0.0);
   for (int j = 0; j < m_n; ++j) {
-    std::array<double, kTerms> q{}, S{};
-    const double* p0 = &m_prefix[size_t(m_discLo[j]) * kTerms];
-    const double* p1 = &m_prefix[size_t(m_discHi[j]) * kTerms];
-    for (int m = 0; m < kTerms; ++m) q[m] += p1[m] - p0[m];
+    std::array<double, kTerms> q{}, qo{}, S{}, So{};
+    const size_t k0 = size_t(m_discLo[j]) * kTerms, k1 = size_t(m_discHi[j]) * kTerms;
+    for (int m = 0; m < kTerms; ++m) {
+      q[m] += m_prefix[k1 + m] - m_prefix[k0 + m];
+      qo[m] += m_prefixOdd[k1 + m] - m_prefixOdd[k0 + m];
+    }
     addRowMoments(j, q, S);
-    for (int k = 0; k < kTerms; ++k) m_rowMoments[size_t(j) * kTerms + k] = S[k];
+    addRowMoments(j, qo, So);
+    for (int k = 0; k < kTerms; ++k) {
+      m_rowMoments[size_t(j) * kTerms + k] = S[k];
+      m_rowMomentsOdd[size_t(j) * kTerms + k] = So[k];
+    }
   }
 }
 
@@ -701,9 +709,16 @@ double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
       for (int k = 0; k < kTerms; ++k) w += cg[k] * (lin * Se[k] + a * So[k]);
       return w;
     };
-    std::array<double, kTerms> te{}, to{};
-    runSum(lo, hi, te, to);
-    const double rowTotal = weightOfMoments(te, to);
+    double rowTotal = 0;
+    if (lo == m_discLo[j] && hi == m_discHi[j]) {  // the whole row: its moments are tabled
+      const double* se = &m_rowMoments[size_t(j) * kTerms];
+      const double* so = &m_rowMomentsOdd[size_t(j) * kTerms];
+      for (int k = 0; k < kTerms; ++k) rowTotal += cg[k] * (lin * se[k] + a * so[k]);
+    } else {
+      std::array<double, kTerms> te{}, to{};
+      runSum(lo, hi, te, to);
+      rowTotal = weightOfMoments(te, to);
+    }
     total += rowTotal;
     if (m_rowFull[j]) {
       covered += rowTotal;

@@ -200,6 +200,7 @@ class ConeBuffer {
   std::array<double, kTerms * kTerms> m_vinv{};
   std::array<double, kTerms> m_nodes{};
   std::vector<double> m_rowMoments;  ///< N * kTerms: S_k of row j when it is wholly covered
+  std::vector<double> m_rowMomentsOdd;  ///< the same for the odd moments (visibleCosineFraction)
   mutable std::array<double, kTerms> m_coef{};
   mutable bool m_coefValid = false;
 };
