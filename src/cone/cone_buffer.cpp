@@ -701,12 +701,18 @@ double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
         qo[m] += m_prefixOdd[k1 + m] - m_prefixOdd[k0 + m];
       }
     };
+    // sum_k cg_k (lin S_k + a So_k) with S, So the row's expansions (expandRow) of the column sums qe, qo: linear
+    // in them, so sum_m (lin qe_m + a qo_m) G_m with G_m = sum_{k >= m} cg_k binom(k, m) Y'^(2(k - m)), per row.
     const auto weightOfMoments = [&](const std::array<double, kTerms>& qe, const std::array<double, kTerms>& qo) {
-      std::array<double, kTerms> Se{}, So{};
-      expandRow(m_rowY2[j], qe, Se);
-      expandRow(m_rowY2[j], qo, So);
+      std::array<double, kTerms> yp;
+      yp[0] = 1;
+      for (int k = 1; k < kTerms; ++k) yp[k] = yp[k - 1] * m_rowY2[j];
       double w = 0;
-      for (int k = 0; k < kTerms; ++k) w += cg[k] * (lin * Se[k] + a * So[k]);
+      for (int m = 0; m < kTerms; ++m) {
+        double g = 0;
+        for (int k = m; k < kTerms; ++k) g += cg[k] * kBinomial[k][m] * yp[k - m];
+        w += g * (lin * qe[m] + a * qo[m]);
+      }
       return w;
     };
     double rowTotal = 0;
