@@ -29,6 +29,7 @@ double frontPlaneDistance(const Vec3d& o, const Vec3d& d, const Vec3d& point, co
 }
 
 bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, double tolerance) {
+  constexpr double kLn2 = 0.69314718055994531;
   // The cone lies at angles >= gap = angle(r, axis) - a from r, where the lobe's density (e+1)/(2 pi) cos^e is at
   // most cos^e(gap). So its mass there is at most (1) that density times the cone's solid angle 2 pi (1 - cos a),
   // and (2) the lobe beyond gap, cos^(e+1) gap, times the share of azimuths about r the cone spans, asin(sin a /
@@ -41,7 +42,12 @@ bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, doub
   if (cosC >= cosA) return false;  // r inside the cone
   const double cosGap = cosC * cosA + sinC * sinA;
   if (!(cosGap > 0)) return true;
-  const double y = (e + 1) * sinA * sinA / (1 + cosA), limit = tolerance * y / (1 + y);
+  const double y = (e + 1) * sinA * sinA / (1 + cosA);
+  // Without exp or log: cos^e(gap) <= exp(-e (1 - cos gap)), ln(1 + y) <= y and ln(1/tolerance) <=
+  // -ilogb(tolerance) ln 2, so e (1 - cos gap) > y - ilogb(tolerance) ln 2 implies (1) below (min(cos gap, y) <= y):
+  // most directions far from the cone end here.
+  if (e * (1 - cosGap) > y - std::ilogb(tolerance) * kLn2) return true;
+  const double limit = tolerance * y / (1 + y);
   const double cosPowE = std::exp(e * std::log(cosGap));
   if (cosPowE * std::min(cosGap, y) < limit) return true;
   // The azimuth share is at most 1/2; the arcsine only where it can decide.
