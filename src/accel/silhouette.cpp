@@ -195,7 +195,9 @@ std::vector<uint32_t> SilhouetteMesh::buildLeaves() {
 SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
   static_assert(kLeafSize <= kMaxLeafSlots, "a leaf's edges fit the masks' bits");
   Leaf leaf{node.first, node.count, uint32_t(m_faceQuads.size()), 0, 0, 0};
-  std::vector<uint32_t> faces, first, second;  // the leaf's distinct faces (indices into m_faces), their edge masks
+  // The leaf's distinct faces (indices into m_faces) and their edge masks: at most two faces per simple edge.
+  std::array<uint32_t, 2 * kLeafSize> faces, first, second;
+  size_t faceCount = 0;
   for (uint32_t k = 0; k < node.count; ++k) {
     const uint32_t slot = node.first + k, begin = m_slots[slot].firstFace;
     const uint32_t reversed = m_slotFaces[begin] & MeshEdges::kReversed;
@@ -206,19 +208,19 @@ SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
     if (reversed) leaf.reversed |= 1u << k;
     for (uint32_t j = 0; j < 2; ++j) {
       const uint32_t face = m_slotFaces[begin + j] >> 2;
-      const size_t local = size_t(std::find(faces.begin(), faces.end(), face) - faces.begin());
-      if (local == faces.size()) {
-        faces.push_back(face);
-        first.push_back(0);
-        second.push_back(0);
+      const size_t local = size_t(std::find(faces.begin(), faces.begin() + faceCount, face) - faces.begin());
+      if (local == faceCount) {
+        faces[faceCount] = face;
+        first[faceCount] = second[faceCount] = 0;
+        ++faceCount;
       }
       (j == 0 ? first : second)[local] |= 1u << k;
     }
   }
-  leaf.faceCount = uint32_t(faces.size());
+  leaf.faceCount = uint32_t(faceCount);
   // The filter's error bound needs each float component to carry the double's relative precision: zero or normal.
   const auto keepsPrecision = [](double v) { return v == 0 || std::isnormal(float(v)); };
-  for (size_t j = 0; j < faces.size(); ++j) {
+  for (size_t j = 0; j < faceCount; ++j) {
     if (j % 4 == 0) m_faceQuads.emplace_back();
     FaceQuad& q = m_faceQuads.back();
     const size_t l = j % 4;
