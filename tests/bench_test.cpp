@@ -40,6 +40,28 @@ TEST(BenchMath, EqualQualityPicksCheapestRunAtOrBelowTheRmse) {
   EXPECT_EQ(*equalQualitySpeedup(sweep, 0.02, 0.1).samples, 16);
 }
 
+// Rays whose error is noise alone against a reference of 4096 samples, and a cone with a known bias: the noise
+// model finds the samples the rays need to match the bias, between sweep points and beyond the last one.
+TEST(BenchMath, NoiseModelRecoversTheSamplesThatMatchACone) {
+  const double v = 0.01, nRef = 4096;
+  std::vector<SweepPoint> sweep;
+  for (int n : {64, 256, 1024, 2048}) sweep.push_back({n, n / 100.0, std::sqrt(v * (1.0 / n + 1.0 / nRef))});
+  for (const double need : {300.0, 1500.0, 3000.0, 20000.0}) {
+    const double coneRmse = std::sqrt(v / need + v / nRef), coneSeconds = 0.5;
+    const std::optional<ModelEqualQuality> m = noiseModelSpeedup(sweep, coneSeconds, coneRmse, int(nRef));
+    ASSERT_TRUE(m) << need;
+    EXPECT_NEAR(m->samples, need, 1e-6 * need);
+    EXPECT_NEAR(m->speedup, need / 100.0 / coneSeconds, 1e-6 * m->speedup);  // t = n / 100, from the 2048 run
+  }
+  // The bench's rule rounds up to the next sweep point (1500 -> 2048 samples); the model does not.
+  EXPECT_EQ(*equalQualitySpeedup(sweep, 0.5, std::sqrt(v / 1500 + v / nRef)).samples, 2048);
+  // A cone whose RMSE the reference's own noise explains: no estimate.
+  EXPECT_FALSE(noiseModelSpeedup(sweep, 0.5, 0.9 * std::sqrt(v / nRef), int(nRef)));
+  EXPECT_FALSE(noiseModelSpeedup({}, 0.5, 0.01, int(nRef)));
+  EXPECT_THROW(noiseModelSpeedup(sweep, 0.0, 0.01, int(nRef)), std::invalid_argument);
+  EXPECT_THROW(noiseModelSpeedup(sweep, 0.5, 0.01, 0), std::invalid_argument);
+}
+
 TEST(BenchMath, EqualQualityIsALowerBoundWhenNoRunReachesIt) {
   const EqualQuality q = equalQualitySpeedup(idealSweep(), 0.5, 0.001);
   EXPECT_TRUE(q.lowerBound);

@@ -60,8 +60,8 @@ BenchConfig BenchConfig::tiny() {
 std::vector<BenchScene> suiteScenes(const std::string& suite) {
   // The paper's bunny under a rectangle light and under a sun of 4 degrees, cone against rays.
   if (suite == "lights")
-    return {{"bunny-quad", "rectangle light", BenchKind::Shadows, std::nullopt},
-            {"bunny-sun", "sun, 4 degrees", BenchKind::Shadows, std::nullopt}};
+    return {{"bunny-quad", "rectangle light", BenchKind::Shadows, std::nullopt, std::nullopt},
+            {"bunny-sun", "sun, 4 degrees", BenchKind::Shadows, std::nullopt, std::nullopt}};
   if (suite != "paper")
     throw std::invalid_argument(fmt::format("unknown bench suite '{}' (expected: paper, lights)", suite));
   // The paper's times (Brandt, Figures 1, 8 and 10): distributed ray tracing vs cone tracing; and glossy spheres
@@ -339,7 +339,8 @@ void coneRuns(const BenchConfig& config, Runner& runner, Scene& scene, const Ben
   }
 }
 
-ConeFigures figuresFor(const BenchRun& cone, const std::vector<SweepPoint>& sweep, std::optional<double> hard) {
+ConeFigures figuresFor(const BenchRun& cone, const std::vector<SweepPoint>& sweep, std::optional<double> hard,
+                       int referenceSamples) {
   ConeFigures f;
   f.buffer = cone.buffer.value_or(0);
   f.mode = cone.mode;
@@ -350,6 +351,7 @@ ConeFigures figuresFor(const BenchRun& cone, const std::vector<SweepPoint>& swee
   f.equalQualitySpeedup = q.speedup;
   f.speedupIsLowerBound = q.lowerBound;
   f.equalQualitySamples = q.samples;
+  f.modelEqualQuality = noiseModelSpeedup(sweep, t, cone.rmse, referenceSamples);
   const Interpolated e = rmseAtTime(sweep, t);
   f.equalTimeErrorRatio = cone.rmse > 0 ? e.value / cone.rmse : INFINITY;
   f.equalTimeExtrapolated = e.extrapolated;
@@ -415,16 +417,16 @@ void benchScene(const BenchConfig& config, Runner& runner, const BenchScene& inf
   summary.hardSeconds = results.runs.back().seconds;
 
   const std::vector<SweepPoint> sweep = sweepOf(results.runs, info.name);
+  const int maxN = info.kind == BenchKind::Glossy ? config.referenceGlossySamples : config.referenceShadowSamples;
   const BenchRun* headline = nullptr;
   for (size_t i = first; i < results.runs.size(); ++i) {
     const BenchRun& r = results.runs[i];
     if (!r.buffer) continue;
-    summary.cones.push_back(figuresFor(r, sweep, summary.hardSeconds));
+    summary.cones.push_back(figuresFor(r, sweep, summary.hardSeconds, maxN));
     if (!headline || *r.buffer == config.headlineConeBuffer) headline = &r;
   }
   // The equal-time picture: the ray count whose time matches the headline cone run.
   if (headline && !sweep.empty()) {
-    const int maxN = info.kind == BenchKind::Glossy ? config.referenceGlossySamples : config.referenceShadowSamples;
     const int n = samplesAtTime(sweep, std::max(headline->seconds, 1e-9), maxN);
     summary.equalTimeSamples = n;
     const BenchRun coneCopy = *headline;  // the push below may move the runs

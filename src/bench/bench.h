@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_math.h"
 #include "io/image.h"
 
 namespace ct {
@@ -103,6 +104,9 @@ struct ConeFigures {
   double equalQualitySpeedup = 0; ///< t(cheapest sweep run with rmse <= cone rmse) / t(cone), or a lower bound
   bool speedupIsLowerBound = false;  ///< no sweep run reached the cone's RMSE: "more than" speedup
   std::optional<int> equalQualitySamples;
+  /// The same by the sweep's noise model (noiseModelSpeedup): between and beyond the sweep's points, the
+  /// reference's own noise removed; empty where the reference cannot tell the cone's error.
+  std::optional<ModelEqualQuality> modelEqualQuality;
   double equalTimeErrorRatio = 0; ///< rmse of rays interpolated log-log at the cone's time / cone rmse
   bool equalTimeExtrapolated = false;
   std::optional<double> costVsHard;  ///< t(cone) / t(hard)

@@ -46,6 +46,21 @@ EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double se
   return {best->seconds / seconds, false, best->samples};
 }
 
+std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse,
+                                                   int referenceSamples) {
+  if (!(seconds > 0)) throw std::invalid_argument("noiseModelSpeedup: seconds must be > 0");
+  if (referenceSamples <= 0) throw std::invalid_argument("noiseModelSpeedup: referenceSamples must be > 0");
+  const SweepPoint* most = nullptr;
+  for (const SweepPoint& p : sweep)
+    if (p.samples > 0 && p.seconds > 0 && p.rmse > 0 && (!most || p.samples > most->samples)) most = &p;
+  if (!most) return std::nullopt;
+  const double v = most->rmse * most->rmse / (1.0 / most->samples + 1.0 / referenceSamples);
+  const double bias2 = rmse * rmse - v / referenceSamples;
+  if (!(bias2 > 0)) return std::nullopt;
+  const double n = v / bias2;
+  return ModelEqualQuality{most->seconds * (n / most->samples) / seconds, n};
+}
+
 Interpolated rmseAtTime(const std::vector<SweepPoint>& sweep, double at) {
   if (!(at > 0)) throw std::invalid_argument("rmseAtTime: time must be > 0");
   const auto pts = logPoints(sweep, false);

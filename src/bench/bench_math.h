@@ -30,6 +30,22 @@ struct EqualQuality {
 /// or seconds <= 0.
 EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse);
 
+/// The equal-quality figure of a noise model, for sweeps of an unbiased estimator (distributed rays) scored against
+/// a reference of `referenceSamples` samples drawn from other random streams: a run of n samples has
+/// E[rmse^2] = V (1/n + 1/referenceSamples), and a deterministic run with bias B (a cone) E[rmse^2] = B^2 +
+/// V / referenceSamples. V comes from the sweep's run of most samples, B^2 from the cone's RMSE less the
+/// reference's own noise; the rays then need n = V / B^2 samples, their time scaled linearly from that run. Unlike
+/// equalQualitySpeedup it neither rounds to a sweep point nor counts the reference's noise as the cone's error.
+struct ModelEqualQuality {
+  double speedup = 0;  ///< t(rays at n samples) / t(cone)
+  double samples = 0;  ///< n
+};
+/// Empty when the sweep has no run with samples, seconds and rmse > 0, or when the cone's RMSE is within the
+/// reference's own noise (B^2 <= 0: the reference cannot tell the cone's error). Throws std::invalid_argument for
+/// seconds <= 0 or referenceSamples <= 0.
+std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse,
+                                                   int referenceSamples);
+
 struct Interpolated {
   double value = 0;
   bool extrapolated = false;  ///< `at` lay outside the sweep's time range: the end segment was extended

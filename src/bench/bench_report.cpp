@@ -57,6 +57,16 @@ std::string speedupText(const ConeFigures& f) {
 
 namespace {
 
+std::string modelSpeedupText(const ConeFigures& f) {
+  return f.modelEqualQuality ? fmt::format("{:.1f}x ({:.0f} samples)", f.modelEqualQuality->speedup,
+                                           f.modelEqualQuality->samples)
+                             : std::string("- (within the reference's noise)");
+}
+
+}  // namespace
+
+namespace {
+
 const BenchRun* findCone(const BenchResults& results, const std::string& scene, int buffer) {
   for (const BenchRun& r : results.runs)
     if (r.scene == scene && r.mode == "cone" && r.buffer == buffer) return &r;
@@ -155,6 +165,7 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
         bool met = f->equalQualitySpeedup >= *targetSpeedup;
         t.measured = speedupText(*f);
         if (f->equalQualitySamples) t.measured += fmt::format(" (rays need {} samples)", *f->equalQualitySamples);
+        t.measured += "; by the noise model " + modelSpeedupText(*f);
         if (s.info.kind == BenchKind::Glossy) {
           const BenchRun* r64 = findRun(results, s.scene, "rays", 64);
           if (!r64) {
@@ -246,6 +257,8 @@ Json summaryJson(const BenchResults& results) {
     o["headline_buffer"] = h ? Json(h->buffer) : Json(nullptr);
     o["equal_quality_speedup"] = h ? optionalNumber(h->equalQualitySpeedup) : Json(nullptr);
     o["speedup_is_lower_bound"] = h ? Json(h->speedupIsLowerBound) : Json(nullptr);
+    o["equal_quality_speedup_model"] =
+        h && h->modelEqualQuality ? Json(h->modelEqualQuality->speedup) : Json(nullptr);
     o["equal_time_error_ratio"] = h ? optionalNumber(h->equalTimeErrorRatio) : Json(nullptr);
     o["cone_vs_hard"] = h ? optionalNumber(h->costVsHard) : Json(nullptr);
     o["equal_time_samples"] = optionalInt(s.equalTimeSamples);
@@ -258,6 +271,10 @@ Json summaryJson(const BenchResults& results) {
                        {"equal_quality_speedup", optionalNumber(f.equalQualitySpeedup)},
                        {"speedup_is_lower_bound", f.speedupIsLowerBound},
                        {"equal_quality_samples", optionalInt(f.equalQualitySamples)},
+                       {"equal_quality_speedup_model",
+                        f.modelEqualQuality ? Json(f.modelEqualQuality->speedup) : Json(nullptr)},
+                       {"equal_quality_samples_model",
+                        f.modelEqualQuality ? Json(f.modelEqualQuality->samples) : Json(nullptr)},
                        {"equal_time_error_ratio", optionalNumber(f.equalTimeErrorRatio)},
                        {"equal_time_extrapolated", f.equalTimeExtrapolated},
                        {"cone_vs_hard", optionalNumber(f.costVsHard)}});
@@ -427,12 +444,16 @@ void sceneSection(const BenchResults& results, const SceneSummary& s, std::ostri
                       100 * r.blockMax, r.ssim, r.repeats);
   }
   if (!s.cones.empty()) {
-    md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | Equal-time error ratio | Cone / hard |\n"
-          "|---|---|---|---|---|---|\n";
+    md << "\n| Cone buffer | Seconds | RMSE | Equal-quality speed-up | By the noise model | Equal-time error ratio | "
+          "Cone / hard |\n|---|---|---|---|---|---|---|\n";
     for (const ConeFigures& cf : s.cones)
-      md << fmt::format("| {} | {:.4f} | {:.5f} | {} | {}{} | {} |\n", cf.buffer, cf.seconds, cf.rmse,
-                        speedupText(cf), ratio(cf.equalTimeErrorRatio), cf.equalTimeExtrapolated ? " (extrap.)" : "",
-                        cf.costVsHard ? ratio(*cf.costVsHard) : "-");
+      md << fmt::format("| {} | {:.4f} | {:.5f} | {} | {} | {}{} | {} |\n", cf.buffer, cf.seconds, cf.rmse,
+                        speedupText(cf), modelSpeedupText(cf), ratio(cf.equalTimeErrorRatio),
+                        cf.equalTimeExtrapolated ? " (extrap.)" : "", cf.costVsHard ? ratio(*cf.costVsHard) : "-");
+    md << "\n*Equal-quality speed-up: the cheapest sweep run at or below the cone's RMSE. By the noise model: the "
+          "rays' error taken as noise alone (E[rmse^2] = V (1/n + 1/n_ref), V from the sweep's largest run) and the "
+          "cone's as a bias plus the reference's noise, which gives the samples the rays need between and beyond the "
+          "sweep's points.*\n";
   }
 }
 
