@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "cli_support.h"
 #include "io/image_io.h"
@@ -317,23 +318,42 @@ Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
 TEST_F(TextureTest, CheckerboardInAGlossyFloorIsBlurredAsTheRaysReferenceBlursIt) {
   const std::string png = file("checker.png");
   writeChecker(png, 64, 16);  // 4 x 4 checks
-  const Image cone = renderScene(checkerInGlossyFloor(png, ReflectionMode::Cone), RenderOptions{}).image;
   const Image rays = renderScene(checkerInGlossyFloor(png, ReflectionMode::Rays), RenderOptions{}).image;
-  std::vector<float> c, r;
-  for (int y = cone.height / 2 + 1; y < cone.height; ++y)  // the floor
-    for (int x = 0; x < cone.width; ++x) c.push_back(cone.at(x, y).r), r.push_back(rays.at(x, y).r);
+  const auto floorOf = [](const Image& img) {
+    std::vector<float> v;
+    for (int y = img.height / 2 + 1; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) v.push_back(img.at(x, y).r);
+    return v;
+  };
+  const std::vector<float> r = floorOf(rays);
+  const auto coneFloor = [&](std::optional<int> buffer, std::optional<int> grid) {
+    Scene s = checkerInGlossyFloor(png, ReflectionMode::Cone);
+    if (buffer) s.render.glossyBuffer = *buffer;
+    if (grid) s.render.glossyGrid = *grid;
+    return floorOf(renderScene(s, RenderOptions{}).image);
+  };
+  const auto rmse = [&](const std::vector<float>& c) {
+    double err = 0;
+    for (size_t i = 0; i < c.size(); ++i) err += (c[i] - r[i]) * (c[i] - r[i]) / c.size();
+    return std::sqrt(err);
+  };
   auto contrast = [](const std::vector<float>& v) {  // standard deviation over the floor
     double mean = 0, var = 0;
     for (float x : v) mean += x / v.size();
     for (float x : v) var += (x - mean) * (x - mean) / v.size();
     return std::sqrt(var);
   };
-  double err = 0;
-  for (size_t i = 0; i < c.size(); ++i) err += (c[i] - r[i]) * (c[i] - r[i]) / c.size();
-  // Measured: 0.025 filtered per shading cell; 0.084 unfiltered, 0.166 filtered over the whole cone's width.
-  EXPECT_LT(std::sqrt(err), 0.04);
+  const std::vector<float> c = coneFloor(std::nullopt, std::nullopt);
+  // Measured at the defaults: 0.020 filtered per shading cell (with the camera pixel's footprint, as the rays
+  // start with it); 0.047 without that footprint, 0.084 unfiltered, 0.166 filtered over the whole cone's width.
+  EXPECT_LT(rmse(c), 0.03);
   EXPECT_GT(contrast(r), 0.1);  // the reflection still shows the checks
   EXPECT_NEAR(contrast(c), contrast(r), 0.1 * contrast(r));
+  // Converging: 0.026 at glossy_buffer 24 / glossy_grid 4, 0.0028 at 96 / 16 (without the pixel's footprint the
+  // error stayed at 0.03-0.05 for every grid).
+  const double coarse = rmse(coneFloor(24, 4)), fine = rmse(coneFloor(96, 16));
+  EXPECT_LT(fine, 0.3 * coarse);
+  EXPECT_LT(fine, 0.006);
 }
 
 TEST(TextureCoordinates, PlyUvAndStAreReadAsSAndOneMinusT) {

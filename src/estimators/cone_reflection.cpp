@@ -117,6 +117,9 @@ struct ConeReflectionEstimator::Gather {
   int ownSide = 0;
   bool renormalize = false;
   double weight = 1;            ///< the pixel share its result carries (path weight times specular reflectance)
+  /// Width of the surface the cone gathers for (its pixel's footprint, a region's extent): what a ray of that
+  /// width would filter the textures it meets with, beside the cone's own spread (Ray::widthAt).
+  float footprint = 0;
 };
 
 ConeReflectionEstimator::ConeReflectionEstimator(const SceneAccess& access, const RenderSettings& settings,
@@ -442,7 +445,7 @@ void ConeReflectionEstimator::mapItems(ReflectionConeScratch& L) const {
   L.lightWeight.assign(m_access.scene.lights.size(), 0.0);
 }
 
-void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
+void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L, float footprint) const {
   const ConeView& view = L.buffer.view();
   const int N = L.buffer.resolution();
   for (ReflectionConeScratch::Entry& en : L.entries) {
@@ -450,10 +453,11 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L) const {
     en.valid = en.pi >= 0 && pixelHit(L.buffer, en.pi, en.pj, hit);
     if (!en.valid) continue;
     // Textures are filtered over the entry's cell: the cone's width at the hit's depth times the cell's share of
-    // the buffer's side (the geometric mean of its width and height in pixels over N).
+    // the buffer's side (the geometric mean of its width and height in pixels over N), plus the width of the surface
+    // the cone starts from, as a ray's footprint grows from its origin's (Ray::widthAt).
     const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
     const double side = std::sqrt(double(c.i1 - c.i0) * (c.j1 - c.j0)) / N;
-    const float cellWidth = float(2 * view.spread() * view.toLocal(hit.p).z * side);
+    const float cellWidth = footprint + float(2 * view.spread() * view.toLocal(hit.p).z * side);
     en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), cellWidth);
   }
 }
@@ -544,6 +548,7 @@ void ConeReflectionEstimator::collectRegions(const Gather& g, double entryScale,
   L.regionIncoming.clear();
   L.regionObject.clear();
   L.regionSide.clear();
+  L.regionFootprint.clear();
   L.regionOfEntry.assign(L.entries.size(), -1);
   const size_t nLights = m_access.scene.lights.size();
   L.entryLightMass.assign(L.entries.size() * nLights, 0.0);
@@ -571,6 +576,7 @@ void ConeReflectionEstimator::collectRegions(const Gather& g, double entryScale,
       entryHighlight(L, en, g.lobe, mass, lobe, &L.regions.emplace_back());
       L.regionObject.push_back(en.object);
       L.regionSide.push_back(windingSide(en.sp));
+      L.regionFootprint.push_back(en.sp.footprint);
       continue;
     }
     entryHighlight(L, en, g.lobe, mass, lobe);
@@ -580,6 +586,7 @@ void ConeReflectionEstimator::collectRegions(const Gather& g, double entryScale,
       L.regions.emplace_back();
       L.regionObject.push_back(en.object);
       L.regionSide.push_back(windingSide(en.sp));
+      L.regionFootprint.push_back(en.sp.footprint);
     }
     L.regionOfEntry[e] = r;
     L.regions[r].add(en.w, en.sp.p, mirrorDirection(en.sp), en.sp.ng);
@@ -611,6 +618,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
     cg.cone = sc.cone;
     cg.normal = sc.normal;
     cg.cells = cellsAt(path.depth + 1);
+    cg.footprint = L.regionFootprint[r];
     if (!shape.seesItself(g.cone.origin)) {
       cg.exclude = obj;
     } else {
@@ -681,7 +689,7 @@ Color ConeReflectionEstimator::gather(const Gather& g, const Integrator& integra
   // Weights are summed unscaled; the horizon's scale multiplies the result (every term is linear in them).
   const int M = std::clamp(g.cells, 1, N);
   L.sumCells(g.lobe, M, h.aboveTotal, path.depth == 0 ? m_options.cellWarp : 0.0);
-  makeShadePoints(L);
+  makeShadePoints(L, g.footprint);
   Color sum = scene.background * float(std::max(0.0, L.backgroundWeight));
   // The lights are drawn (they hide what lies behind them) but their weights are left out: Integrator::shade adds
   // each light's exact highlight (leavesHighlights).
@@ -737,6 +745,7 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   g.mass = t.mass;
   g.normal = sp.ng;
   g.cells = cellsAt(path.depth);
+  g.footprint = sp.footprint;
   // Tail rays only where the cap truncated the aperture (low exponents: a real share of the lobe is outside);
   // elsewhere the missing 1 - lobeMass is renormalised away (see the header).
   const bool capped = 1 - t.mass > 1.5 * (1 - m_options.lobeMass);

@@ -145,6 +145,7 @@ struct ReflectionConeScratch {
   std::vector<Color> regionIncoming;
   std::vector<uint32_t> regionObject;
   std::vector<int> regionSide;     ///< per region: the winding side its first shade point is seen from
+  std::vector<float> regionFootprint;  ///< per region: its first shade point's footprint (its secondary cone's start)
   std::vector<int> regionOfEntry;  ///< entry -> its secondary cone's region (-1)
   std::vector<double> entryLightMass;  ///< entry x light: the lobe's mass over the light's cap, averaged
   /// entry x light: the lobe its highlight's visibility is weighed with (mean mirror direction, widened exponent)
@@ -218,8 +219,8 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   /// The buffer's items -> object index, or kLightItem + light index; zeroes the lights' weights.
   void mapItems(ReflectionConeScratch& L) const;
   /// The shading point of each entry's chosen pixel (valid = false where it has none), its footprint the width of
-  /// one of the M x M shading cells at the hit.
-  void makeShadePoints(ReflectionConeScratch& L) const;
+  /// one of the M x M shading cells at the hit plus `footprint`, the width of the surface the cone starts from.
+  void makeShadePoints(ReflectionConeScratch& L, float footprint) const;
   /// The glossy regions of the cone's entries (per shading cell at the first bounce, else per object), with each
   /// entry's highlight (entryHighlight); regions whose path weight falls below minPathWeight are left out.
   void collectRegions(const Gather& g, double entryScale, ReflectionConeScratch& L, int depth) const;
