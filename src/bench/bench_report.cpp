@@ -161,8 +161,10 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
                                  speedupText(*f));
         t.status = "not measured";
       } else {
-        // A lower bound at or above the target still proves it.
-        bool met = f->equalQualitySpeedup >= *targetSpeedup;
+        // By the noise model where it has an estimate (it neither rounds up to a sweep point nor stops at the
+        // sweep's end); else by the sweep's rule, where a lower bound at or above the target still proves it.
+        const bool byModel = f->modelEqualQuality.has_value();
+        bool met = (byModel ? f->modelEqualQuality->speedup : f->equalQualitySpeedup) >= *targetSpeedup;
         t.measured = speedupText(*f);
         if (f->equalQualitySamples) t.measured += fmt::format(" (rays need {} samples)", *f->equalQualitySamples);
         t.measured += "; by the noise model " + modelSpeedupText(*f);
@@ -176,7 +178,7 @@ std::vector<TargetCheck> evaluateTargets(const BenchResults& results) {
             met = met && f->rmse <= r64->rmse;
           }
         }
-        t.status = met ? "met" : (f->speedupIsLowerBound ? "lower bound below target" : "missed");
+        t.status = met ? "met" : (f->speedupIsLowerBound && !byModel ? "lower bound below target" : "missed");
         if (!met) t.why = speedupWhy(results, s, *f);
       }
       out.push_back(t);
