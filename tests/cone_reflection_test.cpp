@@ -461,9 +461,9 @@ TEST(ConeReflection, OptionsFromSettings) {
     EXPECT_EQ(got, want);
   };
   RenderSettings rs;
-  expect(rs, {24, 4, 9, 2, 8, 1});
+  expect(rs, {24, 5, 9, 2, 8, 1});
   rs.coneBuffer = 8;
-  expect(rs, {8, 4, 8, 2, 8, 1});
+  expect(rs, {8, 5, 8, 2, 8, 1});
   rs.glossyBuffer = 128;
   rs.glossyGrid = 16;
   expect(rs, {128, 16, 48, 8, 32, 4});

@@ -60,7 +60,7 @@ TEST_F(ConeViewCli, ReflectionViewUsesTheRendersGlossySettings) {
   const RunResult byDefault = run("cone-view " + scene + " --pixel 8 8 -o " + quoted(file("a.png")));
   ASSERT_EQ(byDefault.exitCode, 0) << byDefault.err;
   EXPECT_NE(byDefault.out.find("buffer 24x24"), std::string::npos) << byDefault.out;  // 3/8 of 64
-  EXPECT_NE(byDefault.out.find("in 4x4 cells"), std::string::npos) << byDefault.out;
+  EXPECT_NE(byDefault.out.find("in 5x5 cells"), std::string::npos) << byDefault.out;
   const RunResult flags =
       run("cone-view " + scene + " --pixel 8 8 --cone-buffer 32 --glossy-grid 3 -o " + quoted(file("b.png")));
   ASSERT_EQ(flags.exitCode, 0) << flags.err;

@@ -53,7 +53,7 @@ TEST_F(RenderCli, RendersPngAndExrAndWritesStatistics) {
   EXPECT_EQ(j["primary_rays"], 24 * 16 * 2);
   EXPECT_GT(j["shadow_rays"].get<int>(), 0);
   EXPECT_EQ(j["glossy_buffer"], 24);  // without the key: 3/8 of cone_buffer (64)
-  EXPECT_EQ(j["glossy_grid"], 4);
+  EXPECT_EQ(j["glossy_grid"], 5);
 
   // --glossy-buffer and --glossy-grid reach the renderer.
   const RunResult g = run("render " + quoted(scene) + " -o " + quoted(file("g.png")) + " --stats-json " +

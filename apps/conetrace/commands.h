@@ -23,7 +23,7 @@ inline void addGlossyConeOptions(CLI::App* cmd, std::optional<int>& buffer, std:
   cmd->add_option("--glossy-buffer", buffer,
                   "Reflection cone buffer N at the first glossy bounce (cone reflections; default 3/8 of the cone buffer)")
       ->check(CLI::Range(8, 256));
-  cmd->add_option("--glossy-grid", grid, "Shading grid M x M of the reflection cone buffer (cone reflections; default 4)")
+  cmd->add_option("--glossy-grid", grid, "Shading grid M x M of the reflection cone buffer (cone reflections; default 5)")
       ->check(CLI::Range(1, 256));
 }
 

@@ -12,7 +12,7 @@ namespace ct {
 /// Tuning of the reflection cone tracer (measured choices in docs/cone-tracing.md §7).
 struct ConeReflectionOptions {
   int resolution = 32;           ///< buffer N of the first-bounce cone (the factory: 3/8 of the scene's cone_buffer)
-  int cells = 4;                 ///< shading grid M x M over that buffer
+  int cells = 5;                 ///< shading grid M x M over that buffer
   int secondaryResolution = 12;  ///< buffer N of the second bounce's cones (path depth 1)
   int secondaryCells = 2;        ///< their shading grid
   int deepResolution = 8;        ///< buffer N of every cone from the third bounce on (path depth >= 2)

@@ -53,7 +53,7 @@ struct RenderSettings {
   int glossySamples = 16;
   int coneBuffer = 64;
   std::optional<int> glossyBuffer;  ///< reflection cone buffer N at the first bounce; none = coneBuffer * 3 / 8 (>= 8)
-  int glossyGrid = 4;               ///< shading grid M x M of that buffer (clamped to N)
+  int glossyGrid = 5;               ///< shading grid M x M of that buffer (clamped to N)
   ConeSilhouettes coneSilhouettes = ConeSilhouettes::Auto;
   int maxDepth = 3;
   uint64_t seed = 0;
