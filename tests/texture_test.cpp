@@ -313,8 +313,9 @@ Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
 }  // namespace
 
 // The floor's reflection of the checkerboard: the cone estimator filters the texture over its shading cells, the
-// rays reference point-samples it with many rays; both converge to the lobe's integral of the texture, so the images
-// agree, and both keep the blurred checks (neither averages the texture away to its mean).
+// rays reference over each ray's footprint, both grown from the pixel's; both converge to the lobe's integral of the
+// pixel-filtered texture, so the images agree, and both keep the blurred checks (neither averages the texture away
+// to its mean).
 TEST_F(TextureTest, CheckerboardInAGlossyFloorIsBlurredAsTheRaysReferenceBlursIt) {
   const std::string png = file("checker.png");
   writeChecker(png, 64, 16);  // 4 x 4 checks

@@ -179,7 +179,10 @@ int runConeView(const ConeViewArgs& a) {
   const ConeBvh cones(rays.shapes(), ConeBvhOptions{});
   const SceneAccess access{scene, rays, &cones};
   const PinholeCamera camera(scene.camera, W, H);
-  const Ray ray = camera.generateRay(px + 0.5f, py + 0.5f);
+  // The render's primary ray at the pixel's centre (spp 1 footprint: the reflection view filters textures as the
+  // render does).
+  Ray ray = camera.generateRay(px + 0.5f, py + 0.5f);
+  ray.spread = camera.pixelSpread() / std::sqrt(float(std::max(1, scene.render.spp)));
   SurfaceHit hit;
   if (!rays.intersect(ray, hit)) {
     fmt::print(stderr, "conetrace cone-view: pixel ({}, {}) sees the background: there is no shading point\n", px, py);
@@ -190,7 +193,7 @@ int runConeView(const ConeViewArgs& a) {
                py, hit.geom);
     return kExitFailure;
   }
-  const ShadingPoint sp = makeShadingPoint(hit, ray.dir);
+  const ShadingPoint sp = makeShadingPoint(hit, ray.dir, ray.widthAt(hit.t));
   const LightSource& light = access.light(a.light);
   fmt::print("pixel ({}, {}): hit at {} t = {:.5g}, geometric normal {}\n", px, py, vec(sp.p), hit.t, vec(sp.ng));
   if (light.contains(sp.spawn) || !light.boundingCone(sp.spawn)) {

@@ -109,7 +109,7 @@ struct ConeReflectionEstimator::Gather {
   const double* prefix = nullptr;  ///< their row prefix sums (rowPrefixSums)
   double mass = 1;              ///< sum of the lobe weights
   Vec3 normal;                  ///< unit geometric normal of the reflecting surface (facing the viewer)
-  int cells = 4;
+  int cells = 1;
   int64_t exclude = -1;         ///< object not drawn (a reflector that cannot see itself: Shape::seesItself)
   /// The object a secondary cone starts from and sees (-1: none) and the side of its winding (+1 front, -1 back)
   /// the cone's region was seen from: it is drawn with that ownSide (Shape::drawSurface).
@@ -452,12 +452,14 @@ void ConeReflectionEstimator::makeShadePoints(ReflectionConeScratch& L, float fo
     SurfaceHit hit;
     en.valid = en.pi >= 0 && pixelHit(L.buffer, en.pi, en.pj, hit);
     if (!en.valid) continue;
-    // Textures are filtered over the entry's cell: the cone's width at the hit's depth times the cell's share of
-    // the buffer's side (the geometric mean of its width and height in pixels over N), plus the width of the surface
-    // the cone starts from, as a ray's footprint grows from its origin's (Ray::widthAt).
+    // Textures are filtered over the entry's cell: the width the cone grows by from its near plane (a secondary
+    // cone's start disc, tMin in front of its apex) to the hit, times the cell's share of the buffer's side (the
+    // geometric mean of its width and height in pixels over N), plus the width of the surface it starts from, as a
+    // ray's footprint grows from its origin's (Ray::widthAt).
     const ReflectionConeScratch::Cell c = L.cellAt(en.cell);
     const double side = std::sqrt(double(c.i1 - c.i0) * (c.j1 - c.j0)) / N;
-    const float cellWidth = footprint + float(2 * view.spread() * view.toLocal(hit.p).z * side);
+    const double fromStart = std::max(0.0, view.toLocal(hit.p).z - view.zNear());
+    const float cellWidth = footprint + float(2 * view.spread() * fromStart * side);
     en.sp = makeShadingPoint(hit, view.pixelDirectionWorld(en.pi, en.pj), cellWidth);
   }
 }
@@ -763,6 +765,7 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
     stratifiedPoints2D(k, path.sampler->streamSeed(SampleDim::Lobe, path.key, 1), u);
     const double cosA = 1.0 / std::sqrt(1 + t.spread * t.spread);
     const Frame lobe = Frame::fromZ(r);
+    const float tailSpread = std::sqrt(float(2 * kPiD / ((e + 1) * k)));
     for (int s = 0; s < k; ++s) {
       const double c = cosA * std::pow(std::max(double(u[s].x), 1e-12), 1.0 / (e + 1));
       const double sn = std::sqrt(std::max(0.0, 1 - c * c));
@@ -772,7 +775,8 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
       ++scratch.counters.reflectionRays;
       // A light hit brings nothing: the caller's exact highlight holds the light over the whole lobe.
       SurfaceHit hit;
-      const Ray ray{sp.spawn, w, 0.0f, INFINITY};
+      // As a glossy ray's footprint: the pixel's, growing with the ray's share of the lobe (ray_reflection.cpp).
+      const Ray ray{sp.spawn, w, 0.0f, INFINITY, sp.footprint, tailSpread};
       const bool found = m_access.rays.intersect(ray, hit);
       if (found && hit.light) continue;
       outside += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(kBranchTail + s), scratch, nullptr,
