@@ -57,6 +57,12 @@ TEST(BenchMath, NoiseModelRecoversTheSamplesThatMatchACone) {
   EXPECT_EQ(*equalQualitySpeedup(sweep, 0.5, std::sqrt(v / 1500 + v / nRef)).samples, 2048);
   // A cone whose RMSE the reference's own noise explains: no estimate.
   EXPECT_FALSE(noiseModelSpeedup(sweep, 0.5, 0.9 * std::sqrt(v / nRef), int(nRef)));
+  // A sweep whose error falls faster than noise (rmse ~ n^-0.75, as stratified shadow rays on a smooth penumbra):
+  // the model does not apply.
+  std::vector<SweepPoint> fast;
+  for (int n : {256, 1024, 2048}) fast.push_back({n, n / 100.0, 0.1 * std::pow(double(n), -0.75)});
+  EXPECT_FALSE(noiseModelSpeedup(fast, 0.5, 1e-4, int(nRef)));
+  EXPECT_FALSE(noiseModelSpeedup({sweep.back()}, 0.5, 0.01, int(nRef)));  // one run cannot show the 1/n
   EXPECT_FALSE(noiseModelSpeedup({}, 0.5, 0.01, int(nRef)));
   EXPECT_THROW(noiseModelSpeedup(sweep, 0.0, 0.01, int(nRef)), std::invalid_argument);
   EXPECT_THROW(noiseModelSpeedup(sweep, 0.5, 0.01, 0), std::invalid_argument);

@@ -50,11 +50,24 @@ std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>
                                                    int referenceSamples) {
   if (!(seconds > 0)) throw std::invalid_argument("noiseModelSpeedup: seconds must be > 0");
   if (referenceSamples <= 0) throw std::invalid_argument("noiseModelSpeedup: referenceSamples must be > 0");
-  const SweepPoint* most = nullptr;
-  for (const SweepPoint& p : sweep)
-    if (p.samples > 0 && p.seconds > 0 && p.rmse > 0 && (!most || p.samples > most->samples)) most = &p;
-  if (!most) return std::nullopt;
-  const double v = most->rmse * most->rmse / (1.0 / most->samples + 1.0 / referenceSamples);
+  const SweepPoint *most = nullptr, *next = nullptr;  // the runs of most and second most samples
+  for (const SweepPoint& p : sweep) {
+    if (!(p.samples > 0 && p.seconds > 0 && p.rmse > 0)) continue;
+    if (!most || p.samples > most->samples) {
+      next = most;
+      most = &p;
+    } else if (p.samples < most->samples && (!next || p.samples > next->samples)) {
+      next = &p;
+    }
+  }
+  if (!most || !next) return std::nullopt;
+  const auto varianceOf = [&](const SweepPoint& p) {
+    return p.rmse * p.rmse / (1.0 / p.samples + 1.0 / referenceSamples);
+  };
+  const double v = varianceOf(*most);
+  // The model holds only where the error is noise falling as 1/n: stratified shadow rays on smooth penumbrae fall
+  // faster, and a part held fixed (64 shadow rays beside the glossy ones) not at all.
+  if (std::fabs(varianceOf(*next) - v) > kNoiseModelTolerance * v) return std::nullopt;
   const double bias2 = rmse * rmse - v / referenceSamples;
   if (!(bias2 > 0)) return std::nullopt;
   const double n = v / bias2;

@@ -36,13 +36,15 @@ EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double se
 /// V / referenceSamples. V comes from the sweep's run of most samples, B^2 from the cone's RMSE less the
 /// reference's own noise; the rays then need n = V / B^2 samples, their time scaled linearly from that run. Unlike
 /// equalQualitySpeedup it neither rounds to a sweep point nor counts the reference's noise as the cone's error.
+inline constexpr double kNoiseModelTolerance = 0.15;
 struct ModelEqualQuality {
   double speedup = 0;  ///< t(rays at n samples) / t(cone)
   double samples = 0;  ///< n
 };
-/// Empty when the sweep has no run with samples, seconds and rmse > 0, or when the cone's RMSE is within the
-/// reference's own noise (B^2 <= 0: the reference cannot tell the cone's error). Throws std::invalid_argument for
-/// seconds <= 0 or referenceSamples <= 0.
+/// Empty when the sweep has fewer than two runs with samples, seconds and rmse > 0, when its two runs of most
+/// samples give V apart by more than kNoiseModelTolerance (its error is not noise falling as 1/n), or when the
+/// cone's RMSE is within the reference's own noise (B^2 <= 0: the reference cannot tell the cone's error). Throws
+/// std::invalid_argument for seconds <= 0 or referenceSamples <= 0.
 std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse,
                                                    int referenceSamples);
 

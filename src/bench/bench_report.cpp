@@ -60,7 +60,8 @@ namespace {
 std::string modelSpeedupText(const ConeFigures& f) {
   return f.modelEqualQuality ? fmt::format("{:.1f}x ({:.0f} samples)", f.modelEqualQuality->speedup,
                                            f.modelEqualQuality->samples)
-                             : std::string("- (within the reference's noise)");
+                             : std::string("- (no estimate: the sweep's error is not noise falling as 1/n, or the "
+                                           "cone's is within the reference's own noise)");
 }
 
 }  // namespace
