@@ -117,8 +117,8 @@ struct ConeReflectionEstimator::Gather {
   int ownSide = 0;
   bool renormalize = false;
   double weight = 1;            ///< the pixel share its result carries (path weight times specular reflectance)
-  /// Width of the surface the cone gathers for (its pixel's footprint, a region's extent): what a ray of that
-  /// width would filter the textures it meets with, beside the cone's own spread (Ray::widthAt).
+  /// Width of the surface the cone gathers for (the pixel's footprint at the first bounce, its region's first shade
+  /// point's after): a ray that wide filters the textures it meets over it, beside its own spread (Ray::widthAt).
   float footprint = 0;
 };
 

@@ -44,8 +44,8 @@ bool lobeNegligible(const Vec3& r, double e, const Vec3& axis, double sinA, doub
   if (!(cosGap > 0)) return true;
   const double y = (e + 1) * sinA * sinA / (1 + cosA);
   // Without exp or log: cos^e(gap) <= exp(-e (1 - cos gap)), ln(1 + y) <= y and ln(1/tolerance) <=
-  // -ilogb(tolerance) ln 2, so e (1 - cos gap) > y - ilogb(tolerance) ln 2 implies (1) below (min(cos gap, y) <= y):
-  // most directions far from the cone end here.
+  // -ilogb(tolerance) ln 2, so e (1 - cos gap) > y - ilogb(tolerance) ln 2 implies the first test below
+  // (min(cos gap, y) <= y): most directions far from the cone end here.
   if (y > 0 && e * (1 - cosGap) > y - std::ilogb(tolerance) * kLn2) return true;
   const double limit = tolerance * y / (1 + y);
   const double cosPowE = std::exp(e * std::log(cosGap));
