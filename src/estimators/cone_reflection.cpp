@@ -61,16 +61,26 @@ void GlossyRegion::add(double w, const Vec3& p, const Vec3& r, const Vec3& ng) {
   sumN = sumN + toD(ng) * w;
 }
 
+namespace {
+
+/// rho^2 = E[angle^2] ~ 2 (1 - E[cos]) of unit directions whose mean has length `meanLength` (= E[cos] about their
+/// mean axis): their squared angular spread.
+double squaredSpread(double meanLength) { return 2 * (1 - std::min(1.0, meanLength)); }
+
+/// The Phong lobe of exponent e seen over directions of squared spread rho2, widened as Gaussians combine
+/// (cos^e ~ exp(-e theta^2 / 2), per-axis variance 1/e): 1/e' = 1/e + rho^2 / 2.
+double widenedExponent(double e, double rho2) { return 1.0 / (1.0 / e + 0.5 * rho2); }
+
+}  // namespace
+
 SecondaryCone makeSecondaryCone(const GlossyRegion& region, double exponent, const ConeReflectionOptions& o) {
   SecondaryCone s;
   const double w = region.weight;
   const Vec3d meanR = region.sumR * (1.0 / w);
-  const double lenR = std::min(1.0, length(meanR));
   const Vec3d axis = meanR * (1.0 / length(meanR));
-  // rho^2 = E[angle^2] ~ 2 (1 - E[cos]), E[cos] = |mean r| about the mean axis.
-  const double rho2 = 2 * (1 - lenR);
+  const double rho2 = squaredSpread(length(meanR));
   s.rmsSpread = std::sqrt(rho2);
-  s.exponent = 1.0 / (1.0 / exponent + 0.5 * rho2);
+  s.exponent = widenedExponent(exponent, rho2);
   s.halfAngle = std::min(phongHalfAngle(s.exponent, o.lobeMass), o.maxHalfAngle);
   const Vec3d c = region.origin + region.sumP * (1.0 / w);
   const Vec3d cRel = region.sumP * (1.0 / w);
@@ -522,9 +532,9 @@ void ConeReflectionEstimator::entryHighlight(const ReflectionConeScratch& L, con
   if (weight > 0) {
     for (size_t k = 0; k < nLights; ++k) {
       const double len = length(lightLobe[k].axis);
-      // rho^2 = 2 (1 - |mean r|), the directions' spread, widens the lobe as a secondary cone's (makeSecondaryCone).
-      const double rho2 = lightMass[k] > 0 ? 2 * (1 - std::min(1.0, len / lightMass[k])) : 0.0;
-      lightLobe[k] = len > 0 ? HighlightLobe{lightLobe[k].axis / float(len), 1 / (1 / e + 0.5 * rho2)}
+      // The directions' spread widens the lobe as a secondary cone's (makeSecondaryCone).
+      const double rho2 = lightMass[k] > 0 ? squaredSpread(len / lightMass[k]) : 0.0;
+      lightLobe[k] = len > 0 ? HighlightLobe{lightLobe[k].axis / float(len), widenedExponent(e, rho2)}
                              : HighlightLobe{own, e};
       lightMass[k] /= weight;
     }
