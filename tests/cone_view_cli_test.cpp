@@ -70,3 +70,43 @@ TEST_F(ConeViewCli, ReflectionViewUsesTheRendersGlossySettings) {
   ASSERT_EQ(buffer.exitCode, 0) << buffer.err;
   EXPECT_NE(buffer.out.find("buffer 20x20"), std::string::npos) << buffer.out;
 }
+
+// A secondary cone carrying more than 1 / (2 M^2) of the pixel (M = glossy_grid) gets one more cell per side than
+// its depth's grid (M / 2): a glossy floor whose lobe is filled by a glossy sphere spawns cones on both sides of the
+// threshold, and the grid glossy_grid 3 gives (threshold 1/18) moves it.
+TEST_F(ConeViewCli, SecondaryConesCarryingMostOfThePixelGetAFinerGrid) {
+  const std::string scene = quoted(writeScene("f.json", R"({
+    "camera": {"eye": [0, 1, 4], "look_at": [0, 0, 1], "fov": 30},
+    "image": {"width": 16, "height": 16},
+    "materials": {"floor": {"diffuse": [0.3, 0.3, 0.3], "specular": [0.6, 0.6, 0.6], "exponent": 20},
+                  "gloss": {"diffuse": [0.2, 0.2, 0.2], "specular": [0.7, 0.7, 0.7], "exponent": 40}},
+    "lights": [{"type": "sphere", "center": [2, 5, 3], "radius": 0.5, "radiance": [10, 10, 10]}],
+    "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "floor"},
+                {"type": "sphere", "center": [0, 0.8, -1], "radius": 1.2, "material": "gloss"}]
+  })"));
+  struct Grids {
+    int finer = 0, base = 0;
+  };
+  // Each secondary line's path weight and grid: the grid must be M / 2 + (weight > 1 / (2 M^2)).
+  const auto grids = [&](int M) {
+    const RunResult r =
+        run("cone-view " + scene + " --pixel 8 12 --glossy-grid " + std::to_string(M) + " -o " + quoted(file("g.png")));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    Grids g;
+    for (size_t at = r.out.find("path weight "); at != std::string::npos; at = r.out.find("path weight ", at + 1)) {
+      double weight = 0;
+      int cells = 0;
+      EXPECT_EQ(std::sscanf(r.out.c_str() + at, "path weight %lf, grid %dx", &weight, &cells), 2) << r.out;
+      const bool finer = weight > 0.5 / (M * M);
+      EXPECT_EQ(cells, std::max(1, M / 2) + (finer ? 1 : 0)) << "path weight " << weight;
+      ++(finer ? g.finer : g.base);
+    }
+    return g;
+  };
+  const Grids five = grids(5), three = grids(3);
+  std::printf("glossy_grid 5: %d finer, %d not; glossy_grid 3: %d finer, %d not\n", five.finer, five.base,
+              three.finer, three.base);
+  EXPECT_GT(five.finer, 0);
+  EXPECT_GT(five.base, 0);
+  EXPECT_GT(three.finer, 0);
+}

@@ -40,6 +40,7 @@ ConeReflectionOptions ConeReflectionOptions::fromSettings(const RenderSettings& 
   o.secondaryCells = std::max(1, o.cells / 2);
   o.deepResolution = std::max(8, o.resolution / 4);
   o.deepCells = std::max(1, o.cells / 4);
+  o.finerGridWeight = 0.5 / (double(o.cells) * o.cells);
   return o;
 }
 
@@ -165,6 +166,10 @@ int ConeReflectionEstimator::resolutionAt(int depth) const {
 int ConeReflectionEstimator::cellsAt(int depth) const {
   const int d = depthClass(depth);
   return d == 0 ? m_options.cells : d == 1 ? m_options.secondaryCells : m_options.deepCells;
+}
+
+int ConeReflectionEstimator::secondaryCellsAt(int depth, double weight) const {
+  return cellsAt(depth) + (weight > m_options.finerGridWeight ? 1 : 0);
 }
 
 ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, int depth) const {
@@ -629,7 +634,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
     cg.weight = weight;
     cg.cone = sc.cone;
     cg.normal = sc.normal;
-    cg.cells = cellsAt(path.depth + 1);
+    cg.cells = secondaryCellsAt(path.depth + 1, weight);
     cg.footprint = L.regionFootprint[r];
     if (!shape.seesItself(g.cone.origin)) {
       cg.exclude = obj;
@@ -648,13 +653,14 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
     const Color c = gather(cg, integrator, regionPath, scratch, nullptr);
     L.regionIncoming.push_back(c);
     if (debug)
-      debug->secondaries.push_back(fmt::format(
-          "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
-          "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, incoming ({:.4f}, "
-          "{:.4f}, {:.4f})",
-          obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
-          sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
-          L.regions[r].weight, c.r, c.g, c.b));
+      debug->secondaries.push_back(
+          {weight, cg.cells,
+           fmt::format("object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc "
+                       "r0 {:.4g}, effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, "
+                       "path weight {:.4f}, grid {}x{}, incoming ({:.4f}, {:.4f}, {:.4f})",
+                       obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
+                       sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent,
+                       sc.rmsSpread * 180 / kPiD, L.regions[r].weight, weight, cg.cells, cg.cells, c.r, c.g, c.b)});
   }
 }
 

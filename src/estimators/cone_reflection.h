@@ -37,6 +37,11 @@ struct ConeReflectionOptions {
   /// linearly. The ray estimate is unbiased: the threshold adds noise only to terms worth less than this
   /// share, never bias. 0 keeps cones at every depth.
   double minPathWeight = 1e-3;
+  /// A secondary cone whose path weight (as minPathWeight's) exceeds this share of the pixel gets one more cell per
+  /// side than its depth's grid: its shade points' error reaches the pixel in proportion to that weight, so the
+  /// cones that carry most get the finer grid. fromSettings: half an average first-bounce cell's share, 1 / (2 M^2)
+  /// (0.02 at M = 5), so that it falls as glossy_grid grows. Infinity keeps every depth's grid.
+  double finerGridWeight = 0.02;
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
   /// M / 2 at the second bounce, N / 4 and M / 4 from the third (N at least 8, M at least 1; 32 / 4 -> 12 / 2,
@@ -190,7 +195,12 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
       Color radiance;
     };
     std::vector<Shaded> shaded;  ///< radiance of every shade point of the first buffer
-    std::vector<std::string> secondaries;  ///< one line per secondary cone spawned by the first buffer
+    struct Secondary {
+      double weight;  ///< its path weight (ConeReflectionOptions::finerGridWeight)
+      int cells;      ///< M of its buffer
+      std::string text;
+    };
+    std::vector<Secondary> secondaries;  ///< every secondary cone spawned by the first buffer
   };
   /// incoming() for a glossy sp at path depth 0, filling `debug`.
   Color incomingDebug(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
@@ -252,6 +262,8 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   static int depthClass(int depth) { return std::min(depth, 2); }
   int resolutionAt(int depth) const;
   int cellsAt(int depth) const;
+  /// The grid M of a secondary cone at path depth `depth` carrying path weight `weight` (finerGridWeight).
+  int secondaryCellsAt(int depth, double weight) const;
   /// The surface a buffer pixel shows (Shape::pointHit at its point); false for the background and emitters.
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
 
