@@ -53,6 +53,14 @@ TEST(BenchMath, NoiseModelRecoversTheSamplesThatMatchACone) {
     EXPECT_NEAR(m->samples, need, 1e-6 * need);
     EXPECT_NEAR(m->speedup, need / 100.0 / coneSeconds, 1e-6 * m->speedup);  // t = n / 100, from the 2048 run
   }
+  // A fixed cost beside the samples' (t = 0.3 + n / 100): the time follows it, between and beyond the runs.
+  std::vector<SweepPoint> fixedCost;
+  for (const SweepPoint& p : sweep) fixedCost.push_back({p.samples, 0.3 + p.seconds, p.rmse});
+  for (const double need : {300.0, 20000.0}) {
+    const std::optional<ModelEqualQuality> m = noiseModelSpeedup(fixedCost, 0.5, std::sqrt(v / need + v / nRef), int(nRef));
+    ASSERT_TRUE(m) << need;
+    EXPECT_NEAR(m->speedup, (0.3 + need / 100.0) / 0.5, 1e-6 * m->speedup) << need;
+  }
   // The bench's rule rounds up to the next sweep point (1500 -> 2048 samples); the model does not.
   EXPECT_EQ(*equalQualitySpeedup(sweep, 0.5, std::sqrt(v / 1500 + v / nRef)).samples, 2048);
   // A cone whose RMSE the reference's own noise explains: no estimate.

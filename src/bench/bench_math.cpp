@@ -71,7 +71,12 @@ std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>
   const double bias2 = rmse * rmse - v / referenceSamples;
   if (!(bias2 > 0)) return std::nullopt;
   const double n = v / bias2;
-  return ModelEqualQuality{most->seconds * (n / most->samples) / seconds, n};
+  // Time as a fixed cost plus a cost per sample, through the two runs (camera rays and shading cost the same at
+  // any n); a fit that is not increasing (timing noise) falls back to time proportional to n from the largest run.
+  const double perSample = (most->seconds - next->seconds) / (most->samples - next->samples);
+  const double fixed = most->seconds - perSample * most->samples;
+  const double raySeconds = perSample > 0 && fixed >= 0 ? fixed + perSample * n : most->seconds * (n / most->samples);
+  return ModelEqualQuality{raySeconds / seconds, n};
 }
 
 Interpolated rmseAtTime(const std::vector<SweepPoint>& sweep, double at) {

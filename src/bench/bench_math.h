@@ -34,7 +34,8 @@ EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double se
 /// a reference of `referenceSamples` samples drawn from other random streams: a run of n samples has
 /// E[rmse^2] = V (1/n + 1/referenceSamples), and a deterministic run with bias B (a cone) E[rmse^2] = B^2 +
 /// V / referenceSamples. V comes from the sweep's run of most samples, B^2 from the cone's RMSE less the
-/// reference's own noise; the rays then need n = V / B^2 samples, their time scaled linearly from that run. Unlike
+/// reference's own noise; the rays then need n = V / B^2 samples, their time a fixed cost plus a cost per sample through the two runs of
+/// most samples (proportional to n from the largest one where that fit has a negative part). Unlike
 /// equalQualitySpeedup it neither rounds to a sweep point nor counts the reference's noise as the cone's error.
 inline constexpr double kNoiseModelTolerance = 0.15;
 struct ModelEqualQuality {
