@@ -388,3 +388,55 @@ TEST(TextureCoordinates, ObjVtIsReadPerCornerAndABadIndexIsLocated) {
     EXPECT_STREQ(e.what(), "line 5: texture coordinate index 2 out of range (1 defined before this line)");
   }
 }
+
+namespace {
+
+/// The checkerboard behind the camera (lit by ambient 1 alone), seen in a glossy floor through a glossy wall in front
+/// (both ks 1, exponent 200): the floor's pixels show it at the second bounce.
+Scene checkerTwoBouncesAway(const std::string& png, ReflectionMode mode) {
+  Scene s;
+  s.camera = Camera{{0, 0.5f, 3}, {0, 0.2f, 0}, {0, 1, 0}, 30};
+  s.render.width = 12;
+  s.render.height = 8;
+  s.render.spp = 1;
+  s.render.reflections = mode;
+  s.render.glossySamples = mode == ReflectionMode::Rays ? 8192 : 16;
+  s.render.maxDepth = 2;
+  s.ambient = Color(1);
+  s.textures.push_back({png, nullptr, {}});
+  const uint32_t checker = addMaterial(s, "checker", Color(1));
+  s.materials[checker].diffuseTexture = 0;
+  addQuad(s, {-3, 0, 5}, {0, 3, 0}, {6, 0, 0}, checker);
+  const uint32_t glossy = addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
+  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, glossy);
+  addQuad(s, {-4, 0, -1}, {8, 0, 0}, {0, 4, 0}, glossy);
+  return s;
+}
+
+}  // namespace
+
+// The same at the second bounce: a secondary cone's cells add the footprint of the region it starts from, as the
+// second ray's footprint grows from the first's, so the floor's image of the checks converges to the rays'.
+TEST_F(TextureTest, CheckerboardTwoGlossyBouncesAwayConvergesToTheRays) {
+  const std::string png = file("checker.png");
+  writeChecker(png, 64, 16);
+  const auto floorOf = [](const Image& img) {
+    std::vector<float> v;
+    for (int y = img.height / 2 + 2; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) v.push_back(img.at(x, y).r);
+    return v;
+  };
+  const std::vector<float> r = floorOf(renderScene(checkerTwoBouncesAway(png, ReflectionMode::Rays), RenderOptions{}).image);
+  const auto rmse = [&](std::optional<int> buffer, std::optional<int> grid) {
+    Scene s = checkerTwoBouncesAway(png, ReflectionMode::Cone);
+    if (buffer) s.render.glossyBuffer = *buffer;
+    if (grid) s.render.glossyGrid = *grid;
+    const std::vector<float> c = floorOf(renderScene(s, RenderOptions{}).image);
+    double err = 0;
+    for (size_t i = 0; i < c.size(); ++i) err += (c[i] - r[i]) * (c[i] - r[i]) / c.size();
+    return std::sqrt(err);
+  };
+  const double coarse = rmse(16, 2), dflt = rmse(std::nullopt, std::nullopt), fine = rmse(96, 16);
+  std::printf("floor RMSE against 8192 rays: grid 16/2 %.4f, defaults %.4f, 96/16 %.4f\n", coarse, dflt, fine);
+  EXPECT_LT(fine, 0.3 * coarse);
+}

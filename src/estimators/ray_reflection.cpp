@@ -47,9 +47,11 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
   Vec2 single;
   const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
   // Each ray's texture footprint is its share of the lobe: the solid angle 2 pi / (e + 1) (one over the lobe's peak
-  // pdf) split among the m rays, so the filtering vanishes as m grows and the estimate converges to the lobe's
-  // integral of the unfiltered texture, as the cone estimator's filtering over its shading cells does.
-  const float spread = std::sqrt(kTwoPi / ((e + 1) * float(m)));
+  // pdf) split among the glossy_samples paths that sample it, at every bounce (past the first each of those paths
+  // sends one ray here, so they share this lobe too). So the filtering vanishes as glossy_samples grows and the
+  // estimate converges to the lobe's integral of the unfiltered texture, as the cone estimator's filtering over its
+  // shading cells does.
+  const float spread = std::sqrt(kTwoPi / ((e + 1) * float(std::max(m, m_glossySamples))));
   Color sum;
   for (int i = 0; i < m; ++i) {
     const std::optional<LobeSample> s = material.sampleSpecular(sp, u[i]);
