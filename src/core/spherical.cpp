@@ -49,9 +49,10 @@ double adaptiveGk(const F& f, double lo, double hi, double tol, int depth) {
   return adaptiveGk(f, lo, mid, 0.5 * tol, depth + 1) + adaptiveGk(f, mid, hi, 0.5 * tol, depth + 1);
 }
 
-/// Gauss-Legendre nodes and weights on [0, 1].
+/// Gauss-Legendre nodes and weights on [0, 1], and the same after the smoothstep map u = 3 s^2 - 2 s^3: its nodes
+/// u(x) and weights w u'(x).
 struct GaussRule {
-  std::vector<double> x, w;
+  std::vector<double> x, w, smoothX, smoothW;
 };
 
 /// The n-point rule (n in [1, kMaxGaussOrder]): nodes by Newton's method on the Legendre polynomial P_n from the
@@ -75,6 +76,11 @@ GaussRule makeGaussRule(int n) {
     r.x.push_back(0.5 * (1 - x));
     r.w.push_back(1.0 / ((1 - x * x) * dp * dp));
   }
+  for (size_t k = 0; k < r.x.size(); ++k) {
+    const double t = r.x[k];
+    r.smoothX.push_back(t * t * (3.0 - 2.0 * t));
+    r.smoothW.push_back(r.w[k] * 6.0 * t * (1.0 - t));
+  }
   return r;
 }
 
@@ -85,6 +91,11 @@ const GaussRule& gaussRule(int n) {
     return v;
   }();
   return rules[std::clamp(n, 1, kMaxGaussOrder)];
+}
+
+/// x[k] = x[k]^p for x[k] > 0, by exp(p log x).
+void powInPlace(double* x, size_t n, double p) {
+  for (size_t k = 0; k < n; ++k) x[k] = std::exp(std::log(x[k]) * p);
 }
 
 /// Measure of the intersection of the circle arcs [-h1, h1] and [d - h2, d + h2] (h1, h2 in [0, pi]).
@@ -309,10 +320,7 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
   // Gauss-Legendre in s of h(u(s)) u'(s) for the smoothstep u = lo + (hi - lo)(3 s^2 - 2 s^3).
   auto smoothGauss = [&](double lo, double hi, const auto& h) {
     double sum = 0;
-    for (size_t k = 0; k < rule.x.size(); ++k) {
-      const double s = rule.x[k];
-      sum += rule.w[k] * 6.0 * s * (1.0 - s) * h(lo + (hi - lo) * s * s * (3.0 - 2.0 * s));
-    }
+    for (size_t k = 0; k < rule.x.size(); ++k) sum += rule.smoothW[k] * h(lo + (hi - lo) * rule.smoothX[k]);
     return sum * (hi - lo);
   };
   auto piece = [&](double lo, double hi) {
@@ -320,12 +328,22 @@ double phongLobeOverCapGauss(const double r[3], double e, const double toLight[3
     if (hi < kHalfPi64) {
       // q = sqrt(1 - cos^(e+1) theta): the lobe's measure is d(q^2) = 2 q dq, flat for every exponent, and q is
       // analytic in theta about theta = 0 (q ~ theta sqrt((e+1)/2)), where 1 - cos^(e+1) alone has a square root.
-      return smoothGauss(std::sqrt(lobeCdf(e, lo)), std::sqrt(lobeCdf(e, hi)), [&](double q) {
-        // cos theta = (1 - q^2)^(1/(e+1)) by libm's exp and log (twice as fast as expm1 / log1p): 1 - cos theta
-        // then carries an absolute error ~1e-16, negligible against the rule's.
-        const double ct = std::exp(std::log(1.0 - q * q) * inv), omc = 1.0 - ct;
-        return 2.0 * q * g.fraction<true>(ct, std::sqrt(std::max(0.0, omc * (1.0 + ct))));
-      });
+      const double qLo = std::sqrt(lobeCdf(e, lo)), dq = std::sqrt(lobeCdf(e, hi)) - qLo;
+      const size_t n = rule.x.size();
+      double q[kMaxGaussOrder], ct[kMaxGaussOrder];
+      for (size_t k = 0; k < n; ++k) {
+        q[k] = qLo + dq * rule.smoothX[k];
+        ct[k] = 1.0 - q[k] * q[k];
+      }
+      // cos theta = (1 - q^2)^(1/(e+1)) by exp and log (twice as fast as expm1 / log1p), all nodes at once: 1 - cos
+      // theta then carries an absolute error ~1e-16, negligible against the rule's.
+      powInPlace(ct, n, inv);
+      double sum = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const double omc = 1.0 - ct[k];
+        sum += rule.smoothW[k] * 2.0 * q[k] * g.fraction<true>(ct[k], std::sqrt(std::max(0.0, omc * (1.0 + ct[k]))));
+      }
+      return sum * dq;
     }
     // The piece up to the lobe's horizon in theta itself: theta(q) has a branch point at q = 1 (theta = pi/2),
     // where the lobe's weight vanishes smoothly.
