@@ -416,7 +416,8 @@ Scene checkerTwoBouncesAway(const std::string& png, ReflectionMode mode) {
 }  // namespace
 
 // The same at the second bounce: a secondary cone's cells add the footprint of the region it starts from, as the
-// second ray's footprint grows from the first's, so the floor's image of the checks converges to the rays'.
+// second ray's footprint grows from the first's (each second ray filtering over its share of the lobe among all the
+// first bounce's paths), so the floor's image of the checks converges to the rays'.
 TEST_F(TextureTest, CheckerboardTwoGlossyBouncesAwayConvergesToTheRays) {
   const std::string png = file("checker.png");
   writeChecker(png, 64, 16);
@@ -426,17 +427,31 @@ TEST_F(TextureTest, CheckerboardTwoGlossyBouncesAwayConvergesToTheRays) {
       for (int x = 0; x < img.width; ++x) v.push_back(img.at(x, y).r);
     return v;
   };
-  const std::vector<float> r = floorOf(renderScene(checkerTwoBouncesAway(png, ReflectionMode::Rays), RenderOptions{}).image);
+  const auto rays = [&](uint64_t seed) {
+    Scene s = checkerTwoBouncesAway(png, ReflectionMode::Rays);
+    s.render.seed = seed;
+    return floorOf(renderScene(s, RenderOptions{}).image);
+  };
+  const std::vector<float> r = rays(0), r2 = rays(1);
+  const auto distance = [](const std::vector<float>& a, const std::vector<float>& b) {
+    double err = 0;
+    for (size_t i = 0; i < a.size(); ++i) err += (a[i] - b[i]) * (a[i] - b[i]) / a.size();
+    return std::sqrt(err);
+  };
   const auto rmse = [&](std::optional<int> buffer, std::optional<int> grid) {
     Scene s = checkerTwoBouncesAway(png, ReflectionMode::Cone);
     if (buffer) s.render.glossyBuffer = *buffer;
     if (grid) s.render.glossyGrid = *grid;
-    const std::vector<float> c = floorOf(renderScene(s, RenderOptions{}).image);
-    double err = 0;
-    for (size_t i = 0; i < c.size(); ++i) err += (c[i] - r[i]) * (c[i] - r[i]) / c.size();
-    return std::sqrt(err);
+    return distance(floorOf(renderScene(s, RenderOptions{}).image), r);
   };
+  // The reference's own noise: two seeds are sqrt(2) times it apart.
+  const double noise = distance(r, r2) / std::sqrt(2.0);
   const double coarse = rmse(16, 2), dflt = rmse(std::nullopt, std::nullopt), fine = rmse(96, 16);
-  std::printf("floor RMSE against 8192 rays: grid 16/2 %.4f, defaults %.4f, 96/16 %.4f\n", coarse, dflt, fine);
+  std::printf("floor RMSE against 8192 rays (their own noise %.4f): grid 16/2 %.4f, defaults %.4f, 96/16 %.4f\n",
+              noise, coarse, dflt, fine);
+  EXPECT_LT(dflt, coarse);
   EXPECT_LT(fine, 0.3 * coarse);
+  // What is left beside the reference's noise, sqrt(fine^2 - noise^2), stays below 1.7 times that noise (0.0045
+  // against 0.0044 measured).
+  EXPECT_LT(fine, 2 * noise);
 }

@@ -47,11 +47,12 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
   Vec2 single;
   const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
   // Each ray's texture footprint is its share of the lobe: the solid angle 2 pi / (e + 1) (one over the lobe's peak
-  // pdf) split among the glossy_samples paths that sample it, at every bounce (past the first each of those paths
-  // sends one ray here, so they share this lobe too). So the filtering vanishes as glossy_samples grows and the
-  // estimate converges to the lobe's integral of the unfiltered texture, as the cone estimator's filtering over its
-  // shading cells does.
-  const float spread = std::sqrt(kTwoPi / ((e + 1) * float(std::max(m, m_glossySamples))));
+  // pdf) split among all the rays that sample it, these m and those of the paths beside this one (after a first
+  // glossy bounce of M rays, each of the M paths sends one ray at the next). So the filtering vanishes as the
+  // samples grow and the estimate converges to the lobe's integral of the unfiltered texture, as the cone
+  // estimator's filtering over its shading cells does.
+  const int rays = m * path.lobePaths;
+  const float spread = std::sqrt(kTwoPi / ((e + 1) * float(rays)));
   Color sum;
   for (int i = 0; i < m; ++i) {
     const std::optional<LobeSample> s = material.sampleSpecular(sp, u[i]);
@@ -67,8 +68,9 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
       sum += light.emittedTowards(sp.spawn) * powerWeight(s->pdf, float(light.pdf(sp.spawn, w)));
       continue;
     }
-    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(i), scratch, nullptr,
-                                    found ? ray.widthAt(hit.t) : 0);
+    PathContext child = path.child(i);
+    child.lobePaths = rays;
+    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, child, scratch, nullptr, found ? ray.widthAt(hit.t) : 0);
   }
   return sum;
 }

@@ -19,8 +19,8 @@ class RayReflectionEstimator final : public ReflectionEstimator {
 
  private:
   /// The lobe strategy: M rays from the material's specular lobe (sampleSpecular), their texture footprints from
-  /// the width of the Phong lobe of `exponent` shared among max(M, glossy_samples) rays; hits on an area light
-  /// carry its power-heuristic weight.
+  /// the width of the Phong lobe of `exponent` shared among M times PathContext::lobePaths rays; hits on an area
+  /// light carry its power-heuristic weight.
   Color lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float exponent, int m,
                     const Integrator& integrator, const PathContext& path, ThreadScratch& scratch) const;
   /// The light strategy for light k: M rays into its cap, counted where light k is the first hit.
