@@ -51,7 +51,7 @@ TEST(BenchMath, NoiseModelRecoversTheSamplesThatMatchACone) {
     const std::optional<ModelEqualQuality> m = noiseModelSpeedup(sweep, coneSeconds, coneRmse, int(nRef));
     ASSERT_TRUE(m) << need;
     EXPECT_NEAR(m->samples, need, 1e-6 * need);
-    EXPECT_NEAR(m->speedup, need / 100.0 / coneSeconds, 1e-6 * m->speedup);  // t = n / 100, from the 2048 run
+    EXPECT_NEAR(m->speedup, need / 100.0 / coneSeconds, 1e-6 * m->speedup);  // t = n / 100
   }
   // A fixed cost beside the samples' (t = 0.3 + n / 100): the time follows it, between and beyond the runs.
   std::vector<SweepPoint> fixedCost;
@@ -61,6 +61,22 @@ TEST(BenchMath, NoiseModelRecoversTheSamplesThatMatchACone) {
     ASSERT_TRUE(m) << need;
     EXPECT_NEAR(m->speedup, (0.3 + need / 100.0) / 0.5, 1e-6 * m->speedup) << need;
   }
+  // Times that a fixed cost and a cost per sample cannot explain (a negative fixed cost, no growth with n): time
+  // proportional to n from the largest run.
+  for (const double fixed : {-0.3, 0.0}) {
+    std::vector<SweepPoint> odd;
+    for (const SweepPoint& p : sweep) odd.push_back({p.samples, fixed == 0 ? 1.0 : fixed + p.seconds, p.rmse});
+    EXPECT_FALSE(fitAffineTime(odd)) << fixed;
+    const std::optional<ModelEqualQuality> m = noiseModelSpeedup(odd, 0.5, std::sqrt(v / 3000 + v / nRef), int(nRef));
+    ASSERT_TRUE(m);
+    EXPECT_NEAR(m->speedup, odd.back().seconds * 3000 / 2048 / 0.5, 1e-6 * m->speedup) << fixed;
+  }
+  // The fit itself: exact on an affine sweep, none for a single sample count.
+  const std::optional<AffineTime> affine = fitAffineTime(fixedCost);
+  ASSERT_TRUE(affine);
+  EXPECT_NEAR(affine->fixed, 0.3, 1e-9);
+  EXPECT_NEAR(affine->perSample, 0.01, 1e-12);
+  EXPECT_FALSE(fitAffineTime({sweep.back(), sweep.back()}));
   // The bench's rule rounds up to the next sweep point (1500 -> 2048 samples); the model does not.
   EXPECT_EQ(*equalQualitySpeedup(sweep, 0.5, std::sqrt(v / 1500 + v / nRef)).samples, 2048);
   // A cone whose RMSE the reference's own noise explains: no estimate.

@@ -2,6 +2,10 @@
 // one set, like render's image and stats: all of them or none.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
 #include "cli_support.h"
 
 using namespace ct::test;
@@ -73,8 +77,8 @@ TEST_F(ConeViewCli, ReflectionViewUsesTheRendersGlossySettings) {
 
 // A secondary cone carrying more than 1 / (2 M^2) of the pixel (M = glossy_grid) gets one more cell per side than
 // its depth's grid (M / 2): a glossy floor whose lobe is filled by a glossy sphere spawns cones on both sides of the
-// threshold, and the grid glossy_grid 3 gives (threshold 1/18) moves it.
-TEST_F(ConeViewCli, SecondaryConesCarryingMostOfThePixelGetAFinerGrid) {
+// threshold, and some of them change sides between glossy_grid 5 (threshold 1/50) and 3 (1/18).
+TEST_F(ConeViewCli, SecondaryConesAboveHalfACellsShareGetAFinerGrid) {
   const std::string scene = quoted(writeScene("f.json", R"({
     "camera": {"eye": [0, 1, 4], "look_at": [0, 0, 1], "fov": 30},
     "image": {"width": 16, "height": 16},
@@ -86,6 +90,7 @@ TEST_F(ConeViewCli, SecondaryConesCarryingMostOfThePixelGetAFinerGrid) {
   })"));
   struct Grids {
     int finer = 0, base = 0;
+    std::vector<double> weights;
   };
   // Each secondary line's path weight and grid: the grid must be M / 2 + (weight > 1 / (2 M^2)).
   const auto grids = [&](int M) {
@@ -100,6 +105,7 @@ TEST_F(ConeViewCli, SecondaryConesCarryingMostOfThePixelGetAFinerGrid) {
       const bool finer = weight > 0.5 / (M * M);
       EXPECT_EQ(cells, std::max(1, M / 2) + (finer ? 1 : 0)) << "path weight " << weight;
       ++(finer ? g.finer : g.base);
+      g.weights.push_back(weight);
     }
     return g;
   };
@@ -109,4 +115,6 @@ TEST_F(ConeViewCli, SecondaryConesCarryingMostOfThePixelGetAFinerGrid) {
   EXPECT_GT(five.finer, 0);
   EXPECT_GT(five.base, 0);
   EXPECT_GT(three.finer, 0);
+  EXPECT_TRUE(std::any_of(three.weights.begin(), three.weights.end(),
+                          [](double w) { return w > 1.0 / 50 && w <= 1.0 / 18; }));
 }

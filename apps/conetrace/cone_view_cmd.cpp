@@ -71,7 +71,7 @@ std::string addReflectionViews(const Scene& scene, const SceneAccess& access, co
                "its visible share\n", k, mass, h.r, h.g, h.b);
   }
   fmt::print("  {} secondary cones{}\n", dbg.secondaries.size(), dbg.secondaries.empty() ? "" : ":");
-  for (const ConeReflectionEstimator::Debug::Secondary& s : dbg.secondaries) fmt::print("    {}\n", s.text);
+  for (const std::string& line : dbg.secondaries) fmt::print("    {}\n", line);
   Image colour(n * m, n * m), depth(n * m, n * m);
   float zMin = INFINITY, zMax = 0;
   for (int j = 0; j < n; ++j)

@@ -46,6 +46,28 @@ EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double se
   return {best->seconds / seconds, false, best->samples};
 }
 
+std::optional<AffineTime> fitAffineTime(const std::vector<SweepPoint>& sweep) {
+  // Weighted least squares of t ~ a + b n with weights 1 / t^2 (timing noise is relative): the normal equations
+  // of sum ((a + b n - t) / t)^2.
+  double s00 = 0, s01 = 0, s11 = 0, r0 = 0, r1 = 0;
+  int points = 0;
+  for (const SweepPoint& p : sweep) {
+    if (!(p.samples > 0 && p.seconds > 0)) continue;
+    const double w = 1.0 / (p.seconds * p.seconds), x = p.samples;
+    s00 += w;
+    s01 += w * x;
+    s11 += w * x * x;
+    r0 += w * p.seconds;
+    r1 += w * x * p.seconds;
+    ++points;
+  }
+  const double det = s00 * s11 - s01 * s01;
+  if (points < 2 || !(det > 1e-12 * s00 * s11)) return std::nullopt;
+  const AffineTime fit{(s11 * r0 - s01 * r1) / det, (s00 * r1 - s01 * r0) / det};
+  if (!(fit.perSample > 0) || fit.fixed < 0) return std::nullopt;
+  return fit;
+}
+
 std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse,
                                                    int referenceSamples) {
   if (!(seconds > 0)) throw std::invalid_argument("noiseModelSpeedup: seconds must be > 0");
@@ -71,11 +93,8 @@ std::optional<ModelEqualQuality> noiseModelSpeedup(const std::vector<SweepPoint>
   const double bias2 = rmse * rmse - v / referenceSamples;
   if (!(bias2 > 0)) return std::nullopt;
   const double n = v / bias2;
-  // Time as a fixed cost plus a cost per sample, through the two runs (camera rays and shading cost the same at
-  // any n); a fit that is not increasing (timing noise) falls back to time proportional to n from the largest run.
-  const double perSample = (most->seconds - next->seconds) / (most->samples - next->samples);
-  const double fixed = most->seconds - perSample * most->samples;
-  const double raySeconds = perSample > 0 && fixed >= 0 ? fixed + perSample * n : most->seconds * (n / most->samples);
+  const std::optional<AffineTime> fit = fitAffineTime(sweep);
+  const double raySeconds = fit ? fit->fixed + fit->perSample * n : most->seconds * (n / most->samples);
   return ModelEqualQuality{raySeconds / seconds, n};
 }
 

@@ -30,12 +30,21 @@ struct EqualQuality {
 /// or seconds <= 0.
 EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse);
 
+/// A sweep's time as a fixed cost plus a cost per sample, t = fixed + perSample n, fitted to its runs (samples and
+/// seconds > 0) by least squares of the relative residuals (timing noise is relative, so the small runs pin the
+/// fixed cost). Empty for fewer than two distinct sample counts, or where the fit gives a negative fixed cost or a
+/// cost per sample <= 0 (the runs' timing noise exceeds what they tell apart).
+struct AffineTime {
+  double fixed = 0, perSample = 0;
+};
+std::optional<AffineTime> fitAffineTime(const std::vector<SweepPoint>& sweep);
+
 /// The equal-quality figure of a noise model, for sweeps of an unbiased estimator (distributed rays) scored against
 /// a reference of `referenceSamples` samples drawn from other random streams: a run of n samples has
 /// E[rmse^2] = V (1/n + 1/referenceSamples), and a deterministic run with bias B (a cone) E[rmse^2] = B^2 +
 /// V / referenceSamples. V comes from the sweep's run of most samples, B^2 from the cone's RMSE less the
-/// reference's own noise; the rays then need n = V / B^2 samples, their time a fixed cost plus a cost per sample through the two runs of
-/// most samples (proportional to n from the largest one where that fit has a negative part). Unlike
+/// reference's own noise; the rays then need n = V / B^2 samples, their time from fitAffineTime (proportional to n
+/// from the largest run where it gives none). Unlike
 /// equalQualitySpeedup it neither rounds to a sweep point nor counts the reference's noise as the cone's error.
 inline constexpr double kNoiseModelTolerance = 0.15;
 struct ModelEqualQuality {

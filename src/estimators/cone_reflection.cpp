@@ -40,7 +40,8 @@ ConeReflectionOptions ConeReflectionOptions::fromSettings(const RenderSettings& 
   o.secondaryCells = std::max(1, o.cells / 2);
   o.deepResolution = std::max(8, o.resolution / 4);
   o.deepCells = std::max(1, o.cells / 4);
-  o.finerGridWeight = 0.5 / (double(o.cells) * o.cells);
+  const double firstCells = std::min(o.cells, o.resolution);  // the first grid as gather clamps it
+  o.finerGridWeight = 0.5 / (firstCells * firstCells);
   return o;
 }
 
@@ -168,8 +169,11 @@ int ConeReflectionEstimator::cellsAt(int depth) const {
   return d == 0 ? m_options.cells : d == 1 ? m_options.secondaryCells : m_options.deepCells;
 }
 
-int ConeReflectionEstimator::secondaryCellsAt(int depth, double weight) const {
-  return cellsAt(depth) + (weight > m_options.finerGridWeight ? 1 : 0);
+int ConeReflectionEstimator::cellsFor(int depth, double weight) const {
+  const int base = cellsAt(depth);
+  if (depth == 0 || !(weight > m_options.finerGridWeight)) return base;
+  // One more cell per side, but never a finer grid than the first bounce's, nor than the buffer's pixels.
+  return std::min({base + 1, std::max(base, m_options.cells), resolutionAt(depth)});
 }
 
 ReflectionConeScratch& ConeReflectionEstimator::level(ThreadScratch& scratch, int depth) const {
@@ -634,7 +638,7 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
     cg.weight = weight;
     cg.cone = sc.cone;
     cg.normal = sc.normal;
-    cg.cells = secondaryCellsAt(path.depth + 1, weight);
+    cg.cells = cellsFor(path.depth + 1, weight);
     cg.footprint = L.regionFootprint[r];
     if (!shape.seesItself(g.cone.origin)) {
       cg.exclude = obj;
@@ -653,14 +657,13 @@ void ConeReflectionEstimator::secondaryCones(const Gather& g, double entryScale,
     const Color c = gather(cg, integrator, regionPath, scratch, nullptr);
     L.regionIncoming.push_back(c);
     if (debug)
-      debug->secondaries.push_back(
-          {weight, cg.cells,
-           fmt::format("object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc "
-                       "r0 {:.4g}, effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, "
-                       "path weight {:.4f}, grid {}x{}, incoming ({:.4f}, {:.4f}, {:.4f})",
-                       obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
-                       sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent,
-                       sc.rmsSpread * 180 / kPiD, L.regions[r].weight, weight, cg.cells, cg.cells, c.r, c.g, c.b)});
+      debug->secondaries.push_back(fmt::format(
+          "object {} (material '{}'): axis ({:.4f}, {:.4f}, {:.4f}), half-angle {:.2f} deg, start disc r0 {:.4g}, "
+          "effective exponent {:.3g} (rms mirror spread {:.2f} deg), region weight {:.4f}, path weight {:.6g}, grid "
+          "{}x{}, incoming ({:.4f}, {:.4f}, {:.4f})",
+          obj, scene.materials[material].name, sc.cone.axis.x, sc.cone.axis.y, sc.cone.axis.z,
+          sc.halfAngle * 180 / kPiD, sc.cone.tMin * sc.cone.spread, sc.exponent, sc.rmsSpread * 180 / kPiD,
+          L.regions[r].weight, weight, cg.cells, cg.cells, c.r, c.g, c.b));
   }
 }
 
@@ -762,7 +765,7 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
   g.prefix = t.prefix[depthClass(path.depth)].data();
   g.mass = t.mass;
   g.normal = sp.ng;
-  g.cells = cellsAt(path.depth);
+  g.cells = cellsFor(path.depth, weight);
   g.footprint = sp.footprint;
   // Tail rays only where the cap truncated the aperture (low exponents: a real share of the lobe is outside);
   // elsewhere the missing 1 - lobeMass is renormalised away (see the header).

@@ -24,7 +24,7 @@ struct ConeReflectionOptions {
   int tailRays = 4;
   /// The first bounce's shading grid placed at quantiles of the lobe (ReflectionConeScratch::placeCells): 0
   /// uniform, 1 equal lobe mass per column and row; 1/4 (measured best) makes cell widths ~ density^(-1/4), the
-  /// midpoint rule's optimum. Deeper grids (M <= 2, a symmetric lobe) stay uniform.
+  /// midpoint rule's optimum. Deeper grids (a few cells over a lobe widened by its region) stay uniform.
   double cellWarp = 0.25;
   /// At the first bounce, secondary cones per shading cell and object (from the cell's pixels) instead of one per
   /// object (from its shade points); deeper cones always take one per object (per cell they would grow as
@@ -37,10 +37,12 @@ struct ConeReflectionOptions {
   /// linearly. The ray estimate is unbiased: the threshold adds noise only to terms worth less than this
   /// share, never bias. 0 keeps cones at every depth.
   double minPathWeight = 1e-3;
-  /// A secondary cone whose path weight (as minPathWeight's) exceeds this share of the pixel gets one more cell per
-  /// side than its depth's grid: its shade points' error reaches the pixel in proportion to that weight, so the
-  /// cones that carry most get the finer grid. fromSettings: half an average first-bounce cell's share, 1 / (2 M^2)
-  /// (0.02 at M = 5), so that it falls as glossy_grid grows. Infinity keeps every depth's grid.
+  /// A cone past the first bounce whose path weight (as minPathWeight's) exceeds this share of the pixel gets one
+  /// more cell per side than its depth's grid (never more than the first bounce's): its shade points' error reaches
+  /// the pixel in proportion to that weight, so the cones that carry most get the finer grid. fromSettings: half an
+  /// average first-bounce cell's share, 1 / (2 M^2) with M the first grid (0.02 at M = 5), so that it falls as
+  /// glossy_grid grows (below minPathWeight from M = 23 on, where every cone past the first bounce takes it).
+  /// Infinity keeps every depth's grid.
   double finerGridWeight = 0.02;
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
@@ -195,12 +197,7 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
       Color radiance;
     };
     std::vector<Shaded> shaded;  ///< radiance of every shade point of the first buffer
-    struct Secondary {
-      double weight;  ///< its path weight (ConeReflectionOptions::finerGridWeight)
-      int cells;      ///< M of its buffer
-      std::string text;
-    };
-    std::vector<Secondary> secondaries;  ///< every secondary cone spawned by the first buffer
+    std::vector<std::string> secondaries;  ///< one line per secondary cone spawned by the first buffer
   };
   /// incoming() for a glossy sp at path depth 0, filling `debug`.
   Color incomingDebug(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
@@ -262,8 +259,9 @@ class ConeReflectionEstimator final : public ReflectionEstimator {
   static int depthClass(int depth) { return std::min(depth, 2); }
   int resolutionAt(int depth) const;
   int cellsAt(int depth) const;
-  /// The grid M of a secondary cone at path depth `depth` carrying path weight `weight` (finerGridWeight).
-  int secondaryCellsAt(int depth, double weight) const;
+  /// The grid M of a cone at path depth `depth` carrying path weight `weight`: cellsAt(depth), one more past the
+  /// first bounce above finerGridWeight (at most the first bounce's grid and the buffer's side).
+  int cellsFor(int depth, double weight) const;
   /// The surface a buffer pixel shows (Shape::pointHit at its point); false for the background and emitters.
   bool pixelHit(const SurfaceBuffer& b, int i, int j, SurfaceHit& hit) const;
 
