@@ -75,10 +75,10 @@ TEST_F(ConeViewCli, ReflectionViewUsesTheRendersGlossySettings) {
   EXPECT_NE(buffer.out.find("buffer 20x20"), std::string::npos) << buffer.out;
 }
 
-// A secondary cone carrying more than 1 / (2 M^2) of the pixel (M = glossy_grid) gets one more cell per side than
+// A secondary cone carrying more than 1 / (4 M^2) of the pixel (M = glossy_grid) gets one more cell per side than
 // its depth's grid (M / 2): a glossy floor whose lobe is filled by a glossy sphere spawns cones on both sides of the
-// threshold, and some of them change sides between glossy_grid 5 (threshold 1/50) and 3 (1/18).
-TEST_F(ConeViewCli, SecondaryConesAboveHalfACellsShareGetAFinerGrid) {
+// threshold, and some of them change sides between glossy_grid 5 (threshold 1/100) and 3 (1/36).
+TEST_F(ConeViewCli, SecondaryConesAboveAQuarterOfACellsShareGetAFinerGrid) {
   const std::string scene = quoted(writeScene("f.json", R"({
     "camera": {"eye": [0, 1, 4], "look_at": [0, 0, 1], "fov": 30},
     "image": {"width": 16, "height": 16},
@@ -92,7 +92,7 @@ TEST_F(ConeViewCli, SecondaryConesAboveHalfACellsShareGetAFinerGrid) {
     int finer = 0, base = 0;
     std::vector<double> weights;
   };
-  // Each secondary line's path weight and grid: the grid must be M / 2 + (weight > 1 / (2 M^2)).
+  // Each secondary line's path weight and grid: the grid must be M / 2 + (weight > 1 / (4 M^2)).
   const auto grids = [&](int M) {
     const RunResult r =
         run("cone-view " + scene + " --pixel 8 12 --glossy-grid " + std::to_string(M) + " -o " + quoted(file("g.png")));
@@ -102,7 +102,7 @@ TEST_F(ConeViewCli, SecondaryConesAboveHalfACellsShareGetAFinerGrid) {
       double weight = 0;
       int cells = 0;
       EXPECT_EQ(std::sscanf(r.out.c_str() + at, "path weight %lf, grid %dx", &weight, &cells), 2) << r.out;
-      const bool finer = weight > 0.5 / (M * M);
+      const bool finer = weight > 0.25 / (M * M);
       EXPECT_EQ(cells, std::max(1, M / 2) + (finer ? 1 : 0)) << "path weight " << weight;
       ++(finer ? g.finer : g.base);
       g.weights.push_back(weight);
@@ -116,5 +116,5 @@ TEST_F(ConeViewCli, SecondaryConesAboveHalfACellsShareGetAFinerGrid) {
   EXPECT_GT(five.base, 0);
   EXPECT_GT(three.finer, 0);
   EXPECT_TRUE(std::any_of(three.weights.begin(), three.weights.end(),
-                          [](double w) { return w > 1.0 / 50 && w <= 1.0 / 18; }));
+                          [](double w) { return w > 1.0 / 100 && w <= 1.0 / 36; }));
 }

@@ -41,7 +41,7 @@ ConeReflectionOptions ConeReflectionOptions::fromSettings(const RenderSettings& 
   o.deepResolution = std::max(8, o.resolution / 4);
   o.deepCells = std::max(1, o.cells / 4);
   const double firstCells = std::min(o.cells, o.resolution);  // the first grid as gather clamps it
-  o.finerGridWeight = 0.5 / (firstCells * firstCells);
+  o.finerGridWeight = 0.25 / (firstCells * firstCells);
   return o;
 }
 

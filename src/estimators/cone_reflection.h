@@ -39,11 +39,11 @@ struct ConeReflectionOptions {
   double minPathWeight = 1e-3;
   /// A cone past the first bounce whose path weight (as minPathWeight's) exceeds this share of the pixel gets one
   /// more cell per side than its depth's grid (never more than the first bounce's): its shade points' error reaches
-  /// the pixel in proportion to that weight, so the cones that carry most get the finer grid. fromSettings: half an
-  /// average first-bounce cell's share, 1 / (2 M^2) with M the first grid (0.02 at M = 5), so that it falls as
-  /// glossy_grid grows (below minPathWeight from M = 23 on, where every cone past the first bounce takes it).
-  /// Infinity keeps every depth's grid.
-  double finerGridWeight = 0.02;
+  /// the pixel in proportion to that weight, so the cones that carry most get the finer grid. fromSettings: a
+  /// quarter of an average first-bounce cell's share, 1 / (4 M^2) with M the first grid (0.01 at M = 5; measured
+  /// choice, docs/cone-tracing.md §7, seventh round), so that it falls as glossy_grid grows (below minPathWeight
+  /// from M = 16 on, where every cone past the first bounce takes it). Infinity keeps every depth's grid.
+  double finerGridWeight = 0.01;
 
   /// The scene's glossy_buffer N and glossy_grid M at the first bounce; deeper cones scale with them: N 3/8 and
   /// M / 2 at the second bounce, N / 4 and M / 4 from the third (N at least 8, M at least 1; 32 / 4 -> 12 / 2,
