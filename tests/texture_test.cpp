@@ -290,23 +290,32 @@ TEST_F(TextureTest, MeshTexturesStayInTheMeshFolder) {
 
 namespace {
 
-/// A checkerboard wall (lit by ambient 1 alone) seen in a glossy floor (ks 1, exponent 200) from a grazing camera.
-Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
+/// A 12 x 8 image at spp 1 of a scene lit by ambient 1 alone, with the checkerboard material "checker" (the returned
+/// index) and the glossy one "glossy" (ks 1, exponent 200, the next index); `raySamples` glossy rays in rays mode.
+Scene checkerSceneBase(const std::string& png, ReflectionMode mode, const Camera& camera, int raySamples,
+                       int maxDepth, uint32_t& checker) {
   Scene s;
-  s.camera = Camera{{0, 0.5f, 3}, {0, 0.3f, 0}, {0, 1, 0}, 30};
+  s.camera = camera;
   s.render.width = 12;
   s.render.height = 8;
   s.render.spp = 1;
   s.render.reflections = mode;
-  s.render.glossySamples = mode == ReflectionMode::Rays ? 1024 : 16;
-  s.render.maxDepth = 1;
+  s.render.glossySamples = mode == ReflectionMode::Rays ? raySamples : 16;
+  s.render.maxDepth = maxDepth;
   s.ambient = Color(1);
   s.textures.push_back({png, nullptr, {}});
-  const uint32_t wall = addMaterial(s, "checker", Color(1));
-  s.materials[wall].diffuseTexture = 0;
-  addQuad(s, {-2, 0, -1}, {4, 0, 0}, {0, 2, 0}, wall);
-  const uint32_t floor = addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
-  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, floor);
+  checker = addMaterial(s, "checker", Color(1));
+  s.materials[checker].diffuseTexture = 0;
+  addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
+  return s;
+}
+
+/// A checkerboard wall seen in a glossy floor from a grazing camera.
+Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
+  uint32_t checker = 0;
+  Scene s = checkerSceneBase(png, mode, Camera{{0, 0.5f, 3}, {0, 0.3f, 0}, {0, 1, 0}, 30}, 1024, 1, checker);
+  addQuad(s, {-2, 0, -1}, {4, 0, 0}, {0, 2, 0}, checker);
+  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, checker + 1);
   return s;
 }
 
@@ -391,25 +400,14 @@ TEST(TextureCoordinates, ObjVtIsReadPerCornerAndABadIndexIsLocated) {
 
 namespace {
 
-/// The checkerboard behind the camera (lit by ambient 1 alone), seen in a glossy floor through a glossy wall in front
-/// (both ks 1, exponent 200): the floor's pixels show it at the second bounce.
+/// The checkerboard behind the camera, seen in a glossy floor through a glossy wall in front: the floor's pixels show
+/// it at the second bounce.
 Scene checkerTwoBouncesAway(const std::string& png, ReflectionMode mode) {
-  Scene s;
-  s.camera = Camera{{0, 0.5f, 3}, {0, 0.2f, 0}, {0, 1, 0}, 30};
-  s.render.width = 12;
-  s.render.height = 8;
-  s.render.spp = 1;
-  s.render.reflections = mode;
-  s.render.glossySamples = mode == ReflectionMode::Rays ? 8192 : 16;
-  s.render.maxDepth = 2;
-  s.ambient = Color(1);
-  s.textures.push_back({png, nullptr, {}});
-  const uint32_t checker = addMaterial(s, "checker", Color(1));
-  s.materials[checker].diffuseTexture = 0;
+  uint32_t checker = 0;
+  Scene s = checkerSceneBase(png, mode, Camera{{0, 0.5f, 3}, {0, 0.2f, 0}, {0, 1, 0}, 30}, 8192, 2, checker);
   addQuad(s, {-3, 0, 5}, {0, 3, 0}, {6, 0, 0}, checker);
-  const uint32_t glossy = addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
-  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, glossy);
-  addQuad(s, {-4, 0, -1}, {8, 0, 0}, {0, 4, 0}, glossy);
+  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, checker + 1);
+  addQuad(s, {-4, 0, -1}, {8, 0, 0}, {0, 4, 0}, checker + 1);
   return s;
 }
 

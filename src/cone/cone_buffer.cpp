@@ -658,6 +658,23 @@ double ConeBuffer::blockedFractionExact() const {
   return std::clamp(s.covered / s.total, 0.0, 1.0);
 }
 
+namespace {
+
+/// Clips the columns [lo, hi) of a row to those where L = a X' + lin > 0 (X' = 2X, the columns' centres X in
+/// [-1, 1] over n columns): X > -lin / (2a) for a > 0, X < -lin / (2a) for a < 0. False when none is left.
+bool clipToFacing(double a, double lin, int n, int& lo, int& hi) {
+  if (lo >= hi) return false;
+  if (a == 0) return lin > 0;
+  int p0, p1;
+  const double x0 = -lin / (2 * a);
+  if (a > 0) spanOfInterval(std::min(x0, 1.0), 1.0, n, p0, p1);
+  else spanOfInterval(-1.0, std::max(x0, -1.0), n, p0, p1);
+  lo = std::max(lo, p0), hi = std::min(hi, p1);
+  return lo < hi;
+}
+
+}  // namespace
+
 double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
   if (!m_any) return 1.0;
   if (isFull()) return 0.0;
@@ -681,19 +698,8 @@ double ConeBuffer::visibleCosineFraction(const Vec3d& nLocal) const {
   double total = 0, covered = 0;
   for (int j = 0; j < m_n; ++j) {
     int lo = m_discLo[j], hi = m_discHi[j];
-    if (lo >= hi) continue;
     const double lin = b * 2 * m_view.pixelCenter(j) + c;
-    // Columns where L = a X' + lin > 0, X' = 2X: X > -lin / (2a) for a > 0, X < -lin / (2a) for a < 0.
-    if (a != 0) {
-      int p0, p1;
-      const double x0 = -lin / (2 * a);
-      if (a > 0) spanOfInterval(std::min(x0, 1.0), 1.0, m_n, p0, p1);
-      else spanOfInterval(-1.0, std::max(x0, -1.0), m_n, p0, p1);
-      lo = std::max(lo, p0), hi = std::min(hi, p1);
-    } else if (lin <= 0) {
-      continue;
-    }
-    if (lo >= hi) continue;
+    if (!clipToFacing(a, lin, m_n, lo, hi)) continue;
     const auto runSum = [&](int i0, int i1, std::array<double, kTerms>& qe, std::array<double, kTerms>& qo) {
       const size_t k0 = size_t(i0) * kTerms, k1 = size_t(i1) * kTerms;
       for (int m = 0; m < kTerms; ++m) {
