@@ -462,7 +462,7 @@ TEST(ConeReflection, OptionsFromSettings) {
   };
   RenderSettings rs;
   expect(rs, {24, 5, 9, 2, 8, 1});
-  // A secondary cone gets a finer grid above a quarter of an average first-bounce cell's share of the pixel.
+  // A cone past the first bounce gets a finer grid above a quarter of an average first-bounce cell's share.
   EXPECT_DOUBLE_EQ(ConeReflectionOptions::fromSettings(rs).finerGridWeight, 0.01);
   rs.coneBuffer = 8;
   expect(rs, {8, 5, 8, 2, 8, 1});

@@ -290,10 +290,14 @@ TEST_F(TextureTest, MeshTexturesStayInTheMeshFolder) {
 
 namespace {
 
-/// A 12 x 8 image at spp 1 of a scene lit by ambient 1 alone, with the checkerboard material "checker" (the returned
-/// index) and the glossy one "glossy" (ks 1, exponent 200, the next index); `raySamples` glossy rays in rays mode.
-Scene checkerSceneBase(const std::string& png, ReflectionMode mode, const Camera& camera, int raySamples,
-                       int maxDepth, uint32_t& checker) {
+/// A 12 x 8 image at spp 1 of a scene lit by ambient 1 alone, with a checkerboard material and a glossy one (ks 1,
+/// exponent 200); `raySamples` glossy rays in rays mode.
+struct CheckerScene {
+  Scene scene;
+  uint32_t checker, glossy;
+};
+CheckerScene checkerSceneBase(const std::string& png, ReflectionMode mode, const Camera& camera, int raySamples,
+                              int maxDepth) {
   Scene s;
   s.camera = camera;
   s.render.width = 12;
@@ -304,19 +308,18 @@ Scene checkerSceneBase(const std::string& png, ReflectionMode mode, const Camera
   s.render.maxDepth = maxDepth;
   s.ambient = Color(1);
   s.textures.push_back({png, nullptr, {}});
-  checker = addMaterial(s, "checker", Color(1));
+  const uint32_t checker = addMaterial(s, "checker", Color(1));
   s.materials[checker].diffuseTexture = 0;
-  addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
-  return s;
+  const uint32_t glossy = addMaterial(s, "glossy", Color(0), Color(1), 200.0f);
+  return {std::move(s), checker, glossy};
 }
 
 /// A checkerboard wall seen in a glossy floor from a grazing camera.
 Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
-  uint32_t checker = 0;
-  Scene s = checkerSceneBase(png, mode, Camera{{0, 0.5f, 3}, {0, 0.3f, 0}, {0, 1, 0}, 30}, 1024, 1, checker);
-  addQuad(s, {-2, 0, -1}, {4, 0, 0}, {0, 2, 0}, checker);
-  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, checker + 1);
-  return s;
+  CheckerScene c = checkerSceneBase(png, mode, Camera{{0, 0.5f, 3}, {0, 0.3f, 0}, {0, 1, 0}, 30}, 1024, 1);
+  addQuad(c.scene, {-2, 0, -1}, {4, 0, 0}, {0, 2, 0}, c.checker);
+  addQuad(c.scene, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, c.glossy);
+  return std::move(c.scene);
 }
 
 }  // namespace
@@ -403,12 +406,11 @@ namespace {
 /// The checkerboard behind the camera, seen in a glossy floor through a glossy wall in front: the floor's pixels show
 /// it at the second bounce.
 Scene checkerTwoBouncesAway(const std::string& png, ReflectionMode mode) {
-  uint32_t checker = 0;
-  Scene s = checkerSceneBase(png, mode, Camera{{0, 0.5f, 3}, {0, 0.2f, 0}, {0, 1, 0}, 30}, 8192, 2, checker);
-  addQuad(s, {-3, 0, 5}, {0, 3, 0}, {6, 0, 0}, checker);
-  addQuad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, checker + 1);
-  addQuad(s, {-4, 0, -1}, {8, 0, 0}, {0, 4, 0}, checker + 1);
-  return s;
+  CheckerScene c = checkerSceneBase(png, mode, Camera{{0, 0.5f, 3}, {0, 0.2f, 0}, {0, 1, 0}, 30}, 8192, 2);
+  addQuad(c.scene, {-3, 0, 5}, {0, 3, 0}, {6, 0, 0}, c.checker);
+  addQuad(c.scene, {-4, 0, 4}, {8, 0, 0}, {0, 0, -5}, c.glossy);
+  addQuad(c.scene, {-4, 0, -1}, {8, 0, 0}, {0, 4, 0}, c.glossy);
+  return std::move(c.scene);
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ const GaussRule& gaussRule(int n) {
   return rules[std::clamp(n, 1, kMaxGaussOrder)];
 }
 
-/// x[k] = x[k]^p for x[k] > 0, by exp(p log x).
+/// x[k] = x[k]^p for x[k] >= 0, p > 0, by exp(p log x) (log 0 = -inf gives 0).
 void powInPlace(double* x, size_t n, double p) {
   for (size_t k = 0; k < n; ++k) x[k] = std::exp(std::log(x[k]) * p);
 }

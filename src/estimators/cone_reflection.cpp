@@ -746,13 +746,15 @@ bool ConeReflectionEstimator::gathers(const ShadingPoint& sp, const PathContext&
 Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integrator& integrator,
                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
   const SpecularLobe lobe = m_access.material(sp).specularLobe();
-  if (!lobe.isGlossy() || !m_access.cones) return mirrorIncoming(sp, integrator, path, scratch);
+  if (!lobe.isGlossy() || !m_access.cones)
+    return mirrorIncoming(sp, integrator, path, scratch, m_access.material(sp).specularReflectance().maxComponent());
   if (!gathers(sp, path)) return m_rays.incoming(sp, integrator, path, scratch);
   const Table& t = m_tables[sp.hit.material];
   const double e = lobe.exponent;
   const Vec3 r = mirrorDirection(sp);
   const bool first = path.primary();
-  const double weight = path.weight * m_access.material(sp).specularReflectance().maxComponent();
+  const double ks = m_access.material(sp).specularReflectance().maxComponent();
+  const double weight = path.weight * ks;
 
   Gather g;
   g.weight = weight;
@@ -784,7 +786,8 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
     stratifiedPoints2D(k, path.sampler->streamSeed(SampleDim::Lobe, path.key, 1), u);
     const double cosA = 1.0 / std::sqrt(1 + t.spread * t.spread);
     const Frame lobe = Frame::fromZ(r);
-    const float tailSpread = std::sqrt(float(2 * kPiD / ((e + 1) * k)));
+    const int64_t rays = k * path.lobePaths;  // the rays sampling the tail side by side, as glossy rays count them
+    const float tailSpread = std::sqrt(float(2 * kPiD / ((e + 1) * rays)));
     for (int s = 0; s < k; ++s) {
       const double c = cosA * std::pow(std::max(double(u[s].x), 1e-12), 1.0 / (e + 1));
       const double sn = std::sqrt(std::max(0.0, 1 - c * c));
@@ -798,7 +801,10 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
       const Ray ray{sp.spawn, w, 0.0f, INFINITY, sp.footprint, tailSpread};
       const bool found = m_access.rays.intersect(ray, hit);
       if (found && hit.light) continue;
-      outside += integrator.radianceOfHit(w, found ? &hit : nullptr, path.child(kBranchTail + s), scratch, nullptr,
+      // Each tail ray carries (1 - mass) / k of the lobe, times the surface's specular reflectance.
+      PathContext child = path.child(kBranchTail + s, ks * (1 - t.mass) / k);
+      child.lobePaths = rays;
+      outside += integrator.radianceOfHit(w, found ? &hit : nullptr, child, scratch, nullptr,
                                           found ? ray.widthAt(hit.t) : 0);
     }
     outside = outside * float((1 - t.mass) / k);

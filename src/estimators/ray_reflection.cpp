@@ -33,7 +33,8 @@ Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator&
                                        ThreadScratch& scratch) const {
   const MaterialModel& material = m_access.material(sp);
   const SpecularLobe lobe = material.specularLobe();
-  if (!lobe.isGlossy()) return mirrorIncoming(sp, integrator, path, scratch);
+  const double ks = material.specularReflectance().maxComponent();
+  if (!lobe.isGlossy()) return mirrorIncoming(sp, integrator, path, scratch, ks);
   const int m = path.primary() ? m_glossySamples : 1;
   Color sum = lobeSamples(sp, material, float(lobe.exponent), m, integrator, path, scratch);
   for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
@@ -51,7 +52,7 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
   // glossy bounce of M rays, each of the M paths sends one ray at the next). So the filtering vanishes as the
   // samples grow and the estimate converges to the lobe's integral of the unfiltered texture, as the cone
   // estimator's filtering over its shading cells does.
-  const int rays = m * path.lobePaths;
+  const int64_t rays = m * path.lobePaths;
   const float spread = std::sqrt(kTwoPi / ((e + 1) * float(rays)));
   Color sum;
   for (int i = 0; i < m; ++i) {
@@ -68,7 +69,8 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
       sum += light.emittedTowards(sp.spawn) * powerWeight(s->pdf, float(light.pdf(sp.spawn, w)));
       continue;
     }
-    PathContext child = path.child(i);
+    // Each ray carries 1/m of the lobe, times the surface's specular reflectance.
+    PathContext child = path.child(i, material.specularReflectance().maxComponent() / m);
     child.lobePaths = rays;
     sum += integrator.radianceOfHit(w, found ? &hit : nullptr, child, scratch, nullptr, found ? ray.widthAt(hit.t) : 0);
   }

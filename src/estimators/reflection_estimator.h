@@ -29,8 +29,9 @@ std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode
                                                              const RenderSettings& settings);
 
 /// Radiance along the exact mirror direction (0 when it points below the geometric surface). Used by the mirror
-/// mode, and by every mode for mirror materials.
+/// mode, and by every mode for mirror materials. `share`: the factor of the reflected path's weight
+/// (PathContext::weight), the surface's largest specular reflectance.
 Color mirrorIncoming(const ShadingPoint& sp, const Integrator& integrator, const PathContext& path,
-                     ThreadScratch& scratch);
+                     ThreadScratch& scratch, double share = 1);
 
 }  // namespace ct

@@ -104,7 +104,9 @@ Color TileRenderer::Impl::renderPixel(int x, int y, ThreadScratch& scratch) cons
   double visibilitySum = 0;
   for (int s = 0; s < spp; ++s) {
     const Sampler sampler(rs.seed, x, y, s);
-    const PathContext path{&sampler, 0, 0};
+    // The pixel's spp paths sample the lobes they reach side by side (PathContext::lobePaths).
+    PathContext path{&sampler, 0, 0};
+    path.lobePaths = spp;
     // Each sample's footprint is its stratum of the pixel, so filtered textures converge as spp grows.
     Ray ray = camera.generateRay(x + uv[s].x, y + uv[s].y);
     ray.spread = camera.pixelSpread() / std::sqrt(static_cast<float>(spp));

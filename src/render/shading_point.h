@@ -66,9 +66,10 @@ struct PathContext {
   /// Upper bound on the share of the pixel this path's radiance carries: the product of the specular reflectances
   /// (largest channel) and reflection-cone weights along it. Cone reflections hand paths below a threshold to rays.
   double weight = 1;
-  /// Paths of the pixel sample that sample this point's glossy lobe side by side (glossy rays multiply it by their
-  /// count): a lobe ray's texture footprint is its share of the lobe among all of them.
-  int lobePaths = 1;
+  /// Paths of the pixel that sample this point's glossy lobe side by side (the pixel's samples, times the count of
+  /// every glossy ray branching on the way; 64 bits hold 65536 samples times 65536 rays): a lobe ray's texture
+  /// footprint is its share of the lobe among them.
+  int64_t lobePaths = 1;
   bool primary() const { return depth == 0; }
   PathContext child(uint64_t branch, double share = 1) const {
     return {sampler, hashWords(key, branch + 1), depth + 1, weight * share, lobePaths};
