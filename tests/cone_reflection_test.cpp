@@ -450,6 +450,28 @@ TEST(ConeReflection, CostGrowsLinearlyWithMaxDepthWhereGlossySurfacesSeeEachOthe
   EXPECT_LT(c12, 4.0 * c4);  // linear: 3x; geometric growth at 2x per bounce: 256x
 }
 
+// A path's weight behind a mirror includes the mirror's reflectance: a glossy sphere seen only in a dark mirror
+// (ks 0.01, times the sphere's 0.05: 5e-4 of the pixel, below minPathWeight) is left to rays, in a bright one (0.05)
+// it traces cones.
+TEST(ConeReflection, GlossySeenInADarkMirrorIsLeftToRays) {
+  const auto cones = [](float mirrorKs) {
+    Scene s;
+    s.camera = Camera{{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 30};
+    s.render.width = s.render.height = 8;
+    s.render.spp = 1;
+    s.render.shadows = ShadowMode::Hard;
+    s.render.reflections = ReflectionMode::Cone;
+    s.render.maxDepth = 2;
+    s.background = Color(0.5f);
+    addQuad(s, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, addMaterial(s, "mirror", Color(0), Color(mirrorKs)));
+    addSphere(s, {0, 0, 6}, 2, addMaterial(s, "gloss", Color(0.3f), Color(0.05f), 20.0f));
+    addSphereLight(s, {0, 5, 3}, 0.5f, Color(20));
+    return renderScene(s, RenderOptions{}).counters.cones;
+  };
+  EXPECT_EQ(cones(0.01f), 0u);
+  EXPECT_GT(cones(1.0f), 0u);
+}
+
 // glossy_buffer / glossy_grid: the first bounce's N and M, deeper cones scaled with them; without glossy_buffer,
 // 3/8 of cone_buffer.
 TEST(ConeReflection, OptionsFromSettings) {
