@@ -359,10 +359,20 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
 
 void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, Drawing& d) const {
   const Slot& s = m_slots[slot];
-  if (!d.buffer.addEdge(m_mesh->positions[s.a], m_mesh->positions[s.b], multiplicity, d.leftward))
-    return;
-  ++d.counts.edges;
-  if (d.onEdge) d.onEdge(m_order[slot]);
+  __builtin_prefetch(&m_mesh->positions[s.a]);
+  __builtin_prefetch(&m_mesh->positions[s.b]);
+  if (d.pendingCount == Drawing::kPending) flushEdges(d);
+  d.pending[d.pendingCount++] = {s.a, s.b, slot, multiplicity};
+}
+
+void SilhouetteMesh::flushEdges(Drawing& d) const {
+  for (int k = 0; k < d.pendingCount; ++k) {
+    const Drawing::Pending& p = d.pending[k];
+    if (!d.buffer.addEdge(m_mesh->positions[p.a], m_mesh->positions[p.b], p.multiplicity, d.leftward)) continue;
+    ++d.counts.edges;
+    if (d.onEdge) d.onEdge(m_order[p.slot]);
+  }
+  d.pendingCount = 0;
 }
 
 WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
@@ -588,6 +598,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
   Drawing d(buffer, apex, leftward, counts, onEdge, onFallback);
   if (bruteForce) {
     for (uint32_t slot = 0; slot < m_order.size(); ++slot) visitEdge(slot, false, d);
+    flushEdges(d);
     return;
   }
   const LaneTests tests(buffer, apex, s, m_closed);
@@ -612,6 +623,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
         visitLeaf(m_leaves[w.child[i]], (proved[i] & LaneTests::kInDepth) != 0, filter, d);
     }
   }
+  flushEdges(d);
 }
 
 }  // namespace ct

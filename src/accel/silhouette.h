@@ -187,7 +187,18 @@ class SilhouetteMesh {
     Counts& counts;
     const std::function<void(uint32_t)>& onEdge;
     const std::function<void(uint32_t)>& onFallback;
+    /// Edges found but not yet added (drawEdge), their end points already being fetched: on large meshes the
+    /// vertex loads miss the caches, so the search goes on while they arrive.
+    static constexpr int kPending = 16;
+    struct Pending {
+      uint32_t a, b, slot;
+      int multiplicity;
+    };
+    Pending pending[kPending];
+    int pendingCount = 0;
   };
+  /// Adds the pending edges of `d` to its buffer; draw() ends with it.
+  void flushEdges(Drawing& d) const;
 
   /// Exact per-edge work: the edge's count from its faces, and the fallback triangles it owns.
   /// inDepth: the caller proved every adjacent face lies within the depth range (no per-vertex test needed).

@@ -225,6 +225,7 @@ void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh:
     for (uint32_t k = leaf.general; k < generalEnd; ++k)
       m.visitEdge(m_general[k], depth, d);
   }
+  m.flushEdges(d);
 }
 
 void SilhouetteGroups::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh::Counts& counts) {
