@@ -44,8 +44,8 @@ std::optional<AffineTime> fitAffineTime(const std::vector<SweepPoint>& sweep);
 /// E[rmse^2] = V (1/n + 1/referenceSamples), and a deterministic run with bias B (a cone) E[rmse^2] = B^2 +
 /// V / referenceSamples. V comes from the sweep's run of most samples, B^2 from the cone's RMSE less the
 /// reference's own noise; the rays then need n = V / B^2 samples, their time from fitAffineTime (proportional to n
-/// from the largest run where it gives none). Unlike
-/// equalQualitySpeedup it neither rounds to a sweep point nor counts the reference's noise as the cone's error.
+/// from the largest run where it gives none). Unlike equalQualitySpeedup it neither rounds to a sweep point nor
+/// counts the reference's noise as the cone's error.
 inline constexpr double kNoiseModelTolerance = 0.15;
 struct ModelEqualQuality {
   double speedup = 0;  ///< t(rays at n samples) / t(cone)

@@ -745,15 +745,15 @@ bool ConeReflectionEstimator::gathers(const ShadingPoint& sp, const PathContext&
 
 Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integrator& integrator,
                                             const PathContext& path, ThreadScratch& scratch, Debug* debug) const {
-  const SpecularLobe lobe = m_access.material(sp).specularLobe();
-  if (!lobe.isGlossy() || !m_access.cones)
-    return mirrorIncoming(sp, integrator, path, scratch, m_access.material(sp).specularReflectance().maxComponent());
+  const MaterialModel& material = m_access.material(sp);
+  const SpecularLobe lobe = material.specularLobe();
+  const double ks = material.specularReflectance().maxComponent();
+  if (!lobe.isGlossy() || !m_access.cones) return mirrorIncoming(sp, integrator, path, scratch, ks);
   if (!gathers(sp, path)) return m_rays.incoming(sp, integrator, path, scratch);
   const Table& t = m_tables[sp.hit.material];
   const double e = lobe.exponent;
   const Vec3 r = mirrorDirection(sp);
   const bool first = path.primary();
-  const double ks = m_access.material(sp).specularReflectance().maxComponent();
   const double weight = path.weight * ks;
 
   Gather g;

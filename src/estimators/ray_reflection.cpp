@@ -54,6 +54,8 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
   // estimator's filtering over its shading cells does.
   const int64_t rays = m * path.lobePaths;
   const float spread = std::sqrt(kTwoPi / ((e + 1) * float(rays)));
+  // Each ray carries 1/m of the lobe, times the surface's specular reflectance.
+  const double share = material.specularReflectance().maxComponent() / m;
   Color sum;
   for (int i = 0; i < m; ++i) {
     const std::optional<LobeSample> s = material.sampleSpecular(sp, u[i]);
@@ -69,8 +71,7 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
       sum += light.emittedTowards(sp.spawn) * powerWeight(s->pdf, float(light.pdf(sp.spawn, w)));
       continue;
     }
-    // Each ray carries 1/m of the lobe, times the surface's specular reflectance.
-    PathContext child = path.child(i, material.specularReflectance().maxComponent() / m);
+    PathContext child = path.child(i, share);
     child.lobePaths = rays;
     sum += integrator.radianceOfHit(w, found ? &hit : nullptr, child, scratch, nullptr, found ? ray.widthAt(hit.t) : 0);
   }
