@@ -64,10 +64,6 @@ std::string modelSpeedupText(const ConeFigures& f) {
                                            "cone's is within the reference's own noise)");
 }
 
-}  // namespace
-
-namespace {
-
 const BenchRun* findCone(const BenchResults& results, const std::string& scene, int buffer) {
   for (const BenchRun& r : results.runs)
     if (r.scene == scene && r.mode == "cone" && r.buffer == buffer) return &r;
@@ -403,10 +399,6 @@ void targetsSection(const BenchResults& results, std::ostringstream& md) {
   md << fmt::format("\n{} of {} targets met; {} missed or not measured.\n", results.targets.size() - missed,
                     results.targets.size(), missed);
 }
-
-}  // namespace
-
-namespace {
 
 /// The report's section of one scene: its pictures, its runs and its cone figures.
 void sceneSection(const BenchResults& results, const SceneSummary& s, std::ostringstream& md) {
