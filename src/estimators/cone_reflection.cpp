@@ -787,7 +787,7 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
     const double cosA = 1.0 / std::sqrt(1 + t.spread * t.spread);
     const Frame lobe = Frame::fromZ(r);
     const int64_t rays = k * path.lobePaths;  // the rays sampling the tail side by side, as glossy rays count them
-    const float tailSpread = std::sqrt(float(2 * kPiD / ((e + 1) * rays)));
+    const float tailSpread = lobeRaySpread(float(e), rays);
     for (int s = 0; s < k; ++s) {
       const double c = cosA * std::pow(std::max(double(u[s].x), 1e-12), 1.0 / (e + 1));
       const double sn = std::sqrt(std::max(0.0, 1 - c * c));
@@ -797,15 +797,14 @@ Color ConeReflectionEstimator::incomingImpl(const ShadingPoint& sp, const Integr
       ++scratch.counters.reflectionRays;
       // A light hit brings nothing: the caller's exact highlight holds the light over the whole lobe.
       SurfaceHit hit;
-      // As a glossy ray's footprint: the pixel's, growing with the ray's share of the lobe (ray_reflection.cpp).
+      // As a glossy ray's footprint: the pixel's, growing with the ray's share of the lobe (lobeRaySpread).
       const Ray ray{sp.spawn, w, 0.0f, INFINITY, sp.footprint, tailSpread};
       const bool found = m_access.rays.intersect(ray, hit);
       if (found && hit.light) continue;
       // Each tail ray carries (1 - mass) / k of the lobe, times the surface's specular reflectance.
-      PathContext child = path.child(kBranchTail + s, ks * (1 - t.mass) / k);
-      child.lobePaths = rays;
-      outside += integrator.radianceOfHit(w, found ? &hit : nullptr, child, scratch, nullptr,
-                                          found ? ray.widthAt(hit.t) : 0);
+      outside += integrator.radianceOfHit(w, found ? &hit : nullptr,
+                                          path.lobeRayChild(kBranchTail + s, ks * (1 - t.mass) / k, rays), scratch,
+                                          nullptr, found ? ray.widthAt(hit.t) : 0);
     }
     outside = outside * float((1 - t.mass) / k);
   }

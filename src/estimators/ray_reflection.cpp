@@ -47,13 +47,12 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
                                           ThreadScratch& scratch) const {
   Vec2 single;
   const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
-  // Each ray's texture footprint is its share of the lobe: the solid angle 2 pi / (e + 1) (one over the lobe's peak
-  // pdf) split among all the rays that sample it, these m and those of the paths beside this one (after a first
-  // glossy bounce of M rays, each of the M paths sends one ray at the next). So the filtering vanishes as the
-  // samples grow and the estimate converges to the lobe's integral of the unfiltered texture, as the cone
-  // estimator's filtering over its shading cells does.
+  // Each ray's texture footprint is its share of the lobe among all the rays that sample it, these m and those of
+  // the paths beside this one (after a first glossy bounce of M rays, each of the M paths sends one ray at the
+  // next): the estimate converges to the lobe's integral of the unfiltered texture, as the cone estimator's
+  // filtering over its shading cells does.
   const int64_t rays = m * path.lobePaths;
-  const float spread = std::sqrt(kTwoPi / ((e + 1) * float(rays)));
+  const float spread = lobeRaySpread(e, rays);
   // Each ray carries 1/m of the lobe, times the surface's specular reflectance.
   const double share = material.specularReflectance().maxComponent() / m;
   Color sum;
@@ -71,9 +70,8 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
       sum += light.emittedTowards(sp.spawn) * powerWeight(s->pdf, float(light.pdf(sp.spawn, w)));
       continue;
     }
-    PathContext child = path.child(i, share);
-    child.lobePaths = rays;
-    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, child, scratch, nullptr, found ? ray.widthAt(hit.t) : 0);
+    sum += integrator.radianceOfHit(w, found ? &hit : nullptr, path.lobeRayChild(i, share, rays), scratch, nullptr,
+                                    found ? ray.widthAt(hit.t) : 0);
   }
   return sum;
 }

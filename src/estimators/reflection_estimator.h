@@ -1,6 +1,8 @@
 // Reflection estimators: the radiance the specular lobe gathers towards the viewer (before the specular colour).
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
 
 #include "estimators/shadow_estimator.h"
@@ -27,6 +29,13 @@ class ReflectionEstimator {
 /// Name -> constructor table of the reflection modes.
 std::unique_ptr<ReflectionEstimator> makeReflectionEstimator(ReflectionMode mode, const SceneAccess& access,
                                                              const RenderSettings& settings);
+
+/// The texture footprint spread of one of `rays` rays that sample a Phong lobe of exponent e side by side (the
+/// glossy rays and cone reflections' tail rays): its share of the lobe's solid angle 2 pi / (e + 1), one over the
+/// lobe's peak density. As the rays grow (PathContext::lobePaths) the filtering vanishes.
+inline float lobeRaySpread(float exponent, int64_t rays) {
+  return std::sqrt(kTwoPi / ((exponent + 1) * float(rays)));
+}
 
 /// Radiance along the exact mirror direction (0 when it points below the geometric surface). Used by the mirror
 /// mode, and by every mode for mirror materials. `share`: the factor of the reflected path's weight

@@ -74,6 +74,12 @@ struct PathContext {
   PathContext child(uint64_t branch, double share = 1) const {
     return {sampler, hashWords(key, branch + 1), depth + 1, weight * share, lobePaths};
   }
+  /// The path of one of `rays` rays sampling a lobe side by side (lobePaths becomes `rays`).
+  PathContext lobeRayChild(uint64_t branch, double share, int64_t rays) const {
+    PathContext c = child(branch, share);
+    c.lobePaths = rays;
+    return c;
+  }
 };
 
 }  // namespace ct
