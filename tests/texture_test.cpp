@@ -322,6 +322,28 @@ Scene checkerInGlossyFloor(const std::string& png, ReflectionMode mode) {
   return std::move(c.scene);
 }
 
+/// The red channel of the image's rows from `firstRow` down (the floor in the checkerboard scenes), row by row.
+std::vector<float> rowsFrom(const Image& img, int firstRow) {
+  std::vector<float> v;
+  for (int y = firstRow; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) v.push_back(img.at(x, y).r);
+  return v;
+}
+
+/// The RMS difference of two lists of the same length.
+double rmsDistance(const std::vector<float>& a, const std::vector<float>& b) {
+  double err = 0;
+  for (size_t i = 0; i < a.size(); ++i) err += (a[i] - b[i]) * (a[i] - b[i]) / a.size();
+  return std::sqrt(err);
+}
+
+/// The scene with glossy_buffer and glossy_grid set where given.
+Scene withGlossyCones(Scene s, std::optional<int> buffer, std::optional<int> grid) {
+  if (buffer) s.render.glossyBuffer = *buffer;
+  if (grid) s.render.glossyGrid = *grid;
+  return s;
+}
+
 }  // namespace
 
 // The floor's reflection of the checkerboard: the cone estimator filters the texture over its shading cells, the
@@ -332,24 +354,13 @@ TEST_F(TextureTest, CheckerboardInAGlossyFloorIsBlurredAsTheRaysReferenceBlursIt
   const std::string png = file("checker.png");
   writeChecker(png, 64, 16);  // 4 x 4 checks
   const Image rays = renderScene(checkerInGlossyFloor(png, ReflectionMode::Rays), RenderOptions{}).image;
-  const auto floorOf = [](const Image& img) {
-    std::vector<float> v;
-    for (int y = img.height / 2 + 1; y < img.height; ++y)
-      for (int x = 0; x < img.width; ++x) v.push_back(img.at(x, y).r);
-    return v;
-  };
+  const auto floorOf = [](const Image& img) { return rowsFrom(img, img.height / 2 + 1); };
   const std::vector<float> r = floorOf(rays);
   const auto coneFloor = [&](std::optional<int> buffer, std::optional<int> grid) {
-    Scene s = checkerInGlossyFloor(png, ReflectionMode::Cone);
-    if (buffer) s.render.glossyBuffer = *buffer;
-    if (grid) s.render.glossyGrid = *grid;
+    const Scene s = withGlossyCones(checkerInGlossyFloor(png, ReflectionMode::Cone), buffer, grid);
     return floorOf(renderScene(s, RenderOptions{}).image);
   };
-  const auto rmse = [&](const std::vector<float>& c) {
-    double err = 0;
-    for (size_t i = 0; i < c.size(); ++i) err += (c[i] - r[i]) * (c[i] - r[i]) / c.size();
-    return std::sqrt(err);
-  };
+  const auto rmse = [&](const std::vector<float>& c) { return rmsDistance(c, r); };
   auto contrast = [](const std::vector<float>& v) {  // standard deviation over the floor
     double mean = 0, var = 0;
     for (float x : v) mean += x / v.size();
@@ -421,31 +432,19 @@ Scene checkerTwoBouncesAway(const std::string& png, ReflectionMode mode) {
 TEST_F(TextureTest, CheckerboardTwoGlossyBouncesAwayConvergesToTheRays) {
   const std::string png = file("checker.png");
   writeChecker(png, 64, 16);
-  const auto floorOf = [](const Image& img) {
-    std::vector<float> v;
-    for (int y = img.height / 2 + 2; y < img.height; ++y)
-      for (int x = 0; x < img.width; ++x) v.push_back(img.at(x, y).r);
-    return v;
-  };
+  const auto floorOf = [](const Image& img) { return rowsFrom(img, img.height / 2 + 2); };
   const auto rays = [&](uint64_t seed) {
     Scene s = checkerTwoBouncesAway(png, ReflectionMode::Rays);
     s.render.seed = seed;
     return floorOf(renderScene(s, RenderOptions{}).image);
   };
   const std::vector<float> r = rays(0), r2 = rays(1);
-  const auto distance = [](const std::vector<float>& a, const std::vector<float>& b) {
-    double err = 0;
-    for (size_t i = 0; i < a.size(); ++i) err += (a[i] - b[i]) * (a[i] - b[i]) / a.size();
-    return std::sqrt(err);
-  };
   const auto rmse = [&](std::optional<int> buffer, std::optional<int> grid) {
-    Scene s = checkerTwoBouncesAway(png, ReflectionMode::Cone);
-    if (buffer) s.render.glossyBuffer = *buffer;
-    if (grid) s.render.glossyGrid = *grid;
-    return distance(floorOf(renderScene(s, RenderOptions{}).image), r);
+    const Scene s = withGlossyCones(checkerTwoBouncesAway(png, ReflectionMode::Cone), buffer, grid);
+    return rmsDistance(floorOf(renderScene(s, RenderOptions{}).image), r);
   };
   // The reference's own noise: two seeds are sqrt(2) times it apart.
-  const double noise = distance(r, r2) / std::sqrt(2.0);
+  const double noise = rmsDistance(r, r2) / std::sqrt(2.0);
   const double coarse = rmse(16, 2), dflt = rmse(std::nullopt, std::nullopt), fine = rmse(96, 16);
   std::printf("floor RMSE against 8192 rays (their own noise %.4f): grid 16/2 %.4f, defaults %.4f, 96/16 %.4f\n",
               noise, coarse, dflt, fine);
