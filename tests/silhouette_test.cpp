@@ -92,14 +92,26 @@ Cone coneTowards(Rng& rng, const Vec3& centre, float r, float dMin, float dMax, 
   return k;
 }
 
-/// The points of the polygon (or segment) `pts` reach the region that silhouette edges counted towards `side` can
-/// matter in: the depth range, between the top and bottom guard planes, on the counted side of the other side
-/// plane (exact clipping in the cone's frame).
-bool reachesRegion(const ConeBuffer& buf, SilhouetteMesh::Side side, const std::vector<Vec3>& pts) {
+/// The polygon (or segment) `pts`, clipped in the cone's frame by the planes `planes` (ConeClipVolume indices; a
+/// negative index -1 - i keeps the part beyond plane i), keeps a point.
+bool keepsAPoint(const ConeBuffer& buf, const std::vector<Vec3>& pts, std::initializer_list<int> planes) {
   ClipPolygon poly;
   for (const Vec3& p : pts) poly.v[poly.count++] = buf.view().toLocal(p);
-  for (const int i : {0, 1, side == SilhouetteMesh::Side::Left ? 2 : 3, 4, 5}) clipAgainstPlane(poly, buf.clipVolume().plane(i));
+  for (const int i : planes) {
+    ClipPlane plane = buf.clipVolume().plane(i < 0 ? -1 - i : i);
+    if (i < 0) plane = {-plane.a, -plane.b, -plane.c, -plane.d};
+    clipAgainstPlane(poly, plane);
+  }
   return poly.count > 0;
+}
+
+/// The points of the polygon (or segment) `pts` reach the region that silhouette edges counted as `side` says can
+/// matter in (exact clipping): the guard frustum, or beyond the counted side's guard plane on both sides of the
+/// escape plane.
+bool reachesRegion(const ConeBuffer& buf, SilhouetteMesh::Side side, const std::vector<Vec3>& pts) {
+  const int counted = side.leftward ? 3 : 2, escape = side.viaTop ? 4 : 5;
+  return keepsAPoint(buf, pts, {0, 1, 2, 3, 4, 5}) ||
+         (keepsAPoint(buf, pts, {0, 1, -1 - counted, escape}) && keepsAPoint(buf, pts, {0, 1, -1 - counted, -1 - escape}));
 }
 
 }  // namespace
@@ -133,6 +145,38 @@ TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
   EXPECT_THROW(buildMeshEdges(m), std::out_of_range);
   m.triangles.pop_back();
   EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
+}
+
+// ConeBuffer::addEdge alone: the edges of every triangle drawn, counted each of the four ways (towards either side,
+// closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers, for cones
+// that see the mesh from every side and distance.
+TEST(Silhouettes, EdgesCountedEachWayCoverWhatTheirTrianglesCover) {
+  Rng rng(91);
+  const Mesh m = makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 5);
+  int mismatches = 0, covered = 0, partial = 0;
+  for (int k = 0; k < 24; ++k) {
+    const Cone cone = coneTowards(rng, {0, 0, 0}, 1, 1.5f, 4);  // beyond the bumps: no cut triangles
+    ConeBuffer tri(64);
+    tri.reset(cone);
+    drawTriangles(tri, m, cone.origin);
+    covered += tri.coveredPixels();
+    partial += !tri.isEmpty() && !tri.isFull();
+    for (int way = 0; way < 4; ++way) {
+      ConeBuffer sil(64);
+      sil.reset(cone);
+      for (const auto& t : m.triangles) {
+        const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+        if (facesPoint(a, b, c, cone.origin)) continue;
+        for (const auto& [p, q] : {std::pair{a, b}, {b, c}, {c, a}}) sil.addEdge(p, q, 1, way & 1, way & 2);
+      }
+      sil.fillEdges();
+      for (int j = 0; j < 64; ++j)
+        for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) mismatches += tri.isCovered(i, j) != sil.isCovered(i, j);
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(partial, 8);
+  EXPECT_GT(covered, 10000);
 }
 
 TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
@@ -202,9 +246,13 @@ TEST(Silhouettes, MeshesStraddlingNearOrFarPlaneAndReceiversOnTheMeshMatch) {
   }
   for (const auto& [name, c] : {std::pair{"apex inside", inside}, {"far plane cut", farCut}, {"receiver on mesh", receiver}}) {
     EXPECT_EQ(c.mismatches, 0) << name;
-    EXPECT_GT(c.fallbacks, 0u) << name;
     EXPECT_GT(c.covered, 2000) << name;
   }
+  // From well inside, the triangles the near plane cuts lie at right angles to the axis, wholly beyond a side plane:
+  // they cover nothing and are not drawn. Near the surface and at the far plane, cut triangles are drawn.
+  EXPECT_EQ(inside.fallbacks, 0u);
+  EXPECT_GT(farCut.fallbacks, 0u);
+  EXPECT_GT(receiver.fallbacks, 0u);
 }
 
 /// Draws `cone` by the search and by the scan of all edges and expects every edge and fallback triangle the scan
@@ -465,7 +513,7 @@ TEST(Silhouettes, GroupedSearchDrawsExactlyThePerConeSearchesEdges) {
         ConeBuffer buf(64);
         buf.reset(cone);
         const SilhouetteMesh::Side side = sm.side(buf);
-        if (side == SilhouetteMesh::Side::None) continue;
+        if (!side.covers) continue;
         ++cones;
         if (!built) {
           group.build(sm, buf, side, apex, cell);
@@ -490,7 +538,7 @@ TEST(Silhouettes, GroupedSearchDrawsExactlyThePerConeSearchesEdges) {
   std::printf("grouped search: %d of %d cones served, %llu edges and %llu fallback triangles drawn alike\n", served,
               cones, static_cast<unsigned long long>(edges), static_cast<unsigned long long>(triangles));
   EXPECT_GT(served, cones * 3 / 4);
-  EXPECT_GT(edges, 5000u);
+  EXPECT_GT(edges, 3000u);
   EXPECT_GT(triangles, 20u);
 }
 

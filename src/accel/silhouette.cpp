@@ -317,10 +317,10 @@ int SilhouetteMesh::uniformFacing(const NodeBound& node, const Vec3d& c, const V
   return s + spread - node.offsetLo < -tol ? -1 : 0;
 }
 
-SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, bool leftward_, Counts& counts_,
+SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, Side side_, Counts& counts_,
                                  const std::function<void(uint32_t)>& onEdge_,
                                  const std::function<void(uint32_t)>& onFallback_)
-    : buffer(buffer_), apex(apex_), leftward(leftward_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_) {}
+    : buffer(buffer_), apex(apex_), side(side_), counts(counts_), onEdge(onEdge_), onFallback(onFallback_) {}
 
 void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
   constexpr uint32_t kDepth = ConeClipVolume::kNear | ConeClipVolume::kFar;
@@ -338,9 +338,9 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
       const uint32_t c0 = clip.outcode(view.toLocal(v0)), c1 = clip.outcode(view.toLocal(v1)),
                      c2 = clip.outcode(view.toLocal(v2));
       if ((c0 | c1 | c2) & kDepth) {
-        // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly outside the
-        // region (then it covers nothing; testing it here keeps the triangles drawn independent of the search).
-        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2 & regionCodes(d.leftward))) {
+        // Not wholly within the depth range: drawn as a triangle (by its owner edge only), unless wholly beyond a
+        // clip plane (then it covers nothing; testing it here keeps the triangles drawn independent of the search).
+        if ((ref & MeshEdges::kOwner) && !(c0 & c1 & c2)) {
           d.buffer.drawTriangle(v0, v1, v2);
           ++d.counts.fallbacks;
           if (d.onFallback) d.onFallback(face.triangle);
@@ -368,7 +368,7 @@ void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, Drawing& d) const
 void SilhouetteMesh::flushEdges(Drawing& d) const {
   for (int k = 0; k < d.pendingCount; ++k) {
     const Drawing::Pending& p = d.pending[k];
-    if (!d.buffer.addEdge(m_mesh->positions[p.a], m_mesh->positions[p.b], p.multiplicity, d.leftward)) continue;
+    if (!d.buffer.addEdge(m_mesh->positions[p.a], m_mesh->positions[p.b], p.multiplicity, d.side.leftward, d.side.viaTop)) continue;
     ++d.counts.edges;
     if (d.onEdge) d.onEdge(m_order[p.slot]);
   }
@@ -382,20 +382,22 @@ WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
 }
 
 int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]) {
+  // Plane indices in ConeClipVolume order: near, far, right, left, top, bottom.
   int count = 0;
-  for (const int i : {0, 1, side == SilhouetteMesh::Side::Left ? 2 : 3, 4, 5})
+  for (const int i : {0, 1, side.leftward ? 3 : 2, side.leftward ? 2 : 3, side.viaTop ? 4 : 5, side.viaTop ? 5 : 4})
     if (i != 1 || std::isfinite(buffer.view().zFar())) planes[count++] = worldPlane(buffer, i);
   return count;
 }
 
 SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
-  if (m_wide.empty()) return Side::None;
+  if (m_wide.empty()) return {};
   const Vec3d lo = toD(m_rootLo), hi = toD(m_rootHi);
   const Vec3d c = (lo + hi) * 0.5 - buffer.view().origin(), half = (hi - lo) * 0.5;
   const bool finiteFar = std::isfinite(buffer.view().zFar());
   for (int i = 0; i < ConeClipVolume::kPlanes; ++i)
-    if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return Side::None;
-  return worldPlane(buffer, 2).beyond(c, half) <= worldPlane(buffer, 3).beyond(c, half) ? Side::Right : Side::Left;
+    if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return {};
+  const auto less = [&](int i, int j) { return worldPlane(buffer, i).beyond(c, half) <= worldPlane(buffer, j).beyond(c, half); };
+  return {true, !less(2, 3), less(4, 5)};
 }
 
 namespace {
@@ -497,16 +499,22 @@ class SilhouetteMesh::LaneTests {
     // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves that no
     // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
     const uint32_t skip = w.skippable & ((up & m_closed) | ((up | down) & inDepth));
-    uint32_t pass = w.lanes & ~skip;
+    const uint32_t pass = w.lanes & ~skip;
     for (int i = 0; i < 4; ++i) proved[i] = known | ((inDepth >> i & 1) ? kInDepth : 0);
-    for (int k = 0; k < m_planeCount && pass; ++k) {
-      if (known >> k & 1) continue;
+    if (!pass) return 0;
+    uint32_t reach[kRegionPlanes], in[kRegionPlanes];
+    for (int k = 0; k < m_planeCount; ++k) {
+      if (known >> k & 1) {
+        reach[k] = in[k] = 0xfu;
+        continue;
+      }
       I4 inside;
-      pass &= laneBits(m_planes[k].reaches(r, ar, h, inside));
-      const uint32_t in = laneBits(inside);
-      for (int i = 0; i < 4; ++i) proved[i] |= (in >> i & 1) << k;
+      reach[k] = laneBits(m_planes[k].reaches(r, ar, h, inside));
+      in[k] = laneBits(inside);
+      for (int i = 0; i < 4; ++i) proved[i] |= (in[k] >> i & 1) << k;
     }
-    return pass;
+    // Every plane at once: the vector tests cost less than the branches that would skip some.
+    return regionMatters(pass, m_planeCount, [&](int k) { return reach[k]; }, [&](int k) { return in[k]; });
   }
 
  private:
@@ -593,9 +601,8 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
                           const std::function<void(uint32_t)>& onEdge,
                           const std::function<void(uint32_t)>& onFallback) const {
   const Side s = side(buffer);
-  if (s == Side::None) return;
-  const bool leftward = s == Side::Left;
-  Drawing d(buffer, apex, leftward, counts, onEdge, onFallback);
+  if (!s.covers) return;
+  Drawing d(buffer, apex, s, counts, onEdge, onFallback);
   if (bruteForce) {
     for (uint32_t slot = 0; slot < m_order.size(); ++slot) visitEdge(slot, false, d);
     flushEdges(d);

@@ -70,19 +70,16 @@ class SilhouetteMesh {
             const std::function<void(uint32_t)>& onEdge = {},
             const std::function<void(uint32_t)>& onFallback = {}) const;
 
-  /// Which way draw() counts winding numbers for this cone: None when the mesh's box misses the buffer's guard
-  /// frustum (it covers nothing), else along +x (Right) or -x (Left), whichever side less of the box reaches
-  /// beyond. Edges matter in the region of the depth range between the top and bottom guard planes and on the
-  /// counted side of the other side plane.
-  enum class Side { None, Right, Left };
+  /// How draw() counts winding numbers for a cone (ConeBuffer::addEdge): along -x or +x (`leftward`), and closing
+  /// the outline beyond that side via the top or the bottom guard plane (`viaTop`), each the way less of the mesh's
+  /// box reaches beyond; `covers` is false when the box misses the buffer's guard frustum (the mesh covers nothing).
+  /// Edges matter within the guard frustum and where, beyond the counted side's guard, they cross the escape plane:
+  /// the region regionPlanes describes.
+  struct Side {
+    bool covers = false, leftward = false, viaTop = false;
+    bool operator==(const Side&) const = default;
+  };
   Side side(const ConeBuffer& buffer) const;
-
-  /// The outcode bits (ConeClipVolume) of the planes bounding that region: an element wholly beyond one of them
-  /// cannot count.
-  static uint32_t regionCodes(bool leftward) {
-    using CV = ConeClipVolume;
-    return CV::kNear | CV::kFar | CV::kTop | CV::kBottom | (leftward ? CV::kRight : CV::kLeft);
-  }
 
   const MeshEdges& edges() const { return m_edges; }
   /// The mean length of the mesh's edges.
@@ -179,11 +176,11 @@ class SilhouetteMesh {
   /// One cone's drawing of this mesh (draw's state; SilhouetteGroup::draw makes one too): the buffer, the apex and
   /// the counted side, and what is drawn.
   struct Drawing {
-    Drawing(ConeBuffer& buffer, const Vec3& apex, bool leftward, Counts& counts,
+    Drawing(ConeBuffer& buffer, const Vec3& apex, Side side, Counts& counts,
             const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback);
     ConeBuffer& buffer;
     const Vec3 apex;
-    const bool leftward;
+    const Side side;
     Counts& counts;
     const std::function<void(uint32_t)>& onEdge;
     const std::function<void(uint32_t)>& onFallback;
@@ -248,19 +245,42 @@ struct WorldPlane {
   /// tolerance that keeps the test conservative.
   bool reaches(const Vec3d& c, const Vec3d& half) const {
     const double reach = dot(absN, half), centre = dot(n, c);
-    return centre + reach + d >= -1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach +
-                                          std::fabs(d));
+    return centre + reach + d >= -tolerance(c, reach);
+  }
+  /// True when the box lies wholly inside, with the same tolerance, erring against it.
+  bool contains(const Vec3d& c, const Vec3d& half) const {
+    const double reach = dot(absN, half), centre = dot(n, c);
+    return centre - reach + d > tolerance(c, reach);
   }
   /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
   double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
+
+ private:
+  double tolerance(const Vec3d& c, double reach) const {
+    return 1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach + std::fabs(d));
+  }
 };
 
 /// Plane i of `buffer`'s clip volume (ConeClipVolume order) in world space.
 WorldPlane worldPlane(const ConeBuffer& buffer, int i);
 
-inline constexpr int kRegionPlanes = 5;
-/// The planes of the region where a mesh's edges counted towards `side` can matter (see SilhouetteMesh::side):
-/// near, far (when finite), the uncounted side's, top and bottom, in that order. Returns their number.
+inline constexpr int kRegionPlanes = 6;
+/// The planes of the region where a mesh's edges counted as `side` says can matter, in this order: near, far (when
+/// finite), then the counted side's, the other side's, the escape plane (top or bottom) and the other one. Returns
+/// their number.
 int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]);
+/// The region test for the elements of the lane mask `lanes` (a single element: 1), given `reach(k)` and
+/// `inside(k)`, the masks of those that reach the inside of plane k in regionPlanes' order / lie wholly inside it,
+/// each asked for only when needed: an element matters when it reaches the near, far and escape planes, and either
+/// reaches the inside of the other three or may lie beyond the counted side's plane and cross the escape plane.
+template <class Reach, class Inside>
+uint32_t regionMatters(uint32_t lanes, int count, Reach&& reach, Inside&& inside) {
+  const int c = count - 4;  // counted side, other side, escape, other of top and bottom
+  for (int k = 0; k < c && lanes; ++k) lanes &= reach(k);
+  if (lanes) lanes &= reach(c + 2);
+  if (!lanes) return 0;
+  const uint32_t frustum = reach(c) & reach(c + 1) & reach(c + 3);
+  return (lanes & ~frustum) ? lanes & (frustum | (~inside(c) & ~inside(c + 2))) : lanes;
+}
 
 }  // namespace ct

@@ -178,9 +178,11 @@ bool SilhouetteGroup::reaches(const SilhouetteMesh::NodeBound& node, bool& depth
     const int facing = uniformFacing(node, b);
     if ((facing > 0 && m_mesh->m_closed) || (facing != 0 && depth)) return false;
   }
-  for (int k = 0; k < m_planeCount; ++k)
-    if (planeMax(k, b) < -margin(k, b)) return false;
-  return true;
+  // The per-cone region test, for every served cone at once: a plane is reached when some served cone may reach it,
+  // and lain inside only when every served cone's is.
+  return regionMatters(
+             1u, m_planeCount, [&](int k) { return planeMax(k, b) >= -margin(k, b) ? 1u : 0u; },
+             [&](int k) { return planeMin(k, b) > margin(k, b) ? 1u : 0u; }) != 0;
 }
 
 bool SilhouetteGroup::leafMatters(const SilhouetteMesh::NodeBound& node, const Vec3d& apex, const ConeView& view,
@@ -193,9 +195,9 @@ bool SilhouetteGroup::leafMatters(const SilhouetteMesh::NodeBound& node, const V
     const int facing = SilhouetteMesh::uniformFacing(node, c, half);
     if ((facing > 0 && m_mesh->m_closed) || (facing != 0 && inDepth)) return false;
   }
-  for (int k = 0; k < m_planeCount; ++k)
-    if (!planes[k].reaches(c, half)) return false;
-  return true;
+  return regionMatters(
+             1u, m_planeCount, [&](int k) { return planes[k].reaches(c, half) ? 1u : 0u; },
+             [&](int k) { return planes[k].contains(c, half) ? 1u : 0u; }) != 0;
 }
 
 void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh::Counts& counts,
@@ -204,7 +206,7 @@ void SilhouetteGroup::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh:
   const SilhouetteMesh& m = *m_mesh;
   const bool closed = m.m_closed;
   const Vec3d x = toD(apex);
-  SilhouetteMesh::Drawing d(buffer, apex, m_side == SilhouetteMesh::Side::Left, counts, onEdge, onFallback);
+  SilhouetteMesh::Drawing d(buffer, apex, m_side, counts, onEdge, onFallback);
   WorldPlane planes[kRegionPlanes];
   regionPlanes(buffer, m_side, planes);
   for (size_t l = 0; l < m_leaves.size(); ++l) {
@@ -239,7 +241,7 @@ void SilhouetteGroups::draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh
     return;
   }
   const SilhouetteMesh::Side side = m_mesh->side(buffer);
-  if (side == SilhouetteMesh::Side::None) return;
+  if (!side.covers) return;
   ++m_stats.cones;
   ++m_clock;
   int use = -1, oldest = 0;

@@ -18,11 +18,11 @@ namespace ct {
 /// (a buffer bit for bit equal, the same counts).
 class SilhouetteGroup {
  public:
-  /// Prepares the group of `buffer`'s cone (apex `apex`, counted towards `side`, not None): the apex box is the
+  /// Prepares the group of `buffer`'s cone (apex `apex`, counted as `side` says, which covers): the apex box is the
   /// cell of side `cell` (a power of two) of the world grid that holds the apex.
   void build(const SilhouetteMesh& mesh, const ConeBuffer& buffer, SilhouetteMesh::Side side, const Vec3& apex,
              double cell);
-  /// True when the cone of `buffer` (apex `apex`, counted towards `side`) is one of this group's.
+  /// True when the cone of `buffer` (apex `apex`, counted as `side` says) is one of this group's.
   bool serves(const SilhouetteMesh& mesh, const ConeBuffer& buffer, SilhouetteMesh::Side side, const Vec3& apex) const;
   /// SilhouetteMesh::draw for a cone the group serves.
   void draw(ConeBuffer& buffer, const Vec3& apex, SilhouetteMesh::Counts& counts,
@@ -69,7 +69,7 @@ class SilhouetteGroup {
 
   const SilhouetteMesh* m_mesh = nullptr;
   Vec3d m_lo, m_hi, m_centre, m_half;  ///< the apex box
-  SilhouetteMesh::Side m_side = SilhouetteMesh::Side::None;
+  SilhouetteMesh::Side m_side;
   int m_planeCount = 0;
   bool m_hasFar = false;
   std::array<WorldPlane, kRegionPlanes> m_planes;  ///< the building cone's region planes

@@ -179,39 +179,50 @@ void ConeBuffer::reset(const Cone& cone) {
   m_winding.clear();
 }
 
-bool ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward) {
+bool ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward, bool viaTop) {
   if (multiplicity == 0 || !isFinite(a) || !isFinite(b)) return false;
   Vec3d p[2] = {m_view.toLocal(a), m_view.toLocal(b)};
-  const uint32_t o0 = m_clip.outcode(p[0]), o1 = m_clip.outcode(p[1]);
+  const uint32_t o[2] = {m_clip.outcode(p[0]), m_clip.outcode(p[1])};
   using CV = ConeClipVolume;
-  if ((o0 | o1) & (CV::kNear | CV::kFar)) return false;  // outside the precondition
-  // The counted side's guard plane: parts beyond it are projected onto it; parts beyond the other side planes cross
-  // no row on the counted side of a pixel centre.
-  const uint32_t counted = leftward ? CV::kLeft : CV::kRight;
-  if (o0 & o1 & (CV::kLeft | CV::kRight | CV::kTop | CV::kBottom) & ~counted) return false;
-  if (o0 & o1 & counted) {
-    m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity, leftward);
+  if ((o[0] | o[1]) & (CV::kNear | CV::kFar)) return false;  // outside the precondition
+  // Parts beyond the counted side's guard plane cross rows on the counted side of every pixel centre. The outline
+  // they belong to is closed, so their projections onto that guard telescope, and each mesh vertex beyond it may be
+  // moved to any height of its own: to one fixed point beyond the escape plane (the top or bottom guard plane) when
+  // it lies beyond that plane, else to one beyond the other. Only the parts crossing the counted side's guard or,
+  // beyond it, the escape plane then cross rows.
+  const uint32_t counted = leftward ? CV::kLeft : CV::kRight, escape = viaTop ? CV::kTop : CV::kBottom;
+  const int64_t heights[2] = {viaTop ? belowGuardHeight() : aboveGuardHeight(),
+                              viaTop ? aboveGuardHeight() : belowGuardHeight()};
+  const auto moved = [&](int k) { return heights[(o[k] & escape) ? 1 : 0]; };
+  const uint32_t both = o[0] & o[1];
+  if (both & (CV::kLeft | CV::kRight | CV::kTop | CV::kBottom) & ~counted) return false;  // crosses no row
+  if (both & counted) {
+    if (!((o[0] ^ o[1]) & escape)) return false;
+    m_winding.addBeyondGuard(moved(0), moved(1), multiplicity, leftward);
     return true;
   }
+  bool cut[2] = {false, false};
   // The side planes in the triangle clipper's order (bits 2..5), each cutting from the inside endpoint.
-  const uint32_t mask = o0 | o1;
+  const uint32_t mask = o[0] | o[1];
   for (int i = 2; i < CV::kPlanes; ++i) {
     if (!(mask & (1u << i))) continue;
     const ClipPlane& plane = m_clip.plane(i);
     const double d0 = plane.eval(p[0]), d1 = plane.eval(p[1]);
     if (d0 >= 0 && d1 >= 0) continue;
     const bool countedPlane = (1u << i) == counted;
+    const auto height = [&](int k) { return cut[k] ? clampedHeight(p[k]) : moved(k); };
     if (d0 < 0 && d1 < 0) {  // the rest lies beyond this plane (reachable only after an earlier cut)
-      if (countedPlane) m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(p[1]), multiplicity, leftward);
+      if (countedPlane) m_winding.addBeyondGuard(height(0), height(1), multiplicity, leftward);
       return true;
     }
     const int out = d0 < 0 ? 0 : 1;
     const Vec3d c = clipPoint(p[1 - out], p[out], out ? d0 : d1, out ? d1 : d0);
-    if (countedPlane) {  // the cut-off part, projected onto the guard
-      if (out) m_winding.addBeyondGuard(clampedHeight(c), clampedHeight(p[1]), multiplicity, leftward);
-      else m_winding.addBeyondGuard(clampedHeight(p[0]), clampedHeight(c), multiplicity, leftward);
+    if (countedPlane) {  // the cut-off part: from the crossing to the moved end point
+      if (out) m_winding.addBeyondGuard(clampedHeight(c), height(1), multiplicity, leftward);
+      else m_winding.addBeyondGuard(height(0), clampedHeight(c), multiplicity, leftward);
     }
     p[out] = c;
+    cut[out] = true;
   }
   m_winding.addSegment(project(p[0]), project(p[1]), multiplicity, leftward);
   return true;

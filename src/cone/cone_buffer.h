@@ -59,14 +59,16 @@ class ConeBuffer {
   /// Silhouette edges: adds the edge a -> b, counted `multiplicity` times, to the pending winding
   /// numbers (EdgeWinding). The caller guarantees that both endpoints lie within the depth range [zNear, tMax]
   /// (edges of triangles wholly inside it; others are ignored). The edge is clipped against the guard band's side
-  /// planes exactly as drawTriangle clips the triangles sharing it, and a part beyond the right guard is
-  /// projected onto it, so adding the three edges of such a triangle and filling covers exactly the pixels
-  /// drawTriangle covers, and an edge added in both directions cancels. With `leftward` the winding is counted
-  /// along -x (see EdgeWinding): the parts beyond the left guard count, those beyond the right one do not.
-  /// Returns false when the edge cannot count (multiplicity 0, not finite, an endpoint outside the depth range, or
-  /// both beyond one of the top, bottom and uncounted side planes): whatever finds the edges, the ones drawn are
-  /// then the same.
-  bool addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false);
+  /// planes exactly as drawTriangle clips the triangles sharing it. A part beyond the right guard counts as the
+  /// guard segment from where the edge crosses it down to a fixed point below the buffer: for the closed outlines
+  /// that whole sets of triangles have (the sum of their edges), this telescopes to the guard segments that
+  /// projecting those parts onto the guard would give. So adding the edges of a set of triangles and filling covers
+  /// exactly the pixels drawTriangle covers, and an edge added in both directions cancels. With `leftward` the
+  /// winding is counted along -x (see EdgeWinding): the parts beyond the left guard count, those beyond the right
+  /// one do not. Returns false when the edge cannot count (multiplicity 0, not finite, an endpoint outside the depth
+  /// range, both beyond the bottom, the counted or the uncounted side plane, or both above the top one without
+  /// crossing the counted side's): whatever finds the edges, the ones drawn are then the same.
+  bool addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false, bool viaTop = false);
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
   bool fillEdges();
@@ -164,6 +166,9 @@ class ConeBuffer {
     const double v = std::clamp(0.5 * m_n + q.y * (m_pixelScale / q.z), -2.0, m_n + 2.0);
     return snapToFixed(0, v).y;
   }
+  /// The heights to which addEdge moves the mesh vertices beyond the counted guard: clampedHeight's bounds.
+  static int64_t belowGuardHeight() { return snapToFixed(0, -2.0).y; }
+  int64_t aboveGuardHeight() const { return snapToFixed(0, m_n + 2.0).y; }
   /// True when row j has a light pixel in [i0, i1) (0 <= i0 < i1 <= N) that is not covered yet.
   bool rowNeeds(int j, int i0, int i1) const;
   /// Per-cone polynomial coefficients of the weight (see blockedFraction), computed on first use per cone.
