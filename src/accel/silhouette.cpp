@@ -484,7 +484,7 @@ class SilhouetteMesh::LaneTests {
 
   /// The lanes of `w` the search must enter, given what its ancestors proved (`known`, as above); proved[i] gets
   /// what lane i's descendants inherit.
-  uint32_t passing(const WideNode& w, uint32_t known, uint32_t proved[4]) const {
+  [[gnu::always_inline]] uint32_t passing(const WideNode& w, uint32_t known, uint32_t proved[4]) const {
     const F4 h[3] = {load(w.hx), load(w.hy), load(w.hz)};
     const F4 r[3] = {load(w.cx) - m_apex[0], load(w.cy) - m_apex[1], load(w.cz) - m_apex[2]};
     const F4 ar[3] = {vabs(r[0]), vabs(r[1]), vabs(r[2])};

@@ -34,7 +34,8 @@ class EdgeWinding {
   /// The edge a -> b, counted `multiplicity` times (negative: the other direction), along -x when `leftward`.
   void addSegment(const FixedPoint& a, const FixedPoint& b, int multiplicity, bool leftward);
   /// An edge from height y0 to height y1 lying to the right of every pixel centre (or to the left, when `leftward`):
-  /// a part of an outline beyond the buffer's guard band on that side, projected onto it.
+  /// a part of an outline beyond the buffer's guard band on that side, of which only the rows it crosses matter
+  /// (ConeBuffer::addEdge chooses its heights).
   void addBeyondGuard(int64_t y0, int64_t y1, int multiplicity, bool leftward);
 
   /// Calls visit(j, i0, i1) for the maximal runs [i0, i1) of row j whose winding is not zero.
