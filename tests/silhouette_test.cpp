@@ -12,7 +12,6 @@
 #include "accel/silhouette.h"
 #include "accel/silhouette_group.h"
 #include "cap_reference.h"
-#include "cone/clip.h"
 #include "cone/cone_buffer.h"
 #include "core/rng.h"
 #include "scene/mesh_topology.h"
@@ -92,28 +91,6 @@ Cone coneTowards(Rng& rng, const Vec3& centre, float r, float dMin, float dMax, 
   return k;
 }
 
-/// The polygon (or segment) `pts`, clipped in the cone's frame by the planes `planes` (ConeClipVolume indices; a
-/// negative index -1 - i keeps the part beyond plane i), keeps a point.
-bool keepsAPoint(const ConeBuffer& buf, const std::vector<Vec3>& pts, std::initializer_list<int> planes) {
-  ClipPolygon poly;
-  for (const Vec3& p : pts) poly.v[poly.count++] = buf.view().toLocal(p);
-  for (const int i : planes) {
-    ClipPlane plane = buf.clipVolume().plane(i < 0 ? -1 - i : i);
-    if (i < 0) plane = {-plane.a, -plane.b, -plane.c, -plane.d};
-    clipAgainstPlane(poly, plane);
-  }
-  return poly.count > 0;
-}
-
-/// The points of the polygon (or segment) `pts` reach the region that silhouette edges counted as `side` says can
-/// matter in (exact clipping): the guard frustum, or beyond the counted side's guard plane on both sides of the
-/// escape plane.
-bool reachesRegion(const ConeBuffer& buf, SilhouetteMesh::Side side, const std::vector<Vec3>& pts) {
-  const int counted = side.leftward ? 3 : 2, escape = side.viaTop ? 4 : 5;
-  return keepsAPoint(buf, pts, {0, 1, 2, 3, 4, 5}) ||
-         (keepsAPoint(buf, pts, {0, 1, -1 - counted, escape}) && keepsAPoint(buf, pts, {0, 1, -1 - counted, -1 - escape}));
-}
-
 }  // namespace
 
 TEST(MeshEdges, PairsFacesAndFlagsBoundaryAndNonManifoldEdges) {
@@ -147,36 +124,71 @@ TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
   EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
 }
 
-// ConeBuffer::addEdge alone: the edges of every triangle drawn, counted each of the four ways (towards either side,
-// closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers, for cones
-// that see the mesh from every side and distance.
+/// Adds the edges of the triangles `tris` to `sil`, counted as `way` says (bit 0: leftward, bit 1: via the top),
+/// each triangle facing the apex reversed, so that all count with the back faces' orientation.
+void addTriangleEdges(ConeBuffer& sil, const std::vector<std::array<Vec3, 3>>& tris, const Vec3& apex, int way) {
+  for (const auto& [a, b, c] : tris) {
+    const int sign = facesPoint(a, b, c, apex) ? -1 : 1;
+    for (const auto& [p, q] : {std::pair{a, b}, {b, c}, {c, a}}) sil.addEdge(p, q, sign, way & 1, way & 2);
+  }
+}
+
+/// Light pixels of `tri` and `sil` that differ.
+int differingPixels(const ConeBuffer& tri, const ConeBuffer& sil) {
+  int d = 0;
+  for (int j = 0; j < tri.resolution(); ++j)
+    for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) d += tri.isCovered(i, j) != sil.isCovered(i, j);
+  return d;
+}
+
+// ConeBuffer::addEdge alone: the edges of a set of triangles, counted each of the four ways (towards either side,
+// closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers: the back
+// faces of a mesh seen from every side and distance, and soups of triangles scattered all round the guard frustum
+// (beyond each of its planes) under cones with a finite and with no far plane (a light at infinity).
 TEST(Silhouettes, EdgesCountedEachWayCoverWhatTheirTrianglesCover) {
   Rng rng(91);
   const Mesh m = makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 5);
-  int mismatches = 0, covered = 0, partial = 0;
-  for (int k = 0; k < 24; ++k) {
-    const Cone cone = coneTowards(rng, {0, 0, 0}, 1, 1.5f, 4);  // beyond the bumps: no cut triangles
+  int mismatches = 0, covered[2] = {0, 0}, partial[2] = {0, 0};  // mesh, soups
+  for (int k = 0; k < 48; ++k) {
+    Cone cone = coneTowards(rng, {0, 0, 0}, 1, 1.5f, 4);  // beyond the bumps: no cut triangles
+    std::vector<std::array<Vec3, 3>> tris;
+    if (k % 2 == 0) {
+      for (const auto& t : m.triangles)
+        if (!facesPoint(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], cone.origin))
+          tris.push_back({m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]});
+    } else {
+      if (k % 4 == 1) cone.tMax = INFINITY;
+      // Triangles about the axis at depth 1 to 2, spread over three times the cone's width each way.
+      const Vec3 u = normalize(cross(cone.axis, randomDirection(rng))), v = cross(cone.axis, u);
+      for (int t = 0; t < 40; ++t) {
+        const float z = 1 + rng.nextFloat();
+        const Vec3 c = cone.origin + cone.axis * z + (u * (2 * rng.nextFloat() - 1) + v * (2 * rng.nextFloat() - 1)) *
+                                                        (3 * cone.spread * z);
+        std::array<Vec3, 3> tri;
+        for (Vec3& p : tri) p = c + randomDirection(rng) * (cone.spread * z * (0.2f + 2 * rng.nextFloat()));
+        tris.push_back(tri);
+      }
+    }
     ConeBuffer tri(64);
     tri.reset(cone);
-    drawTriangles(tri, m, cone.origin);
-    covered += tri.coveredPixels();
-    partial += !tri.isEmpty() && !tri.isFull();
+    for (const auto& [a, b, c] : tris) tri.drawTriangle(a, b, c);
+    covered[k % 2] += tri.coveredPixels();
+    partial[k % 2] += !tri.isEmpty() && !tri.isFull();
     for (int way = 0; way < 4; ++way) {
       ConeBuffer sil(64);
       sil.reset(cone);
-      for (const auto& t : m.triangles) {
-        const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-        if (facesPoint(a, b, c, cone.origin)) continue;
-        for (const auto& [p, q] : {std::pair{a, b}, {b, c}, {c, a}}) sil.addEdge(p, q, 1, way & 1, way & 2);
-      }
+      addTriangleEdges(sil, tris, cone.origin, way);
       sil.fillEdges();
-      for (int j = 0; j < 64; ++j)
-        for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) mismatches += tri.isCovered(i, j) != sil.isCovered(i, j);
+      mismatches += differingPixels(tri, sil);
     }
   }
+  std::printf("edges each way: %d / %d partly covered buffers, %d / %d covered pixels (mesh / soups)\n", partial[0],
+              partial[1], covered[0], covered[1]);
   EXPECT_EQ(mismatches, 0);
-  EXPECT_GT(partial, 8);
-  EXPECT_GT(covered, 10000);
+  for (int kind = 0; kind < 2; ++kind) {
+    EXPECT_GT(partial[kind], 8) << kind;
+    EXPECT_GT(covered[kind], 10000) << kind;
+  }
 }
 
 TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
@@ -255,38 +267,28 @@ TEST(Silhouettes, MeshesStraddlingNearOrFarPlaneAndReceiversOnTheMeshMatch) {
   EXPECT_GT(receiver.fallbacks, 0u);
 }
 
-/// Draws `cone` by the search and by the scan of all edges and expects every edge and fallback triangle the scan
-/// keeps (those reaching the region that can matter) among those the search finds (which may find more: its tests
-/// are conservative). Returns the number of edges the scan keeps.
+/// Draws `cone` by the search and by the scan of all edges and expects the same edges and fallback triangles drawn
+/// (what is drawn is decided per edge, whatever finds it; the search's tests only skip what cannot count). Returns
+/// the number of edges drawn.
 int expectSearchFindsScan(const SilhouetteMesh& sm, const Cone& cone, const std::string& what) {
-  const Mesh& m = sm.mesh();
   std::set<uint32_t> edges[2], tris[2];
+  SilhouetteMesh::Counts counts[2];
   for (int brute = 0; brute < 2; ++brute) {
     ConeBuffer buf(64);
     buf.reset(cone);
-    SilhouetteMesh::Counts counts;
-    const auto& pos = m.positions;
     sm.draw(
-        buf, cone.origin, counts, brute == 1,
-        [&](uint32_t e) {
-          const auto& ed = sm.edges().edges[e];
-          if (!brute || reachesRegion(buf, sm.side(buf), {pos[ed.a], pos[ed.b]})) edges[brute].insert(e);
-        },
-        [&](uint32_t t) {
-          const auto& tri = m.triangles[t];
-          if (!brute || reachesRegion(buf, sm.side(buf), {pos[tri[0]], pos[tri[1]], pos[tri[2]]})) tris[brute].insert(t);
-        });
+        buf, cone.origin, counts[brute], brute == 1, [&](uint32_t e) { edges[brute].insert(e); },
+        [&](uint32_t t) { tris[brute].insert(t); });
   }
-  for (int kind = 0; kind < 2; ++kind) {
-    const auto& search = kind ? tris[0] : edges[0];
-    const auto& scan = kind ? tris[1] : edges[1];
-    EXPECT_TRUE(std::includes(search.begin(), search.end(), scan.begin(), scan.end()))
-        << (kind ? "triangles, " : "edges, ") << what;
-  }
+  EXPECT_EQ(edges[0], edges[1]) << "edges, " << what;
+  EXPECT_EQ(tris[0], tris[1]) << "triangles, " << what;
+  EXPECT_EQ(counts[0].edges, counts[1].edges) << what;
+  EXPECT_EQ(counts[0].fallbacks, counts[1].fallbacks) << what;
   return int(edges[1].size());
 }
 
-// The hierarchy finds every edge (and fallback triangle) the scan of all edges finds, over random meshes and apexes.
+// The hierarchy draws exactly the edges (and fallback triangles) the scan of all edges draws, over random meshes and
+// apexes.
 TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
   Rng rng(94);
   int found = 0;

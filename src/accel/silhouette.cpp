@@ -478,8 +478,8 @@ class SilhouetteMesh::LaneTests {
 
   /// What a node's test proved, handed with its child record down the walk so that the descendants skip those
   /// tests: bit k (k < kRegionPlanes) its box lies wholly inside region plane k, kInDepth its faces lie within the
-  /// depth range. A descendant's faces are among the node's, so both proofs hold for it; and skipping a plane test
-  /// could only make the walk enter more nodes, never fewer.
+  /// depth range. A descendant's box and faces are among the node's, so both proofs hold for it, and a descendant
+  /// takes the proved results instead of testing again.
   static constexpr uint32_t kInDepth = 1u << kRegionPlanes;
 
   /// The lanes of `w` the search must enter, given what its ancestors proved (`known`, as above); proved[i] gets

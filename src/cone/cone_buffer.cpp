@@ -186,10 +186,10 @@ bool ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool le
   using CV = ConeClipVolume;
   if ((o[0] | o[1]) & (CV::kNear | CV::kFar)) return false;  // outside the precondition
   // Parts beyond the counted side's guard plane cross rows on the counted side of every pixel centre. The outline
-  // they belong to is closed, so their projections onto that guard telescope, and each mesh vertex beyond it may be
-  // moved to any height of its own: to one fixed point beyond the escape plane (the top or bottom guard plane) when
-  // it lies beyond that plane, else to one beyond the other. Only the parts crossing the counted side's guard or,
-  // beyond it, the escape plane then cross rows.
+  // they belong to is closed, so only where it crosses that guard matters: each mesh vertex beyond it may be moved
+  // to any height of its own. It goes to a fixed height on the escape plane's side of the buffer (the top or bottom
+  // guard plane) when it lies beyond that plane, else to one on the other side. Only the parts crossing the counted
+  // side's guard or, beyond it, the escape plane then cross rows.
   const uint32_t counted = leftward ? CV::kLeft : CV::kRight, escape = viaTop ? CV::kTop : CV::kBottom;
   const int64_t heights[2] = {viaTop ? belowGuardHeight() : aboveGuardHeight(),
                               viaTop ? aboveGuardHeight() : belowGuardHeight()};
@@ -201,28 +201,23 @@ bool ConeBuffer::addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool le
     m_winding.addBeyondGuard(moved(0), moved(1), multiplicity, leftward);
     return true;
   }
-  bool cut[2] = {false, false};
-  // The side planes in the triangle clipper's order (bits 2..5), each cutting from the inside endpoint.
+  // The side planes in the triangle clipper's order (bits 2..5), each cutting from the inside endpoint. The end
+  // beyond the counted plane is always a mesh vertex: that plane is cut first, or after the other side plane, whose
+  // cut points lie inside it.
   const uint32_t mask = o[0] | o[1];
   for (int i = 2; i < CV::kPlanes; ++i) {
     if (!(mask & (1u << i))) continue;
     const ClipPlane& plane = m_clip.plane(i);
     const double d0 = plane.eval(p[0]), d1 = plane.eval(p[1]);
     if (d0 >= 0 && d1 >= 0) continue;
-    const bool countedPlane = (1u << i) == counted;
-    const auto height = [&](int k) { return cut[k] ? clampedHeight(p[k]) : moved(k); };
-    if (d0 < 0 && d1 < 0) {  // the rest lies beyond this plane (reachable only after an earlier cut)
-      if (countedPlane) m_winding.addBeyondGuard(height(0), height(1), multiplicity, leftward);
-      return true;
-    }
+    if (d0 < 0 && d1 < 0) return true;  // the rest lies beyond the top or bottom plane, after an earlier cut
     const int out = d0 < 0 ? 0 : 1;
     const Vec3d c = clipPoint(p[1 - out], p[out], out ? d0 : d1, out ? d1 : d0);
-    if (countedPlane) {  // the cut-off part: from the crossing to the moved end point
-      if (out) m_winding.addBeyondGuard(clampedHeight(c), height(1), multiplicity, leftward);
-      else m_winding.addBeyondGuard(height(0), clampedHeight(c), multiplicity, leftward);
+    if ((1u << i) == counted) {  // the cut-off part: from the crossing to the moved vertex
+      if (out) m_winding.addBeyondGuard(clampedHeight(c), moved(1), multiplicity, leftward);
+      else m_winding.addBeyondGuard(moved(0), clampedHeight(c), multiplicity, leftward);
     }
     p[out] = c;
-    cut[out] = true;
   }
   m_winding.addSegment(project(p[0]), project(p[1]), multiplicity, leftward);
   return true;

@@ -59,15 +59,17 @@ class ConeBuffer {
   /// Silhouette edges: adds the edge a -> b, counted `multiplicity` times, to the pending winding
   /// numbers (EdgeWinding). The caller guarantees that both endpoints lie within the depth range [zNear, tMax]
   /// (edges of triangles wholly inside it; others are ignored). The edge is clipped against the guard band's side
-  /// planes exactly as drawTriangle clips the triangles sharing it. A part beyond the right guard counts as the
-  /// guard segment from where the edge crosses it down to a fixed point below the buffer: for the closed outlines
-  /// that whole sets of triangles have (the sum of their edges), this telescopes to the guard segments that
-  /// projecting those parts onto the guard would give. So adding the edges of a set of triangles and filling covers
-  /// exactly the pixels drawTriangle covers, and an edge added in both directions cancels. With `leftward` the
-  /// winding is counted along -x (see EdgeWinding): the parts beyond the left guard count, those beyond the right
-  /// one do not. Returns false when the edge cannot count (multiplicity 0, not finite, an endpoint outside the depth
-  /// range, both beyond the bottom, the counted or the uncounted side plane, or both above the top one without
-  /// crossing the counted side's): whatever finds the edges, the ones drawn are then the same.
+  /// planes exactly as drawTriangle clips the triangles sharing it. With `leftward` the winding is counted along -x
+  /// (see EdgeWinding), else along +x; a part beyond that side's guard (the counted side) crosses rows to the
+  /// counted side of every pixel centre, and counts as the guard segment from where the edge crosses the guard to
+  /// a fixed height: beyond the buffer on the side of the escape plane (the top guard plane when `viaTop`, else the
+  /// bottom one) when its vertex lies beyond that plane, else beyond the buffer's other side. For the closed
+  /// outlines that whole sets of triangles have (the sum of their edges) the fixed heights telescope away, so adding
+  /// the edges of a set of triangles and filling covers exactly the pixels drawTriangle covers, whichever way they
+  /// are counted, and an edge added in both directions cancels. Returns false when the edge cannot count
+  /// (multiplicity 0, not finite, an endpoint outside the depth range, both endpoints beyond the top, the bottom or
+  /// the uncounted side plane, or both beyond the counted one on the same side of the escape plane): whatever finds
+  /// the edges, the ones drawn are then the same.
   bool addEdge(const Vec3& a, const Vec3& b, int multiplicity, bool leftward = false, bool viaTop = false);
   /// Covers every light pixel whose pending winding number is not zero (the non-zero rule), then forgets the
   /// edges. Returns true on new coverage.
