@@ -295,9 +295,10 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
   for (int trial = 0; trial < 30; ++trial) {
     const Mesh m = makeBumpySphere({0, 0, 0}, 1, 2 + trial % 4, 0.4f * rng.nextFloat(), 100 + trial);
     const SilhouetteMesh sm(m);
-    for (int k = 0; k < 10; ++k) {
-      const Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,
-                                     k % 2 ? LightPlacement{-0.2f, 0.2f, 0.3f, 0.9f} : LightPlacement{});
+    for (int k = 0; k < 12; ++k) {
+      Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,
+                              k % 2 ? LightPlacement{-0.2f, 0.2f, 0.3f, 0.9f} : LightPlacement{});
+      if (k >= 10) cone.tMax = INFINITY;  // a light at infinity: no far plane among the region's
       found += expectSearchFindsScan(sm, cone, "trial " + std::to_string(trial) + " cone " + std::to_string(k));
     }
   }
