@@ -308,6 +308,21 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
 // Flat patches (a coarse bumpy sphere split at edge midpoints: many coplanar faces per node) are where the search's
 // plane-offset bound is tightest; apexes lying in a face's plane or on a vertex are its limit cases. The search
 // still finds everything the scan finds, and the buffer equals the triangle path's.
+// The facing bounds of the hierarchy hold for every face below each node: those found from the faces and those
+// merged from the children (nodes of more than 2048 edges), on bumpy spheres, flat patches and a long thin mesh.
+TEST(Silhouettes, FacingBoundsHoldForEveryFaceBelow) {
+  Mesh thin = makeBumpySphere({0, 0, 0}, 1, 5, 0.2f, 8);
+  for (Vec3& p : thin.positions) p = {p.x * 40, p.y, p.z * 0.05f};
+  const std::vector<Mesh> meshes = {makeBumpySphere({0, 0, 0}, 1, 6, 0.3f, 6),
+                                    subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 7), 2), thin};
+  for (const Mesh& m : meshes) {
+    const SilhouetteMesh sm(m);
+    size_t checked = 0;
+    EXPECT_EQ(sm.facingBoundFailures(checked), 0u) << m.triangles.size() << " triangles";
+    EXPECT_GT(checked, m.triangles.size() / 16) << m.triangles.size() << " triangles";
+  }
+}
+
 TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
   Rng rng(95);
   const Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 5), 3);

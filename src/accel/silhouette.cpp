@@ -19,6 +19,9 @@ namespace {
 
 constexpr uint32_t kLeafSize = 12;  // see docs/cone-tracing.md §4c for the measured alternatives
 constexpr uint32_t kParallelEdges = 1u << 16;  // subtrees of this many edges build their two halves in parallel
+/// Nodes of up to this many edges take their facing bound from their faces; larger ones merge their children's,
+/// which is looser but spares the build a pass over every face per level.
+constexpr uint32_t kExactFacingEdges = 2048;
 /// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
 constexpr double kChordMargin = 1e-4;
 
@@ -136,7 +139,7 @@ void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const
   const double len = length(sum);
   if (len > 1e-6) {
     node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
-    setFacingBound(node, first, count);
+    if (count <= kExactFacingEdges) setFacingBound(node, first, count);  // larger nodes: from their children, below
   }
   if (count <= kLeafSize) {
     node.first = first;
@@ -161,6 +164,27 @@ void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const
     left();
     right();
   }
+  if (count > kExactFacingEdges && len > 1e-6) mergeFacingBound(m_nodes[index], m_nodes[index + 1], m_nodes[node.first]);
+}
+
+void SilhouetteMesh::mergeFacingBound(Node& node, const Node& a, const Node& b) {
+  // A child's normals n lie within its chord of its axis a_c, so |n - axis| <= chord_c + |a_c - axis|, and the
+  // offset from this node's centre C is n . (v0 - C) = e_c + n . (C_c - C) with n . d within a_c . d +- chord_c |d|.
+  const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5, axis = toD(node.axis);
+  double chord = 0, lo = INFINITY, hi = -INFINITY;
+  for (const Node* c : {&a, &b}) {
+    if (c->chord < 0) return;  // a child without a bound: none for this node either
+    const Vec3d ac = toD(c->axis), d = (toD(c->lo) + toD(c->hi)) * 0.5 - centre;
+    const double along = dot(ac, d), spread = double(c->chord) * length(d);
+    // The double rounding of these sums, far below the floats' outward rounding but not relative to it.
+    const double margin = 1e-12 * (std::fabs(along) + spread + std::fabs(c->offsetLo) + std::fabs(c->offsetHi));
+    chord = std::max(chord, double(c->chord) + length(ac - axis) * (1 + 1e-12));
+    lo = std::min(lo, double(c->offsetLo) + along - spread - margin);
+    hi = std::max(hi, double(c->offsetHi) + along + spread + margin);
+  }
+  node.chord = std::nextafter(float(chord), INFINITY);
+  node.offsetLo = std::nextafter(float(lo), -INFINITY);
+  node.offsetHi = std::nextafter(float(hi), INFINITY);
 }
 
 void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) const {
@@ -292,6 +316,52 @@ uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& 
       m_wide[self].child[k] = child;  // after the call: it may reallocate m_wide
     }
   return self;
+}
+
+void SilhouetteMesh::slotsBelow(uint32_t wide, std::vector<uint32_t>& slots) const {
+  const WideNode& w = m_wide[wide];
+  for (int i = 0; i < 4; ++i) {
+    if (!(w.lanes >> i & 1)) continue;
+    if (w.count[i] == 0) {
+      slotsBelow(w.child[i], slots);
+      continue;
+    }
+    const Leaf& leaf = m_leaves[w.child[i]];
+    for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) slots.push_back(k);
+  }
+}
+
+size_t SilhouetteMesh::facingBoundFailures(size_t& checked) const {
+  size_t failures = 0;
+  checked = 0;
+  std::vector<uint32_t> slots;
+  for (uint32_t r = 0; r < m_wide.size(); ++r) {
+    const WideNode& w = m_wide[r];
+    for (int i = 0; i < 4; ++i) {
+      if (!(w.lanes >> i & 1) || w.chord[i] < 0 || !(w.skippable >> i & 1)) continue;  // a bound the search uses
+      ++checked;
+      slots.clear();
+      if (w.count[i] == 0) {
+        slotsBelow(w.child[i], slots);
+      } else {
+        const Leaf& leaf = m_leaves[w.child[i]];
+        for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) slots.push_back(k);
+      }
+      const NodeBound b = w.bound(i);
+      bool fails = false;
+      for (const uint32_t k : slots)
+        for (uint32_t f = m_slots[k].firstFace; f < m_slots[k + 1].firstFace && !fails; ++f) {
+          const Face& face = m_faces[m_slotFaces[f] >> 2];
+          const double len = length(face.plane.n);
+          if (!(len > 0)) continue;
+          const Vec3d n = toD(Vec3{float(face.plane.n.x / len), float(face.plane.n.y / len), float(face.plane.n.z / len)});
+          const double e = dot(n, toD(face.plane.a) - toD(b.centre));
+          fails = length(n - toD(b.axis)) > b.chord || e < b.offsetLo || e > b.offsetHi;
+        }
+      failures += fails;
+    }
+  }
+  return failures;
 }
 
 bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,

@@ -88,6 +88,12 @@ class SilhouetteMesh {
   /// The diagonal of the box of the mesh's edges' faces (zero for a mesh without edges).
   Vec3 diagonal() const { return m_rootHi - m_rootLo; }
 
+  /// A check of the build: the hierarchy's lanes whose facing bound fails for a face below them (its unit normal,
+  /// rounded to float as the build rounds it, beyond the lane's chord from its axis, or its plane offset from the
+  /// lane's centre outside the lane's range); `checked` gets the number of lanes with a bound the search uses (skippable
+  /// ones). 0 when sound.
+  size_t facingBoundFailures(size_t& checked) const;
+
  private:
   /// A node of the binary hierarchy (build only): one cache line, in depth-first order, the left child implicit.
   struct alignas(64) Node {
@@ -155,6 +161,10 @@ class SilhouetteMesh {
                          const ConeView& view);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
+  /// Sets them from the bounds of the node's children a and b (valid, looser).
+  static void mergeFacingBound(Node& node, const Node& a, const Node& b);
+  /// The leaf slots below the lanes of record `wide`, appended to `slots`.
+  void slotsBelow(uint32_t wide, std::vector<uint32_t>& slots) const;
   struct NodeCounts;
   /// Builds the node `index` over the edges m_order[first, first + count) and its subtree (halves of many edges in
   /// parallel), each node placed by the sizes of the subtrees before it (`nodes`).
