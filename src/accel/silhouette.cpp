@@ -70,13 +70,18 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
       for (const uint32_t v : mesh.triangles[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + k])])
         m_edgeBounds[e].extend(mesh.positions[v]);
   }
-  m_order.resize(m_edges.edges.size());
-  std::iota(m_order.begin(), m_order.end(), 0u);
-  if (!m_order.empty()) {
+  m_keys.resize(m_edges.edges.size());
+  for (uint32_t e = 0; e < m_keys.size(); ++e) m_keys[e] = {m_edgeBounds[e].center(), e};
+  if (!m_keys.empty()) {
     NodeCounts nodes;
-    m_nodes.resize(nodes.of(uint32_t(m_order.size())));
-    build(0, 0, uint32_t(m_order.size()), nodes);
+    m_nodes.resize(nodes.of(uint32_t(m_keys.size())));
+    m_nodeSums.resize(m_nodes.size());
+    build(0, 0, uint32_t(m_keys.size()), nodes);
   }
+  m_order.resize(m_keys.size());
+  for (size_t k = 0; k < m_keys.size(); ++k) m_order[k] = m_keys[k].edge;
+  m_keys = {};
+  m_nodeSums = {};
   layOutFaces();
   const std::vector<uint32_t> leafOf = buildLeaves();
   if (!m_nodes.empty()) {
@@ -115,17 +120,13 @@ void SilhouetteMesh::layOutFaces() {
   m_edgeBounds = {};
 }
 
-void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes) {
-  static_assert(sizeof(Node) == 64, "a node is one cache line");
-  Node node;
-  Bounds3 box, centroids;
-  Vec3d sum{};
+void SilhouetteMesh::summarise(Node& node, uint32_t first, uint32_t count, Vec3d& sum) const {
+  Bounds3 box;
   bool skippable = true;
   for (uint32_t k = first; k < first + count; ++k) {
-    const uint32_t e = m_order[k];
+    const uint32_t e = m_keys[k].edge;
     const MeshEdges::Edge& ed = m_edges.edges[e];
     box.extend(m_edgeBounds[e]);
-    centroids.extend(m_edgeBounds[e].center());
     skippable &= !ed.special;
     for (uint32_t f = 0; f < ed.faceCount; ++f) {
       const Vec3& n = m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])];
@@ -139,8 +140,28 @@ void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const
   const double len = length(sum);
   if (len > 1e-6) {
     node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
-    if (count <= kExactFacingEdges) setFacingBound(node, first, count);  // larger nodes: from their children, below
+    setFacingBound(node, first, count);
   }
+}
+
+void SilhouetteMesh::mergeChildren(Node& node, const Node& a, const Node& b, const Vec3d& sum) {
+  node.lo = vmin(a.lo, b.lo);
+  node.hi = vmax(a.hi, b.hi);
+  node.skippable = a.skippable && b.skippable;
+  const double len = length(sum);
+  if (len > 1e-6) {
+    node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
+    mergeFacingBound(node, a, b);
+  }
+}
+
+void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes) {
+  static_assert(sizeof(Node) == 64, "a node is one cache line");
+  // Nodes of up to kExactFacingEdges edges are summarised from their edges; larger ones from their children once
+  // those are built, so that only the sort keys are read per level.
+  Node node;
+  const bool exact = count <= kExactFacingEdges;
+  if (exact) summarise(node, first, count, m_nodeSums[index]);
   if (count <= kLeafSize) {
     node.first = first;
     node.count = count;
@@ -148,11 +169,13 @@ void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const
     return;
   }
   // Median split of the edge centroids along the widest axis.
+  Bounds3 centroids;
+  for (uint32_t k = first; k < first + count; ++k) centroids.extend(m_keys[k].centre);
   const Vec3 ext = centroids.diagonal();
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
   const uint32_t half = count / 2;
-  std::nth_element(m_order.begin() + first, m_order.begin() + first + half, m_order.begin() + first + count,
-                   [&](uint32_t x, uint32_t y) { return m_edgeBounds[x].center()[axis] < m_edgeBounds[y].center()[axis]; });
+  std::nth_element(m_keys.begin() + first, m_keys.begin() + first + half, m_keys.begin() + first + count,
+                   [&](const SortKey& x, const SortKey& y) { return x.centre[axis] < y.centre[axis]; });
   // The left child follows its parent; the right one follows the left subtree, whose size the counts fix.
   node.first = index + 1 + nodes.at(half);
   m_nodes[index] = node;
@@ -164,7 +187,10 @@ void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const
     left();
     right();
   }
-  if (count > kExactFacingEdges && len > 1e-6) mergeFacingBound(m_nodes[index], m_nodes[index + 1], m_nodes[node.first]);
+  if (!exact) {
+    m_nodeSums[index] = m_nodeSums[index + 1] + m_nodeSums[node.first];
+    mergeChildren(m_nodes[index], m_nodes[index + 1], m_nodes[node.first], m_nodeSums[index]);
+  }
 }
 
 void SilhouetteMesh::mergeFacingBound(Node& node, const Node& a, const Node& b) {
@@ -191,7 +217,7 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
   const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5, axis = toD(node.axis);
   double chord = 0, lo = INFINITY, hi = -INFINITY;
   for (uint32_t k = first; k < first + count; ++k) {
-    const MeshEdges::Edge& ed = m_edges.edges[m_order[k]];
+    const MeshEdges::Edge& ed = m_edges.edges[m_keys[k].edge];
     for (uint32_t f = 0; f < ed.faceCount; ++f) {
       const uint32_t t = MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f]);
       const Vec3d n = toD(m_faceNormals[t]);

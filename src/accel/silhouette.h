@@ -159,14 +159,19 @@ class SilhouetteMesh {
   /// axis is `axis` (world): beyond its near plane and before its far plane (ConeView::farNormal).
   static bool boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
                          const ConeView& view);
-  /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges m_order[first, first + count).
+  /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges of m_keys[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
+  /// A node's box, skippable flag, axis and facing bound from its edges m_keys[first, first + count); `sum` gets
+  /// the sum of their faces' unit normals.
+  void summarise(Node& node, uint32_t first, uint32_t count, Vec3d& sum) const;
+  /// The same from its built children a and b, `sum` being its normal sum.
+  static void mergeChildren(Node& node, const Node& a, const Node& b, const Vec3d& sum);
   /// Sets them from the bounds of the node's children a and b (valid, looser).
   static void mergeFacingBound(Node& node, const Node& a, const Node& b);
   /// The leaf slots below the lanes of record `wide`, appended to `slots`.
   void slotsBelow(uint32_t wide, std::vector<uint32_t>& slots) const;
   struct NodeCounts;
-  /// Builds the node `index` over the edges m_order[first, first + count) and its subtree (halves of many edges in
+  /// Builds the node `index` over the edges m_keys[first, first + count) and its subtree (halves of many edges in
   /// parallel), each node placed by the sizes of the subtrees before it (`nodes`).
   void build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes);
   /// m_leaves and m_faceQuads from the binary leaves (after layOutFaces); returns each binary node's index in
@@ -227,6 +232,13 @@ class SilhouetteMesh {
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
   std::vector<Node> m_nodes;          ///< the binary hierarchy (build only)
+  /// An edge as the build sorts it: the centre of its faces' box, and its index.
+  struct SortKey {
+    Vec3 centre;
+    uint32_t edge;
+  };
+  std::vector<SortKey> m_keys;        ///< in leaf order once built (build only)
+  std::vector<Vec3d> m_nodeSums;      ///< per binary node, its faces' unit normal sum (build only)
   std::vector<uint32_t> m_order;      ///< edge indices in leaf order
   /// Leaf slot k (edge m_order[k]): its end vertices and its face references m_slotFaces[m_slots[k].firstFace,
   /// m_slots[k + 1].firstFace) (the last slot is a sentinel), each an index into m_faces shifted by 2 with the
