@@ -103,14 +103,14 @@ void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::v
 }
 
 bool ConeShadowEstimator::anotherLightMayHide(const LightSource& light, const Cone& cone) const {
-  for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
-    if (&m_access.light(k) != &light && m_access.light(k).mayOcclude(cone)) return true;
-  return false;
+  return m_access.anyOtherLight(light, [&](const LightSource& other) { return other.mayOcclude(cone); });
 }
 
 void ConeShadowEstimator::drawOtherLights(const LightSource& light, const Cone& cone, ConeBuffer& buffer) const {
-  for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
-    if (&m_access.light(k) != &light) m_access.light(k).drawOccluder(cone, buffer);
+  m_access.anyOtherLight(light, [&](const LightSource& other) {
+    other.drawOccluder(cone, buffer);
+    return false;
+  });
 }
 
 /// What traceInto's stages need to know of one cone: the receiver's normals and the highlight's lobe axis in the

@@ -12,13 +12,11 @@
 namespace ct {
 
 bool hiddenByAnotherLight(const SceneAccess& access, const LightSource& light, const Ray& ray) {
-  for (uint32_t j = 0; j < access.scene.lights.size(); ++j)
-    if (&access.light(j) != &light) {
-      // A hit at the ray's end is not in front (a sun behind a sun: both at infinity).
-      const double t = access.light(j).intersect(ray);
-      if (t > 0 && t < ray.tMax) return true;
-    }
-  return false;
+  return access.anyOtherLight(light, [&](const LightSource& other) {
+    // A hit at the ray's end is not in front (a sun behind a sun: both at infinity).
+    const double t = other.intersect(ray);
+    return t > 0 && t < ray.tMax;
+  });
 }
 
 LightEstimate rayLightEstimate(const ShadingPoint& sp, const SceneAccess& access, const LightSource& light, int n,

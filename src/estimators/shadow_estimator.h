@@ -18,6 +18,14 @@ struct SceneAccess {
   const ConeBvh* cones = nullptr;  ///< present when reflection cones are traced (cone reflections, a glossy surface)
   /// Light i of the scene as an object (the ray accelerator holds them).
   const LightSource& light(uint32_t i) const { return rays.light(i); }
+  /// Calls f on every light but `light` (lights are occluders of each other's highlights), until f returns true;
+  /// returns whether one did.
+  template <class F>
+  bool anyOtherLight(const LightSource& light, F&& f) const {
+    for (uint32_t i = 0; i < scene.lights.size(); ++i)
+      if (&rays.light(i) != &light && f(rays.light(i))) return true;
+    return false;
+  }
   /// Material i of the scene as an object, and the material of a shading point (the ray accelerator holds them).
   const MaterialModel& material(uint32_t i) const { return rays.material(i); }
   const MaterialModel& material(const ShadingPoint& sp) const { return rays.material(sp.hit.material); }
