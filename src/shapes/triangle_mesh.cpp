@@ -110,11 +110,11 @@ std::optional<UvChart> TriangleMeshShape::uvChart(uint32_t prim) const {
   return c;
 }
 
-ConePrimitive TriangleMeshShape::primitive(uint32_t prim) const {
+ConePrimitive TriangleMeshShape::primitive(uint32_t prim, bool closedMesh) const {
   const auto& tri = m_mesh.triangles[prim];
   ConePrimitive p;
   p.kind = ConePrimitive::Kind::Triangle;
-  p.closedMesh = closed();
+  p.closedMesh = closedMesh;
   p.prim = prim;
   p.v0 = m_mesh.positions.at(tri[0]);
   p.v1 = m_mesh.positions.at(tri[1]);
@@ -123,19 +123,20 @@ ConePrimitive TriangleMeshShape::primitive(uint32_t prim) const {
 }
 
 void TriangleMeshShape::appendConePrimitives(uint32_t object, std::vector<ConePrimitive>& out) const {
+  const bool closedMesh = closed();
   for (uint32_t t = 0; t < m_mesh.triangles.size(); ++t) {
-    out.push_back(primitive(t));
+    out.push_back(primitive(t, closedMesh));
     out.back().object = object;
   }
 }
 
 std::optional<bool> TriangleMeshShape::drawShadow(uint32_t prim, const Cone& cone, ConeBuffer& buffer) const {
-  return drawPrimitiveShadow(primitive(prim), cone, buffer);
+  return drawPrimitiveShadow(primitive(prim, closed()), cone, buffer);
 }
 
 bool TriangleMeshShape::drawSurface(uint32_t prim, const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item,
                                     int ownSide) const {
-  return drawPrimitiveSurface(primitive(prim), cone, buffer, item, ownSide);
+  return drawPrimitiveSurface(primitive(prim, closed()), cone, buffer, item, ownSide);
 }
 
 std::string TriangleMeshShape::describe(uint32_t prim) const {

@@ -50,7 +50,8 @@ class TriangleMeshShape final : public Shape {
   }
 
  private:
-  ConePrimitive primitive(uint32_t prim) const;
+  /// Triangle `prim` as a cone primitive of a mesh that is closedMesh (closed()).
+  ConePrimitive primitive(uint32_t prim, bool closedMesh) const;
   /// Closed and consistently oriented (isClosedOriented), found on first use (the first cone BVH that holds the
   /// mesh): ray shadows and meshes drawn by silhouettes without glossy cones never build the edges it takes, most
   /// of a dense mesh's setup.
