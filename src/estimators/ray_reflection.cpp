@@ -36,14 +36,14 @@ Color RayReflectionEstimator::incoming(const ShadingPoint& sp, const Integrator&
   const double ks = material.specularReflectance().maxComponent();
   if (!lobe.isGlossy()) return mirrorIncoming(sp, integrator, path, scratch, ks);
   const int m = path.primary() ? m_glossySamples : 1;
-  Color sum = lobeSamples(sp, material, float(lobe.exponent), m, integrator, path, scratch);
+  Color sum = lobeSamples(sp, material, float(lobe.exponent), ks, m, integrator, path, scratch);
   for (uint32_t k = 0; k < m_access.scene.lights.size(); ++k)
     if (!m_access.light(k).isDelta()) sum += lightSamples(sp, material, k, m, path, scratch);
   return sum / static_cast<float>(m);
 }
 
-Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float e, int m,
-                                          const Integrator& integrator, const PathContext& path,
+Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float e, double ks,
+                                          int m, const Integrator& integrator, const PathContext& path,
                                           ThreadScratch& scratch) const {
   Vec2 single;
   const Vec2* u = stratifiedSet(m, path.sampler->streamSeed(SampleDim::Lobe, path.key), scratch.lobePoints, single);
@@ -54,7 +54,7 @@ Color RayReflectionEstimator::lobeSamples(const ShadingPoint& sp, const Material
   const int64_t rays = m * path.lobePaths;
   const float spread = lobeRaySpread(e, rays);
   // Each ray carries 1/m of the lobe, times the surface's specular reflectance.
-  const double share = material.specularReflectance().maxComponent() / m;
+  const double share = ks / m;
   Color sum;
   for (int i = 0; i < m; ++i) {
     const std::optional<LobeSample> s = material.sampleSpecular(sp, u[i]);

@@ -20,8 +20,9 @@ class RayReflectionEstimator final : public ReflectionEstimator {
  private:
   /// The lobe strategy: M rays from the material's specular lobe (sampleSpecular), their texture footprints from
   /// the width of the Phong lobe of `exponent` shared among M times PathContext::lobePaths rays; hits on an area
-  /// light carry its power-heuristic weight.
-  Color lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float exponent, int m,
+  /// light carry its power-heuristic weight; ks (the specular reflectance's largest component) scales the paths'
+  /// weights.
+  Color lobeSamples(const ShadingPoint& sp, const MaterialModel& material, float exponent, double ks, int m,
                     const Integrator& integrator, const PathContext& path, ThreadScratch& scratch) const;
   /// The light strategy for light k: M rays into its cap, counted where light k is the first hit.
   Color lightSamples(const ShadingPoint& sp, const MaterialModel& material, uint32_t k, int m,
