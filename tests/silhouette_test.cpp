@@ -58,6 +58,29 @@ void compare(const std::vector<const SilhouetteMesh*>& meshes, const Cone& cone,
   out.fallbacks += counts.fallbacks;
 }
 
+/// The triangles of a and b in one mesh.
+Mesh joined(const Mesh& a, const Mesh& b) {
+  Mesh m = a;
+  const uint32_t base = uint32_t(m.positions.size());
+  m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
+  for (auto t : b.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  return m;
+}
+
+/// An open n x n grid of quads (two triangles each) over [-1, 1]^2 at height y, facing +y.
+Mesh plate(int n, float y) {
+  Mesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.positions.push_back({2.0f * i / n - 1, y, 2.0f * j / n - 1});
+  const auto at = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j)});
+      m.triangles.push_back({at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)});
+    }
+  return m;
+}
+
 Vec3 randomDirection(Rng& rng) {
   for (;;) {
     const Vec3 v{2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1};
@@ -293,7 +316,9 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
   Rng rng(94);
   int found = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    const Mesh m = makeBumpySphere({0, 0, 0}, 1, 2 + trial % 4, 0.4f * rng.nextFloat(), 100 + trial);
+    Mesh m = makeBumpySphere({0, 0, 0}, 1, 2 + trial % 4, 0.4f * rng.nextFloat(), 100 + trial);
+    // Every third mesh open (its cap cut off): its boundary edges and the nodes above them are never skipped.
+    if (trial % 3 == 2) std::erase_if(m.triangles, [&](const auto& t) { return m.positions[t[0]].y > 0.6f; });
     const SilhouetteMesh sm(m);
     for (int k = 0; k < 12; ++k) {
       Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,
@@ -302,27 +327,49 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
       found += expectSearchFindsScan(sm, cone, "trial " + std::to_string(trial) + " cone " + std::to_string(k));
     }
   }
+  // A flat open plate of 30,000 edges: nodes of one facing above its boundary edges, which must not be skipped.
+  const Mesh flat = plate(100, 0);
+  const SilhouetteMesh plateMesh(flat);
+  for (int k = 0; k < 20; ++k)
+    found += expectSearchFindsScan(plateMesh, coneTowards(rng, {0, 0, 0}, 1, 1.1f, 3), "plate cone " + std::to_string(k));
   EXPECT_GT(found, 2000);
+}
+
+// The hierarchy's bounds hold for every edge and face below each node, those found from the faces and those merged
+// from the children (nodes of more than 2048 edges): boxes, the skippable flags and the facing bounds, on a bumpy
+// sphere, flat patches, a long thin mesh, an open one (a sphere with a hole), nested flat-faced spheres and stacked
+// plates (one node then holds separate parallel sheets).
+TEST(Silhouettes, BoundsHoldForEveryFaceBelow) {
+  Mesh thin = makeBumpySphere({0, 0, 0}, 1, 5, 0.2f, 8);
+  for (Vec3& p : thin.positions) p = {p.x * 40, p.y, p.z * 0.05f};
+  Mesh holed = makeBumpySphere({0, 0, 0}, 1, 5, 0.2f, 9);
+  std::erase_if(holed.triangles, [&](const auto& t) { return holed.positions[t[0]].y > 0.8f; });
+  // Icosahedra split at edge midpoints: closed, with faces of thousands of coplanar triangles, whose nodes' merged
+  // bounds are tight; nested, a node holds parallel sheets of both.
+  const Mesh nested = joined(subdivideMidpoints(makeIcosphere({0, 0, 0}, 1.05f, 0), 6),
+                             subdivideMidpoints(makeIcosphere({0, 0, 0}, 1, 0), 6));
+  // Eight plates stacked far apart: the top levels split them apart, so the nodes over pairs of plates, lanes of
+  // the root's record, merge children whose planes lie apart along their normals.
+  Mesh plates = plate(40, 0);
+  for (int k = 1; k < 8; ++k) plates = joined(plates, plate(40, 3.0f * k));
+  const std::vector<std::pair<const char*, Mesh>> meshes = {
+      {"bumpy sphere", makeBumpySphere({0, 0, 0}, 1, 6, 0.3f, 6)},
+      {"flat patches", subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 7), 2)},
+      {"thin", thin}, {"holed", holed}, {"nested", nested}, {"plates", plates}};
+  size_t merged = 0;
+  for (const auto& [name, m] : meshes) {
+    const SilhouetteMesh::BoundCheck c = SilhouetteMesh(m).checkBounds();
+    EXPECT_EQ(c.failures, 0u) << name;
+    EXPECT_GT(c.facingBounds, m.triangles.size() / 64) << name;
+    merged += c.merged;
+  }
+  std::printf("bounds: %zu merged facing bounds below a chord of 1 checked\n", merged);
+  EXPECT_GT(merged, 20u);
 }
 
 // Flat patches (a coarse bumpy sphere split at edge midpoints: many coplanar faces per node) are where the search's
 // plane-offset bound is tightest; apexes lying in a face's plane or on a vertex are its limit cases. The search
 // still finds everything the scan finds, and the buffer equals the triangle path's.
-// The facing bounds of the hierarchy hold for every face below each node: those found from the faces and those
-// merged from the children (nodes of more than 2048 edges), on bumpy spheres, flat patches and a long thin mesh.
-TEST(Silhouettes, FacingBoundsHoldForEveryFaceBelow) {
-  Mesh thin = makeBumpySphere({0, 0, 0}, 1, 5, 0.2f, 8);
-  for (Vec3& p : thin.positions) p = {p.x * 40, p.y, p.z * 0.05f};
-  const std::vector<Mesh> meshes = {makeBumpySphere({0, 0, 0}, 1, 6, 0.3f, 6),
-                                    subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 7), 2), thin};
-  for (const Mesh& m : meshes) {
-    const SilhouetteMesh sm(m);
-    size_t checked = 0;
-    EXPECT_EQ(sm.facingBoundFailures(checked), 0u) << m.triangles.size() << " triangles";
-    EXPECT_GT(checked, m.triangles.size() / 16) << m.triangles.size() << " triangles";
-  }
-}
-
 TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
   Rng rng(95);
   const Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 5), 3);

@@ -4,7 +4,6 @@
 #include <array>
 #include <cstring>
 #include <map>
-#include <numeric>
 
 #include <tbb/parallel_invoke.h>
 
@@ -22,6 +21,7 @@ constexpr uint32_t kParallelEdges = 1u << 16;  // subtrees of this many edges bu
 /// Nodes of up to this many edges take their facing bound from their faces; larger ones merge their children's,
 /// which is looser but spares the build a pass over every face per level.
 constexpr uint32_t kExactFacingEdges = 2048;
+static_assert(kExactFacingEdges >= kLeafSize, "leaves are summarised from their edges");
 /// Safety margin on a node's normal chord (|n - axis|, about radians), far above the float error of the stored normals.
 constexpr double kChordMargin = 1e-4;
 
@@ -75,13 +75,14 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
   if (!m_keys.empty()) {
     NodeCounts nodes;
     m_nodes.resize(nodes.of(uint32_t(m_keys.size())));
-    m_nodeSums.resize(m_nodes.size());
     build(0, 0, uint32_t(m_keys.size()), nodes);
   }
   m_order.resize(m_keys.size());
   for (size_t k = 0; k < m_keys.size(); ++k) m_order[k] = m_keys[k].edge;
+  // Only the hierarchy's build needs these.
   m_keys = {};
-  m_nodeSums = {};
+  m_faceNormals = {};
+  m_edgeBounds = {};
   layOutFaces();
   const std::vector<uint32_t> leafOf = buildLeaves();
   if (!m_nodes.empty()) {
@@ -115,9 +116,6 @@ void SilhouetteMesh::layOutFaces() {
     }
   }
   m_slots.push_back({uint32_t(m_slotFaces.size()), 0, 0});
-  // Only the hierarchy's build needs these.
-  m_faceNormals = {};
-  m_edgeBounds = {};
 }
 
 void SilhouetteMesh::summarise(Node& node, uint32_t first, uint32_t count, Vec3d& sum) const {
@@ -155,18 +153,19 @@ void SilhouetteMesh::mergeChildren(Node& node, const Node& a, const Node& b, con
   }
 }
 
-void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes) {
+Vec3d SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes) {
   static_assert(sizeof(Node) == 64, "a node is one cache line");
   // Nodes of up to kExactFacingEdges edges are summarised from their edges; larger ones from their children once
   // those are built, so that only the sort keys are read per level.
   Node node;
   const bool exact = count <= kExactFacingEdges;
-  if (exact) summarise(node, first, count, m_nodeSums[index]);
+  Vec3d sum{};
+  if (exact) summarise(node, first, count, sum);
   if (count <= kLeafSize) {
     node.first = first;
     node.count = count;
     m_nodes[index] = node;
-    return;
+    return sum;
   }
   // Median split of the edge centroids along the widest axis.
   Bounds3 centroids;
@@ -179,18 +178,18 @@ void SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const
   // The left child follows its parent; the right one follows the left subtree, whose size the counts fix.
   node.first = index + 1 + nodes.at(half);
   m_nodes[index] = node;
-  const auto left = [&] { build(index + 1, first, half, nodes); };
-  const auto right = [&] { build(node.first, first + half, count - half, nodes); };
+  Vec3d sums[2];
+  const auto left = [&] { sums[0] = build(index + 1, first, half, nodes); };
+  const auto right = [&] { sums[1] = build(node.first, first + half, count - half, nodes); };
   if (count >= kParallelEdges) {
     tbb::parallel_invoke(left, right);
   } else {
     left();
     right();
   }
-  if (!exact) {
-    m_nodeSums[index] = m_nodeSums[index + 1] + m_nodeSums[node.first];
-    mergeChildren(m_nodes[index], m_nodes[index + 1], m_nodes[node.first], m_nodeSums[index]);
-  }
+  if (exact) return sum;
+  mergeChildren(m_nodes[index], m_nodes[index + 1], m_nodes[node.first], sums[0] + sums[1]);
+  return sums[0] + sums[1];
 }
 
 void SilhouetteMesh::mergeFacingBound(Node& node, const Node& a, const Node& b) {
@@ -203,7 +202,7 @@ void SilhouetteMesh::mergeFacingBound(Node& node, const Node& a, const Node& b) 
     const Vec3d ac = toD(c->axis), d = (toD(c->lo) + toD(c->hi)) * 0.5 - centre;
     const double along = dot(ac, d), spread = double(c->chord) * length(d);
     // The double rounding of these sums, far below the floats' outward rounding but not relative to it.
-    const double margin = 1e-12 * (std::fabs(along) + spread + std::fabs(c->offsetLo) + std::fabs(c->offsetHi));
+    const double margin = 1e-12 * (dot(absD(ac), absD(d)) + spread + std::fabs(c->offsetLo) + std::fabs(c->offsetHi));
     chord = std::max(chord, double(c->chord) + length(ac - axis) * (1 + 1e-12));
     lo = std::min(lo, double(c->offsetLo) + along - spread - margin);
     hi = std::max(hi, double(c->offsetHi) + along + spread + margin);
@@ -344,50 +343,58 @@ uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& 
   return self;
 }
 
-void SilhouetteMesh::slotsBelow(uint32_t wide, std::vector<uint32_t>& slots) const {
-  const WideNode& w = m_wide[wide];
-  for (int i = 0; i < 4; ++i) {
-    if (!(w.lanes >> i & 1)) continue;
-    if (w.count[i] == 0) {
-      slotsBelow(w.child[i], slots);
-      continue;
-    }
+void SilhouetteMesh::slotsBelow(const WideNode& w, int i, std::vector<uint32_t>& slots) const {
+  if (w.count[i] > 0) {
     const Leaf& leaf = m_leaves[w.child[i]];
     for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) slots.push_back(k);
+    return;
   }
+  const WideNode& child = m_wide[w.child[i]];
+  for (int j = 0; j < 4; ++j)
+    if (child.lanes >> j & 1) slotsBelow(child, j, slots);
 }
 
-size_t SilhouetteMesh::facingBoundFailures(size_t& checked) const {
-  size_t failures = 0;
-  checked = 0;
-  std::vector<uint32_t> slots;
-  for (uint32_t r = 0; r < m_wide.size(); ++r) {
-    const WideNode& w = m_wide[r];
-    for (int i = 0; i < 4; ++i) {
-      if (!(w.lanes >> i & 1) || w.chord[i] < 0 || !(w.skippable >> i & 1)) continue;  // a bound the search uses
-      ++checked;
-      slots.clear();
-      if (w.count[i] == 0) {
-        slotsBelow(w.child[i], slots);
-      } else {
-        const Leaf& leaf = m_leaves[w.child[i]];
-        for (uint32_t k = leaf.firstSlot; k < leaf.firstSlot + leaf.slotCount; ++k) slots.push_back(k);
+bool SilhouetteMesh::laneBoundHolds(const NodeBound& b, const std::vector<uint32_t>& slots) const {
+  for (const uint32_t k : slots) {
+    const uint32_t begin = m_slots[k].firstFace, end = m_slots[k + 1].firstFace;
+    // Skippable: no boundary, non-manifold or inconsistent edge (those have other than two opposite faces).
+    if (b.skippable && (end - begin != 2 || ((m_slotFaces[begin] ^ m_slotFaces[begin + 1]) & MeshEdges::kReversed) == 0))
+      return false;
+    for (uint32_t f = begin; f < end; ++f) {
+      const Face& face = m_faces[m_slotFaces[f] >> 2];
+      const auto& tri = m_mesh->triangles[face.triangle];
+      for (const uint32_t v : tri) {  // the box holds the face
+        const Vec3d p = toD(m_mesh->positions[v]) - toD(b.centre);
+        if (std::fabs(p.x) > b.half.x || std::fabs(p.y) > b.half.y || std::fabs(p.z) > b.half.z) return false;
       }
-      const NodeBound b = w.bound(i);
-      bool fails = false;
-      for (const uint32_t k : slots)
-        for (uint32_t f = m_slots[k].firstFace; f < m_slots[k + 1].firstFace && !fails; ++f) {
-          const Face& face = m_faces[m_slotFaces[f] >> 2];
-          const double len = length(face.plane.n);
-          if (!(len > 0)) continue;
-          const Vec3d n = toD(Vec3{float(face.plane.n.x / len), float(face.plane.n.y / len), float(face.plane.n.z / len)});
-          const double e = dot(n, toD(face.plane.a) - toD(b.centre));
-          fails = length(n - toD(b.axis)) > b.chord || e < b.offsetLo || e > b.offsetHi;
-        }
-      failures += fails;
+      if (b.chord < 0) continue;
+      const double len = length(face.plane.n);
+      if (!(len > 0)) {
+        if (b.skippable) return false;  // a degenerate face below a skippable lane
+        continue;
+      }
+      const Vec3d n = toD(Vec3{float(face.plane.n.x / len), float(face.plane.n.y / len), float(face.plane.n.z / len)});
+      const double e = dot(n, toD(face.plane.a) - toD(b.centre));
+      if (length(n - toD(b.axis)) > b.chord || e < b.offsetLo || e > b.offsetHi) return false;
     }
   }
-  return failures;
+  return true;
+}
+
+SilhouetteMesh::BoundCheck SilhouetteMesh::checkBounds() const {
+  BoundCheck c;
+  std::vector<uint32_t> slots;
+  for (const WideNode& w : m_wide)
+    for (int i = 0; i < 4; ++i) {
+      if (!(w.lanes >> i & 1)) continue;
+      slots.clear();
+      slotsBelow(w, i, slots);
+      c.failures += !laneBoundHolds(w.bound(i), slots);
+      if (w.chord[i] < 0) continue;
+      ++c.facingBounds;
+      c.merged += slots.size() > kExactFacingEdges && w.chord[i] < 1;
+    }
+  return c;
 }
 
 bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,

@@ -57,6 +57,7 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 class SilhouetteMesh {
  public:
   explicit SilhouetteMesh(const Mesh& mesh);
+  SilhouetteMesh(Mesh&&) = delete;  // it keeps a pointer to the mesh
 
   struct Counts {
     uint64_t edges = 0;      ///< silhouette edges added to a buffer
@@ -88,11 +89,16 @@ class SilhouetteMesh {
   /// The diagonal of the box of the mesh's edges' faces (zero for a mesh without edges).
   Vec3 diagonal() const { return m_rootHi - m_rootLo; }
 
-  /// A check of the build: the hierarchy's lanes whose facing bound fails for a face below them (its unit normal,
+  /// A check of the build: the hierarchy's lanes whose bounds fail for an edge or face below them (a face's vertex
+  /// outside the lane's box; a skippable lane above a special edge or a degenerate face; a face's unit normal,
   /// rounded to float as the build rounds it, beyond the lane's chord from its axis, or its plane offset from the
-  /// lane's centre outside the lane's range); `checked` gets the number of lanes with a bound the search uses (skippable
-  /// ones). 0 when sound.
-  size_t facingBoundFailures(size_t& checked) const;
+  /// lane's centre outside the lane's range; the search uses the last two only on skippable lanes).
+  struct BoundCheck {
+    size_t failures = 0;      ///< lanes whose bounds fail (0 when sound)
+    size_t facingBounds = 0;  ///< facing bounds checked
+    size_t merged = 0;        ///< of those, bounds merged from children (lanes over more than 2048 edges) with chord < 1
+  };
+  BoundCheck checkBounds() const;
 
  private:
   /// A node of the binary hierarchy (build only): one cache line, in depth-first order, the left child implicit.
@@ -168,12 +174,15 @@ class SilhouetteMesh {
   static void mergeChildren(Node& node, const Node& a, const Node& b, const Vec3d& sum);
   /// Sets them from the bounds of the node's children a and b (valid, looser).
   static void mergeFacingBound(Node& node, const Node& a, const Node& b);
-  /// The leaf slots below the lanes of record `wide`, appended to `slots`.
-  void slotsBelow(uint32_t wide, std::vector<uint32_t>& slots) const;
+  /// The leaf slots below lane i of `w`, appended to `slots`.
+  void slotsBelow(const WideNode& w, int i, std::vector<uint32_t>& slots) const;
+  /// checkBounds' test of one lane's bound `b` against the edges of `slots`.
+  bool laneBoundHolds(const NodeBound& b, const std::vector<uint32_t>& slots) const;
   struct NodeCounts;
   /// Builds the node `index` over the edges m_keys[first, first + count) and its subtree (halves of many edges in
-  /// parallel), each node placed by the sizes of the subtrees before it (`nodes`).
-  void build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes);
+  /// parallel), each node placed by the sizes of the subtrees before it (`nodes`). Returns the sum of the unit
+  /// normals of the faces of those edges (each face once per edge).
+  Vec3d build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes);
   /// m_leaves and m_faceQuads from the binary leaves (after layOutFaces); returns each binary node's index in
   /// m_leaves (for leaves).
   std::vector<uint32_t> buildLeaves();
@@ -238,7 +247,6 @@ class SilhouetteMesh {
     uint32_t edge;
   };
   std::vector<SortKey> m_keys;        ///< in leaf order once built (build only)
-  std::vector<Vec3d> m_nodeSums;      ///< per binary node, its faces' unit normal sum (build only)
   std::vector<uint32_t> m_order;      ///< edge indices in leaf order
   /// Leaf slot k (edge m_order[k]): its end vertices and its face references m_slotFaces[m_slots[k].firstFace,
   /// m_slots[k + 1].firstFace) (the last slot is a sentinel), each an index into m_faces shifted by 2 with the
