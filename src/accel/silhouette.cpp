@@ -60,9 +60,6 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
                            ? Vec3{float(n.x / len), float(n.y / len), float(n.z / len)}
                            : Vec3{0, 0, 0};
   }
-  for (const MeshEdges::Edge& ed : m_edges.edges)
-    m_meanEdgeLength += length(toD(mesh.positions[ed.b]) - toD(mesh.positions[ed.a]));
-  if (!m_edges.edges.empty()) m_meanEdgeLength /= double(m_edges.edges.size());
   m_edgeBounds.resize(m_edges.edges.size());
   for (size_t e = 0; e < m_edges.edges.size(); ++e) {
     const MeshEdges::Edge& ed = m_edges.edges[e];
@@ -397,29 +394,6 @@ SilhouetteMesh::BoundCheck SilhouetteMesh::checkBounds() const {
   return c;
 }
 
-bool SilhouetteMesh::boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
-                                const ConeView& view) {
-  const double zc = dot(axis, c), ze = dot(absAxis, half), tol = 1e-7 * (std::fabs(zc) + ze);
-  if (!view.hasObliqueFar()) return zc - ze > view.zNear() + tol && zc + ze < view.zFar() - tol;
-  // The oblique far plane (a planar light's): the box's largest value of farNormal . (p - apex).
-  const Vec3d& n = view.farNormalWorld();
-  const double fc = dot(n, c), fe = dot(absD(n), half), ftol = 1e-7 * (std::fabs(fc) + fe);
-  return zc - ze > view.zNear() + tol && fc + fe < view.farOffset() - ftol;
-}
-
-int SilhouetteMesh::uniformFacing(const NodeBound& node, const Vec3d& c, const Vec3d& half) {
-  if (node.chord < 0) return 0;
-  // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With r = x - centre,
-  // n . (x - v0) = n . r - e, e = n . (v0 - centre) in [offsetLo, offsetHi], and n . r within chord |r| of
-  // axis . r. The tolerance covers the stored normals' error against the exact winding normal (below 1e-6 rad for
-  // the faces of skippable nodes) times |x - v0| <= |r| + |half|, with a wide margin.
-  const Vec3d r{-c.x, -c.y, -c.z};
-  const double L = length(r), s = dot(toD(node.axis), r), spread = node.chord * L;
-  const double tol = 1e-5 * (L + length(half));
-  if (s - spread - node.offsetHi > tol) return 1;
-  return s + spread - node.offsetLo < -tol ? -1 : 0;
-}
-
 SilhouetteMesh::Drawing::Drawing(ConeBuffer& buffer_, const Vec3& apex_, Side side_, Counts& counts_,
                                  const std::function<void(uint32_t)>& onEdge_,
                                  const std::function<void(uint32_t)>& onFallback_)
@@ -557,8 +531,8 @@ struct LanePlane {
 
 }  // namespace
 
-/// The per-cone search's node tests (boxInDepth, uniformFacing and the region planes) for the four lanes of a
-/// WideNode at once, in float. The box and the facing bound are taken about the lane's float centre (setLane), and
+/// The per-cone search's node tests for the four lanes of a WideNode at once, in float: the depth range (the box
+/// beyond the near plane and before the far one), the facing bound and the region planes. The box and the facing bound are taken about the lane's float centre (setLane), and
 /// every tolerance is far above float rounding and errs towards visiting a node and towards "not within the depth
 /// range": a node is skipped only on a proof that it draws nothing, so what is drawn is decided by the exact
 /// per-edge tests alone.
@@ -592,7 +566,10 @@ class SilhouetteMesh::LaneTests {
     const F4 r[3] = {load(w.cx) - m_apex[0], load(w.cy) - m_apex[1], load(w.cz) - m_apex[2]};
     const F4 ar[3] = {vabs(r[0]), vabs(r[1]), vabs(r[2])};
     const uint32_t inDepth = (known & kInDepth) ? 0xfu : laneBits(depth(r, ar, h));
-    // uniformFacing with apex - centre = -r.
+    // A face with stored unit normal n and vertex v0 faces the apex x when n . (x - v0) > 0. With x - centre = -r,
+    // n . (x - v0) = n . (-r) - e, e = n . (v0 - centre) in [offLo, offHi], and n . (-r) within chord |r| of
+    // axis . (-r). The tolerance covers the stored normals' error against the exact winding normal (below 1e-6 rad
+    // for the faces of skippable nodes) times |x - v0| <= |r| + |half|, with a wide margin.
     const F4 L = vsqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     const F4 s = -(load(w.ax) * r[0] + load(w.ay) * r[1] + load(w.az) * r[2]);
     const F4 chord = load(w.chord), spread = chord * L, tol = 2e-5f * (L + h[0] + h[1] + h[2]);
@@ -617,7 +594,7 @@ class SilhouetteMesh::LaneTests {
       for (int i = 0; i < 4; ++i) proved[i] |= (in[k] >> i & 1) << k;
     }
     // Every plane at once: the vector tests cost less than the branches that would skip some.
-    return regionMatters(pass, m_planeCount, [&](int k) { return reach[k]; }, [&](int k) { return in[k]; });
+    return regionMatters(pass, m_planeCount, reach, in);
   }
 
  private:
@@ -625,7 +602,7 @@ class SilhouetteMesh::LaneTests {
   static F4 absDot3(const std::array<F4, 3>& n, const F4 v[3]) {
     return vabs(n[0]) * v[0] + vabs(n[1]) * v[1] + vabs(n[2]) * v[2];
   }
-  /// boxInDepth for the lanes. The tolerances scale with |axis| . |r|, not |axis . r|: the rounding of r and of the
+  /// The lanes whose box lies within the depth range. The tolerances scale with |axis| . |r|, not |axis . r|: the rounding of r and of the
   /// dot product does, and a box far to the side of the axis has a small axis . r.
   I4 depth(const F4 r[3], const F4 ar[3], const F4 h[3]) const {
     const F4 zc = dot3(m_axis, r), ze = absDot3(m_axis, h), ztol = 1e-5f * (absDot3(m_axis, ar) + ze);

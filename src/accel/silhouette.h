@@ -16,7 +16,6 @@ namespace ct {
 
 class ConeBuffer;
 class ConeView;
-class SilhouetteGroup;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
 /// Shadow cones skip such triangles of closed, consistently oriented meshes.
@@ -83,11 +82,7 @@ class SilhouetteMesh {
   Side side(const ConeBuffer& buffer) const;
 
   const MeshEdges& edges() const { return m_edges; }
-  /// The mean length of the mesh's edges.
-  double meanEdgeLength() const { return m_meanEdgeLength; }
   const Mesh& mesh() const { return *m_mesh; }
-  /// The diagonal of the box of the mesh's edges' faces (zero for a mesh without edges).
-  Vec3 diagonal() const { return m_rootHi - m_rootLo; }
 
   /// A check of the build: the hierarchy's lanes whose bounds fail for an edge or face below them (a face's vertex
   /// outside the lane's box; a skippable lane above a special edge or a degenerate face; a face's unit normal,
@@ -158,13 +153,6 @@ class SilhouetteMesh {
   static constexpr int kSearchStack = 3 * kMaxDepth + 4;
   class LaneTests;
 
-  /// +1 when the node's facing bound proves that all its faces face the apex, -1 when it proves none does, 0
-  /// otherwise. c and half are the node box's centre relative to the apex and its half extent.
-  static int uniformFacing(const NodeBound& node, const Vec3d& c, const Vec3d& half);
-  /// The box (centre c relative to the apex, half extent `half`) lies within the depth range of `view`, whose
-  /// axis is `axis` (world): beyond its near plane and before its far plane (ConeView::farNormal).
-  static bool boxInDepth(const Vec3d& c, const Vec3d& half, const Vec3d& axis, const Vec3d& absAxis,
-                         const ConeView& view);
   /// Sets node.chord / offsetLo / offsetHi from the faces adjacent to the edges of m_keys[first, first + count).
   void setFacingBound(Node& node, uint32_t first, uint32_t count) const;
   /// A node's box, skippable flag, axis and facing bound from its edges m_keys[first, first + count); `sum` gets
@@ -195,9 +183,8 @@ class SilhouetteMesh {
   /// FacePlane::faces'.
   /// filter: decide in float where the error bound allows (valid only with gradual underflow).
   void leafFacing(const Leaf& leaf, const Vec3& x, bool filter, uint32_t& first, uint32_t& second) const;
-  friend class SilhouetteGroup;  // walks the hierarchy for a group of apexes, draws from the same slots
 
-  /// One cone's drawing of this mesh (draw's state; SilhouetteGroup::draw makes one too): the buffer, the apex and
+  /// One cone's drawing of this mesh (draw's state): the buffer, the apex and
   /// the counted side, and what is drawn.
   struct Drawing {
     Drawing(ConeBuffer& buffer, const Vec3& apex, Side side, Counts& counts,
@@ -236,7 +223,6 @@ class SilhouetteMesh {
 
   const Mesh* m_mesh;
   bool m_closed = false;
-  double m_meanEdgeLength = 0;
   MeshEdges m_edges;
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
@@ -277,11 +263,6 @@ struct WorldPlane {
     const double reach = dot(absN, half), centre = dot(n, c);
     return centre + reach + d >= -tolerance(c, reach);
   }
-  /// True when the box lies wholly inside, with the same tolerance, erring against it.
-  bool contains(const Vec3d& c, const Vec3d& half) const {
-    const double reach = dot(absN, half), centre = dot(n, c);
-    return centre - reach + d > tolerance(c, reach);
-  }
   /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
   double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
 
@@ -299,18 +280,15 @@ inline constexpr int kRegionPlanes = 6;
 /// finite), then the counted side's, the other side's, the escape plane (top or bottom) and the other one. Returns
 /// their number.
 int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]);
-/// The region test for the elements of the lane mask `lanes` (a single element: 1), given `reach(k)` and
-/// `inside(k)`, the masks of those that reach the inside of plane k in regionPlanes' order / lie wholly inside it,
-/// each asked for only when needed: an element matters when it reaches the near, far and escape planes, and either
-/// reaches the inside of the other three or may lie beyond the counted side's plane and cross the escape plane.
-template <class Reach, class Inside>
-uint32_t regionMatters(uint32_t lanes, int count, Reach&& reach, Inside&& inside) {
+/// The region test for the elements of the lane mask `lanes`, given per plane k (regionPlanes' order) the masks
+/// `reach[k]` of those that reach its inside and `inside[k]` of those that lie wholly inside it: an element matters
+/// when it reaches the near, far and escape planes, and either reaches the inside of the other three or may lie
+/// beyond the counted side's plane and cross the escape plane.
+inline uint32_t regionMatters(uint32_t lanes, int count, const uint32_t* reach, const uint32_t* inside) {
   const int c = count - 4;  // counted side, other side, escape, other of top and bottom
-  for (int k = 0; k < c && lanes; ++k) lanes &= reach(k);
-  if (lanes) lanes &= reach(c + 2);
-  if (!lanes) return 0;
-  const uint32_t frustum = reach(c) & reach(c + 1) & reach(c + 3);
-  return (lanes & ~frustum) ? lanes & (frustum | (~inside(c) & ~inside(c + 2))) : lanes;
+  for (int k = 0; k < c; ++k) lanes &= reach[k];
+  lanes &= reach[c + 2];
+  return lanes & ((reach[c] & reach[c + 1] & reach[c + 3]) | (~inside[c] & ~inside[c + 2]));
 }
 
 }  // namespace ct

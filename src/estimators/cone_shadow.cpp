@@ -4,7 +4,6 @@
 
 #include "accel/cone_bvh.h"
 #include "accel/silhouette.h"
-#include "accel/silhouette_group.h"
 #include "cone/cone_buffer.h"
 #include "shapes/primitive_draw.h"
 #include "shapes/shape.h"
@@ -33,18 +32,11 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
 ConeShadowEstimator::~ConeShadowEstimator() = default;
 
 void ConeShadowEstimator::drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
-                                          Counts* counts, Groups* groups) const {
+                                          Counts* counts) const {
   SilhouetteMesh::Counts c;
   std::vector<size_t> edgeEntries;  // the entries of `drawn` that are edges
-  if (groups && !drawn) groups->resize(m_silhouettes.size());
-  for (size_t index = 0; index < m_silhouettes.size(); ++index) {
-    const SilhouetteMesh* sil = m_silhouettes[index].get();
-    if (groups && !drawn) {
-      std::unique_ptr<SilhouetteGroups>& g = (*groups)[index];
-      if (!g || &g->mesh() != sil) g = std::make_unique<SilhouetteGroups>(*sil);
-      g->draw(buffer, cone.origin, c);
-      continue;
-    }
+  for (const auto& silhouette : m_silhouettes) {
+    const SilhouetteMesh* sil = silhouette.get();
     const Mesh& mesh = sil->mesh();
     std::function<void(uint32_t)> onEdge, onFallback;
     if (drawn) {
@@ -79,7 +71,7 @@ double shareOf(double a, double b) { return b > 0 ? std::clamp(a / b, 0.0, 1.0) 
 }  // namespace
 
 void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
-                                    Counts* counts, Groups* groups) const {
+                                    Counts* counts) const {
   // Unbounded shapes (infinite planes) lie beside the BVH (§3.3): each is a half-plane in the cone's-eye view.
   const ShapeList& shapes = m_access.shapes();
   for (const uint32_t k : m_access.unboundedShapes()) {
@@ -99,7 +91,7 @@ void ConeShadowEstimator::drawScene(const Cone& cone, ConeBuffer& buffer, std::v
       return !buffer.isFull();  // a full buffer cannot change any more: stop the walk
     });
   }
-  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts, groups);
+  if (!m_silhouettes.empty() && !buffer.isFull()) drawSilhouettes(cone, buffer, drawn, counts);
 }
 
 bool ConeShadowEstimator::anotherLightMayHide(const LightSource& light, const Cone& cone) const {
@@ -127,7 +119,7 @@ struct ConeShadowEstimator::ConeFacts {
 
 std::optional<ConeShadowEstimator::Result> ConeShadowEstimator::outlineStage(
     const LightSource& light, const Cone& cone, ConeBuffer& buffer, const LightQuery& query, const ConeFacts& f,
-    std::vector<DrawnPrimitive>* drawn, Groups* groups, Shares& mask) const {
+    std::vector<DrawnPrimitive>* drawn, Shares& mask) const {
   Result result;
   // (`drawn` asks for the picture too, outline included.)
   const bool sceneMissesLight = buffer.isEmpty() && !f.horizonCuts && f.cosToAxis > -f.sinA && !drawn;
@@ -151,7 +143,7 @@ std::optional<ConeShadowEstimator::Result> ConeShadowEstimator::outlineStage(
   mask.cosine = buffer.visibleCosineFraction(f.nLocal);
   if (drawn) drawn->insert(drawn->begin(), {"the light's outline (pixels outside it covered first)", true});
   const int outlinePixels = buffer.coveredPixels();
-  drawScene(cone, buffer, nullptr, nullptr, groups);
+  drawScene(cone, buffer, nullptr, nullptr);
   if (buffer.coveredPixels() == outlinePixels && !f.horizonCuts && f.cosToAxis > -f.sinA && !f.othersMayHide) {
     result.visibleCosine = 1;  // the scene covers only pixels outside the outline
     return result;
@@ -161,8 +153,8 @@ std::optional<ConeShadowEstimator::Result> ConeShadowEstimator::outlineStage(
 
 ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& sp, const LightSource& light,
                                                            ConeBuffer& buffer, const LightQuery& query,
-                                                           std::vector<DrawnPrimitive>* drawn, Counts* counts,
-                                                           Groups* groups) const {
+                                                           std::vector<DrawnPrimitive>* drawn,
+                                                           Counts* counts) const {
   Result result;
   std::optional<Cone> bounding = light.boundingCone(sp.spawn);
   if (!bounding) {
@@ -175,7 +167,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // always in front of the near plane, however far the light.
   cone.tMin = 0.25f * spawnOffset(sp.p);
   buffer.reset(cone);
-  drawScene(cone, buffer, drawn, counts, groups);
+  drawScene(cone, buffer, drawn, counts);
   ConeFacts f;
   f.nLocal = buffer.view().dirToLocal(sp.ns);
   f.ngLocal = buffer.view().dirToLocal(sp.ng);
@@ -190,7 +182,7 @@ ConeShadowEstimator::Result ConeShadowEstimator::traceInto(const ShadingPoint& s
   // what it leaves open (a sphere's or the sun's outline is the cone's disc: nothing to cover).
   Shares mask;
   if (light.hasOutline())
-    if (const std::optional<Result> done = outlineStage(light, cone, buffer, query, f, drawn, groups, mask))
+    if (const std::optional<Result> done = outlineStage(light, cone, buffer, query, f, drawn, mask))
       return *done;
   // The visibility AOV: the unweighted share of the light the scene leaves open.
   if (query.visibility) result.visibleFraction = shareOf(buffer.visibleFraction(), mask.visible);
@@ -242,7 +234,7 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
   Counts counts;
-  const Result r = traceInto(sp, light, *buffer, query, nullptr, &counts, &scratch.silhouetteGroups);
+  const Result r = traceInto(sp, light, *buffer, query, nullptr, &counts);
   if (r.unresolved) return rays();
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;

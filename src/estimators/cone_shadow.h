@@ -12,7 +12,6 @@ namespace ct {
 
 class ConeBuffer;
 class ConeBvh;
-class SilhouetteGroups;
 class SilhouetteMesh;
 struct Cone;
 
@@ -49,15 +48,12 @@ class ConeShadowEstimator final : public ShadowEstimator {
     double highlightVisible = 1; ///< lobe-weighted unblocked share above the surface, if asked for
     bool unresolved = false;     ///< no cone holds the light from here, or its outline holds no pixel centre
   };
-  /// A thread's SilhouetteGroups, one per silhouette mesh (created on first use).
-  using Groups = std::vector<std::unique_ptr<SilhouetteGroups>>;
   /// Traces the shadow cone of `light` from sp into `buffer`; lists what it drew when `drawn` is given. Shared by
   /// estimate() and `conetrace cone-view`. A light without a bounding cone from sp.spawn gives unresolved. The buffer
   /// ends holding the scene, over the light's outline (rectangle, disc) unless the scene covered nothing and `drawn`
   /// is not given (then the outline is not drawn: the shares are 1 either way).
-  /// With `groups` (and no `drawn`), neighbouring cones share their silhouette searches; the result is the same.
   Result traceInto(const ShadingPoint& sp, const LightSource& light, ConeBuffer& buffer, const LightQuery& query,
-                   std::vector<DrawnPrimitive>* drawn, Counts* counts, Groups* groups = nullptr) const;
+                   std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
 
  private:
   struct ConeFacts;
@@ -73,18 +69,17 @@ class ConeShadowEstimator final : public ShadowEstimator {
   /// the outline, so it is not drawn: a lit point costs an outlined light what it costs a sphere.
   std::optional<Result> outlineStage(const LightSource& light, const Cone& cone, ConeBuffer& buffer,
                                      const LightQuery& query, const ConeFacts& f,
-                                     std::vector<DrawnPrimitive>* drawn, Groups* groups, Shares& mask) const;
+                                     std::vector<DrawnPrimitive>* drawn, Shares& mask) const;
   /// Whether a light other than `light` may meet `cone` (LightSource::mayOcclude).
   bool anotherLightMayHide(const LightSource& light, const Cone& cone) const;
   /// Draws every light other than `light` into `buffer` as an occluder: lights hide one another in reflections.
   void drawOtherLights(const LightSource& light, const Cone& cone, ConeBuffer& buffer) const;
   /// Draws the scene into `buffer` (reset with `cone`): infinite planes, the cone BVH's primitives, the silhouette
   /// meshes; stops once the buffer is full.
-  void drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts,
-                 Groups* groups) const;
+  void drawScene(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts) const;
   /// Adds the silhouette meshes' edges and fallback triangles to `buffer` and fills them.
-  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn, Counts* counts,
-                       Groups* groups) const;
+  void drawSilhouettes(const Cone& cone, ConeBuffer& buffer, std::vector<DrawnPrimitive>* drawn,
+                       Counts* counts) const;
 
   SceneAccess m_access;
   int m_resolution;

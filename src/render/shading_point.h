@@ -34,7 +34,6 @@ inline ShadingPoint makeShadingPoint(const SurfaceHit& hit, const Vec3& dir, flo
 
 class ConeBuffer;
 struct ReflectionConeScratch;
-class SilhouetteGroups;
 
 /// Per-thread mutable state: counters and scratch memory, so the hot path allocates nothing.
 struct ThreadScratch {
@@ -51,8 +50,6 @@ struct ThreadScratch {
   std::unique_ptr<ConeBuffer> reflectedShadowBuffer;  ///< the same for points seen in reflections
   /// Reflection cone buffers, one per path depth (a cone at depth d only nests cones at depths > d).
   std::vector<std::unique_ptr<ReflectionConeScratch>> reflectionLevels;
-  /// The cone shadow estimator's silhouette searches shared by neighbouring cones, one per silhouette mesh.
-  std::vector<std::unique_ptr<SilhouetteGroups>> silhouetteGroups;
   ThreadScratch();
   ~ThreadScratch();
   ThreadScratch(ThreadScratch&&) noexcept;

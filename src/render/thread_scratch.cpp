@@ -1,4 +1,3 @@
-#include "accel/silhouette_group.h"
 #include "cone/cone_buffer.h"
 #include "estimators/cone_reflection.h"
 #include "render/shading_point.h"
