@@ -269,7 +269,7 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
 }
 
 // Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's; the narrow
-// view of bunny-full has its pixels' points far closer than its edges (each cone's search starts from the root).
+// view of bunny-full has its pixels' points far closer than its edges.
 TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
   // "glossy": every material made glossy, so that reflection cones use the shared cone BVH while shadow cones draw
   // the bunny by its silhouette from their own.
