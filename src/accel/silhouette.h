@@ -77,7 +77,6 @@ class SilhouetteMesh {
   /// the region regionPlanes describes.
   struct Side {
     bool covers = false, leftward = false, viaTop = false;
-    bool operator==(const Side&) const = default;
   };
   Side side(const ConeBuffer& buffer) const;
 
@@ -184,8 +183,7 @@ class SilhouetteMesh {
   /// filter: decide in float where the error bound allows (valid only with gradual underflow).
   void leafFacing(const Leaf& leaf, const Vec3& x, bool filter, uint32_t& first, uint32_t& second) const;
 
-  /// One cone's drawing of this mesh (draw's state): the buffer, the apex and
-  /// the counted side, and what is drawn.
+  /// One cone's drawing of this mesh (draw's state): the buffer, the apex, how it counts and what is drawn.
   struct Drawing {
     Drawing(ConeBuffer& buffer, const Vec3& apex, Side side, Counts& counts,
             const std::function<void(uint32_t)>& onEdge, const std::function<void(uint32_t)>& onFallback);
@@ -261,15 +259,11 @@ struct WorldPlane {
   /// tolerance that keeps the test conservative.
   bool reaches(const Vec3d& c, const Vec3d& half) const {
     const double reach = dot(absN, half), centre = dot(n, c);
-    return centre + reach + d >= -tolerance(c, reach);
+    return centre + reach + d >= -1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach +
+                                          std::fabs(d));
   }
   /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
   double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
-
- private:
-  double tolerance(const Vec3d& c, double reach) const {
-    return 1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach + std::fabs(d));
-  }
 };
 
 /// Plane i of `buffer`'s clip volume (ConeClipVolume order) in world space.
