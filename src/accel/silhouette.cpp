@@ -355,8 +355,8 @@ bool SilhouetteMesh::laneBoundHolds(const NodeBound& b, const std::vector<uint32
   for (const uint32_t k : slots) {
     const uint32_t begin = m_slots[k].firstFace, end = m_slots[k + 1].firstFace;
     // Skippable: no boundary, non-manifold or inconsistent edge (those have other than two opposite faces).
-    if (b.skippable && (end - begin != 2 || ((m_slotFaces[begin] ^ m_slotFaces[begin + 1]) & MeshEdges::kReversed) == 0))
-      return false;
+    const bool simple = end - begin == 2 && ((m_slotFaces[begin] ^ m_slotFaces[begin + 1]) & MeshEdges::kReversed);
+    if (b.skippable && !simple) return false;
     for (uint32_t f = begin; f < end; ++f) {
       const Face& face = m_faces[m_slotFaces[f] >> 2];
       const auto& tri = m_mesh->triangles[face.triangle];
@@ -445,7 +445,8 @@ void SilhouetteMesh::drawEdge(uint32_t slot, int multiplicity, Drawing& d) const
 void SilhouetteMesh::flushEdges(Drawing& d) const {
   for (int k = 0; k < d.pendingCount; ++k) {
     const Drawing::Pending& p = d.pending[k];
-    if (!d.buffer.addEdge(m_mesh->positions[p.a], m_mesh->positions[p.b], p.multiplicity, d.side.leftward, d.side.viaTop)) continue;
+    const Vec3 &a = m_mesh->positions[p.a], &b = m_mesh->positions[p.b];
+    if (!d.buffer.addEdge(a, b, p.multiplicity, d.side.leftward, d.side.viaTop)) continue;
     ++d.counts.edges;
     if (d.onEdge) d.onEdge(m_order[p.slot]);
   }
@@ -473,7 +474,9 @@ SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
   const bool finiteFar = std::isfinite(buffer.view().zFar());
   for (int i = 0; i < ConeClipVolume::kPlanes; ++i)
     if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return {};
-  const auto less = [&](int i, int j) { return worldPlane(buffer, i).beyond(c, half) <= worldPlane(buffer, j).beyond(c, half); };
+  const auto less = [&](int i, int j) {
+    return worldPlane(buffer, i).beyond(c, half) <= worldPlane(buffer, j).beyond(c, half);
+  };
   return {true, !less(2, 3), less(4, 5)};
 }
 
@@ -531,11 +534,11 @@ struct LanePlane {
 
 }  // namespace
 
-/// The per-cone search's node tests for the four lanes of a WideNode at once, in float: the depth range (the box
-/// beyond the near plane and before the far one), the facing bound and the region planes. The box and the facing bound are taken about the lane's float centre (setLane), and
-/// every tolerance is far above float rounding and errs towards visiting a node and towards "not within the depth
-/// range": a node is skipped only on a proof that it draws nothing, so what is drawn is decided by the exact
-/// per-edge tests alone.
+/// The per-cone search's node tests for the four lanes of a WideNode at once, in float: the depth range (the box beyond
+/// the near plane and before the far one), the facing bound and the region planes. The box and the facing bound are
+/// taken about the lane's float centre (setLane), and every tolerance is far above float rounding and errs towards
+/// visiting a node and towards "not within the depth range": a node is skipped only on a proof that it draws nothing,
+/// so what is drawn is decided by the exact per-edge tests alone.
 class SilhouetteMesh::LaneTests {
  public:
   LaneTests(const ConeBuffer& buffer, const Vec3& apex, Side side, bool closed) : m_closed(closed ? 0xfu : 0u) {
@@ -602,8 +605,8 @@ class SilhouetteMesh::LaneTests {
   static F4 absDot3(const std::array<F4, 3>& n, const F4 v[3]) {
     return vabs(n[0]) * v[0] + vabs(n[1]) * v[1] + vabs(n[2]) * v[2];
   }
-  /// The lanes whose box lies within the depth range. The tolerances scale with |axis| . |r|, not |axis . r|: the rounding of r and of the
-  /// dot product does, and a box far to the side of the axis has a small axis . r.
+  /// The lanes whose box lies within the depth range. The tolerances scale with |axis| . |r|, not |axis . r|: the
+  /// rounding of r and of the dot product does, and a box far to the side of the axis has a small axis . r.
   I4 depth(const F4 r[3], const F4 ar[3], const F4 h[3]) const {
     const F4 zc = dot3(m_axis, r), ze = absDot3(m_axis, h), ztol = 1e-5f * (absDot3(m_axis, ar) + ze);
     I4 in = (zc - ze > m_zNear + ztol) & (zc + ze < m_zFar - ztol);

@@ -90,7 +90,7 @@ class SilhouetteMesh {
   struct BoundCheck {
     size_t failures = 0;      ///< lanes whose bounds fail (0 when sound)
     size_t facingBounds = 0;  ///< facing bounds checked
-    size_t merged = 0;        ///< of those, bounds merged from children (lanes over more than 2048 edges) with chord < 1
+    size_t merged = 0;        ///< of those, merged from children (lanes over 2048 edges) with a chord below 1
   };
   BoundCheck checkBounds() const;
 
