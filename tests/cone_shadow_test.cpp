@@ -273,7 +273,9 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
 TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
   // "glossy": every material made glossy, so that reflection cones use the shared cone BVH while shadow cones draw
   // the bunny by its silhouette from their own.
-  for (const std::string name : {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy"}) {
+  // bunny-sun and bunny-quad: a light at infinity (no far plane) and a planar light (an oblique far plane).
+  for (const std::string name :
+       {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy", "bunny-sun", "bunny-quad"}) {
     Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name.substr(0, name.find(' ')) + ".json");
     if (name.ends_with("narrow")) {
       s.camera.fovDeg = 8;
@@ -296,7 +298,8 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
       edges[k] = r.counters.coneEdges;
     }
     EXPECT_EQ(edges[0], 0u) << name;
-    EXPECT_GT(edges[1], 1000u) << name;
+    EXPECT_GT(edges[1], name.starts_with("bunny-sun") || name.starts_with("bunny-quad") ? 200u : 1000u)
+        << name;  // those two hold the 202-triangle bunny
     EXPECT_LE(compareImages(img[1], img[0]).rmse, 1e-5) << name;
   }
 }
