@@ -146,6 +146,8 @@ TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
   EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
 }
 
+namespace {
+
 /// Adds the edges of the triangles `tris` to `sil`, counted as `way` says (bit 0: leftward, bit 1: via the top),
 /// each triangle facing the apex reversed, so that all count with the back faces' orientation.
 void addTriangleEdges(ConeBuffer& sil, const std::vector<std::array<Vec3, 3>>& tris, const Vec3& apex, int way) {
@@ -162,6 +164,8 @@ int differingPixels(const ConeBuffer& tri, const ConeBuffer& sil) {
     for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) d += tri.isCovered(i, j) != sil.isCovered(i, j);
   return d;
 }
+
+}  // namespace
 
 // ConeBuffer::addEdge alone: the edges of a set of triangles, counted each of the four ways (towards either side,
 // closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers: the back
@@ -292,7 +296,7 @@ TEST(Silhouettes, MeshesStraddlingNearOrFarPlaneAndReceiversOnTheMeshMatch) {
 /// Draws `cone` by the search and by the scan of all edges and expects the same edges and fallback triangles drawn
 /// (what is drawn is decided per edge, whatever finds it; the search's tests only skip what cannot count). Returns
 /// the number of edges drawn.
-int expectSearchFindsScan(const SilhouetteMesh& sm, const Cone& cone, const std::string& what) {
+int expectSearchDrawsWhatTheScanDraws(const SilhouetteMesh& sm, const Cone& cone, const std::string& what) {
   std::set<uint32_t> edges[2], tris[2];
   SilhouetteMesh::Counts counts[2];
   for (int brute = 0; brute < 2; ++brute) {
@@ -311,7 +315,7 @@ int expectSearchFindsScan(const SilhouetteMesh& sm, const Cone& cone, const std:
 
 // The hierarchy draws exactly the edges (and fallback triangles) the scan of all edges draws, over random meshes and
 // apexes.
-TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
+TEST(Silhouettes, SearchDrawsExactlyWhatTheBruteForceScanDraws) {
   Rng rng(94);
   int found = 0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -323,14 +327,14 @@ TEST(Silhouettes, SearchNeverMissesAnEdgeTheBruteForceScanFinds) {
       Cone cone = coneTowards(rng, {0, 0, 0}, 1, k % 3 == 0 ? 0.0f : 1.1f, 4,
                               k % 2 ? LightPlacement{-0.2f, 0.2f, 0.3f, 0.9f} : LightPlacement{});
       if (k >= 10) cone.tMax = INFINITY;  // a light at infinity: no far plane among the region's
-      found += expectSearchFindsScan(sm, cone, "trial " + std::to_string(trial) + " cone " + std::to_string(k));
+      found += expectSearchDrawsWhatTheScanDraws(sm, cone, "trial " + std::to_string(trial) + " cone " + std::to_string(k));
     }
   }
   // A flat open plate of 30,000 edges: nodes of one facing above its boundary edges, which must not be skipped.
   const Mesh flat = plate(100, 0);
   const SilhouetteMesh plateMesh(flat);
   for (int k = 0; k < 20; ++k)
-    found += expectSearchFindsScan(plateMesh, coneTowards(rng, {0, 0, 0}, 1, 1.1f, 3), "plate cone " + std::to_string(k));
+    found += expectSearchDrawsWhatTheScanDraws(plateMesh, coneTowards(rng, {0, 0, 0}, 1, 1.1f, 3), "plate cone " + std::to_string(k));
   EXPECT_GT(found, 2000);
 }
 
@@ -368,7 +372,7 @@ TEST(Silhouettes, BoundsHoldForEveryFaceBelow) {
 
 // Flat patches (a coarse bumpy sphere split at edge midpoints: many coplanar faces per node) are where the search's
 // plane-offset bound is tightest; apexes lying in a face's plane or on a vertex are its limit cases. The search
-// still finds everything the scan finds, and the buffer equals the triangle path's.
+// still draws exactly what the scan draws, and the buffer equals the triangle path's.
 TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
   Rng rng(95);
   const Mesh m = subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 2, 0.3f, 5), 3);
@@ -388,7 +392,7 @@ TEST(Silhouettes, SearchOnFlatPatchesWithApexesInTheirPlanes) {
     const Vec3 dir = toC * std::cos(angle) + perp * std::sin(angle);
     Cone cone = Cone::toSphere(apex, apex + dir * 4.0f, 0.5f + rng.nextFloat());
     cone.tMin = 1e-4f;
-    found += expectSearchFindsScan(sm, cone, "cone " + std::to_string(k));
+    found += expectSearchDrawsWhatTheScanDraws(sm, cone, "cone " + std::to_string(k));
     compare({&sm}, cone, 64, c);
   }
   std::printf("flat patches, %zu triangles: %d edges kept by the scan, %d partly covered cones of 60, %d mismatches\n",
@@ -442,9 +446,9 @@ TEST(Silhouettes, FlushToZeroIsDetectedAndTheExactFacingTestStillMatches) {
 
 // Far from the origin, where the search's float node records round their box centres by up to half an ulp of the
 // coordinates (0.016 here, for a mesh of radius 10): flat patches seen from their own vertices and from points near
-// their planes, and cones towards the outline, 3e5 units from the origin. The search still finds everything the
-// scan finds, and the buffer equals the triangle path's.
-TEST(Silhouettes, SearchFarFromTheOriginFindsEverythingTheScanFinds) {
+// their planes, and cones towards the outline, 3e5 units from the origin. The search still draws exactly what the
+// scan draws, and the buffer equals the triangle path's.
+TEST(Silhouettes, SearchFarFromTheOriginDrawsWhatTheScanDraws) {
   Rng rng(96);
   const Vec3 centre{3e5f, -2e5f, 1.5e5f};
   const float r = 10;
@@ -467,7 +471,7 @@ TEST(Silhouettes, SearchFarFromTheOriginFindsEverythingTheScanFinds) {
       cone = Cone::toSphere(apex, apex + (toC * std::cos(angle) + perp * std::sin(angle)) * (4 * r), (0.5f + rng.nextFloat()) * r);
       cone.tMin = 1e-3f;
     }
-    found += expectSearchFindsScan(sm, cone, "cone " + std::to_string(k));
+    found += expectSearchDrawsWhatTheScanDraws(sm, cone, "cone " + std::to_string(k));
     compare({&sm}, cone, 64, c);
   }
   std::printf("3e5 from the origin: %d edges kept by the scan, %d partly covered cones of 120, %d mismatches\n",

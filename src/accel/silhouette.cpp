@@ -28,6 +28,44 @@ constexpr double kChordMargin = 1e-4;
 Vec3d toD(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3d absD(const Vec3d& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
 
+/// A clip plane of a cone buffer in world space: inside where n . (p - apex) + d >= 0.
+struct WorldPlane {
+  Vec3d n, absN;
+  double d;
+  /// False when the box (centre c relative to the apex, half extent `half`) lies wholly outside, with a relative
+  /// tolerance that keeps the test conservative.
+  bool reaches(const Vec3d& c, const Vec3d& half) const {
+    const double reach = dot(absN, half), centre = dot(n, c);
+    return centre + reach + d >= -1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach +
+                                          std::fabs(d));
+  }
+  /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
+  double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
+};
+
+/// A face's unit normal as the hierarchy stores it, rounded to float; zero for nearly degenerate faces, which have
+/// no trustworthy direction (their nodes are never skipped by facing).
+Vec3 storedNormal(const Mesh& mesh, const std::array<uint32_t, 3>& tri) {
+  const Vec3d a = toD(mesh.positions[tri[0]]);
+  const Vec3d e1 = toD(mesh.positions[tri[1]]) - a, e2 = toD(mesh.positions[tri[2]]) - a;
+  const Vec3d n = cross(e1, e2);
+  const double len = length(n);
+  return len > 1e-9 * length(e1) * length(e2) ? Vec3{float(n.x / len), float(n.y / len), float(n.z / len)}
+                                               : Vec3{0, 0, 0};
+}
+
+constexpr int kRegionPlanes = 6;
+/// The region test for the elements of the lane mask `lanes`, given per plane k (regionPlanes' order) the masks
+/// `reach[k]` of those that reach its inside and `inside[k]` of those that lie wholly inside it: an element matters
+/// when it reaches the near, far and escape planes, and either reaches the inside of the other three or may lie
+/// beyond the counted side's plane and cross the escape plane.
+uint32_t regionMatters(uint32_t lanes, int count, const uint32_t* reach, const uint32_t* inside) {
+  const int c = count - 4;  // counted side, other side, escape, other of top and bottom
+  for (int k = 0; k < c; ++k) lanes &= reach[k];
+  lanes &= reach[c + 2];
+  return lanes & ((reach[c] & reach[c + 1] & reach[c + 3]) | (~inside[c] & ~inside[c + 2]));
+}
+
 }  // namespace
 
 /// The binary hierarchy's node counts over the edge counts that occur in it (median splits down to kLeafSize).
@@ -49,17 +87,7 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
     : m_mesh(&mesh), m_edges(buildMeshEdges(mesh)) {
   m_closed = isClosedOriented(mesh, m_edges);
   m_faceNormals.resize(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Vec3d a = toD(mesh.positions[tri[0]]);
-    const Vec3d e1 = toD(mesh.positions[tri[1]]) - a, e2 = toD(mesh.positions[tri[2]]) - a;
-    const Vec3d n = cross(e1, e2);
-    const double len = length(n);
-    // Nearly degenerate faces have no trustworthy normal direction: their nodes are never skipped by facing.
-    m_faceNormals[t] = len > 1e-9 * length(e1) * length(e2)
-                           ? Vec3{float(n.x / len), float(n.y / len), float(n.z / len)}
-                           : Vec3{0, 0, 0};
-  }
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) m_faceNormals[t] = storedNormal(mesh, mesh.triangles[t]);
   m_edgeBounds.resize(m_edges.edges.size());
   for (size_t e = 0; e < m_edges.edges.size(); ++e) {
     const MeshEdges::Edge& ed = m_edges.edges[e];
@@ -364,13 +392,11 @@ bool SilhouetteMesh::laneBoundHolds(const NodeBound& b, const std::vector<uint32
         const Vec3d p = toD(m_mesh->positions[v]) - toD(b.centre);
         if (std::fabs(p.x) > b.half.x || std::fabs(p.y) > b.half.y || std::fabs(p.z) > b.half.z) return false;
       }
+      const Vec3 stored = storedNormal(*m_mesh, tri);
+      const bool degenerate = stored.x == 0 && stored.y == 0 && stored.z == 0;
+      if (b.skippable && degenerate) return false;
       if (b.chord < 0) continue;
-      const double len = length(face.plane.n);
-      if (!(len > 0)) {
-        if (b.skippable) return false;  // a degenerate face below a skippable lane
-        continue;
-      }
-      const Vec3d n = toD(Vec3{float(face.plane.n.x / len), float(face.plane.n.y / len), float(face.plane.n.z / len)});
+      const Vec3d n = toD(stored);
       const double e = dot(n, toD(face.plane.a) - toD(b.centre));
       if (length(n - toD(b.axis)) > b.chord || e < b.offsetLo || e > b.offsetHi) return false;
     }
@@ -453,12 +479,18 @@ void SilhouetteMesh::flushEdges(Drawing& d) const {
   d.pendingCount = 0;
 }
 
+namespace {
+
+/// Plane i of `buffer`'s clip volume (ConeClipVolume order) in world space.
 WorldPlane worldPlane(const ConeBuffer& buffer, int i) {
   const ClipPlane& p = buffer.clipVolume().plane(i);
   const Vec3d n = buffer.view().dirToWorld({p.a, p.b, p.c});
   return {n, absD(n), p.d};
 }
 
+/// The planes of the region where a mesh's edges counted as `side` says can matter, in this order: near, far (when
+/// finite), then the counted side's, the other side's, the escape plane (top or bottom) and the other one. Returns
+/// their number.
 int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]) {
   // Plane indices in ConeClipVolume order: near, far, right, left, top, bottom.
   int count = 0;
@@ -466,6 +498,8 @@ int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane
     if (i != 1 || std::isfinite(buffer.view().zFar())) planes[count++] = worldPlane(buffer, i);
   return count;
 }
+
+}  // namespace
 
 SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
   if (m_wide.empty()) return {};

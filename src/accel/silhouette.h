@@ -7,7 +7,6 @@
 #include <functional>
 #include <vector>
 
-#include "cone/clip.h"
 #include "core/math.h"
 #include "scene/mesh_topology.h"
 #include "scene/scene.h"
@@ -15,7 +14,6 @@
 namespace ct {
 
 class ConeBuffer;
-class ConeView;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
 /// Shadow cones skip such triangles of closed, consistently oriented meshes.
@@ -49,14 +47,14 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// signs of its adjacent such faces (a face facing the apex of an open mesh counted reversed, so that all have the
 /// orientation of the back faces); an edge whose counts cancel (two back faces, say) is no silhouette and is never
 /// drawn. Triangles straddling the near or far plane are drawn as triangles (the fallback): only those are clipped
-/// in depth. A node is skipped when its box misses the region whose edges can reach a buffer row on the counted
-/// side of a pixel centre (see side()), or when its facing bound proves all its faces face the same way and either
-/// it lies inside the depth range or they all face the apex of a closed mesh (culled) - unless it holds boundary,
-/// non-manifold or degenerate elements.
+/// in depth. A node is skipped when its box misses the region where edges can count (the guard frustum and, beyond
+/// the counted side, the escape plane: Side, regionMatters), or when its facing bound proves all its faces face the
+/// same way and either it lies inside the depth range or they all face the apex of a closed mesh (culled) - unless
+/// it holds boundary, non-manifold or degenerate elements.
 class SilhouetteMesh {
  public:
   explicit SilhouetteMesh(const Mesh& mesh);
-  SilhouetteMesh(Mesh&&) = delete;  // it keeps a pointer to the mesh
+  SilhouetteMesh(const Mesh&&) = delete;  // it keeps a pointer to the mesh
 
   struct Counts {
     uint64_t edges = 0;      ///< silhouette edges added to a buffer
@@ -78,7 +76,6 @@ class SilhouetteMesh {
   struct Side {
     bool covers = false, leftward = false, viaTop = false;
   };
-  Side side(const ConeBuffer& buffer) const;
 
   const MeshEdges& edges() const { return m_edges; }
   const Mesh& mesh() const { return *m_mesh; }
@@ -95,6 +92,7 @@ class SilhouetteMesh {
   BoundCheck checkBounds() const;
 
  private:
+  Side side(const ConeBuffer& buffer) const;
   /// A node of the binary hierarchy (build only): one cache line, in depth-first order, the left child implicit.
   struct alignas(64) Node {
     Vec3 lo, hi;          ///< bounds of the faces adjacent to the node's edges
@@ -250,39 +248,5 @@ class SilhouetteMesh {
   std::vector<FaceQuad> m_faceQuads;
   Vec3 m_rootLo{0, 0, 0}, m_rootHi{0, 0, 0};  ///< the box of the whole hierarchy
 };
-
-/// A clip plane of a cone buffer in world space: inside where n . (p - apex) + d >= 0.
-struct WorldPlane {
-  Vec3d n, absN;
-  double d;
-  /// False when the box (centre c relative to the apex, half extent `half`) lies wholly outside, with a relative
-  /// tolerance that keeps the test conservative.
-  bool reaches(const Vec3d& c, const Vec3d& half) const {
-    const double reach = dot(absN, half), centre = dot(n, c);
-    return centre + reach + d >= -1e-7 * (dot(absN, Vec3d{std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + reach +
-                                          std::fabs(d));
-  }
-  /// How far the box reaches beyond the plane (in the plane's units; <= 0 when it does not).
-  double beyond(const Vec3d& c, const Vec3d& half) const { return -(dot(n, c) - dot(absN, half) + d); }
-};
-
-/// Plane i of `buffer`'s clip volume (ConeClipVolume order) in world space.
-WorldPlane worldPlane(const ConeBuffer& buffer, int i);
-
-inline constexpr int kRegionPlanes = 6;
-/// The planes of the region where a mesh's edges counted as `side` says can matter, in this order: near, far (when
-/// finite), then the counted side's, the other side's, the escape plane (top or bottom) and the other one. Returns
-/// their number.
-int regionPlanes(const ConeBuffer& buffer, SilhouetteMesh::Side side, WorldPlane planes[kRegionPlanes]);
-/// The region test for the elements of the lane mask `lanes`, given per plane k (regionPlanes' order) the masks
-/// `reach[k]` of those that reach its inside and `inside[k]` of those that lie wholly inside it: an element matters
-/// when it reaches the near, far and escape planes, and either reaches the inside of the other three or may lie
-/// beyond the counted side's plane and cross the escape plane.
-inline uint32_t regionMatters(uint32_t lanes, int count, const uint32_t* reach, const uint32_t* inside) {
-  const int c = count - 4;  // counted side, other side, escape, other of top and bottom
-  for (int k = 0; k < c; ++k) lanes &= reach[k];
-  lanes &= reach[c + 2];
-  return lanes & ((reach[c] & reach[c + 1] & reach[c + 3]) | (~inside[c] & ~inside[c + 2]));
-}
 
 }  // namespace ct

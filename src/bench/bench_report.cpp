@@ -114,7 +114,7 @@ void scalingTargets(const BenchResults& results, std::vector<TargetCheck>& out) 
                  hi->triangles >= 50000 && r <= 3.0 ? "met" : "missed",
                  fmt::format("Dense meshes are drawn by silhouette edges: {:.1f} triangles and {:.1f} edges per cone at {} "
                              "triangles, {:.1f} and {:.1f} at {}; the edge search itself still visits the nodes along "
-                             "the silhouette within the guard frustum.",
+                             "the silhouette within the guard frustum (and where it crosses the escape plane).",
                              lo->primitivesPerCone, lo->edgesPerCone, lo->triangles, hi->primitivesPerCone,
                              hi->edgesPerCone, hi->triangles)});
   if (out.back().status == "met") out.back().why.clear();

@@ -163,7 +163,7 @@ class ConeBuffer {
     const double s = m_pixelScale / q.z, half = 0.5 * m_n;
     return snapToFixed(half + q.x * s, half + q.y * s);
   }
-  /// Snapped height of q clamped to two pixels beyond the buffer (for the parts of edges outside the guard band).
+  /// Snapped height of q clamped to two pixels beyond the buffer (for where an edge crosses the counted guard).
   int64_t clampedHeight(const Vec3d& q) const {
     const double v = std::clamp(0.5 * m_n + q.y * (m_pixelScale / q.z), -2.0, m_n + 2.0);
     return snapToFixed(0, v).y;
