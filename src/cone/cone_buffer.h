@@ -165,12 +165,13 @@ class ConeBuffer {
   }
   /// Snapped height of q clamped to two pixels beyond the buffer (for where an edge crosses the counted guard).
   int64_t clampedHeight(const Vec3d& q) const {
-    const double v = std::clamp(0.5 * m_n + q.y * (m_pixelScale / q.z), -2.0, m_n + 2.0);
+    const double v = std::clamp(0.5 * m_n + q.y * (m_pixelScale / q.z), -kClampPixels, m_n + kClampPixels);
     return snapToFixed(0, v).y;
   }
   /// The heights to which addEdge moves the mesh vertices beyond the counted guard: clampedHeight's bounds.
-  static int64_t belowGuardHeight() { return snapToFixed(0, -2.0).y; }
-  int64_t aboveGuardHeight() const { return snapToFixed(0, m_n + 2.0).y; }
+  static int64_t belowGuardHeight() { return snapToFixed(0, -kClampPixels).y; }
+  int64_t aboveGuardHeight() const { return snapToFixed(0, m_n + kClampPixels).y; }
+  static constexpr double kClampPixels = 2.0;  ///< clampedHeight's reach beyond the buffer, in pixels
   /// True when row j has a light pixel in [i0, i1) (0 <= i0 < i1 <= N) that is not covered yet.
   bool rowNeeds(int j, int i0, int i1) const;
   /// Per-cone polynomial coefficients of the weight (see blockedFraction), computed on first use per cone.
