@@ -143,6 +143,13 @@ void SilhouetteMesh::layOutFaces() {
   m_slots.push_back({uint32_t(m_slotFaces.size()), 0, 0});
 }
 
+bool SilhouetteMesh::setAxis(Node& node, const Vec3d& sum) {
+  const double len = length(sum);
+  if (!(len > 1e-6)) return false;
+  node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
+  return true;
+}
+
 void SilhouetteMesh::summarise(Node& node, uint32_t first, uint32_t count, Vec3d& sum) const {
   Bounds3 box;
   bool skippable = true;
@@ -160,22 +167,14 @@ void SilhouetteMesh::summarise(Node& node, uint32_t first, uint32_t count, Vec3d
   node.lo = box.lo;
   node.hi = box.hi;
   node.skippable = skippable;
-  const double len = length(sum);
-  if (len > 1e-6) {
-    node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
-    setFacingBound(node, first, count);
-  }
+  if (setAxis(node, sum)) setFacingBound(node, first, count);
 }
 
 void SilhouetteMesh::mergeChildren(Node& node, const Node& a, const Node& b, const Vec3d& sum) {
   node.lo = vmin(a.lo, b.lo);
   node.hi = vmax(a.hi, b.hi);
   node.skippable = a.skippable && b.skippable;
-  const double len = length(sum);
-  if (len > 1e-6) {
-    node.axis = {float(sum.x / len), float(sum.y / len), float(sum.z / len)};
-    mergeFacingBound(node, a, b);
-  }
+  if (setAxis(node, sum)) mergeFacingBound(node, a, b);
 }
 
 Vec3d SilhouetteMesh::build(uint32_t index, uint32_t first, uint32_t count, const NodeCounts& nodes) {
@@ -382,9 +381,7 @@ void SilhouetteMesh::slotsBelow(const WideNode& w, int i, std::vector<uint32_t>&
 bool SilhouetteMesh::laneBoundHolds(const NodeBound& b, const std::vector<uint32_t>& slots) const {
   for (const uint32_t k : slots) {
     const uint32_t begin = m_slots[k].firstFace, end = m_slots[k + 1].firstFace;
-    // Skippable: no boundary, non-manifold or inconsistent edge (those have other than two opposite faces).
-    const bool simple = end - begin == 2 && ((m_slotFaces[begin] ^ m_slotFaces[begin + 1]) & MeshEdges::kReversed);
-    if (b.skippable && !simple) return false;
+    if (b.skippable && m_edges.edges[m_order[k]].special) return false;  // a skippable lane holds no special edge
     for (uint32_t f = begin; f < end; ++f) {
       const Face& face = m_faces[m_slotFaces[f] >> 2];
       const auto& tri = m_mesh->triangles[face.triangle];
@@ -506,11 +503,12 @@ SilhouetteMesh::Side SilhouetteMesh::side(const ConeBuffer& buffer) const {
   const Vec3d lo = toD(m_rootLo), hi = toD(m_rootHi);
   const Vec3d c = (lo + hi) * 0.5 - buffer.view().origin(), half = (hi - lo) * 0.5;
   const bool finiteFar = std::isfinite(buffer.view().zFar());
-  for (int i = 0; i < ConeClipVolume::kPlanes; ++i)
-    if ((i != 1 || finiteFar) && !worldPlane(buffer, i).reaches(c, half)) return {};
-  const auto less = [&](int i, int j) {
-    return worldPlane(buffer, i).beyond(c, half) <= worldPlane(buffer, j).beyond(c, half);
-  };
+  WorldPlane planes[ConeClipVolume::kPlanes];
+  for (int i = 0; i < ConeClipVolume::kPlanes; ++i) {
+    planes[i] = worldPlane(buffer, i);
+    if ((i != 1 || finiteFar) && !planes[i].reaches(c, half)) return {};
+  }
+  const auto less = [&](int i, int j) { return planes[i].beyond(c, half) <= planes[j].beyond(c, half); };
   return {true, !less(2, 3), less(4, 5)};
 }
 

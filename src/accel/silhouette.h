@@ -155,6 +155,8 @@ class SilhouetteMesh {
   /// A node's box, skippable flag, axis and facing bound from its edges m_keys[first, first + count); `sum` gets
   /// the sum of their faces' unit normals.
   void summarise(Node& node, uint32_t first, uint32_t count, Vec3d& sum) const;
+  /// node.axis from its faces' normal sum; false (no axis) when the sum nearly vanishes.
+  static bool setAxis(Node& node, const Vec3d& sum);
   /// The same from its built children a and b, `sum` being its normal sum.
   static void mergeChildren(Node& node, const Node& a, const Node& b, const Vec3d& sum);
   /// Sets them from the bounds of the node's children a and b (valid, looser).
