@@ -15,6 +15,7 @@
 #include "bench/bench.h"
 #include "bench/bench_images.h"
 #include "bench/bench_math.h"
+#include "bench/bench_report.h"
 #include "scene/scene_json.h"
 
 namespace ct {
@@ -135,6 +136,42 @@ TEST(BenchMath, FormatDuration) {
   EXPECT_EQ(formatDuration(299), "4:59");
   EXPECT_EQ(formatDuration(19492), "5:24:52");
   EXPECT_EQ(formatDuration(12.34), "12.3 s");
+}
+
+// The scaling row's equal-quality target at a million triangles: judged by the fewest scored rays that reach the
+// cone's RMSE, a "more than" bound counting only when it is itself above 16x; rows below a million are not judged.
+TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
+  const auto statusFor = [](size_t triangles, double rmse1024, double rmse2048, double seconds2048 = 3.0) {
+    BenchResults results;
+    ScalingRow row;
+    row.scene = "dense";
+    row.triangles = triangles;
+    row.coneSeconds = 0.1;
+    row.raySeconds = 0.12;
+    row.coneRmse = 0.0001;
+    row.raySweep = {{64, 0.12, 0.001}, {1024, 1.5, rmse1024}, {2048, seconds2048, rmse2048}};
+    row.rayRmse = 0.001;
+    row.rays1024Rmse = rmse1024;
+    row.rays1024Seconds = 1.5;
+    row.equalQuality = equalQualitySpeedup(row.raySweep, row.coneSeconds, *row.coneRmse);
+    results.scaling = {row, row};
+    results.scaling[0].triangles = 1000;
+    std::vector<std::string> statuses;
+    for (const TargetCheck& t : evaluateTargets(results))
+      if (t.name.find("equal-quality speed-up, cone") != std::string::npos) statuses.push_back(t.status + " " + t.measured);
+    return statuses;
+  };
+  // 2048 rays still worse than the cone: more than 3.0 / 0.1 = 30x, a bound above the target.
+  EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015), std::vector<std::string>{"met more than 30.0x"});
+  // 1024 rays reach it: exactly 15x, missed.
+  EXPECT_EQ(statusFor(1310722, 0.0001, 0.00005), std::vector<std::string>{"missed 15.0x (1024 rays)"});
+  // 2048 rays reach it: 30x, met.
+  EXPECT_EQ(statusFor(1310722, 0.0002, 0.0001), std::vector<std::string>{"met 30.0x (2048 rays)"});
+  // No run reaches it and the slowest gives only 15.5x: a bound below the target.
+  EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015, 1.55),
+            std::vector<std::string>{"lower bound below target more than 15.5x"});
+  // Below a million triangles the row is reported, not judged.
+  EXPECT_TRUE(statusFor(999999, 0.0002, 0.00015).empty());
 }
 
 TEST(BenchImages, CropIsClampedToTheImage) {

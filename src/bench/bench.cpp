@@ -473,8 +473,24 @@ std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
   return v;
 }
 
+/// The ray sample counts a generated scaling row is scored at: the row's own, 1024 and 2048 (so that the
+/// equal-quality speed-up is measured, not only bounded by 1024 rays).
+constexpr int kScalingSweep[] = {1024, 2048};
+
+/// One scaling run of `scene`: made, scored against `ref` when given, kept in `results` without its pixels.
+BenchRun scalingRun(Runner& runner, Scene& scene, const std::string& name, const RunSpec& spec,
+                    const std::optional<BenchRun>& ref, BenchResults& results) {
+  BenchRun run = runner.run(scene, name, spec);
+  run.group = "scaling";
+  run.scored = ref.has_value();
+  if (ref) score(run, ref->pixels);
+  run.pixels = Image();
+  results.runs.push_back(run);
+  return run;
+}
+
 /// Cone (fixed buffer) and rays (fixed samples) at triangle counts from 200 to 1.3M; the generated meshes are also
-/// scored against a reference, with 1024 rays beside.
+/// scored against a reference, with rays at 1024 and 2048 samples beside.
 void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results) {
   for (const ScalingScene& s : scalingScenes(config)) {
     Scene scene = loadScalingScene(config, s);
@@ -483,46 +499,41 @@ void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results
     ScalingRow row;
     row.scene = name;
     row.triangles = scene.triangleCount();
+    std::optional<BenchRun> ref;
+    if (s.subdivide > 0 || s.sphereLevels > 0) {
+      RunSpec refSpec = sweepSpec(config, BenchKind::Shadows, config.referenceShadowSamples, "reference");
+      refSpec.label = fmt::format("scaling: reference, {} shadow samples", config.referenceShadowSamples);
+      ref = runner.run(scene, name, refSpec);
+    }
     RunSpec cone;
     cone.mode = "cone";
     cone.shadows = ShadowMode::Cone;
     cone.coneBuffer = config.scalingConeBuffer;
     cone.buffer = config.scalingConeBuffer;
     cone.label = fmt::format("scaling: cone buffer {}, {} triangles", cone.coneBuffer, row.triangles);
-    RunSpec rays = sweepSpec(config, BenchKind::Shadows, config.scalingRaySamples, "rays");
-    rays.label = fmt::format("scaling: rays {} shadow samples, {} triangles", config.scalingRaySamples, row.triangles);
-    const bool scored = s.subdivide > 0 || s.sphereLevels > 0;
-    std::optional<BenchRun> ref;
-    if (scored) {
-      RunSpec refSpec = sweepSpec(config, BenchKind::Shadows, config.referenceShadowSamples, "reference");
-      refSpec.label = fmt::format("scaling: reference, {} shadow samples", config.referenceShadowSamples);
-      ref = runner.run(scene, name, refSpec);
-    }
-    RunSpec rays1024 = sweepSpec(config, BenchKind::Shadows, 1024, "rays");
-    rays1024.label = fmt::format("scaling: rays 1024 shadow samples, {} triangles", row.triangles);
-    std::vector<const RunSpec*> specs = {&cone, &rays};
-    if (scored) specs.push_back(&rays1024);
-    for (const RunSpec* spec : specs) {
-      BenchRun run = runner.run(scene, name, *spec);
-      run.group = "scaling";
-      run.scored = scored;
-      if (scored) score(run, ref->pixels);
-      run.pixels = Image();
-      if (spec == &cone) {
-        row.coneSeconds = run.seconds;
-        row.coneSetupSeconds = run.setupSeconds;
-        row.primitivesPerCone = run.primitivesPerCone;
-        row.edgesPerCone = run.edgesPerCone;
-        if (scored) row.coneRmse = run.rmse;
-      } else if (spec == &rays) {
-        row.raySeconds = run.seconds;
-        row.raySetupSeconds = run.setupSeconds;
-        if (scored) row.rayRmse = run.rmse;
-      } else {
-        row.rays1024Seconds = run.seconds;
-        row.rays1024Rmse = run.rmse;
+    const BenchRun c = scalingRun(runner, scene, name, cone, ref, results);
+    row.coneSeconds = c.seconds;
+    row.coneSetupSeconds = c.setupSeconds;
+    row.primitivesPerCone = c.primitivesPerCone;
+    row.edgesPerCone = c.edgesPerCone;
+    std::vector<int> samples = {config.scalingRaySamples};
+    if (ref) samples.insert(samples.end(), std::begin(kScalingSweep), std::end(kScalingSweep));
+    for (const int n : samples) {
+      RunSpec rays = sweepSpec(config, BenchKind::Shadows, n, "rays");
+      rays.label = fmt::format("scaling: rays {} shadow samples, {} triangles", n, row.triangles);
+      const BenchRun r = scalingRun(runner, scene, name, rays, ref, results);
+      if (n == config.scalingRaySamples) {
+        row.raySeconds = r.seconds;
+        row.raySetupSeconds = r.setupSeconds;
       }
-      results.runs.push_back(std::move(run));
+      if (ref) row.raySweep.push_back({n, r.seconds, r.rmse});
+    }
+    if (ref) {
+      row.coneRmse = c.rmse;
+      row.rayRmse = row.raySweep.front().rmse;
+      row.rays1024Seconds = row.raySweep[1].seconds;
+      row.rays1024Rmse = row.raySweep[1].rmse;
+      row.equalQuality = equalQualitySpeedup(row.raySweep, c.seconds, c.rmse);
     }
     results.scaling.push_back(row);
   }

@@ -134,6 +134,10 @@ struct ScalingRow {
   double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per cone
   /// Generated rows only: RMSE against the reference of the cone run, the ray run and a 1024-ray run.
   std::optional<double> coneRmse, rayRmse, rays1024Rmse, rays1024Seconds;
+  /// Generated rows only: the ray runs scored (ray samples, seconds, RMSE: 64, 1024 and 2048 samples), and the
+  /// cone run's equal-quality speed-up against them (equalQualitySpeedup's rule).
+  std::vector<SweepPoint> raySweep;
+  std::optional<EqualQuality> equalQuality;
 };
 
 struct TargetCheck {

@@ -99,6 +99,31 @@ const ScalingRow* scalingRowOf(const BenchResults& results, const std::string& s
   return nullptr;
 }
 
+/// A scaling row's equal-quality speed-up: "14.2x (2048 rays)", or "more than 26.0x" when no ray run reached the
+/// cone's RMSE.
+std::string scalingSpeedupText(const EqualQuality& q) {
+  return q.lowerBound ? fmt::format("more than {:.1f}x", q.speedup)
+                      : fmt::format("{:.1f}x ({} rays)", q.speedup, q.samples.value_or(0));
+}
+
+/// The equal-quality target at a million triangles and more (issue 9).
+constexpr size_t kMillion = 1000000;
+constexpr double kMillionSpeedup = 16;
+
+/// Issue 9's equal-quality target on the scaling rows of a million triangles and more.
+void millionTrianglesTarget(const BenchResults& results, std::vector<TargetCheck>& out) {
+  for (const ScalingRow& row : results.scaling) {
+    if (!row.equalQuality || row.triangles < kMillion) continue;
+    // Met on a proof: a lower bound ("more than") counts when it is itself at or above the target.
+    const EqualQuality& q = *row.equalQuality;
+    out.push_back({fmt::format("scaling: {} ({} triangles): equal-quality speed-up, cone {} against rays", row.scene,
+                               row.triangles, results.config.scalingConeBuffer),
+                   fmt::format("> {:.0f}x", kMillionSpeedup), scalingSpeedupText(q),
+                   q.speedup > kMillionSpeedup ? "met" : (q.lowerBound ? "lower bound below target" : "missed"),
+                   q.speedup > kMillionSpeedup ? "" : fmt::format("{:.1f} edges per cone", row.edgesPerCone)});
+  }
+}
+
 /// Issue 9's targets: cone time at 235k vs 3,674 triangles, the equal-quality speed-up at 235k and 1.3M triangles.
 void scalingTargets(const BenchResults& results, std::vector<TargetCheck>& out) {
   if (results.scaling.size() < 2) return;
@@ -122,6 +147,7 @@ void scalingTargets(const BenchResults& results, std::vector<TargetCheck>& out) 
     out.push_back({"scaling: power-law exponent of cone time vs triangles", "<= 0.5",
                    fmt::format("{:.2f}", *results.scalingExponent), *results.scalingExponent <= 0.5 ? "met" : "missed",
                    *results.scalingExponent <= 0.5 ? "" : "See the scaling table: edges per cone and the search's node visits."});
+  millionTrianglesTarget(results, out);
   for (const ScalingRow& row : results.scaling) {
     if (!row.coneRmse || !row.rayRmse || !row.rays1024Rmse) continue;
     const bool faster = row.coneSeconds < row.raySeconds, better = *row.coneRmse <= *row.rays1024Rmse;
@@ -308,6 +334,16 @@ Json scalingJson(const BenchResults& results) {
     if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
     if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
     if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
+    if (!r.raySweep.empty()) {
+      Json sweep = Json::array();
+      for (const SweepPoint& p : r.raySweep) sweep.push_back({{"samples", p.samples}, {"seconds", p.seconds}, {"rmse", p.rmse}});
+      o["ray_sweep"] = sweep;
+    }
+    if (r.equalQuality) {
+      o["equal_quality_speedup"] = r.equalQuality->speedup;
+      o["equal_quality_lower_bound"] = r.equalQuality->lowerBound;
+      o["equal_quality_samples"] = r.equalQuality->samples ? Json(*r.equalQuality->samples) : Json(nullptr);
+    }
     scaling.push_back(o);
   }
   return scaling;
@@ -458,16 +494,23 @@ void scalingSection(const BenchResults& results, std::ostringstream& md) {
   md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
                     "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
                     "reference, with a 1024-ray run beside. Setup (building the acceleration structures, not in "
-                    "the render times) is that of the cone and the ray run.\n\n| Scene | Triangles | Cone seconds | "
-                    "Triangles / cone | Edges / cone | Rays seconds | RMSE cone / rays / 1024 rays | Setup cone / rays "
-                    "|\n|---|---|---|---|---|---|---|---|\n",
+                    "the render times) is that of the cone and the ray run. The equal-quality speed-up is the time of "
+                    "the fewest scored rays whose RMSE is at or below the cone's, over the cone's time (\"more than\": "
+                    "none of them reaches it).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | Edges / cone | "
+                    "Rays seconds | RMSE cone / rays / more rays | Equal quality | Setup cone / rays "
+                    "|\n|---|---|---|---|---|---|---|---|---|\n",
                     c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
-  for (const ScalingRow& r : results.scaling)
-    md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {:.3f} / {:.3f} s |\n", r.scene,
-                      r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds,
-                      r.coneRmse ? fmt::format("{:.5f} / {:.5f} / {:.5f}", *r.coneRmse, *r.rayRmse, *r.rays1024Rmse)
-                                 : "-",
+  for (const ScalingRow& r : results.scaling) {
+    std::string rmse = "-", equal = "-";
+    if (r.coneRmse) {
+      rmse = fmt::format("{:.5f}", *r.coneRmse);
+      for (const SweepPoint& p : r.raySweep) rmse += fmt::format(" / {:.5f} ({})", p.rmse, p.samples);
+    }
+    if (r.equalQuality) equal = scalingSpeedupText(*r.equalQuality);
+    md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {} | {:.3f} / {:.3f} s |\n", r.scene,
+                      r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds, rmse, equal,
                       r.coneSetupSeconds, r.raySetupSeconds);
+  }
   if (results.scalingExponent)
     md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
                       *results.scalingExponent);
