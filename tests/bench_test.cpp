@@ -158,7 +158,8 @@ TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
     results.scaling[0].triangles = 1000;
     std::vector<std::string> statuses;
     for (const TargetCheck& t : evaluateTargets(results))
-      if (t.name.find("equal-quality speed-up, cone") != std::string::npos) statuses.push_back(t.status + " " + t.measured);
+      if (t.name.find("equal-quality speed-up, cone") != std::string::npos)
+        statuses.push_back(t.status + " " + t.measured);
     return statuses;
   };
   // 2048 rays still worse than the cone: more than 3.0 / 0.1 = 30x, a bound above the target.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <set>
 #include <string>
+#include <thread>
 
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -171,6 +172,55 @@ int differingPixels(const ConeBuffer& tri, const ConeBuffer& sil) {
 // closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers: the back
 // faces of a mesh seen from every side and distance, and soups of triangles scattered all round the guard frustum
 // (beyond each of its planes) under cones with a finite and with no far plane (a light at infinity).
+TEST(MeshTopology, BuiltOnceFromAnyThreadThenSharedAndRetriedAfterAFailure) {
+  const Mesh ico = makeBumpySphere({0, 0, 0}, 1, 4, 0.2f, 3);
+  const MeshTopology topology(ico);
+  const MeshEdges* seen[2] = {nullptr, nullptr};
+  bool closed[2] = {false, false};
+  std::thread other([&] {
+    seen[1] = &topology.edges();
+    closed[1] = topology.closed();
+  });
+  seen[0] = &topology.edges();
+  closed[0] = topology.closed();
+  other.join();
+  EXPECT_EQ(seen[0], seen[1]);
+  EXPECT_TRUE(closed[0] && closed[1]);
+  const MeshEdges fresh = buildMeshEdges(ico);
+  ASSERT_EQ(seen[0]->edges.size(), fresh.edges.size());
+  EXPECT_EQ(seen[0]->faceRefs, fresh.faceRefs);
+  for (size_t e = 0; e < fresh.edges.size(); ++e)
+    EXPECT_TRUE(seen[0]->edges[e].a == fresh.edges[e].a && seen[0]->edges[e].b == fresh.edges[e].b) << e;
+  // A silhouette mesh over it reads those very edges, and draws what one building its own draws.
+  const SilhouetteMesh shared(topology), own(ico);
+  EXPECT_EQ(&shared.edges(), seen[0]);
+  EXPECT_NE(&own.edges(), seen[0]);
+  Rng rng(5);
+  for (int k = 0; k < 20; ++k) {
+    const Cone cone = coneTowards(rng, {0, 0, 0}, 1, 1.3f, 5);
+    ConeBuffer a(64), b(64);
+    a.reset(cone);
+    b.reset(cone);
+    SilhouetteMesh::Counts ca, cb;
+    shared.draw(a, cone.origin, ca);
+    own.draw(b, cone.origin, cb);
+    a.fillEdges();
+    b.fillEdges();
+    EXPECT_EQ(ca.edges, cb.edges);
+    EXPECT_EQ(a.coveredPixels(), b.coveredPixels());
+  }
+  // A mesh naming a missing vertex: every call throws (nothing half built is kept), and an open one is not closed.
+  Mesh bad;
+  bad.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  bad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const MeshTopology broken(bad);
+  EXPECT_THROW(broken.edges(), std::out_of_range);
+  EXPECT_THROW(broken.closed(), std::out_of_range);
+  bad.triangles.pop_back();
+  EXPECT_EQ(broken.edges().edges.size(), 3u);
+  EXPECT_FALSE(broken.closed());
+}
+
 TEST(Silhouettes, EdgesCountedEachWayCoverWhatTheirTrianglesCover) {
   Rng rng(91);
   const Mesh m = makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 5);

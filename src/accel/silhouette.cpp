@@ -83,19 +83,27 @@ struct SilhouetteMesh::NodeCounts {
   uint32_t at(uint32_t count) const { return nodes.at(count); }
 };
 
-SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
-    : m_mesh(&mesh), m_edges(buildMeshEdges(mesh)) {
-  m_closed = isClosedOriented(mesh, m_edges);
+SilhouetteMesh::SilhouetteMesh(const Mesh& mesh) : m_ownTopology(std::make_unique<MeshTopology>(mesh)) {
+  prepare(*m_ownTopology);
+}
+
+SilhouetteMesh::SilhouetteMesh(const MeshTopology& topology) { prepare(topology); }
+
+void SilhouetteMesh::prepare(const MeshTopology& topology) {
+  m_mesh = &topology.mesh();
+  m_closed = topology.closed();
+  m_edges = &topology.edges();
+  const Mesh& mesh = *m_mesh;
   m_faceNormals.resize(mesh.triangles.size());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) m_faceNormals[t] = storedNormal(mesh, mesh.triangles[t]);
-  m_edgeBounds.resize(m_edges.edges.size());
-  for (size_t e = 0; e < m_edges.edges.size(); ++e) {
-    const MeshEdges::Edge& ed = m_edges.edges[e];
+  m_edgeBounds.resize(m_edges->edges.size());
+  for (size_t e = 0; e < m_edges->edges.size(); ++e) {
+    const MeshEdges::Edge& ed = m_edges->edges[e];
     for (uint32_t k = 0; k < ed.faceCount; ++k)
-      for (const uint32_t v : mesh.triangles[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + k])])
+      for (const uint32_t v : mesh.triangles[MeshEdges::triangleOf(m_edges->faceRefs[ed.firstFace + k])])
         m_edgeBounds[e].extend(mesh.positions[v]);
   }
-  m_keys.resize(m_edges.edges.size());
+  m_keys.resize(m_edges->edges.size());
   for (uint32_t e = 0; e < m_keys.size(); ++e) m_keys[e] = {m_edgeBounds[e].center(), e};
   if (!m_keys.empty()) {
     NodeCounts nodes;
@@ -126,12 +134,12 @@ SilhouetteMesh::SilhouetteMesh(const Mesh& mesh)
 void SilhouetteMesh::layOutFaces() {
   std::vector<uint32_t> faceOf(m_mesh->triangles.size(), UINT32_MAX);
   m_slots.reserve(m_order.size() + 1);
-  m_slotFaces.reserve(m_edges.faceRefs.size());
+  m_slotFaces.reserve(m_edges->faceRefs.size());
   for (const uint32_t e : m_order) {
-    const MeshEdges::Edge& ed = m_edges.edges[e];
+    const MeshEdges::Edge& ed = m_edges->edges[e];
     m_slots.push_back({uint32_t(m_slotFaces.size()), ed.a, ed.b});
     for (uint32_t k = 0; k < ed.faceCount; ++k) {
-      const uint32_t ref = m_edges.faceRefs[ed.firstFace + k], t = MeshEdges::triangleOf(ref);
+      const uint32_t ref = m_edges->faceRefs[ed.firstFace + k], t = MeshEdges::triangleOf(ref);
       if (faceOf[t] == UINT32_MAX) {
         faceOf[t] = uint32_t(m_faces.size());
         const auto& tri = m_mesh->triangles[t];
@@ -155,11 +163,11 @@ void SilhouetteMesh::summarise(Node& node, uint32_t first, uint32_t count, Vec3d
   bool skippable = true;
   for (uint32_t k = first; k < first + count; ++k) {
     const uint32_t e = m_keys[k].edge;
-    const MeshEdges::Edge& ed = m_edges.edges[e];
+    const MeshEdges::Edge& ed = m_edges->edges[e];
     box.extend(m_edgeBounds[e]);
     skippable &= !ed.special;
     for (uint32_t f = 0; f < ed.faceCount; ++f) {
-      const Vec3& n = m_faceNormals[MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f])];
+      const Vec3& n = m_faceNormals[MeshEdges::triangleOf(m_edges->faceRefs[ed.firstFace + f])];
       skippable &= n.x != 0 || n.y != 0 || n.z != 0;
       sum = sum + toD(n);
     }
@@ -240,9 +248,9 @@ void SilhouetteMesh::setFacingBound(Node& node, uint32_t first, uint32_t count) 
   const Vec3d centre = (toD(node.lo) + toD(node.hi)) * 0.5, axis = toD(node.axis);
   double chord = 0, lo = INFINITY, hi = -INFINITY;
   for (uint32_t k = first; k < first + count; ++k) {
-    const MeshEdges::Edge& ed = m_edges.edges[m_keys[k].edge];
+    const MeshEdges::Edge& ed = m_edges->edges[m_keys[k].edge];
     for (uint32_t f = 0; f < ed.faceCount; ++f) {
-      const uint32_t t = MeshEdges::triangleOf(m_edges.faceRefs[ed.firstFace + f]);
+      const uint32_t t = MeshEdges::triangleOf(m_edges->faceRefs[ed.firstFace + f]);
       const Vec3d n = toD(m_faceNormals[t]);
       chord = std::max(chord, length(n - axis));
       const double e = dot(n, toD(m_mesh->positions[m_mesh->triangles[t][0]]) - centre);
@@ -381,7 +389,7 @@ void SilhouetteMesh::slotsBelow(const WideNode& w, int i, std::vector<uint32_t>&
 bool SilhouetteMesh::laneBoundHolds(const NodeBound& b, const std::vector<uint32_t>& slots) const {
   for (const uint32_t k : slots) {
     const uint32_t begin = m_slots[k].firstFace, end = m_slots[k + 1].firstFace;
-    if (b.skippable && m_edges.edges[m_order[k]].special) return false;  // a skippable lane holds no special edge
+    if (b.skippable && m_edges->edges[m_order[k]].special) return false;  // a skippable lane holds no special edge
     for (uint32_t f = begin; f < end; ++f) {
       const Face& face = m_faces[m_slotFaces[f] >> 2];
       const auto& tri = m_mesh->triangles[face.triangle];

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/math.h"
@@ -53,6 +54,9 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// it holds boundary, non-manifold or degenerate elements.
 class SilhouetteMesh {
  public:
+  /// Over the edges of `topology` (its mesh's), which must outlive this.
+  explicit SilhouetteMesh(const MeshTopology& topology);
+  /// Over the edges of `mesh`, built here (a topology of its own).
   explicit SilhouetteMesh(const Mesh& mesh);
   SilhouetteMesh(const Mesh&&) = delete;  // it keeps a pointer to the mesh
 
@@ -77,7 +81,7 @@ class SilhouetteMesh {
     bool covers = false, leftward = false, viaTop = false;
   };
 
-  const MeshEdges& edges() const { return m_edges; }
+  const MeshEdges& edges() const { return *m_edges; }
   const Mesh& mesh() const { return *m_mesh; }
 
   /// A check of the build: the hierarchy's lanes whose bounds fail for an edge or face below them (a face's vertex
@@ -92,6 +96,8 @@ class SilhouetteMesh {
   BoundCheck checkBounds() const;
 
  private:
+  /// The constructors' work: the hierarchy over the edges of `topology`.
+  void prepare(const MeshTopology& topology);
   Side side(const ConeBuffer& buffer) const;
   /// A node of the binary hierarchy (build only): one cache line, in depth-first order, the left child implicit.
   struct alignas(64) Node {
@@ -219,9 +225,10 @@ class SilhouetteMesh {
   /// faces lie together in memory: on large meshes the search is bound by memory latency, not arithmetic.
   void layOutFaces();
 
-  const Mesh* m_mesh;
+  std::unique_ptr<MeshTopology> m_ownTopology;  ///< set when built from a mesh alone
+  const Mesh* m_mesh = nullptr;
   bool m_closed = false;
-  MeshEdges m_edges;
+  const MeshEdges* m_edges = nullptr;
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
   std::vector<Node> m_nodes;          ///< the binary hierarchy (build only)

@@ -476,6 +476,8 @@ std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
 /// The ray sample counts a generated scaling row is scored at: the row's own, 1024 and 2048 (so that the
 /// equal-quality speed-up is measured, not only bounded by 1024 rays).
 constexpr int kScalingSweep[] = {1024, 2048};
+/// The runs the two generated rows add to the cone and the ray run of every row: a reference and the sweep each.
+constexpr int kGeneratedExtraRuns = 2 * (1 + int(std::size(kScalingSweep)));
 
 /// One scaling run of `scene`: made, scored against `ref` when given, kept in `results` without its pixels.
 BenchRun scalingRun(Runner& runner, Scene& scene, const std::string& name, const RunSpec& spec,
@@ -562,7 +564,9 @@ BenchResults runBench(const BenchConfig& configIn) {
 
   const int perScene = 1 + static_cast<int>(config.sweep.size() + config.coneBuffers.size()) + 2;
   const int total = perScene * static_cast<int>(config.scenes.size()) +
-                    (config.scaling ? 2 * static_cast<int>(scalingScenes(config).size()) + (config.scalingGenerated ? 4 : 0) : 0);
+                    (config.scaling ? 2 * static_cast<int>(scalingScenes(config).size()) +
+                                          (config.scalingGenerated ? kGeneratedExtraRuns : 0)
+                                    : 0);
   Runner runner(config, results, total);
   for (const BenchScene& info : config.scenes) benchScene(config, runner, info, results);
   if (config.scaling) scalingRow(config, runner, results);

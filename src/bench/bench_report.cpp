@@ -336,7 +336,8 @@ Json scalingJson(const BenchResults& results) {
     if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
     if (!r.raySweep.empty()) {
       Json sweep = Json::array();
-      for (const SweepPoint& p : r.raySweep) sweep.push_back({{"samples", p.samples}, {"seconds", p.seconds}, {"rmse", p.rmse}});
+      for (const SweepPoint& p : r.raySweep)
+        sweep.push_back({{"samples", p.samples}, {"seconds", p.seconds}, {"rmse", p.rmse}});
       o["ray_sweep"] = sweep;
     }
     if (r.equalQuality) {
@@ -493,11 +494,11 @@ void scalingSection(const BenchResults& results, std::ostringstream& md) {
   const BenchConfig& c = results.config;
   md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
                     "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
-                    "reference, with a 1024-ray run beside. Setup (building the acceleration structures, not in "
-                    "the render times) is that of the cone and the ray run. The equal-quality speed-up is the time of "
-                    "the fewest scored rays whose RMSE is at or below the cone's, over the cone's time (\"more than\": "
-                    "none of them reaches it).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | Edges / cone | "
-                    "Rays seconds | RMSE cone / rays / more rays | Equal quality | Setup cone / rays "
+                    "reference, with runs of 1024 and 2048 rays beside. Setup (building the acceleration structures, "
+                    "not in the render times) is that of the cone and the ray run. The equal-quality speed-up is the "
+                    "time of the fewest scored rays whose RMSE is at or below the cone's, over the cone's time (\"more "
+                    "than\": none of them reaches it).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | "
+                    "Edges / cone | Rays seconds | RMSE cone / rays / more rays | Equal quality | Setup cone / rays "
                     "|\n|---|---|---|---|---|---|---|---|---|\n",
                     c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
   for (const ScalingRow& r : results.scaling) {

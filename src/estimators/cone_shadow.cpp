@@ -19,7 +19,10 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     const bool use = silhouettes == ConeSilhouettes::On ||
                      (silhouettes == ConeSilhouettes::Auto && triangles >= kSilhouetteAutoTriangles);
     if (!use || triangles == 0) continue;
-    m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(scene.meshes[m]));
+    // The mesh shape's own topology: its edges are built once, whether cone BVHs or the silhouettes ask first.
+    const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(scene, m)]->meshTopology();
+    m_silhouettes.push_back(topology ? std::make_unique<SilhouetteMesh>(*topology)
+                                     : std::make_unique<SilhouetteMesh>(scene.meshes[m]));
     skip[m] = true;
   }
   // The shared cone BVH serves when no mesh is drawn by silhouettes; otherwise (or when there is none: the renderer

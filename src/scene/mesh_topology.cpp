@@ -9,6 +9,16 @@ namespace ct {
 
 bool isClosedOriented(const Mesh& mesh) { return isClosedOriented(mesh, buildMeshEdges(mesh)); }
 
+void MeshTopology::build() const {
+  if (m_built.load(std::memory_order_acquire)) return;
+  const std::lock_guard<std::mutex> lock(m_mutex);
+  if (m_built.load(std::memory_order_relaxed)) return;
+  MeshEdges edges = buildMeshEdges(m_mesh);  // a throw leaves it unbuilt, to be tried again
+  m_closed = isClosedOriented(m_mesh, edges);
+  m_edges = std::move(edges);
+  m_built.store(true, std::memory_order_release);
+}
+
 bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
   if (mesh.triangles.size() < 4) return false;
   for (const auto& t : mesh.triangles)

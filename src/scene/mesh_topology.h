@@ -1,7 +1,9 @@
 // Topology facts about meshes that the cone tracer can exploit.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include "scene/scene.h"
@@ -41,5 +43,32 @@ MeshEdges buildMeshEdges(const Mesh& mesh);
 
 /// isClosedOriented from the mesh's edges (buildMeshEdges(mesh)), without building them again.
 bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
+
+/// A mesh's edges (buildMeshEdges) and whether it is closed and consistently oriented (isClosedOriented), built on
+/// first use, once, from any thread, and then shared: the triangle mesh shape owns one, and the silhouette search
+/// reads the same edges, so a dense mesh's edges are built once per render however many parts need them.
+class MeshTopology {
+ public:
+  explicit MeshTopology(const Mesh& mesh) : m_mesh(mesh) {}
+  MeshTopology(const Mesh&&) = delete;  // it keeps a reference to the mesh
+  /// Rethrows buildMeshEdges' errors on every call until a build succeeds.
+  const MeshEdges& edges() const {
+    build();
+    return m_edges;
+  }
+  bool closed() const {
+    build();
+    return m_closed;
+  }
+  const Mesh& mesh() const { return m_mesh; }
+
+ private:
+  void build() const;
+  const Mesh& m_mesh;
+  mutable std::atomic<bool> m_built{false};  ///< m_edges and m_closed are set (read without the lock)
+  mutable std::mutex m_mutex;                ///< held while building
+  mutable MeshEdges m_edges;
+  mutable bool m_closed = false;
+};
 
 }  // namespace ct

@@ -20,6 +20,7 @@ struct RTCSceneTy;
 namespace ct {
 
 class ConeBuffer;
+class MeshTopology;
 class Shape;
 class SurfaceBuffer;
 struct Ray;
@@ -112,6 +113,8 @@ class Shape {
   /// A secondary reflection cone starting on this shape (regionNormal: the unit mean normal of its region), its
   /// start disc shrunk where it would reach through the surface.
   virtual Cone fitStartDisc(const Cone& cone, const Vec3& /*regionNormal*/) const { return cone; }
+  /// A triangle mesh's edges and closedness, shared by everything that needs them; null for other shapes.
+  virtual const MeshTopology* meshTopology() const { return nullptr; }
 };
 
 using ShapeList = std::vector<std::unique_ptr<Shape>>;

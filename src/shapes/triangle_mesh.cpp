@@ -27,12 +27,7 @@ Cone discAbovePlane(const Cone& cone, const Vec3& n) {
 
 }  // namespace
 
-TriangleMeshShape::TriangleMeshShape(const Mesh& mesh) : m_mesh(mesh) {}
-
-bool TriangleMeshShape::closed() const {
-  std::call_once(m_closedOnce, [this] { m_closed = isClosedOriented(m_mesh); });
-  return m_closed;
-}
+TriangleMeshShape::TriangleMeshShape(const Mesh& mesh) : m_mesh(mesh), m_topology(mesh) {}
 
 Bounds3 TriangleMeshShape::bounds() const {
   Bounds3 b;
@@ -123,7 +118,7 @@ ConePrimitive TriangleMeshShape::primitive(uint32_t prim, bool closedMesh) const
 }
 
 void TriangleMeshShape::appendConePrimitives(uint32_t object, std::vector<ConePrimitive>& out) const {
-  const bool closedMesh = closed();
+  const bool closedMesh = m_topology.closed();
   for (uint32_t t = 0; t < m_mesh.triangles.size(); ++t) {
     out.push_back(primitive(t, closedMesh));
     out.back().object = object;
@@ -131,12 +126,12 @@ void TriangleMeshShape::appendConePrimitives(uint32_t object, std::vector<ConePr
 }
 
 std::optional<bool> TriangleMeshShape::drawShadow(uint32_t prim, const Cone& cone, ConeBuffer& buffer) const {
-  return drawPrimitiveShadow(primitive(prim, closed()), cone, buffer);
+  return drawPrimitiveShadow(primitive(prim, m_topology.closed()), cone, buffer);
 }
 
 bool TriangleMeshShape::drawSurface(uint32_t prim, const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item,
                                     int ownSide) const {
-  return drawPrimitiveSurface(primitive(prim, closed()), cone, buffer, item, ownSide);
+  return drawPrimitiveSurface(primitive(prim, m_topology.closed()), cone, buffer, item, ownSide);
 }
 
 std::string TriangleMeshShape::describe(uint32_t prim) const {

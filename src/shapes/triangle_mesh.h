@@ -1,11 +1,10 @@
 // The triangle mesh: Embree's triangle geometry, one cone primitive per triangle (paper §3.2, §4).
 #pragma once
 
-#include <mutex>
-
 #include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
 #include "cone/surface_buffer.h"
+#include "scene/mesh_topology.h"
 #include "shapes/shape.h"
 
 namespace ct {
@@ -31,6 +30,7 @@ class TriangleMeshShape final : public Shape {
   /// may lose those).
   bool seesItself(const Vec3& /*viewer*/) const override { return true; }
   Cone fitStartDisc(const Cone& cone, const Vec3& regionNormal) const override;
+  const MeshTopology* meshTopology() const override { return &m_topology; }
 
   /// The fast paths of ConePrimitive::Kind::Triangle, inlined by the primitive dispatch.
   /// Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone give the
@@ -52,13 +52,10 @@ class TriangleMeshShape final : public Shape {
  private:
   /// Triangle `prim` as a cone primitive of a mesh that is closedMesh (closed()).
   ConePrimitive primitive(uint32_t prim, bool closedMesh) const;
-  /// Closed and consistently oriented (isClosedOriented), found on first use (the first cone BVH that holds the
-  /// mesh): ray shadows and meshes drawn by silhouettes without glossy cones never build the edges it takes, most
-  /// of a dense mesh's setup.
-  bool closed() const;
   const Mesh& m_mesh;
-  mutable std::once_flag m_closedOnce;
-  mutable bool m_closed = false;
+  /// Built on first use (the first cone BVH that holds the mesh, or its silhouette search): ray shadows never build
+  /// the edges it takes, most of a dense mesh's setup.
+  MeshTopology m_topology;
 };
 
 }  // namespace ct
