@@ -329,7 +329,7 @@ TEST(ConeBvh, PrimitivesMatchTheScene) {
     } else {
       ASSERT_EQ(p.kind, ConePrimitive::Kind::Triangle);
       ASSERT_LT(p.object, scene.meshes.size());
-      EXPECT_EQ(p.object, shapeIndexOfMesh(scene, p.object));
+      EXPECT_EQ(p.object, shapeIndexOfMesh(p.object));
       const Mesh& m = scene.meshes[p.object];
       ASSERT_LT(p.prim, m.triangles.size());
       EXPECT_EQ(p.v0, m.positions[m.triangles[p.prim][0]]);

@@ -10,6 +10,7 @@
 #include "cone/cone_buffer.h"
 #include "cone/surface_buffer.h"
 #include "core/rng.h"
+#include "scene/mesh_topology.h"
 #include "shapes/primitive_draw.h"
 #include "test_scenes.h"
 
@@ -185,7 +186,12 @@ TEST(Shapes, TableOrderBoundsAndSelfVisibility) {
   EXPECT_EQ(shapes[0]->describe(1), "objects[0] quad triangle 1");
   EXPECT_EQ(shapes[1]->describe(0), "objects[0] sphere");
   EXPECT_EQ(shapes[2]->describe(0), "objects[0] plane");
-  EXPECT_EQ(shapeIndexOfMesh(s, 0), 0u);
+  EXPECT_EQ(shapeIndexOfMesh(0), 0u);
+  // Only the mesh has a topology, over its own mesh.
+  ASSERT_NE(shapes[0]->meshTopology(), nullptr);
+  EXPECT_EQ(&shapes[0]->meshTopology()->mesh(), &s.meshes[0]);
+  EXPECT_EQ(shapes[1]->meshTopology(), nullptr);
+  EXPECT_EQ(shapes[2]->meshTopology(), nullptr);
   EXPECT_FALSE(shapes[0]->unbounded());
   EXPECT_FALSE(shapes[1]->unbounded());
   EXPECT_TRUE(shapes[2]->unbounded());

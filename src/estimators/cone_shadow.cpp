@@ -20,7 +20,7 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
                      (silhouettes == ConeSilhouettes::Auto && triangles >= kSilhouetteAutoTriangles);
     if (!use || triangles == 0) continue;
     // The mesh shape's own topology: its edges are built once, whether cone BVHs or the silhouettes ask first.
-    const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(scene, m)]->meshTopology();
+    const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(m)]->meshTopology();
     m_silhouettes.push_back(topology ? std::make_unique<SilhouetteMesh>(*topology)
                                      : std::make_unique<SilhouetteMesh>(scene.meshes[m]));
     skip[m] = true;
@@ -102,10 +102,7 @@ bool ConeShadowEstimator::anotherLightMayHide(const LightSource& light, const Co
 }
 
 void ConeShadowEstimator::drawOtherLights(const LightSource& light, const Cone& cone, ConeBuffer& buffer) const {
-  m_access.anyOtherLight(light, [&](const LightSource& other) {
-    other.drawOccluder(cone, buffer);
-    return false;
-  });
+  m_access.forEachOtherLight(light, [&](const LightSource& other) { other.drawOccluder(cone, buffer); });
 }
 
 /// What traceInto's stages need to know of one cone: the receiver's normals and the highlight's lobe axis in the

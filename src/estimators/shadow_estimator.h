@@ -26,6 +26,12 @@ struct SceneAccess {
       if (&rays.light(i) != &light && f(rays.light(i))) return true;
     return false;
   }
+  /// Calls f on every light but `light`.
+  template <class F>
+  void forEachOtherLight(const LightSource& light, F&& f) const {
+    for (uint32_t i = 0; i < scene.lights.size(); ++i)
+      if (&rays.light(i) != &light) f(rays.light(i));
+  }
   /// Material i of the scene as an object, and the material of a shading point (the ray accelerator holds them).
   const MaterialModel& material(uint32_t i) const { return rays.material(i); }
   const MaterialModel& material(const ShadingPoint& sp) const { return rays.material(sp.hit.material); }

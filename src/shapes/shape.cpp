@@ -31,13 +31,11 @@ ShapeList makeShapes(const Scene& scene) {
   return shapes;
 }
 
-uint32_t shapeIndexOfMesh(const Scene& /*scene*/, size_t m) { return uint32_t(m); }  // meshes come first
-
 std::vector<bool> shapesOfMeshes(const Scene& scene, const std::vector<bool>& meshes) {
   std::vector<bool> shapes;
   for (size_t m = 0; m < meshes.size() && m < scene.meshes.size(); ++m) {
     if (!meshes[m]) continue;
-    const uint32_t i = shapeIndexOfMesh(scene, m);
+    const uint32_t i = shapeIndexOfMesh(m);
     if (shapes.size() <= i) shapes.resize(i + 1, false);
     shapes[i] = true;
   }

@@ -122,8 +122,8 @@ using ShapeList = std::vector<std::unique_ptr<Shape>>;
 /// The table: the scene's objects as shapes, meshes, then spheres, then planes (index i is shape i everywhere:
 /// hits, cone primitives, surface items). Shapes refer to the scene's data, which must outlive them.
 ShapeList makeShapes(const Scene& scene);
-/// Index in makeShapes(scene) of scene.meshes[m].
-uint32_t shapeIndexOfMesh(const Scene& scene, size_t m);
+/// Index in makeShapes(scene) of scene.meshes[m], in every scene: meshes come first.
+constexpr uint32_t shapeIndexOfMesh(size_t m) { return uint32_t(m); }
 /// The shapes (indices in makeShapes(scene)) of the meshes m with meshes[m] set, as flags.
 std::vector<bool> shapesOfMeshes(const Scene& scene, const std::vector<bool>& meshes);
 
