@@ -281,6 +281,7 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
     }
   EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
   ASSERT_EQ(j.at("scaling").size(), 3u);
+  EXPECT_TRUE(j.at("roughness").is_array() && j.at("roughness").empty());  // generated rows only
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
   // Issue 10's target for the inter-reflection scene, which has no paper figures (and so no cone-vs-hard one).
   int interreflectionTargets = 0;

@@ -284,6 +284,59 @@ TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
   }
 }
 
+// Rough surfaces fold many times as seen from a grazing apex: each fold is a loop of silhouette edges that raises
+// the winding inside the outline, and the non-zero rule must still give exactly the triangles' coverage.
+TEST(Silhouettes, RoughMeshesFoldsMatchTheTrianglePathBitForBit) {
+  Rng rng(23);
+  for (const float roughness : {0.0f, 0.5f, 1.0f}) {
+    const Mesh m = roughen(makeBumpySphere({0.1f, 0.2f, -0.3f}, 1.0f, 5, 0.2f, 4), roughness, 8);
+    ASSERT_TRUE(isClosedOriented(m));
+    const SilhouetteMesh sm(m);
+    Comparison c;
+    constexpr int kCones = 24;
+    for (int k = 0; k < kCones; ++k) compare({&sm}, coneTowards(rng, {0.1f, 0.2f, -0.3f}, 1.0f, 1.3f, 4), 64, c);
+    std::printf("roughness %.1f: %.1f silhouette edges per cone, %d partial cones, %d mismatches\n", roughness,
+                double(c.edges) / kCones, c.partial, c.mismatches);
+    EXPECT_EQ(c.mismatches, 0) << "roughness " << roughness;
+    EXPECT_GT(c.partial, kCones / 4) << "roughness " << roughness;
+    if (roughness > 0) {
+      EXPECT_GT(c.edges, 3u * kCones * 20) << "folds drawn";
+    }
+  }
+}
+
+TEST(Procedural, RoughenMovesEachVertexAlongItsNormalWithinTheAmount) {
+  const Mesh ico = makeIcosphere({0, 0, 0}, 1, 3);
+  double edge = 0;
+  for (const auto& t : ico.triangles)
+    for (int k = 0; k < 3; ++k) edge += length(ico.positions[t[(k + 1) % 3]] - ico.positions[t[k]]);
+  edge /= 3.0 * ico.triangles.size();
+  const Mesh r = roughen(ico, 0.4f, 5);
+  ASSERT_EQ(r.positions.size(), ico.positions.size());
+  EXPECT_EQ(r.triangles, ico.triangles);
+  double largest = 0;
+  for (size_t v = 0; v < ico.positions.size(); ++v) {
+    // On an icosphere every vertex normal lies within a few degrees of the radial direction.
+    const Vec3 &a = ico.positions[v], &b = r.positions[v];
+    const double moved = length(b - a);
+    if (moved > 1e-6) {
+      EXPECT_LT(length(cross(normalize(b - a), normalize(a))), 0.1f) << v;
+    }
+    EXPECT_LE(moved, 0.4 * edge * (1 + 1e-4)) << v;
+    largest = std::max(largest, moved);
+  }
+  EXPECT_GT(largest, 0.3 * edge);  // the amounts spread over the range
+  const Mesh again = roughen(ico, 0.4f, 5), other = roughen(ico, 0.4f, 6);
+  int same = 0, differ = 0;
+  for (size_t v = 0; v < r.positions.size(); ++v) {
+    same += again.positions[v].x == r.positions[v].x && again.positions[v].y == r.positions[v].y &&
+            again.positions[v].z == r.positions[v].z;
+    differ += length(other.positions[v] - r.positions[v]) > 1e-3f * float(edge);
+  }
+  EXPECT_EQ(same, int(r.positions.size()));  // the same seed, the same mesh
+  EXPECT_GT(differ, int(r.positions.size()) / 2);  // another seed, another one
+}
+
 TEST(Silhouettes, OverlappingOpenAndNonManifoldMeshesMatchTheTrianglePath) {
   Rng rng(92);
   const Mesh a = makeBumpySphere({0, 0, 0}, 1, 4, 0.3f, 1), b = makeBumpySphere({0.8f, 0.3f, 0}, 0.7f, 3, 0.3f, 2);

@@ -445,6 +445,8 @@ struct ScalingScene {
   std::string name;
   int subdivide = 0;    ///< midpoint subdivisions of the bunny
   int sphereLevels = 0; ///< > 0: a bumpy icosphere of 20 * 4^levels triangles instead of the bunny
+  float roughness = 0;  ///< > 0: the mesh roughened by this many mean edge lengths (roughen)
+  bool generated() const { return subdivide > 0 || sphereLevels > 0; }
 };
 
 Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
@@ -460,6 +462,11 @@ Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
     } else {
       m = subdivideMidpoints(std::move(m), s.subdivide);
     }
+    if (s.roughness > 0) {
+      const uint32_t object = m.objectIndex;
+      m = roughen(std::move(m), s.roughness, 17);
+      m.objectIndex = object;
+    }
   }
   return scene;
 }
@@ -467,17 +474,26 @@ Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
 std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
   std::vector<ScalingScene> v = {{"bunny"}, {"bunny-full"}, {"bunny-dense"}};
   if (config.scalingGenerated) {
-    v.push_back({"bunny-235k", 3, 0});
-    v.push_back({"bumpy-sphere-1.3M", 0, 8});
+    v.push_back({"bunny-235k", 3, 0, 0});
+    v.push_back({"bumpy-sphere-1.3M", 0, 8, 0});
   }
   return v;
+}
+
+/// The surface-roughness row (generated rows only): one bumpy icosphere of 327,680 triangles, smooth and roughened
+/// by 0.2 and 0.5 mean edge lengths. Silhouette cones pay for every fold of the surface as seen from the apex; rays
+/// do not.
+std::vector<ScalingScene> roughnessScenes(const BenchConfig& config) {
+  if (!config.scalingGenerated) return {};
+  return {{"bumpy-sphere-327k", 0, 7, 0}, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2f},
+          {"bumpy-sphere-327k-rough-0.5", 0, 7, 0.5f}};
 }
 
 /// The ray sample counts a generated scaling row is scored at: the row's own, 1024 and 2048 (so that the
 /// equal-quality speed-up is measured, not only bounded by 1024 rays).
 constexpr int kScalingSweep[] = {1024, 2048};
-/// The runs the two generated rows add to the cone and the ray run of every row: a reference and the sweep each.
-constexpr int kGeneratedExtraRuns = 2 * (1 + int(std::size(kScalingSweep)));
+/// The runs a generated row adds to the cone and the ray run of every row: a reference and the sweep.
+constexpr int kGeneratedExtraRuns = 1 + int(std::size(kScalingSweep));
 
 /// One scaling run of `scene`: made, scored against `ref` when given, kept in `results` without its pixels.
 BenchRun scalingRun(Runner& runner, Scene& scene, const std::string& name, const RunSpec& spec,
@@ -491,54 +507,61 @@ BenchRun scalingRun(Runner& runner, Scene& scene, const std::string& name, const
   return run;
 }
 
-/// Cone (fixed buffer) and rays (fixed samples) at triangle counts from 200 to 1.3M; the generated meshes are also
-/// scored against a reference, with rays at 1024 and 2048 samples beside.
-void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results) {
-  for (const ScalingScene& s : scalingScenes(config)) {
-    Scene scene = loadScalingScene(config, s);
-    const std::string& name = s.name;
-    runner.warmUp(scene);
-    ScalingRow row;
-    row.scene = name;
-    row.triangles = scene.triangleCount();
-    std::optional<BenchRun> ref;
-    if (s.subdivide > 0 || s.sphereLevels > 0) {
-      RunSpec refSpec = sweepSpec(config, BenchKind::Shadows, config.referenceShadowSamples, "reference");
-      refSpec.label = fmt::format("scaling: reference, {} shadow samples", config.referenceShadowSamples);
-      ref = runner.run(scene, name, refSpec);
-    }
-    RunSpec cone;
-    cone.mode = "cone";
-    cone.shadows = ShadowMode::Cone;
-    cone.coneBuffer = config.scalingConeBuffer;
-    cone.buffer = config.scalingConeBuffer;
-    cone.label = fmt::format("scaling: cone buffer {}, {} triangles", cone.coneBuffer, row.triangles);
-    const BenchRun c = scalingRun(runner, scene, name, cone, ref, results);
-    row.coneSeconds = c.seconds;
-    row.coneSetupSeconds = c.setupSeconds;
-    row.primitivesPerCone = c.primitivesPerCone;
-    row.edgesPerCone = c.edgesPerCone;
-    std::vector<int> samples = {config.scalingRaySamples};
-    if (ref) samples.insert(samples.end(), std::begin(kScalingSweep), std::end(kScalingSweep));
-    for (const int n : samples) {
-      RunSpec rays = sweepSpec(config, BenchKind::Shadows, n, "rays");
-      rays.label = fmt::format("scaling: rays {} shadow samples, {} triangles", n, row.triangles);
-      const BenchRun r = scalingRun(runner, scene, name, rays, ref, results);
-      if (n == config.scalingRaySamples) {
-        row.raySeconds = r.seconds;
-        row.raySetupSeconds = r.setupSeconds;
-      }
-      if (ref) row.raySweep.push_back({n, r.seconds, r.rmse});
-    }
-    if (ref) {
-      row.coneRmse = c.rmse;
-      row.rayRmse = row.raySweep.front().rmse;
-      row.rays1024Seconds = row.raySweep[1].seconds;
-      row.rays1024Rmse = row.raySweep[1].rmse;
-      row.equalQuality = equalQualitySpeedup(row.raySweep, c.seconds, c.rmse);
-    }
-    results.scaling.push_back(row);
+/// One scaling or roughness row: cone (fixed buffer) and rays (fixed samples); a generated mesh is also scored
+/// against a reference, with rays at 1024 and 2048 samples beside.
+ScalingRow measureScaling(const BenchConfig& config, Runner& runner, const ScalingScene& s, BenchResults& results) {
+  Scene scene = loadScalingScene(config, s);
+  const std::string& name = s.name;
+  runner.warmUp(scene);
+  ScalingRow row;
+  row.scene = name;
+  row.triangles = scene.triangleCount();
+  row.roughness = s.roughness;
+  std::optional<BenchRun> ref;
+  if (s.generated()) {
+    RunSpec refSpec = sweepSpec(config, BenchKind::Shadows, config.referenceShadowSamples, "reference");
+    refSpec.label = fmt::format("scaling: reference, {} shadow samples", config.referenceShadowSamples);
+    ref = runner.run(scene, name, refSpec);
   }
+  RunSpec cone;
+  cone.mode = "cone";
+  cone.shadows = ShadowMode::Cone;
+  cone.coneBuffer = config.scalingConeBuffer;
+  cone.buffer = config.scalingConeBuffer;
+  cone.label = fmt::format("scaling: cone buffer {}, {} triangles", cone.coneBuffer, row.triangles);
+  const BenchRun c = scalingRun(runner, scene, name, cone, ref, results);
+  row.coneSeconds = c.seconds;
+  row.coneSetupSeconds = c.setupSeconds;
+  row.primitivesPerCone = c.primitivesPerCone;
+  row.edgesPerCone = c.edgesPerCone;
+  std::vector<int> samples = {config.scalingRaySamples};
+  if (ref) samples.insert(samples.end(), std::begin(kScalingSweep), std::end(kScalingSweep));
+  for (const int n : samples) {
+    RunSpec rays = sweepSpec(config, BenchKind::Shadows, n, "rays");
+    rays.label = fmt::format("scaling: rays {} shadow samples, {} triangles", n, row.triangles);
+    const BenchRun r = scalingRun(runner, scene, name, rays, ref, results);
+    if (n == config.scalingRaySamples) {
+      row.raySeconds = r.seconds;
+      row.raySetupSeconds = r.setupSeconds;
+    }
+    if (ref) row.raySweep.push_back({n, r.seconds, r.rmse});
+  }
+  if (ref) {
+    row.coneRmse = c.rmse;
+    row.rayRmse = row.raySweep.front().rmse;
+    row.rays1024Seconds = row.raySweep[1].seconds;
+    row.rays1024Rmse = row.raySweep[1].rmse;
+    row.equalQuality = equalQualitySpeedup(row.raySweep, c.seconds, c.rmse);
+  }
+  return row;
+}
+
+/// The scaling row (triangle counts from 200 to 1.3M) with its power-law exponent, and the roughness row.
+void scalingRow(const BenchConfig& config, Runner& runner, BenchResults& results) {
+  for (const ScalingScene& s : scalingScenes(config))
+    results.scaling.push_back(measureScaling(config, runner, s, results));
+  for (const ScalingScene& s : roughnessScenes(config))
+    results.roughness.push_back(measureScaling(config, runner, s, results));
   std::vector<double> x, y;
   for (const ScalingRow& r : results.scaling)
     if (r.coneSeconds > 0) {
@@ -563,10 +586,12 @@ BenchResults runBench(const BenchConfig& configIn) {
   prepareOutDir(config.outDir);
 
   const int perScene = 1 + static_cast<int>(config.sweep.size() + config.coneBuffers.size()) + 2;
-  const int total = perScene * static_cast<int>(config.scenes.size()) +
-                    (config.scaling ? 2 * static_cast<int>(scalingScenes(config).size()) +
-                                          (config.scalingGenerated ? kGeneratedExtraRuns : 0)
-                                    : 0);
+  int total = perScene * static_cast<int>(config.scenes.size());
+  if (config.scaling) {
+    std::vector<ScalingScene> rows = scalingScenes(config), rough = roughnessScenes(config);
+    rows.insert(rows.end(), rough.begin(), rough.end());
+    for (const ScalingScene& s : rows) total += 2 + (s.generated() ? kGeneratedExtraRuns : 0);
+  }
   Runner runner(config, results, total);
   for (const BenchScene& info : config.scenes) benchScene(config, runner, info, results);
   if (config.scaling) scalingRow(config, runner, results);

@@ -132,6 +132,7 @@ struct ScalingRow {
   double coneSetupSeconds = 0, raySetupSeconds = 0;  ///< acceleration-structure setup of each run (first render)
   double primitivesPerCone = 0;  ///< of the cone run: triangles (and other primitives) drawn per cone
   double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per cone
+  float roughness = 0;           ///< the mesh roughened by this many mean edge lengths (roughen), or 0
   /// Generated rows only: RMSE against the reference of the cone run, the ray run and a 1024-ray run.
   std::optional<double> coneRmse, rayRmse, rays1024Rmse, rays1024Seconds;
   /// Generated rows only: the ray runs scored (ray samples, seconds, RMSE: 64, 1024 and 2048 samples), and the
@@ -153,6 +154,7 @@ struct BenchResults {
   std::vector<BenchRun> runs;
   std::vector<SceneSummary> summaries;
   std::vector<ScalingRow> scaling;
+  std::vector<ScalingRow> roughness;  ///< one mesh smooth and roughened (generated rows only; not in the exponent)
   std::optional<double> scalingExponent;  ///< least-squares slope of log(cone seconds) against log(triangles)
   std::vector<std::string> skipped;  ///< runs not made, with the reason
   std::vector<TargetCheck> targets;

@@ -315,39 +315,41 @@ Json summaryJson(const BenchResults& results) {
 }
 
 /// results.json's "scaling": the cone and ray runs per triangle count.
-Json scalingJson(const BenchResults& results) {
-  const BenchConfig& c = results.config;
-  Json scaling = Json::array();
-  for (const ScalingRow& r : results.scaling)
-  {
-    Json o = {{"scene", r.scene},
-              {"triangles", r.triangles},
-              {"cone_buffer", c.scalingConeBuffer},
-              {"cone_seconds", r.coneSeconds},
-              {"primitives_per_cone", r.primitivesPerCone},
-              {"edges_per_cone", r.edgesPerCone},
-              {"ray_samples", c.scalingRaySamples},
-              {"rays_seconds", r.raySeconds},
-              {"cone_setup_seconds", r.coneSetupSeconds},
-              {"rays_setup_seconds", r.raySetupSeconds}};
-    if (r.coneRmse) o["cone_rmse"] = *r.coneRmse;
-    if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
-    if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
-    if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
-    if (!r.raySweep.empty()) {
-      Json sweep = Json::array();
-      for (const SweepPoint& p : r.raySweep)
-        sweep.push_back({{"samples", p.samples}, {"seconds", p.seconds}, {"rmse", p.rmse}});
-      o["ray_sweep"] = sweep;
-    }
-    if (r.equalQuality) {
-      o["equal_quality_speedup"] = r.equalQuality->speedup;
-      o["equal_quality_lower_bound"] = r.equalQuality->lowerBound;
-      o["equal_quality_samples"] = r.equalQuality->samples ? Json(*r.equalQuality->samples) : Json(nullptr);
-    }
-    scaling.push_back(o);
+/// One scaling or roughness row of results.json.
+Json scalingRowJson(const ScalingRow& r, const BenchConfig& c) {
+  Json o = {{"scene", r.scene},
+            {"triangles", r.triangles},
+            {"cone_buffer", c.scalingConeBuffer},
+            {"cone_seconds", r.coneSeconds},
+            {"primitives_per_cone", r.primitivesPerCone},
+            {"edges_per_cone", r.edgesPerCone},
+            {"ray_samples", c.scalingRaySamples},
+            {"rays_seconds", r.raySeconds},
+            {"cone_setup_seconds", r.coneSetupSeconds},
+            {"rays_setup_seconds", r.raySetupSeconds},
+            {"roughness", r.roughness}};
+  if (r.coneRmse) o["cone_rmse"] = *r.coneRmse;
+  if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
+  if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
+  if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
+  if (!r.raySweep.empty()) {
+    Json sweep = Json::array();
+    for (const SweepPoint& p : r.raySweep)
+      sweep.push_back({{"samples", p.samples}, {"seconds", p.seconds}, {"rmse", p.rmse}});
+    o["ray_sweep"] = sweep;
   }
-  return scaling;
+  if (r.equalQuality) {
+    o["equal_quality_speedup"] = r.equalQuality->speedup;
+    o["equal_quality_lower_bound"] = r.equalQuality->lowerBound;
+    o["equal_quality_samples"] = r.equalQuality->samples ? Json(*r.equalQuality->samples) : Json(nullptr);
+  }
+  return o;
+}
+
+Json scalingJson(const std::vector<ScalingRow>& rows, const BenchConfig& c) {
+  Json out = Json::array();
+  for (const ScalingRow& r : rows) out.push_back(scalingRowJson(r, c));
+  return out;
 }
 
 }  // namespace
@@ -369,7 +371,8 @@ void writeResultsJson(const BenchResults& results, const std::string& path) {
                             c.shortRunSeconds);
   j["runs"] = runsJson(results);
   j["summary"] = summaryJson(results);
-  j["scaling"] = scalingJson(results);
+  j["scaling"] = scalingJson(results.scaling, results.config);
+  j["roughness"] = scalingJson(results.roughness, results.config);
   if (results.scalingExponent) j["scaling_exponent"] = *results.scalingExponent;
   Json targets = Json::array();
   for (const TargetCheck& t : results.targets)
@@ -489,6 +492,19 @@ void sceneSection(const BenchResults& results, const SceneSummary& s, std::ostri
   }
 }
 
+/// One line of the scaling or roughness table.
+std::string scalingTableRow(const ScalingRow& r) {
+  std::string rmse = "-", equal = "-";
+  if (r.coneRmse) {
+    rmse = fmt::format("{:.5f}", *r.coneRmse);
+    for (const SweepPoint& p : r.raySweep) rmse += fmt::format(" / {:.5f} ({})", p.rmse, p.samples);
+  }
+  if (r.equalQuality) equal = scalingSpeedupText(*r.equalQuality);
+  return fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {} | {:.3f} / {:.3f} s |\n", r.scene,
+                     r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds, rmse, equal,
+                     r.coneSetupSeconds, r.raySetupSeconds);
+}
+
 /// The report's scaling table (cone against rays per triangle count) and the fitted exponent.
 void scalingSection(const BenchResults& results, std::ostringstream& md) {
   const BenchConfig& c = results.config;
@@ -501,20 +517,18 @@ void scalingSection(const BenchResults& results, std::ostringstream& md) {
                     "Edges / cone | Rays seconds | RMSE cone / rays / more rays | Equal quality | Setup cone / rays "
                     "|\n|---|---|---|---|---|---|---|---|---|\n",
                     c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
-  for (const ScalingRow& r : results.scaling) {
-    std::string rmse = "-", equal = "-";
-    if (r.coneRmse) {
-      rmse = fmt::format("{:.5f}", *r.coneRmse);
-      for (const SweepPoint& p : r.raySweep) rmse += fmt::format(" / {:.5f} ({})", p.rmse, p.samples);
-    }
-    if (r.equalQuality) equal = scalingSpeedupText(*r.equalQuality);
-    md << fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {} | {:.3f} / {:.3f} s |\n", r.scene,
-                      r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds, rmse, equal,
-                      r.coneSetupSeconds, r.raySetupSeconds);
-  }
+  for (const ScalingRow& r : results.scaling) md << scalingTableRow(r);
   if (results.scalingExponent)
     md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
                       *results.scalingExponent);
+  if (results.roughness.empty()) return;
+  md << "\n## Surface roughness\n\nOne bumpy icosphere in the bunny's place, smooth and with every vertex moved along "
+        "its normal by up to 0.2 and 0.5 mean edge lengths (as scanned and photogrammetry meshes are rough at their "
+        "triangles' scale). A silhouette cone draws every fold of the surface that it sees, so its cost follows the "
+        "folds, not the triangles; the rays' does not. Same settings and columns as the scaling table (not in its "
+        "exponent).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | Edges / cone | Rays seconds | RMSE "
+        "cone / rays / more rays | Equal quality | Setup cone / rays |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const ScalingRow& r : results.roughness) md << scalingTableRow(r);
 }
 
 }  // namespace

@@ -80,4 +80,25 @@ Mesh makeBumpySphere(const Vec3& centre, float radius, int levels, float bump, u
   return m;
 }
 
+Mesh roughen(Mesh mesh, float amount, uint64_t seed) {
+  std::vector<Vec3> normal(mesh.positions.size(), Vec3{0, 0, 0});
+  double edgeSum = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    const Vec3 n = cross(b - a, c - a);
+    for (const uint32_t v : t) normal[v] = normal[v] + n;
+    edgeSum += double(length(b - a)) + length(c - b) + length(a - c);
+  }
+  if (mesh.triangles.empty()) return mesh;
+  const float step = amount * float(edgeSum / (3.0 * mesh.triangles.size()));
+  Rng rng(seed);
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const float offset = step * (2 * rng.nextFloat() - 1);  // drawn for every vertex: the same seed, the same mesh
+    const float len = length(normal[v]);
+    if (len > 0) mesh.positions[v] = mesh.positions[v] + normal[v] * (offset / len);
+  }
+  mesh.normals.clear();
+  return mesh;
+}
+
 }  // namespace ct

@@ -17,4 +17,10 @@ Mesh subdivideMidpoints(Mesh mesh, int levels);
 /// field (seeded): concave, several layers deep from most viewpoints, still closed and consistently oriented.
 Mesh makeBumpySphere(const Vec3& centre, float radius, int levels, float bump, uint64_t seed, uint32_t material = 0);
 
+/// `mesh` with every vertex moved along its normal (the sum of its faces' winding normals, normalised) by a
+/// uniform random amount in [-amount, amount] times the mesh's mean edge length (seeded): the same topology with a
+/// rough surface, as scanned and photogrammetry meshes are at their triangles' scale. Vertices without a normal
+/// stay. Vertex normals, if any, are dropped (they no longer fit).
+Mesh roughen(Mesh mesh, float amount, uint64_t seed);
+
 }  // namespace ct
