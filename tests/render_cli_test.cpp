@@ -1,5 +1,8 @@
 // End-to-end tests of `conetrace render`: flags, outputs, statistics and every kind of bad input.
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
+
+#include <algorithm>
 
 #include "cli_support.h"
 #include "io/image_io.h"
@@ -196,7 +199,7 @@ TEST_F(RenderCli, ConeSilhouettesFlagAndEdgeStatistics) {
   uint64_t edges[2] = {0, 0};
   for (int on = 0; on < 2; ++on) {
     const std::string stats = file(on ? "on.json" : "off.json");
-    const RunResult r = run("render " + quoted(scene) + " -q --width 32 --height 18 --spp 1 --cone-silhouettes " +
+    const RunResult r = run("render " + quoted(scene) + " --width 32 --height 18 --spp 1 --cone-silhouettes " +
                             (on ? "on" : "off") + " -o " + quoted(file("out.png")) + " --stats-json " + quoted(stats));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::ifstream in(stats);
@@ -205,6 +208,10 @@ TEST_F(RenderCli, ConeSilhouettesFlagAndEdgeStatistics) {
       EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_EQ(j["cone_silhouettes"], on ? "on" : "off");
     edges[on] = j["cone_edges"].get<uint64_t>();
+    // The summary line gives the edges per cone when there are any.
+    const std::string each = fmt::format(
+        "({:.0f} silhouette edges each)", double(edges[on]) / std::max<double>(1, j["cones"].get<double>()));
+    EXPECT_EQ(r.out.find(each) != std::string::npos, on == 1) << r.out;
   }
   EXPECT_EQ(edges[0], 0u);
   EXPECT_GT(edges[1], 100u);
