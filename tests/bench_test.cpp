@@ -138,10 +138,28 @@ TEST(BenchMath, FormatDuration) {
   EXPECT_EQ(formatDuration(12.34), "12.3 s");
 }
 
-// The scaling row's equal-quality target at a million triangles: judged by the fewest scored rays that reach the
-// cone's RMSE, a "more than" bound counting only when it is itself above 16x; rows below a million are not judged.
+// The equal-quality speed-up between the two runs that bracket the cone's RMSE, interpolated in log-log: exact on a
+// power law, with the bracketing runs' own figures as the bounds.
+TEST(BenchMath, BracketedEqualQualityIsExactOnAPowerLaw) {
+  const std::vector<SweepPoint> s = idealSweep();  // rmse = 0.4 / sqrt(n), t = n / 100
+  const auto q = bracketedEqualQuality(s, 0.1, 0.04);  // n = 100 rays: 1 s
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR(q->speedup, 10.0, 1e-9);
+  EXPECT_NEAR(q->below.speedup, 6.4, 1e-9);
+  EXPECT_EQ(q->below.samples, 64);
+  EXPECT_NEAR(q->above.speedup, 25.6, 1e-9);
+  EXPECT_EQ(q->above.samples, 256);
+  EXPECT_FALSE(bracketedEqualQuality(s, 0.1, 0.001).has_value());  // no run reaches it
+  EXPECT_FALSE(bracketedEqualQuality(s, 0.1, 0.5).has_value());    // the fastest run already does
+  EXPECT_THROW(bracketedEqualQuality(s, 0, 0.04), std::invalid_argument);
+}
+
+// The scaling row's equal-quality target at a million triangles: judged by the interpolated figure where ray runs
+// bracket the cone's RMSE, else by the bound, which counts only when it is itself above 16x; rows below a million are
+// not judged.
 TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
-  const auto statusFor = [](size_t triangles, double rmse1024, double rmse2048, double seconds2048 = 3.0) {
+  const auto statusFor = [](size_t triangles, double rmse1024, double rmse2048, double seconds1024 = 1.5,
+                            double seconds2048 = 3.0) {
     BenchResults results;
     ScalingRow row;
     row.scene = "dense";
@@ -149,11 +167,12 @@ TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
     row.coneSeconds = 0.1;
     row.raySeconds = 0.12;
     row.coneRmse = 0.0001;
-    row.raySweep = {{64, 0.12, 0.001}, {1024, 1.5, rmse1024}, {2048, seconds2048, rmse2048}};
+    row.raySweep = {{64, 0.12, 0.001}, {1024, seconds1024, rmse1024}, {2048, seconds2048, rmse2048}};
     row.rayRmse = 0.001;
     row.rays1024Rmse = rmse1024;
-    row.rays1024Seconds = 1.5;
+    row.rays1024Seconds = seconds1024;
     row.equalQuality = equalQualitySpeedup(row.raySweep, row.coneSeconds, *row.coneRmse);
+    row.equalQualityBracket = bracketedEqualQuality(row.raySweep, row.coneSeconds, *row.coneRmse);
     results.scaling = {row, row};
     results.scaling[0].triangles = 1000;
     std::vector<std::string> statuses;
@@ -164,12 +183,17 @@ TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
   };
   // 2048 rays still worse than the cone: more than 3.0 / 0.1 = 30x, a bound above the target.
   EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015), std::vector<std::string>{"met more than 30.0x"});
-  // 1024 rays reach it: exactly 15x, missed.
-  EXPECT_EQ(statusFor(1310722, 0.0001, 0.00005), std::vector<std::string>{"missed 15.0x (1024 rays)"});
-  // 2048 rays reach it: 30x, met.
-  EXPECT_EQ(statusFor(1310722, 0.0002, 0.0001), std::vector<std::string>{"met 30.0x (2048 rays)"});
+  // 2048 rays reach it, 1024 do not: log t linear in log rmse between them, half way: 1.5 sqrt(2) s, 21.2x.
+  EXPECT_EQ(statusFor(1310722, 0.0002, 0.00005),
+            std::vector<std::string>{"met 21.2x (15.0x at 1024 rays, 30.0x at 2048)"});
+  // 1024 rays reach it exactly: 15x, missed (though 2048 rays would give 30x).
+  EXPECT_EQ(statusFor(1310722, 0.0001, 0.00005),
+            std::vector<std::string>{"missed 15.0x (1.2x at 64 rays, 15.0x at 1024)"});
+  // No run reaches it and the slowest gives exactly 16x: not above 16x.
+  EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015, 1.2, 0.1 * 16),
+            std::vector<std::string>{"lower bound below target more than 16.0x"});
   // No run reaches it and the slowest gives only 15.5x: a bound below the target.
-  EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015, 1.55),
+  EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015, 1.2, 1.55),
             std::vector<std::string>{"lower bound below target more than 15.5x"});
   // Below a million triangles the row is reported, not judged.
   EXPECT_TRUE(statusFor(999999, 0.0002, 0.00015).empty());
@@ -222,9 +246,15 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   config.scenesDir = std::string(CONETRACE_SOURCE_DIR) + "/scenes";
   config.outDir = out.string();
   int progressLines = 0;
-  config.progress = [&](const std::string&) { ++progressLines; };
+  std::string lastProgress;
+  config.progress = [&](const std::string& line) {
+    ++progressLines;
+    lastProgress = line;
+  };
   const BenchResults r = runBench(config);
-  EXPECT_GT(progressLines, 0);
+  // One line per run, the last one counting every run: "[N/N] ...".
+  const std::string count = std::to_string(progressLines);
+  EXPECT_EQ(lastProgress.rfind("[" + count + "/" + count + "]", 0), 0u) << lastProgress;
 
   ASSERT_TRUE(fs::exists(out / "report.md"));
   std::ifstream md(out / "report.md");
@@ -261,8 +291,9 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
     }
   }
   EXPECT_EQ(seen, scenes);
-  // Per scene: reference + sweep + cones + hard + the equal-time run.
-  EXPECT_EQ(r.runs.size(), scenes.size() * (1 + config.sweep.size() + config.coneBuffers.size() + 2) + 6);
+  // Per scene: reference + sweep + cones + hard + the equal-time run; the three paper scaling rows' cone and ray
+  // runs; the five generated rows' cone and three ray runs (their references are not kept as runs).
+  EXPECT_EQ(r.runs.size(), scenes.size() * (1 + config.sweep.size() + config.coneBuffers.size() + 2) + 6 + 5 * 4);
   for (const std::string& s : scenes) {
     const auto& sum = j.at("summary").at(s);
     for (const char* k : {"equal_quality_speedup", "speedup_is_lower_bound", "equal_time_error_ratio",
@@ -280,8 +311,27 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
       for (const char* k : {"blurred_rmse", "block_p99", "block_max"}) EXPECT_TRUE(run.at(k).is_number()) << k;
     }
   EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
-  ASSERT_EQ(j.at("scaling").size(), 3u);
-  EXPECT_TRUE(j.at("roughness").is_array() && j.at("roughness").empty());  // generated rows only
+  // The paper rows, then the generated ones (reduced in the tiny suite) scored at the row's rays, 1024 and 2048.
+  ASSERT_EQ(j.at("scaling").size(), 5u);
+  ASSERT_EQ(j.at("roughness").size(), 3u);
+  std::vector<nlohmann::json> generated = {j.at("scaling")[3], j.at("scaling")[4]};
+  for (const auto& row : j.at("roughness")) generated.push_back(row);
+  for (const auto& row : generated) {
+    const std::string name = row.at("scene").get<std::string>();
+    EXPECT_NE(name.find("-reduced"), std::string::npos) << name;
+    ASSERT_EQ(row.at("ray_sweep").size(), 3u) << name;
+    EXPECT_EQ(row.at("ray_sweep")[0].at("samples"), config.scalingRaySamples);
+    EXPECT_EQ(row.at("ray_sweep")[1].at("samples"), 1024);
+    EXPECT_EQ(row.at("ray_sweep")[2].at("samples"), 2048);
+    EXPECT_EQ(row.at("rays1024_rmse"), row.at("ray_sweep")[1].at("rmse"));
+    EXPECT_EQ(row.at("rays_rmse"), row.at("ray_sweep")[0].at("rmse"));
+    EXPECT_TRUE(row.at("equal_quality_speedup").is_number()) << name;
+    EXPECT_TRUE(row.at("equal_quality_lower_bound").is_boolean()) << name;
+  }
+  EXPECT_EQ(j.at("roughness")[0].at("roughness"), 0.0);
+  EXPECT_EQ(j.at("roughness")[2].at("roughness"), 0.5);
+  EXPECT_GT(j.at("roughness")[2].at("edges_per_cone").get<double>(),
+            j.at("roughness")[0].at("edges_per_cone").get<double>());  // a rough surface folds
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
   // Issue 10's target for the inter-reflection scene, which has no paper figures (and so no cone-vs-hard one).
   int interreflectionTargets = 0;

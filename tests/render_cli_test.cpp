@@ -208,10 +208,12 @@ TEST_F(RenderCli, ConeSilhouettesFlagAndEdgeStatistics) {
       EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_EQ(j["cone_silhouettes"], on ? "on" : "off");
     edges[on] = j["cone_edges"].get<uint64_t>();
-    // The summary line gives the edges per cone when there are any.
+    // A second summary line gives the edges per shadow cone when there are any.
+    EXPECT_LE(j["shadow_cones"].get<uint64_t>(), j["cones"].get<uint64_t>());
     const std::string each = fmt::format(
-        "({:.0f} silhouette edges each)", double(edges[on]) / std::max<double>(1, j["cones"].get<double>()));
+        "shadow cones, {:.0f} per cone\n", double(edges[on]) / std::max<double>(1, j["shadow_cones"].get<double>()));
     EXPECT_EQ(r.out.find(each) != std::string::npos, on == 1) << r.out;
+    EXPECT_NE(r.out.find(" cones -> "), std::string::npos) << r.out;  // the first line as before
   }
   EXPECT_EQ(edges[0], 0u);
   EXPECT_GT(edges[1], 100u);

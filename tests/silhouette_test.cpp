@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <set>
 #include <string>
-#include <thread>
 
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -24,7 +23,7 @@ namespace {
 
 /// The triangle path of the shadow cones: every triangle, less those facing the apex in closed, oriented meshes.
 void drawTriangles(ConeBuffer& buf, const Mesh& m, const Vec3& apex) {
-  const bool closed = isClosedOriented(m);
+  const bool closed = MeshTopology(m).closed();
   for (const auto& t : m.triangles) {
     const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
     if (closed && facesPoint(a, b, c, apex)) continue;
@@ -116,37 +115,6 @@ Cone coneTowards(Rng& rng, const Vec3& centre, float r, float dMin, float dMax, 
 
 }  // namespace
 
-TEST(MeshEdges, PairsFacesAndFlagsBoundaryAndNonManifoldEdges) {
-  const Mesh ico = makeIcosphere({0, 0, 0}, 1, 1);
-  const MeshEdges e = buildMeshEdges(ico);
-  EXPECT_EQ(e.edges.size(), ico.triangles.size() * 3 / 2);
-  for (const auto& ed : e.edges) {
-    EXPECT_EQ(ed.faceCount, 2u);
-    EXPECT_FALSE(ed.special);
-  }
-  Mesh fin = ico;  // a third face on edge (t0[0], t0[1]), and an open quad
-  const auto t0 = fin.triangles[0];
-  fin.positions.push_back({3, 3, 3});
-  fin.triangles.push_back({t0[0], t0[1], uint32_t(fin.positions.size() - 1)});
-  const MeshEdges f = buildMeshEdges(fin);
-  int special = 0, owners = 0;
-  for (const auto& ed : f.edges) {
-    special += ed.special;
-    for (uint32_t k = 0; k < ed.faceCount; ++k) owners += (f.faceRefs[ed.firstFace + k] & MeshEdges::kOwner) != 0;
-  }
-  EXPECT_EQ(special, 3);  // the shared edge (3 faces) and the fin's two boundary edges
-  EXPECT_EQ(owners, int(fin.triangles.size()));
-}
-
-TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
-  Mesh m;
-  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  EXPECT_THROW(buildMeshEdges(m), std::out_of_range);
-  m.triangles.pop_back();
-  EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
-}
-
 namespace {
 
 /// Adds the edges of the triangles `tris` to `sil`, counted as `way` says (bit 0: leftward, bit 1: via the top),
@@ -168,34 +136,15 @@ int differingPixels(const ConeBuffer& tri, const ConeBuffer& sil) {
 
 }  // namespace
 
-// ConeBuffer::addEdge alone: the edges of a set of triangles, counted each of the four ways (towards either side,
-// closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers: the back
-// faces of a mesh seen from every side and distance, and soups of triangles scattered all round the guard frustum
-// (beyond each of its planes) under cones with a finite and with no far plane (a light at infinity).
-TEST(MeshTopology, BuiltOnceFromAnyThreadThenSharedAndRetriedAfterAFailure) {
+// A silhouette mesh over a shared topology reads its very edges, and draws what one building its own draws.
+TEST(Silhouettes, SharedTopologyDrawsWhatItsOwnDraws) {
   const Mesh ico = makeBumpySphere({0, 0, 0}, 1, 4, 0.2f, 3);
   const MeshTopology topology(ico);
-  const MeshEdges* seen[2] = {nullptr, nullptr};
-  bool closed[2] = {false, false};
-  std::thread other([&] {
-    seen[1] = &topology.edges();
-    closed[1] = topology.closed();
-  });
-  seen[0] = &topology.edges();
-  closed[0] = topology.closed();
-  other.join();
-  EXPECT_EQ(seen[0], seen[1]);
-  EXPECT_TRUE(closed[0] && closed[1]);
-  const MeshEdges fresh = buildMeshEdges(ico);
-  ASSERT_EQ(seen[0]->edges.size(), fresh.edges.size());
-  EXPECT_EQ(seen[0]->faceRefs, fresh.faceRefs);
-  for (size_t e = 0; e < fresh.edges.size(); ++e)
-    EXPECT_TRUE(seen[0]->edges[e].a == fresh.edges[e].a && seen[0]->edges[e].b == fresh.edges[e].b) << e;
-  // A silhouette mesh over it reads those very edges, and draws what one building its own draws.
   const SilhouetteMesh shared(topology), own(ico);
-  EXPECT_EQ(&shared.edges(), seen[0]);
-  EXPECT_NE(&own.edges(), seen[0]);
+  EXPECT_EQ(&shared.edges(), &topology.edges());
+  EXPECT_NE(&own.edges(), &topology.edges());
   Rng rng(5);
+  uint64_t edges = 0;
   for (int k = 0; k < 20; ++k) {
     const Cone cone = coneTowards(rng, {0, 0, 0}, 1, 1.3f, 5);
     ConeBuffer a(64), b(64);
@@ -208,19 +157,15 @@ TEST(MeshTopology, BuiltOnceFromAnyThreadThenSharedAndRetriedAfterAFailure) {
     b.fillEdges();
     EXPECT_EQ(ca.edges, cb.edges);
     EXPECT_EQ(a.coveredPixels(), b.coveredPixels());
+    edges += ca.edges;
   }
-  // A mesh naming a missing vertex: every call throws (nothing half built is kept), and an open one is not closed.
-  Mesh bad;
-  bad.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  bad.triangles = {{0, 1, 2}, {0, 2, 3}};
-  const MeshTopology broken(bad);
-  EXPECT_THROW(broken.edges(), std::out_of_range);
-  EXPECT_THROW(broken.closed(), std::out_of_range);
-  bad.triangles.pop_back();
-  EXPECT_EQ(broken.edges().edges.size(), 3u);
-  EXPECT_FALSE(broken.closed());
+  EXPECT_GT(edges, 0u);
 }
 
+// ConeBuffer::addEdge alone: the edges of a set of triangles, counted each of the four ways (towards either side,
+// closed off via the top or the bottom guard plane), cover exactly what drawing the triangles covers: the back
+// faces of a mesh seen from every side and distance, and soups of triangles scattered all round the guard frustum
+// (beyond each of its planes) under cones with a finite and with no far plane (a light at infinity).
 TEST(Silhouettes, EdgesCountedEachWayCoverWhatTheirTrianglesCover) {
   Rng rng(91);
   const Mesh m = makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 5);
@@ -290,7 +235,7 @@ TEST(Silhouettes, RoughMeshesFoldsMatchTheTrianglePathBitForBit) {
   Rng rng(23);
   for (const float roughness : {0.0f, 0.5f, 1.0f}) {
     const Mesh m = roughen(makeBumpySphere({0.1f, 0.2f, -0.3f}, 1.0f, 5, 0.2f, 4), roughness, 8);
-    ASSERT_TRUE(isClosedOriented(m));
+    ASSERT_TRUE(MeshTopology(m).closed());
     const SilhouetteMesh sm(m);
     Comparison c;
     constexpr int kCones = 24;
@@ -305,38 +250,6 @@ TEST(Silhouettes, RoughMeshesFoldsMatchTheTrianglePathBitForBit) {
   }
 }
 
-TEST(Procedural, RoughenMovesEachVertexAlongItsNormalWithinTheAmount) {
-  const Mesh ico = makeIcosphere({0, 0, 0}, 1, 3);
-  double edge = 0;
-  for (const auto& t : ico.triangles)
-    for (int k = 0; k < 3; ++k) edge += length(ico.positions[t[(k + 1) % 3]] - ico.positions[t[k]]);
-  edge /= 3.0 * ico.triangles.size();
-  const Mesh r = roughen(ico, 0.4f, 5);
-  ASSERT_EQ(r.positions.size(), ico.positions.size());
-  EXPECT_EQ(r.triangles, ico.triangles);
-  double largest = 0;
-  for (size_t v = 0; v < ico.positions.size(); ++v) {
-    // On an icosphere every vertex normal lies within a few degrees of the radial direction.
-    const Vec3 &a = ico.positions[v], &b = r.positions[v];
-    const double moved = length(b - a);
-    if (moved > 1e-6) {
-      EXPECT_LT(length(cross(normalize(b - a), normalize(a))), 0.1f) << v;
-    }
-    EXPECT_LE(moved, 0.4 * edge * (1 + 1e-4)) << v;
-    largest = std::max(largest, moved);
-  }
-  EXPECT_GT(largest, 0.3 * edge);  // the amounts spread over the range
-  const Mesh again = roughen(ico, 0.4f, 5), other = roughen(ico, 0.4f, 6);
-  int same = 0, differ = 0;
-  for (size_t v = 0; v < r.positions.size(); ++v) {
-    same += again.positions[v].x == r.positions[v].x && again.positions[v].y == r.positions[v].y &&
-            again.positions[v].z == r.positions[v].z;
-    differ += length(other.positions[v] - r.positions[v]) > 1e-3f * float(edge);
-  }
-  EXPECT_EQ(same, int(r.positions.size()));  // the same seed, the same mesh
-  EXPECT_GT(differ, int(r.positions.size()) / 2);  // another seed, another one
-}
-
 TEST(Silhouettes, OverlappingOpenAndNonManifoldMeshesMatchTheTrianglePath) {
   Rng rng(92);
   const Mesh a = makeBumpySphere({0, 0, 0}, 1, 4, 0.3f, 1), b = makeBumpySphere({0.8f, 0.3f, 0}, 0.7f, 3, 0.3f, 2);
@@ -347,8 +260,8 @@ TEST(Silhouettes, OverlappingOpenAndNonManifoldMeshesMatchTheTrianglePath) {
     fins.positions.push_back(b.positions[b.triangles[t][2]] * 1.3f);
     fins.triangles.push_back({b.triangles[t][1], b.triangles[t][0], uint32_t(fins.positions.size() - 1)});
   }
-  ASSERT_FALSE(isClosedOriented(hemi));
-  ASSERT_FALSE(isClosedOriented(fins));
+  ASSERT_FALSE(MeshTopology(hemi).closed());
+  ASSERT_FALSE(MeshTopology(fins).closed());
   const SilhouetteMesh sa(a), sb(b), sh(hemi), sf(fins);
   Comparison overlap, open, nonManifold;
   for (int k = 0; k < 40; ++k) {

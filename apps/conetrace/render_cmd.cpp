@@ -110,15 +110,15 @@ void printSummary(const RenderSettings& rs, const RenderResult& result, const st
   const RenderCounters& c = result.counters;
   const std::string where = result.ranks > 1 ? fmt::format("{} threads on {} ranks", result.threads, result.ranks)
                                              : fmt::format("{} threads", result.threads);
-  // Silhouette edges per cone are what a shadow cone's cost follows on dense meshes (rough ones fold often).
-  const std::string edges = c.coneEdges > 0 && c.cones > 0
-                                ? fmt::format(" ({:.0f} silhouette edges each)", double(c.coneEdges) / c.cones)
-                                : "";
   fmt::print("{}x{}, {} spp, shadows {}, reflections {}: {:.2f} s render + {:.2f} s setup on {}; rays: "
-             "{} primary, {} shadow, {} reflection; {} cones{} -> {}\n",
+             "{} primary, {} shadow, {} reflection; {} cones -> {}\n",
              rs.width, rs.height, rs.spp, toString(rs.shadows), toString(rs.reflections), result.renderSeconds,
              result.setupSeconds, where, humanCount(c.primaryRays), humanCount(c.shadowRays),
-             humanCount(c.reflectionRays), humanCount(c.cones), edges, output);
+             humanCount(c.reflectionRays), humanCount(c.cones), output);
+  // A shadow cone's cost on dense meshes follows the silhouette edges it draws, and rough surfaces fold often.
+  if (c.coneEdges > 0 && c.shadowCones > 0)
+    fmt::print("silhouette edges: {} in {} shadow cones, {:.0f} per cone\n", humanCount(c.coneEdges),
+               humanCount(c.shadowCones), double(c.coneEdges) / double(c.shadowCones));
 }
 
 /// Every rank of an MPI job runs this alike (a single process is a group of one); each failure before the render

@@ -56,6 +56,7 @@ class SilhouetteMesh {
  public:
   /// Over the edges of `topology` (its mesh's), which must outlive this.
   explicit SilhouetteMesh(const MeshTopology& topology);
+  SilhouetteMesh(const MeshTopology&&) = delete;
   /// Over the edges of `mesh`, built here (a topology of its own).
   explicit SilhouetteMesh(const Mesh& mesh);
   SilhouetteMesh(const Mesh&&) = delete;  // it keeps a pointer to the mesh

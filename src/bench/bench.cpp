@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -51,7 +52,7 @@ BenchConfig BenchConfig::tiny() {
   c.glossyConeStandInSamples = 16;
   c.scalingConeBuffer = 16;
   c.scalingRaySamples = 4;
-  c.scalingGenerated = false;
+  c.generatedLevelsLess = 3;  // generated rows of 5,120 to 20,480 triangles, drawn by silhouettes
   c.shortRunSeconds = 0;  // one render per run: the smoke test checks files, not speeds
   c.scenes = suiteScenes("paper");
   return c;
@@ -159,8 +160,10 @@ class Runner {
     run.conesPerPixel = pixels > 0 ? double(r.counters.cones) / pixels : 0;
     const double cones = std::max<double>(1.0, double(r.counters.cones));
     run.primitivesPerCone = double(r.counters.conePrimitives) / cones;
-    run.edgesPerCone = double(r.counters.coneEdges) / cones;
-    run.fallbacksPerCone = double(r.counters.coneFallbacks) / cones;
+    // Silhouette edges and fallbacks are drawn in shadow cones only.
+    const double shadowCones = std::max<double>(1.0, double(r.counters.shadowCones));
+    run.edgesPerCone = double(r.counters.coneEdges) / shadowCones;
+    run.fallbacksPerCone = double(r.counters.coneFallbacks) / shadowCones;
     run.pixels = std::move(r.image);
     return run;
   }
@@ -441,13 +444,28 @@ void benchScene(const BenchConfig& config, Runner& runner, const BenchScene& inf
 }
 
 /// One scene of the scaling row: a scene file, or bunny-full with its bunny replaced by a generated mesh.
+/// The ray sample counts a generated scaling row is scored at besides the row's own: 1024 and 2048 (so that the
+/// equal-quality speed-up is measured, not only bounded by 1024 rays).
+constexpr int kScalingSweep[] = {1024, 2048};
+
 struct ScalingScene {
   std::string name;
   int subdivide = 0;    ///< midpoint subdivisions of the bunny
   int sphereLevels = 0; ///< > 0: a bumpy icosphere of 20 * 4^levels triangles instead of the bunny
   float roughness = 0;  ///< > 0: the mesh roughened by this many mean edge lengths (roughen)
   bool generated() const { return subdivide > 0 || sphereLevels > 0; }
+  /// The runs the row makes: the cone and the ray run; generated rows a reference and the sweep besides.
+  int runs() const { return 2 + (generated() ? 1 + int(std::size(kScalingSweep)) : 0); }
 };
+
+/// `s` with config.generatedLevelsLess subdivision levels taken off (at least one kept) and its name marked.
+ScalingScene reduced(const BenchConfig& config, ScalingScene s) {
+  if (config.generatedLevelsLess <= 0 || !s.generated()) return s;
+  if (s.subdivide > 0) s.subdivide = std::max(1, s.subdivide - config.generatedLevelsLess);
+  if (s.sphereLevels > 0) s.sphereLevels = std::max(1, s.sphereLevels - config.generatedLevelsLess);
+  s.name += "-reduced";
+  return s;
+}
 
 Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
   int height = 0;
@@ -462,11 +480,7 @@ Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
     } else {
       m = subdivideMidpoints(std::move(m), s.subdivide);
     }
-    if (s.roughness > 0) {
-      const uint32_t object = m.objectIndex;
-      m = roughen(std::move(m), s.roughness, 17);
-      m.objectIndex = object;
-    }
+    if (s.roughness > 0) m = roughen(std::move(m), s.roughness, 17);
   }
   return scene;
 }
@@ -474,8 +488,8 @@ Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
 std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
   std::vector<ScalingScene> v = {{"bunny"}, {"bunny-full"}, {"bunny-dense"}};
   if (config.scalingGenerated) {
-    v.push_back({"bunny-235k", 3, 0, 0});
-    v.push_back({"bumpy-sphere-1.3M", 0, 8, 0});
+    v.push_back(reduced(config, {"bunny-235k", 3, 0, 0}));
+    v.push_back(reduced(config, {"bumpy-sphere-1.3M", 0, 8, 0}));
   }
   return v;
 }
@@ -485,15 +499,10 @@ std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
 /// do not.
 std::vector<ScalingScene> roughnessScenes(const BenchConfig& config) {
   if (!config.scalingGenerated) return {};
-  return {{"bumpy-sphere-327k", 0, 7, 0}, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2f},
-          {"bumpy-sphere-327k-rough-0.5", 0, 7, 0.5f}};
+  return {reduced(config, {"bumpy-sphere-327k", 0, 7, 0}), reduced(config, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2f}),
+          reduced(config, {"bumpy-sphere-327k-rough-0.5", 0, 7, 0.5f})};
 }
 
-/// The ray sample counts a generated scaling row is scored at: the row's own, 1024 and 2048 (so that the
-/// equal-quality speed-up is measured, not only bounded by 1024 rays).
-constexpr int kScalingSweep[] = {1024, 2048};
-/// The runs a generated row adds to the cone and the ray run of every row: a reference and the sweep.
-constexpr int kGeneratedExtraRuns = 1 + int(std::size(kScalingSweep));
 
 /// One scaling run of `scene`: made, scored against `ref` when given, kept in `results` without its pixels.
 BenchRun scalingRun(Runner& runner, Scene& scene, const std::string& name, const RunSpec& spec,
@@ -548,10 +557,15 @@ ScalingRow measureScaling(const BenchConfig& config, Runner& runner, const Scali
   }
   if (ref) {
     row.coneRmse = c.rmse;
-    row.rayRmse = row.raySweep.front().rmse;
-    row.rays1024Seconds = row.raySweep[1].seconds;
-    row.rays1024Rmse = row.raySweep[1].rmse;
+    for (const SweepPoint& p : row.raySweep) {
+      if (p.samples == config.scalingRaySamples) row.rayRmse = p.rmse;
+      if (p.samples == 1024) {
+        row.rays1024Seconds = p.seconds;
+        row.rays1024Rmse = p.rmse;
+      }
+    }
     row.equalQuality = equalQualitySpeedup(row.raySweep, c.seconds, c.rmse);
+    row.equalQualityBracket = bracketedEqualQuality(row.raySweep, c.seconds, c.rmse);
   }
   return row;
 }
@@ -588,9 +602,8 @@ BenchResults runBench(const BenchConfig& configIn) {
   const int perScene = 1 + static_cast<int>(config.sweep.size() + config.coneBuffers.size()) + 2;
   int total = perScene * static_cast<int>(config.scenes.size());
   if (config.scaling) {
-    std::vector<ScalingScene> rows = scalingScenes(config), rough = roughnessScenes(config);
-    rows.insert(rows.end(), rough.begin(), rough.end());
-    for (const ScalingScene& s : rows) total += 2 + (s.generated() ? kGeneratedExtraRuns : 0);
+    for (const ScalingScene& s : scalingScenes(config)) total += s.runs();
+    for (const ScalingScene& s : roughnessScenes(config)) total += s.runs();
   }
   Runner runner(config, results, total);
   for (const BenchScene& info : config.scenes) benchScene(config, runner, info, results);

@@ -49,8 +49,12 @@ struct BenchConfig {
   int glossyConeStandInSamples = 64; ///< glossy rays of the stand-in run when cone reflections are missing
   bool scaling = true;               ///< the triangle-count scaling row (bunny, bunny-full, bunny-dense)
   /// The scaling row's generated meshes (issue 9): bunny-full refined to 235,136 triangles and a bumpy sphere of
-  /// 1,310,720, each scored against a reference with 64 and 1024 shadow rays beside the cone run.
+  /// 1,310,720, each scored against a reference with 64, 1024 and 2048 shadow rays beside the cone run; and the
+  /// roughness row (a bumpy sphere of 327,680 triangles, smooth and roughened).
   bool scalingGenerated = true;
+  /// Subdivision levels taken off every generated mesh (at least one level kept; names get "-reduced"): small
+  /// versions of the generated rows for tests.
+  int generatedLevelsLess = 0;
   int scalingConeBuffer = 64;
   int scalingRaySamples = 64;
   double shortRunSeconds = 2.0;      ///< runs faster than this are rendered twice and the minimum is kept
@@ -139,6 +143,8 @@ struct ScalingRow {
   /// cone run's equal-quality speed-up against them (equalQualitySpeedup's rule).
   std::vector<SweepPoint> raySweep;
   std::optional<EqualQuality> equalQuality;
+  /// The same interpolated between the ray runs that bracket the cone's RMSE, when they do.
+  std::optional<BracketedEqualQuality> equalQualityBracket;
 };
 
 struct TargetCheck {

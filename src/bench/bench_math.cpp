@@ -46,6 +46,25 @@ EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double se
   return {best->seconds / seconds, false, best->samples};
 }
 
+std::optional<BracketedEqualQuality> bracketedEqualQuality(const std::vector<SweepPoint>& sweep, double seconds,
+                                                           double rmse) {
+  if (!(seconds > 0)) throw std::invalid_argument("bracketedEqualQuality: seconds must be > 0");
+  std::vector<SweepPoint> pts;
+  for (const SweepPoint& p : sweep)
+    if (p.seconds > 0 && p.rmse > 0) pts.push_back(p);
+  std::sort(pts.begin(), pts.end(), [](const SweepPoint& a, const SweepPoint& b) { return a.seconds < b.seconds; });
+  const auto reach = std::find_if(pts.begin(), pts.end(), [&](const SweepPoint& p) { return p.rmse <= rmse; });
+  if (reach == pts.end() || reach == pts.begin()) return std::nullopt;
+  const SweepPoint &lo = *(reach - 1), &hi = *reach;
+  BracketedEqualQuality q;
+  q.below = {lo.seconds / seconds, true, lo.samples};
+  q.above = {hi.seconds / seconds, false, hi.samples};
+  // log t is linear in log rmse between the two; lo.rmse > rmse >= hi.rmse, so the slope is defined.
+  const double u = std::log(lo.rmse / rmse) / std::log(lo.rmse / hi.rmse);
+  q.speedup = std::exp(std::log(lo.seconds) + u * (std::log(hi.seconds) - std::log(lo.seconds))) / seconds;
+  return q;
+}
+
 std::optional<AffineTime> fitAffineTime(const std::vector<SweepPoint>& sweep) {
   // Weighted least squares of t ~ a + b n with weights 1 / t^2 (timing noise is relative): the normal equations
   // of sum ((a + b n - t) / t)^2.

@@ -30,6 +30,19 @@ struct EqualQuality {
 /// or seconds <= 0.
 EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse);
 
+/// The equal-quality speed-up between the two sweep runs that bracket `rmse`: the first run in time order at or
+/// below it (`above`) and the run before it (`below`, above the RMSE), with the time at which the RMSE falls to
+/// `rmse` interpolated linearly in (log t, log rmse) between them (`speedup`). Unlike equalQualitySpeedup it does
+/// not round up to the run that reaches the RMSE; below.speedup is a proven lower bound (that run misses it).
+struct BracketedEqualQuality {
+  double speedup = 0;                ///< interpolated time / seconds
+  EqualQuality below, above;         ///< the bracketing runs' time / seconds, samples set
+};
+/// Empty when no run reaches `rmse`, or the first that does is the sweep's fastest (nothing below it). Throws
+/// std::invalid_argument for seconds <= 0.
+std::optional<BracketedEqualQuality> bracketedEqualQuality(const std::vector<SweepPoint>& sweep, double seconds,
+                                                           double rmse);
+
 /// A sweep's time as a fixed cost plus a cost per sample, t = fixed + perSample n, fitted to its runs (samples and
 /// seconds > 0) by least squares of the relative residuals (timing noise is relative, so the small runs pin the
 /// fixed cost). Empty for fewer than two distinct sample counts, or where the fit gives a negative fixed cost or a

@@ -99,9 +99,17 @@ const ScalingRow* scalingRowOf(const BenchResults& results, const std::string& s
   return nullptr;
 }
 
-/// A scaling row's equal-quality speed-up: "14.2x (2048 rays)", or "more than 26.0x" when no ray run reached the
-/// cone's RMSE.
-std::string scalingSpeedupText(const EqualQuality& q) {
+/// A scaling row's equal-quality speed-up: interpolated between the ray runs that bracket the cone's RMSE,
+/// "23.6x (13.3x at 1024 rays, 25.9x at 2048)"; else by the sweep's rule, "14.2x (64 rays)" or "more than 26.0x"
+/// when no ray run reached it.
+std::string scalingSpeedupText(const ScalingRow& r) {
+  if (r.equalQualityBracket) {
+    const BracketedEqualQuality& b = *r.equalQualityBracket;
+    return fmt::format("{:.1f}x ({:.1f}x at {} rays, {:.1f}x at {})", b.speedup, b.below.speedup,
+                       b.below.samples.value_or(0), b.above.speedup, b.above.samples.value_or(0));
+  }
+  if (!r.equalQuality) return "-";
+  const EqualQuality& q = *r.equalQuality;
   return q.lowerBound ? fmt::format("more than {:.1f}x", q.speedup)
                       : fmt::format("{:.1f}x ({} rays)", q.speedup, q.samples.value_or(0));
 }
@@ -110,17 +118,21 @@ std::string scalingSpeedupText(const EqualQuality& q) {
 constexpr size_t kMillion = 1000000;
 constexpr double kMillionSpeedup = 16;
 
-/// Issue 9's equal-quality target on the scaling rows of a million triangles and more.
+/// Issue 9's equal-quality target on the scaling rows of a million triangles and more, judged by the interpolated
+/// figure where ray runs bracket the cone's RMSE; where none reaches it, by the bound, which counts when it is
+/// itself above the target.
 void millionTrianglesTarget(const BenchResults& results, std::vector<TargetCheck>& out) {
   for (const ScalingRow& row : results.scaling) {
     if (!row.equalQuality || row.triangles < kMillion) continue;
-    // Met on a proof: a lower bound ("more than") counts when it is itself at or above the target.
     const EqualQuality& q = *row.equalQuality;
+    const double figure = row.equalQualityBracket ? row.equalQualityBracket->speedup : q.speedup;
+    const bool met = figure > kMillionSpeedup;
+    const bool bound = !row.equalQualityBracket && q.lowerBound;
     out.push_back({fmt::format("scaling: {} ({} triangles): equal-quality speed-up, cone {} against rays", row.scene,
                                row.triangles, results.config.scalingConeBuffer),
-                   fmt::format("> {:.0f}x", kMillionSpeedup), scalingSpeedupText(q),
-                   q.speedup > kMillionSpeedup ? "met" : (q.lowerBound ? "lower bound below target" : "missed"),
-                   q.speedup > kMillionSpeedup ? "" : fmt::format("{:.1f} edges per cone", row.edgesPerCone)});
+                   fmt::format("> {:.0f}x", kMillionSpeedup), scalingSpeedupText(row),
+                   met ? "met" : (bound ? "lower bound below target" : "missed"),
+                   met ? "" : fmt::format("{:.1f} edges per cone", row.edgesPerCone)});
   }
 }
 
@@ -314,7 +326,6 @@ Json summaryJson(const BenchResults& results) {
   return summary;
 }
 
-/// results.json's "scaling": the cone and ray runs per triangle count.
 /// One scaling or roughness row of results.json.
 Json scalingRowJson(const ScalingRow& r, const BenchConfig& c) {
   Json o = {{"scene", r.scene},
@@ -327,7 +338,7 @@ Json scalingRowJson(const ScalingRow& r, const BenchConfig& c) {
             {"rays_seconds", r.raySeconds},
             {"cone_setup_seconds", r.coneSetupSeconds},
             {"rays_setup_seconds", r.raySetupSeconds},
-            {"roughness", r.roughness}};
+            {"roughness", double(std::round(r.roughness * 1000)) / 1000}};
   if (r.coneRmse) o["cone_rmse"] = *r.coneRmse;
   if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
   if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
@@ -343,9 +354,16 @@ Json scalingRowJson(const ScalingRow& r, const BenchConfig& c) {
     o["equal_quality_lower_bound"] = r.equalQuality->lowerBound;
     o["equal_quality_samples"] = r.equalQuality->samples ? Json(*r.equalQuality->samples) : Json(nullptr);
   }
+  if (r.equalQualityBracket) {
+    const BracketedEqualQuality& b = *r.equalQualityBracket;
+    o["equal_quality_interpolated"] = b.speedup;
+    o["equal_quality_bracket"] = {{"below", b.below.speedup}, {"below_samples", b.below.samples.value_or(0)},
+                                  {"above", b.above.speedup}, {"above_samples", b.above.samples.value_or(0)}};
+  }
   return o;
 }
 
+/// results.json's "scaling" (the cone and ray runs per triangle count) or "roughness".
 Json scalingJson(const std::vector<ScalingRow>& rows, const BenchConfig& c) {
   Json out = Json::array();
   for (const ScalingRow& r : rows) out.push_back(scalingRowJson(r, c));
@@ -494,27 +512,27 @@ void sceneSection(const BenchResults& results, const SceneSummary& s, std::ostri
 
 /// One line of the scaling or roughness table.
 std::string scalingTableRow(const ScalingRow& r) {
-  std::string rmse = "-", equal = "-";
+  std::string rmse = "-";
   if (r.coneRmse) {
     rmse = fmt::format("{:.5f}", *r.coneRmse);
     for (const SweepPoint& p : r.raySweep) rmse += fmt::format(" / {:.5f} ({})", p.rmse, p.samples);
   }
-  if (r.equalQuality) equal = scalingSpeedupText(*r.equalQuality);
   return fmt::format("| {} | {} | {:.4f} | {:.1f} | {:.1f} | {:.4f} | {} | {} | {:.3f} / {:.3f} s |\n", r.scene,
-                     r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds, rmse, equal,
-                     r.coneSetupSeconds, r.raySetupSeconds);
+                     r.triangles, r.coneSeconds, r.primitivesPerCone, r.edgesPerCone, r.raySeconds, rmse,
+                     scalingSpeedupText(r), r.coneSetupSeconds, r.raySetupSeconds);
 }
 
-/// The report's scaling table (cone against rays per triangle count) and the fitted exponent.
+/// The report's scaling table (cone against rays per triangle count), the fitted exponent and the roughness table.
 void scalingSection(const BenchResults& results, std::ostringstream& md) {
   const BenchConfig& c = results.config;
   md << fmt::format("\n## Scaling with triangle count\n\nFixed quality: cone buffer {}, distributed rays {} shadow "
                     "samples. Generated rows (bunny-full refined; a bumpy icosphere) are scored against a {}-ray "
                     "reference, with runs of 1024 and 2048 rays beside. Setup (building the acceleration structures, "
                     "not in the render times) is that of the cone and the ray run. The equal-quality speed-up is the "
-                    "time of the fewest scored rays whose RMSE is at or below the cone's, over the cone's time (\"more "
-                    "than\": none of them reaches it).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | "
-                    "Edges / cone | Rays seconds | RMSE cone / rays / more rays | Equal quality | Setup cone / rays "
+                    "time at which the rays' RMSE falls to the cone's, over the cone's time: interpolated in log-log "
+                    "between the ray runs around it (their figures beside), else the time of the fewest rays reaching "
+                    "it (\"more than\": none does).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | "
+                    "Edges / cone | Rays seconds | RMSE cone / rays (samples) | Equal quality | Setup cone / rays "
                     "|\n|---|---|---|---|---|---|---|---|---|\n",
                     c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
   for (const ScalingRow& r : results.scaling) md << scalingTableRow(r);
@@ -527,7 +545,7 @@ void scalingSection(const BenchResults& results, std::ostringstream& md) {
         "triangles' scale). A silhouette cone draws every fold of the surface that it sees, so its cost follows the "
         "folds, not the triangles; the rays' does not. Same settings and columns as the scaling table (not in its "
         "exponent).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | Edges / cone | Rays seconds | RMSE "
-        "cone / rays / more rays | Equal quality | Setup cone / rays |\n|---|---|---|---|---|---|---|---|---|\n";
+        "cone / rays (samples) | Equal quality | Setup cone / rays |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ScalingRow& r : results.roughness) md << scalingTableRow(r);
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <stdexcept>
+
 #include "accel/cone_bvh.h"
 #include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
@@ -21,8 +23,9 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     if (!use || triangles == 0) continue;
     // The mesh shape's own topology: its edges are built once, whether cone BVHs or the silhouettes ask first.
     const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(m)]->meshTopology();
-    m_silhouettes.push_back(topology ? std::make_unique<SilhouetteMesh>(*topology)
-                                     : std::make_unique<SilhouetteMesh>(scene.meshes[m]));
+    if (!topology || &topology->mesh() != &scene.meshes[m])
+      throw std::logic_error("ConeShadowEstimator: the shape of a mesh is not that mesh's");
+    m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(*topology));
     skip[m] = true;
   }
   // The shared cone BVH serves when no mesh is drawn by silhouettes; otherwise (or when there is none: the renderer
@@ -233,6 +236,7 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   std::unique_ptr<ConeBuffer>& buffer = reflected ? scratch.reflectedShadowBuffer : scratch.shadowBuffer;
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
+  ++scratch.counters.shadowCones;
   Counts counts;
   const Result r = traceInto(sp, light, *buffer, query, nullptr, &counts);
   if (r.unresolved) return rays();

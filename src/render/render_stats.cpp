@@ -13,6 +13,7 @@ nlohmann::ordered_json renderStatsJson(const RenderSettings& rs, const RenderRes
   j["shadow_rays"] = c.shadowRays;
   j["reflection_rays"] = c.reflectionRays;
   j["cones"] = c.cones;
+  j["shadow_cones"] = c.shadowCones;
   j["cone_primitives"] = c.conePrimitives;
   j["cone_edges"] = c.coneEdges;
   j["cone_fallbacks"] = c.coneFallbacks;

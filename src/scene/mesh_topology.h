@@ -10,11 +10,6 @@
 
 namespace ct {
 
-/// True when the mesh is closed and consistently oriented: every directed edge (a, b) of a triangle appears exactly
-/// once, and its reverse (b, a) exactly once, in another triangle. Then every ray that meets the mesh (from inside
-/// or outside) crosses exactly one triangle facing away from the ray's origin per entry/exit pair, so occlusion can
-/// be decided from the triangles of one facing alone (back-face culling for shadow cones).
-bool isClosedOriented(const Mesh& mesh);
 
 /// The undirected edges of a mesh with their adjacent faces (for silhouette extraction).
 struct MeshEdges {
@@ -41,12 +36,17 @@ struct MeshEdges {
 /// Throws std::out_of_range for a vertex index beyond the positions, std::length_error for 2^30 triangles or more.
 MeshEdges buildMeshEdges(const Mesh& mesh);
 
-/// isClosedOriented from the mesh's edges (buildMeshEdges(mesh)), without building them again.
+/// True when the mesh (with its edges, buildMeshEdges(mesh)) is closed and consistently oriented: every directed
+/// edge (a, b) of a triangle appears exactly once, and its reverse (b, a) exactly once, in another triangle. Then
+/// every ray that meets the mesh (from inside or outside) crosses exactly one triangle facing away from the ray's
+/// origin per entry/exit pair, so occlusion can be decided from the triangles of one facing alone (back-face
+/// culling for shadow cones).
 bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
 
 /// A mesh's edges (buildMeshEdges) and whether it is closed and consistently oriented (isClosedOriented), built on
 /// first use, once, from any thread, and then shared: the triangle mesh shape owns one, and the silhouette search
-/// reads the same edges, so a dense mesh's edges are built once per render however many parts need them.
+/// reads the same edges, so a dense mesh's edges are built once per render however many parts need them. They are
+/// kept as long as the topology (about 24 bytes per edge), also where only closedness was asked for.
 class MeshTopology {
  public:
   explicit MeshTopology(const Mesh& mesh) : m_mesh(mesh) {}

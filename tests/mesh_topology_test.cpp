@@ -1,0 +1,76 @@
+// Mesh edges with their faces, and the topology cache that builds them once per mesh.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <thread>
+
+#include "scene/mesh_topology.h"
+#include "scene/procedural.h"
+
+using namespace ct;
+
+TEST(MeshEdges, PairsFacesAndFlagsBoundaryAndNonManifoldEdges) {
+  const Mesh ico = makeIcosphere({0, 0, 0}, 1, 1);
+  const MeshEdges e = buildMeshEdges(ico);
+  EXPECT_EQ(e.edges.size(), ico.triangles.size() * 3 / 2);
+  for (const auto& ed : e.edges) {
+    EXPECT_EQ(ed.faceCount, 2u);
+    EXPECT_FALSE(ed.special);
+  }
+  Mesh fin = ico;  // a third face on edge (t0[0], t0[1]), and an open quad
+  const auto t0 = fin.triangles[0];
+  fin.positions.push_back({3, 3, 3});
+  fin.triangles.push_back({t0[0], t0[1], uint32_t(fin.positions.size() - 1)});
+  const MeshEdges f = buildMeshEdges(fin);
+  int special = 0, owners = 0;
+  for (const auto& ed : f.edges) {
+    special += ed.special;
+    for (uint32_t k = 0; k < ed.faceCount; ++k) owners += (f.faceRefs[ed.firstFace + k] & MeshEdges::kOwner) != 0;
+  }
+  EXPECT_EQ(special, 3);  // the shared edge (3 faces) and the fin's two boundary edges
+  EXPECT_EQ(owners, int(fin.triangles.size()));
+}
+
+TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  EXPECT_THROW(buildMeshEdges(m), std::out_of_range);
+  m.triangles.pop_back();
+  EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
+}
+
+TEST(MeshTopology, BuiltOnceFromAnyThreadAndRetriedAfterAFailure) {
+  const Mesh ico = makeBumpySphere({0, 0, 0}, 1, 4, 0.2f, 3);
+  const MeshTopology topology(ico);
+  // Both threads ask at once; one builds, and both read the same storage (a second build would be a new vector).
+  const MeshEdges::Edge* seen[2] = {nullptr, nullptr};
+  bool closed[2] = {false, false};
+  std::thread other([&] {
+    seen[1] = topology.edges().edges.data();
+    closed[1] = topology.closed();
+  });
+  seen[0] = topology.edges().edges.data();
+  closed[0] = topology.closed();
+  other.join();
+  EXPECT_EQ(seen[0], seen[1]);
+  EXPECT_EQ(topology.edges().edges.data(), seen[0]);  // and later calls too
+  EXPECT_TRUE(closed[0] && closed[1]);
+  const MeshEdges fresh = buildMeshEdges(ico);
+  const MeshEdges& built = topology.edges();
+  ASSERT_EQ(built.edges.size(), fresh.edges.size());
+  EXPECT_EQ(built.faceRefs, fresh.faceRefs);
+  for (size_t e = 0; e < fresh.edges.size(); ++e)
+    EXPECT_TRUE(built.edges[e].a == fresh.edges[e].a && built.edges[e].b == fresh.edges[e].b) << e;
+  EXPECT_EQ(&topology.mesh(), &ico);
+  // A mesh naming a missing vertex: every call throws (nothing half built is kept), and an open one is not closed.
+  Mesh bad;
+  bad.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  bad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const MeshTopology broken(bad);
+  EXPECT_THROW(broken.edges(), std::out_of_range);
+  EXPECT_THROW(broken.closed(), std::out_of_range);
+  bad.triangles.pop_back();
+  EXPECT_EQ(broken.edges().edges.size(), 3u);
+  EXPECT_FALSE(broken.closed());
+}
