@@ -499,10 +499,10 @@ std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
 /// do not.
 std::vector<ScalingScene> roughnessScenes(const BenchConfig& config) {
   if (!config.scalingGenerated) return {};
-  return {reduced(config, {"bumpy-sphere-327k", 0, 7, 0}), reduced(config, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2f}),
+  return {reduced(config, {"bumpy-sphere-327k", 0, 7, 0}),
+          reduced(config, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2f}),
           reduced(config, {"bumpy-sphere-327k-rough-0.5", 0, 7, 0.5f})};
 }
-
 
 /// One scaling run of `scene`: made, scored against `ref` when given, kept in `results` without its pixels.
 BenchRun scalingRun(Runner& runner, Scene& scene, const std::string& name, const RunSpec& spec,

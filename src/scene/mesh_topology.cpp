@@ -7,8 +7,6 @@
 
 namespace ct {
 
-bool isClosedOriented(const Mesh& mesh) { return isClosedOriented(mesh, buildMeshEdges(mesh)); }
-
 void MeshTopology::build() const {
   if (m_built.load(std::memory_order_acquire)) return;
   const std::lock_guard<std::mutex> lock(m_mutex);

@@ -10,7 +10,6 @@
 
 namespace ct {
 
-
 /// The undirected edges of a mesh with their adjacent faces (for silhouette extraction).
 struct MeshEdges {
   /// A reference to a face adjacent to an edge: bits 2.. the triangle index; bit 0 set when the triangle runs
