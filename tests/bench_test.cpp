@@ -152,6 +152,13 @@ TEST(BenchMath, BracketedEqualQualityIsExactOnAPowerLaw) {
   EXPECT_FALSE(bracketedEqualQuality(s, 0.1, 0.001).has_value());  // no run reaches it
   EXPECT_FALSE(bracketedEqualQuality(s, 0.1, 0.5).has_value());    // the fastest run already does
   EXPECT_THROW(bracketedEqualQuality(s, 0, 0.04), std::invalid_argument);
+  // Runs are taken in sample order: timing noise that makes 256 samples look faster than 64 keeps the pair.
+  std::vector<SweepPoint> noisy = s;
+  noisy[3].seconds = 0.5;  // 256 samples, "faster" than 64 (0.64 s)
+  const auto n = bracketedEqualQuality(noisy, 0.1, 0.04);
+  ASSERT_TRUE(n.has_value());
+  EXPECT_EQ(n->below.samples, 64);
+  EXPECT_EQ(n->above.samples, 256);
 }
 
 // The scaling row's equal-quality target at a million triangles: judged by the interpolated figure where ray runs
@@ -159,7 +166,7 @@ TEST(BenchMath, BracketedEqualQualityIsExactOnAPowerLaw) {
 // not judged.
 TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
   const auto statusFor = [](size_t triangles, double rmse1024, double rmse2048, double seconds1024 = 1.5,
-                            double seconds2048 = 3.0) {
+                            double seconds2048 = 3.0, double rmse64 = 0.001, double seconds64 = 0.12) {
     BenchResults results;
     ScalingRow row;
     row.scene = "dense";
@@ -167,7 +174,7 @@ TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
     row.coneSeconds = 0.1;
     row.raySeconds = 0.12;
     row.coneRmse = 0.0001;
-    row.raySweep = {{64, 0.12, 0.001}, {1024, seconds1024, rmse1024}, {2048, seconds2048, rmse2048}};
+    row.raySweep = {{64, seconds64, rmse64}, {1024, seconds1024, rmse1024}, {2048, seconds2048, rmse2048}};
     row.rayRmse = 0.001;
     row.rays1024Rmse = rmse1024;
     row.rays1024Seconds = seconds1024;
@@ -195,6 +202,11 @@ TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
   // No run reaches it and the slowest gives only 15.5x: a bound below the target.
   EXPECT_EQ(statusFor(1310722, 0.0002, 0.00015, 1.2, 1.55),
             std::vector<std::string>{"lower bound below target more than 15.5x"});
+  // The fewest rays already reach it: their 20x is only an upper bound, so not measured; 1.2x is missed.
+  EXPECT_EQ(statusFor(1310722, 0.00005, 0.00002, 4, 8, 0.0001, 2.0),
+            std::vector<std::string>{"not measured at most 20.0x (the fewest rays, 64, already reach the cone's RMSE)"});
+  EXPECT_EQ(statusFor(1310722, 0.00005, 0.00002, 1.5, 3.0, 0.0001),
+            std::vector<std::string>{"missed at most 1.2x (the fewest rays, 64, already reach the cone's RMSE)"});
   // Below a million triangles the row is reported, not judged.
   EXPECT_TRUE(statusFor(999999, 0.0002, 0.00015).empty());
 }
@@ -239,6 +251,94 @@ nlohmann::json readJson(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
+/// The tiny bench's scaling and roughness rows in results.json: the paper rows, then the generated ones (reduced in
+/// the tiny suite) scored at the row's rays, 1024 and 2048, with their equal-quality figures as the bench's maths
+/// gives them from the row's own numbers.
+void expectGeneratedRows(const nlohmann::json& j, const BenchConfig& config) {
+  ASSERT_EQ(j.at("scaling").size(), 5u);
+  ASSERT_EQ(j.at("roughness").size(), 3u);
+  std::vector<nlohmann::json> generated = {j.at("scaling")[3], j.at("scaling")[4]};
+  for (const auto& row : j.at("roughness")) generated.push_back(row);
+  for (const auto& row : generated) {
+    const std::string name = row.at("scene").get<std::string>();
+    EXPECT_NE(name.find("-reduced"), std::string::npos) << name;
+    ASSERT_EQ(row.at("ray_sweep").size(), 3u) << name;
+    std::vector<SweepPoint> sweep;
+    for (const auto& p : row.at("ray_sweep"))
+      sweep.push_back({p.at("samples").get<int>(), p.at("seconds").get<double>(), p.at("rmse").get<double>()});
+    EXPECT_EQ(sweep[0].samples, config.scalingRaySamples);
+    EXPECT_EQ(sweep[1].samples, 1024);
+    EXPECT_EQ(sweep[2].samples, 2048);
+    EXPECT_EQ(row.at("rays_rmse").get<double>(), sweep[0].rmse);
+    EXPECT_EQ(row.at("rays1024_rmse").get<double>(), sweep[1].rmse);
+    EXPECT_EQ(row.at("rays1024_seconds").get<double>(), sweep[1].seconds);
+    const double seconds = row.at("cone_seconds").get<double>(), rmse = row.at("cone_rmse").get<double>();
+    EXPECT_EQ(row.at("equal_quality_speedup").get<double>(), equalQualitySpeedup(sweep, seconds, rmse).speedup);
+    const auto bracket = bracketedEqualQuality(sweep, seconds, rmse);
+    ASSERT_EQ(row.contains("equal_quality_interpolated"), bracket.has_value()) << name;
+    if (bracket) {
+      EXPECT_EQ(row.at("equal_quality_interpolated").get<double>(), bracket->speedup);
+      EXPECT_EQ(row.at("equal_quality_bracket").at("below_samples").get<int>(), bracket->below.samples.value_or(0));
+    }
+  }
+  EXPECT_EQ(j.at("roughness")[0].at("roughness"), 0.0);
+  EXPECT_EQ(j.at("roughness")[2].at("roughness"), 0.5);
+  EXPECT_GT(j.at("roughness")[2].at("edges_per_cone").get<double>(),
+            j.at("roughness")[0].at("edges_per_cone").get<double>());  // a rough surface folds
+}
+
+/// The tiny bench's paper runs in results.json: their keys, errors and images, for each of `scenes`.
+void expectPaperRuns(const nlohmann::json& j, const fs::path& out, const std::set<std::string>& scenes) {
+  std::set<std::string> seen;
+  for (const auto& run : j.at("runs")) {
+    for (const char* k : {"scene", "mode", "samples", "buffer", "seconds", "rmse", "ssim"})
+      EXPECT_TRUE(run.contains(k)) << k;
+    EXPECT_GE(run.at("seconds").get<double>(), 0.0);
+    if (run.at("group") == "paper") {
+      seen.insert(run.at("scene").get<std::string>());
+      const double rmse = run.at("rmse").get<double>(), ssim = run.at("ssim").get<double>();
+      EXPECT_GE(rmse, 0.0);
+      EXPECT_LE(ssim, 1.0);
+      if (run.at("mode") == "reference") {
+        EXPECT_EQ(rmse, 0.0);
+      }
+      if (run.at("mode") == "rays") {
+        EXPECT_TRUE(run.at("samples").is_number_integer());
+      }
+      if (run.at("mode") == "cone") {
+        EXPECT_TRUE(run.at("buffer").is_number_integer());
+      }
+      ASSERT_TRUE(run.at("image").is_string());
+      EXPECT_TRUE(fs::exists(out / run.at("image").get<std::string>()));
+    }
+  }
+  EXPECT_EQ(seen, scenes);
+}
+
+/// The tiny bench's targets: issue 10's for the inter-reflection scene, and valid statuses with a reason when missed.
+void expectTargets(const nlohmann::json& j) {
+  // The inter-reflection scene has no paper figures, and so no cone-vs-hard target.
+  int interreflectionTargets = 0;
+  for (const auto& t : j.at("targets"))
+    if (t.at("name").get<std::string>().rfind("glossy-interreflection:", 0) == 0) {
+      ++interreflectionTargets;
+      EXPECT_NE(t.at("target").get<std::string>().find(">= 10x with RMSE at or below 64 glossy rays"), std::string::npos)
+          << t;
+    }
+  EXPECT_EQ(interreflectionTargets, 1);
+  EXPECT_TRUE(j.at("summary").at("glossy-interreflection").at("paper").is_null());
+  for (const auto& t : j.at("targets")) {
+    const std::string status = t.at("status");
+    EXPECT_TRUE(status == "met" || status == "missed" || status == "lower bound below target" ||
+                status == "not measured")
+        << status;
+    // Every target that is not met says why.
+    if (status != "met" && status != "not measured") {
+      EXPECT_FALSE(t.at("why").get<std::string>().empty()) << t;
+    }
+  }
+}
+
 TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   const fs::path out = fs::temp_directory_path() / ("conetrace-bench-test-" + std::to_string(getpid()));
   fs::remove_all(out);
@@ -267,30 +367,7 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
   const nlohmann::json j = readJson(out / "results.json");
   ASSERT_TRUE(j.at("runs").is_array());
   const std::set<std::string> scenes = {"three-spheres", "bunny", "glossy", "glossy-interreflection"};
-  std::set<std::string> seen;
-  for (const auto& run : j.at("runs")) {
-    for (const char* k : {"scene", "mode", "samples", "buffer", "seconds", "rmse", "ssim"})
-      EXPECT_TRUE(run.contains(k)) << k;
-    EXPECT_GE(run.at("seconds").get<double>(), 0.0);
-    if (run.at("group") == "paper") {
-      seen.insert(run.at("scene").get<std::string>());
-      const double rmse = run.at("rmse").get<double>(), ssim = run.at("ssim").get<double>();
-      EXPECT_GE(rmse, 0.0);
-      EXPECT_LE(ssim, 1.0);
-      if (run.at("mode") == "reference") {
-        EXPECT_EQ(rmse, 0.0);
-      }
-      if (run.at("mode") == "rays") {
-        EXPECT_TRUE(run.at("samples").is_number_integer());
-      }
-      if (run.at("mode") == "cone") {
-        EXPECT_TRUE(run.at("buffer").is_number_integer());
-      }
-      ASSERT_TRUE(run.at("image").is_string());
-      EXPECT_TRUE(fs::exists(out / run.at("image").get<std::string>()));
-    }
-  }
-  EXPECT_EQ(seen, scenes);
+  expectPaperRuns(j, out, scenes);
   // Per scene: reference + sweep + cones + hard + the equal-time run; the three paper scaling rows' cone and ray
   // runs; the five generated rows' cone and three ray runs (their references are not kept as runs).
   EXPECT_EQ(r.runs.size(), scenes.size() * (1 + config.sweep.size() + config.coneBuffers.size() + 2) + 6 + 5 * 4);
@@ -311,51 +388,13 @@ TEST(BenchSmoke, TinyRunWritesReportAndResults) {
       for (const char* k : {"blurred_rmse", "block_p99", "block_max"}) EXPECT_TRUE(run.at(k).is_number()) << k;
     }
   EXPECT_EQ(j.at("summary").at("bunny").at("sweep_varies"), "shadow_samples");
-  // The paper rows, then the generated ones (reduced in the tiny suite) scored at the row's rays, 1024 and 2048.
-  ASSERT_EQ(j.at("scaling").size(), 5u);
-  ASSERT_EQ(j.at("roughness").size(), 3u);
-  std::vector<nlohmann::json> generated = {j.at("scaling")[3], j.at("scaling")[4]};
-  for (const auto& row : j.at("roughness")) generated.push_back(row);
-  for (const auto& row : generated) {
-    const std::string name = row.at("scene").get<std::string>();
-    EXPECT_NE(name.find("-reduced"), std::string::npos) << name;
-    ASSERT_EQ(row.at("ray_sweep").size(), 3u) << name;
-    EXPECT_EQ(row.at("ray_sweep")[0].at("samples"), config.scalingRaySamples);
-    EXPECT_EQ(row.at("ray_sweep")[1].at("samples"), 1024);
-    EXPECT_EQ(row.at("ray_sweep")[2].at("samples"), 2048);
-    EXPECT_EQ(row.at("rays1024_rmse"), row.at("ray_sweep")[1].at("rmse"));
-    EXPECT_EQ(row.at("rays_rmse"), row.at("ray_sweep")[0].at("rmse"));
-    EXPECT_TRUE(row.at("equal_quality_speedup").is_number()) << name;
-    EXPECT_TRUE(row.at("equal_quality_lower_bound").is_boolean()) << name;
-  }
-  EXPECT_EQ(j.at("roughness")[0].at("roughness"), 0.0);
-  EXPECT_EQ(j.at("roughness")[2].at("roughness"), 0.5);
-  EXPECT_GT(j.at("roughness")[2].at("edges_per_cone").get<double>(),
-            j.at("roughness")[0].at("edges_per_cone").get<double>());  // a rough surface folds
+  expectGeneratedRows(j, config);
   EXPECT_GE(j.at("scaling")[2].at("triangles").get<int>(), 50000);
-  // Issue 10's target for the inter-reflection scene, which has no paper figures (and so no cone-vs-hard one).
-  int interreflectionTargets = 0;
-  for (const auto& t : j.at("targets"))
-    if (t.at("name").get<std::string>().rfind("glossy-interreflection:", 0) == 0) {
-      ++interreflectionTargets;
-      EXPECT_NE(t.at("target").get<std::string>().find(">= 10x with RMSE at or below 64 glossy rays"), std::string::npos)
-          << t;
-    }
-  EXPECT_EQ(interreflectionTargets, 1);
-  EXPECT_TRUE(j.at("summary").at("glossy-interreflection").at("paper").is_null());
-  for (const auto& t : j.at("targets")) {
-    const std::string status = t.at("status");
-    EXPECT_TRUE(status == "met" || status == "missed" || status == "lower bound below target" ||
-                status == "not measured")
-        << status;
-    // Every target that is not met says why.
-    if (status != "met" && status != "not measured") {
-      EXPECT_FALSE(t.at("why").get<std::string>().empty()) << t;
-    }
-  }
+  expectTargets(j);
 
-  // A second run reuses the cached references (same scenes, same settings).
+  // A second run reuses the cached references (same scenes, same settings; the scaling rows keep none).
   config.progress = nullptr;
+  config.scaling = false;
   const BenchResults again = runBench(config);
   int cached = 0;
   for (const BenchRun& run : again.runs) cached += run.cached;

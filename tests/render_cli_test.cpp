@@ -213,7 +213,7 @@ TEST_F(RenderCli, ConeSilhouettesFlagAndEdgeStatistics) {
     const std::string each = fmt::format(
         "shadow cones, {:.0f} per cone\n", double(edges[on]) / std::max<double>(1, j["shadow_cones"].get<double>()));
     EXPECT_EQ(r.out.find(each) != std::string::npos, on == 1) << r.out;
-    EXPECT_NE(r.out.find(" cones -> "), std::string::npos) << r.out;  // the first line as before
+    EXPECT_NE(r.out.find(" cones -> "), std::string::npos) << r.out;  // the first line keeps its form
   }
   EXPECT_EQ(edges[0], 0u);
   EXPECT_GT(edges[1], 100u);

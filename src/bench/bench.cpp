@@ -443,11 +443,11 @@ void benchScene(const BenchConfig& config, Runner& runner, const BenchScene& inf
   results.summaries.push_back(std::move(summary));
 }
 
-/// One scene of the scaling row: a scene file, or bunny-full with its bunny replaced by a generated mesh.
 /// The ray sample counts a generated scaling row is scored at besides the row's own: 1024 and 2048 (so that the
 /// equal-quality speed-up is measured, not only bounded by 1024 rays).
 constexpr int kScalingSweep[] = {1024, 2048};
 
+/// One scene of the scaling row: a scene file, or bunny-full with its bunny replaced by a generated mesh.
 struct ScalingScene {
   std::string name;
   int subdivide = 0;    ///< midpoint subdivisions of the bunny

@@ -135,7 +135,7 @@ struct ScalingRow {
   double coneSeconds = 0, raySeconds = 0;
   double coneSetupSeconds = 0, raySetupSeconds = 0;  ///< acceleration-structure setup of each run (first render)
   double primitivesPerCone = 0;  ///< of the cone run: triangles (and other primitives) drawn per cone
-  double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per cone
+  double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per shadow cone
   float roughness = 0;           ///< the mesh roughened by this many mean edge lengths (roughen), or 0
   /// Generated rows only: RMSE against the reference of the cone run, the ray run and a 1024-ray run.
   std::optional<double> coneRmse, rayRmse, rays1024Rmse, rays1024Seconds;

@@ -52,15 +52,18 @@ std::optional<BracketedEqualQuality> bracketedEqualQuality(const std::vector<Swe
   std::vector<SweepPoint> pts;
   for (const SweepPoint& p : sweep)
     if (p.seconds > 0 && p.rmse > 0) pts.push_back(p);
-  std::sort(pts.begin(), pts.end(), [](const SweepPoint& a, const SweepPoint& b) { return a.seconds < b.seconds; });
+  // In sample order, the variable the sweep sets (times of close runs may swap by noise).
+  std::stable_sort(pts.begin(), pts.end(),
+                   [](const SweepPoint& a, const SweepPoint& b) { return a.samples < b.samples; });
   const auto reach = std::find_if(pts.begin(), pts.end(), [&](const SweepPoint& p) { return p.rmse <= rmse; });
   if (reach == pts.end() || reach == pts.begin()) return std::nullopt;
   const SweepPoint &lo = *(reach - 1), &hi = *reach;
   BracketedEqualQuality q;
   q.below = {lo.seconds / seconds, true, lo.samples};
   q.above = {hi.seconds / seconds, false, hi.samples};
-  // log t is linear in log rmse between the two; lo.rmse > rmse >= hi.rmse, so the slope is defined.
-  const double u = std::log(lo.rmse / rmse) / std::log(lo.rmse / hi.rmse);
+  // log t is linear in log rmse between the two; lo.rmse > rmse >= hi.rmse (a rounded-away gap: take hi).
+  const double gap = std::log(lo.rmse / hi.rmse);
+  const double u = gap > 0 ? std::log(lo.rmse / rmse) / gap : 1.0;
   q.speedup = std::exp(std::log(lo.seconds) + u * (std::log(hi.seconds) - std::log(lo.seconds))) / seconds;
   return q;
 }

@@ -30,16 +30,18 @@ struct EqualQuality {
 /// or seconds <= 0.
 EqualQuality equalQualitySpeedup(const std::vector<SweepPoint>& sweep, double seconds, double rmse);
 
-/// The equal-quality speed-up between the two sweep runs that bracket `rmse`: the first run in time order at or
-/// below it (`above`) and the run before it (`below`, above the RMSE), with the time at which the RMSE falls to
+/// The equal-quality speed-up between the two sweep runs that bracket `rmse`: in sample order, the first run whose
+/// RMSE is at or below it and the run before it, whose RMSE is above it, with the time at which the RMSE falls to
 /// `rmse` interpolated linearly in (log t, log rmse) between them (`speedup`). Unlike equalQualitySpeedup it does
-/// not round up to the run that reaches the RMSE; below.speedup is a proven lower bound (that run misses it).
+/// not round up to the run that reaches the RMSE; where the RMSE falls with the samples, the run that misses it
+/// gives a lower bound and the one that reaches it an upper one.
 struct BracketedEqualQuality {
-  double speedup = 0;                ///< interpolated time / seconds
-  EqualQuality below, above;         ///< the bracketing runs' time / seconds, samples set
+  double speedup = 0;  ///< interpolated time / seconds
+  EqualQuality below;  ///< the run of fewer samples (RMSE above `rmse`): its time / seconds
+  EqualQuality above;  ///< the run of more samples (RMSE at or below `rmse`): its time / seconds
 };
-/// Empty when no run reaches `rmse`, or the first that does is the sweep's fastest (nothing below it). Throws
-/// std::invalid_argument for seconds <= 0.
+/// Empty when no run reaches `rmse`, or the first that does has the fewest samples (none misses it). Runs with
+/// seconds or RMSE <= 0 are left out. Throws std::invalid_argument for seconds <= 0.
 std::optional<BracketedEqualQuality> bracketedEqualQuality(const std::vector<SweepPoint>& sweep, double seconds,
                                                            double rmse);
 

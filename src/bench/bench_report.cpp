@@ -120,19 +120,25 @@ constexpr double kMillionSpeedup = 16;
 
 /// Issue 9's equal-quality target on the scaling rows of a million triangles and more, judged by the interpolated
 /// figure where ray runs bracket the cone's RMSE; where none reaches it, by the bound, which counts when it is
-/// itself above the target.
+/// itself above the target. Where the fewest rays already reach it, their figure is only an upper bound: met never.
 void millionTrianglesTarget(const BenchResults& results, std::vector<TargetCheck>& out) {
   for (const ScalingRow& row : results.scaling) {
     if (!row.equalQuality || row.triangles < kMillion) continue;
     const EqualQuality& q = *row.equalQuality;
-    const double figure = row.equalQualityBracket ? row.equalQualityBracket->speedup : q.speedup;
-    const bool met = figure > kMillionSpeedup;
-    const bool bound = !row.equalQualityBracket && q.lowerBound;
-    out.push_back({fmt::format("scaling: {} ({} triangles): equal-quality speed-up, cone {} against rays", row.scene,
-                               row.triangles, results.config.scalingConeBuffer),
-                   fmt::format("> {:.0f}x", kMillionSpeedup), scalingSpeedupText(row),
-                   met ? "met" : (bound ? "lower bound below target" : "missed"),
-                   met ? "" : fmt::format("{:.1f} edges per cone", row.edgesPerCone)});
+    TargetCheck t{fmt::format("scaling: {} ({} triangles): equal-quality speed-up, cone {} against rays", row.scene,
+                              row.triangles, results.config.scalingConeBuffer),
+                  fmt::format("> {:.0f}x", kMillionSpeedup), scalingSpeedupText(row), "", ""};
+    if (row.equalQualityBracket) {
+      t.status = row.equalQualityBracket->speedup > kMillionSpeedup ? "met" : "missed";
+    } else if (q.lowerBound) {
+      t.status = q.speedup > kMillionSpeedup ? "met" : "lower bound below target";
+    } else {
+      t.status = q.speedup > kMillionSpeedup ? "not measured" : "missed";
+      t.measured = fmt::format("at most {:.1f}x (the fewest rays, {}, already reach the cone's RMSE)", q.speedup,
+                               q.samples.value_or(0));
+    }
+    if (t.status != "met") t.why = fmt::format("{:.1f} edges per cone", row.edgesPerCone);
+    out.push_back(t);
   }
 }
 

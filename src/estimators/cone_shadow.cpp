@@ -236,10 +236,10 @@ LightEstimate ConeShadowEstimator::estimate(const ShadingPoint& sp, uint32_t lig
   std::unique_ptr<ConeBuffer>& buffer = reflected ? scratch.reflectedShadowBuffer : scratch.shadowBuffer;
   if (!buffer || buffer->resolution() != resolution) buffer = std::make_unique<ConeBuffer>(resolution);
   ++scratch.counters.cones;
-  ++scratch.counters.shadowCones;
   Counts counts;
   const Result r = traceInto(sp, light, *buffer, query, nullptr, &counts);
   if (r.unresolved) return rays();
+  ++scratch.counters.shadowCones;  // resolved: its counts are kept
   scratch.counters.conePrimitives += counts.primitives;
   scratch.counters.coneEdges += counts.edges;
   scratch.counters.coneFallbacks += counts.fallbacks;
