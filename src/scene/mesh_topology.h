@@ -45,7 +45,8 @@ bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
 /// A mesh's edges (buildMeshEdges) and whether it is closed and consistently oriented (isClosedOriented), built on
 /// first use, once, from any thread, and then shared: the triangle mesh shape owns one, and the silhouette search
 /// reads the same edges, so a dense mesh's edges are built once per render however many parts need them. They are
-/// kept as long as the topology (about 24 bytes per edge), also where only closedness was asked for.
+/// kept as long as the topology (about 28 bytes per edge with its face references), also where only closedness was
+/// asked for.
 class MeshTopology {
  public:
   explicit MeshTopology(const Mesh& mesh) : m_mesh(mesh) {}
