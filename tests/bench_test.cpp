@@ -175,9 +175,6 @@ TEST(BenchReport, MillionTriangleRowIsJudgedByItsEqualQualitySpeedup) {
     row.raySeconds = 0.12;
     row.coneRmse = 0.0001;
     row.raySweep = {{64, seconds64, rmse64}, {1024, seconds1024, rmse1024}, {2048, seconds2048, rmse2048}};
-    row.rayRmse = 0.001;
-    row.rays1024Rmse = rmse1024;
-    row.rays1024Seconds = seconds1024;
     row.equalQuality = equalQualitySpeedup(row.raySweep, row.coneSeconds, *row.coneRmse);
     row.equalQualityBracket = bracketedEqualQuality(row.raySweep, row.coneSeconds, *row.coneRmse);
     results.scaling = {row, row};

@@ -452,7 +452,7 @@ struct ScalingScene {
   std::string name;
   int subdivide = 0;    ///< midpoint subdivisions of the bunny
   int sphereLevels = 0; ///< > 0: a bumpy icosphere of 20 * 4^levels triangles instead of the bunny
-  float roughness = 0;  ///< > 0: the mesh roughened by this many mean edge lengths (roughen)
+  double roughness = 0;  ///< > 0: the mesh roughened by this many mean edge lengths (roughen)
   bool generated() const { return subdivide > 0 || sphereLevels > 0; }
   /// The runs the row makes: the cone and the ray run; generated rows a reference and the sweep besides.
   int runs() const { return 2 + (generated() ? 1 + int(std::size(kScalingSweep)) : 0); }
@@ -480,7 +480,7 @@ Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
     } else {
       m = subdivideMidpoints(std::move(m), s.subdivide);
     }
-    if (s.roughness > 0) m = roughen(std::move(m), s.roughness, 17);
+    if (s.roughness > 0) m = roughen(std::move(m), float(s.roughness), 17);
   }
   return scene;
 }
@@ -500,8 +500,8 @@ std::vector<ScalingScene> scalingScenes(const BenchConfig& config) {
 std::vector<ScalingScene> roughnessScenes(const BenchConfig& config) {
   if (!config.scalingGenerated) return {};
   return {reduced(config, {"bumpy-sphere-327k", 0, 7, 0}),
-          reduced(config, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2f}),
-          reduced(config, {"bumpy-sphere-327k-rough-0.5", 0, 7, 0.5f})};
+          reduced(config, {"bumpy-sphere-327k-rough-0.2", 0, 7, 0.2}),
+          reduced(config, {"bumpy-sphere-327k-rough-0.5", 0, 7, 0.5})};
 }
 
 /// One scaling run of `scene`: made, scored against `ref` when given, kept in `results` without its pixels.
@@ -557,13 +557,6 @@ ScalingRow measureScaling(const BenchConfig& config, Runner& runner, const Scali
   }
   if (ref) {
     row.coneRmse = c.rmse;
-    for (const SweepPoint& p : row.raySweep) {
-      if (p.samples == config.scalingRaySamples) row.rayRmse = p.rmse;
-      if (p.samples == 1024) {
-        row.rays1024Seconds = p.seconds;
-        row.rays1024Rmse = p.rmse;
-      }
-    }
     row.equalQuality = equalQualitySpeedup(row.raySweep, c.seconds, c.rmse);
     row.equalQualityBracket = bracketedEqualQuality(row.raySweep, c.seconds, c.rmse);
   }

@@ -136,12 +136,18 @@ struct ScalingRow {
   double coneSetupSeconds = 0, raySetupSeconds = 0;  ///< acceleration-structure setup of each run (first render)
   double primitivesPerCone = 0;  ///< of the cone run: triangles (and other primitives) drawn per cone
   double edgesPerCone = 0;       ///< of the cone run: silhouette edges drawn per shadow cone
-  float roughness = 0;           ///< the mesh roughened by this many mean edge lengths (roughen), or 0
-  /// Generated rows only: RMSE against the reference of the cone run, the ray run and a 1024-ray run.
-  std::optional<double> coneRmse, rayRmse, rays1024Rmse, rays1024Seconds;
-  /// Generated rows only: the ray runs scored (ray samples, seconds, RMSE: 64, 1024 and 2048 samples), and the
-  /// cone run's equal-quality speed-up against them (equalQualitySpeedup's rule).
+  double roughness = 0;          ///< the mesh roughened by this many mean edge lengths (roughen), or 0
+  /// Generated rows only: the cone run's RMSE against the reference.
+  std::optional<double> coneRmse;
+  /// Generated rows only: the ray runs scored (ray samples, seconds, RMSE: the row's own, 1024 and 2048 samples), and
+  /// the cone run's equal-quality speed-up against them (equalQualitySpeedup's rule).
   std::vector<SweepPoint> raySweep;
+  /// The scored ray run of `samples` samples, or null.
+  const SweepPoint* rayRun(int samples) const {
+    for (const SweepPoint& p : raySweep)
+      if (p.samples == samples) return &p;
+    return nullptr;
+  }
   std::optional<EqualQuality> equalQuality;
   /// The same interpolated between the ray runs that bracket the cone's RMSE, when they do.
   std::optional<BracketedEqualQuality> equalQualityBracket;

@@ -167,14 +167,15 @@ void scalingTargets(const BenchResults& results, std::vector<TargetCheck>& out) 
                    *results.scalingExponent <= 0.5 ? "" : "See the scaling table: edges per cone and the search's node visits."});
   millionTrianglesTarget(results, out);
   for (const ScalingRow& row : results.scaling) {
-    if (!row.coneRmse || !row.rayRmse || !row.rays1024Rmse) continue;
-    const bool faster = row.coneSeconds < row.raySeconds, better = *row.coneRmse <= *row.rays1024Rmse;
+    const SweepPoint* rays1024 = row.rayRun(1024);
+    if (!row.coneRmse || !row.rayRun(results.config.scalingRaySamples) || !rays1024) continue;
+    const bool faster = row.coneSeconds < row.raySeconds, better = *row.coneRmse <= rays1024->rmse;
     out.push_back({fmt::format("scaling: {} ({} triangles): cone {} vs rays {}", row.scene, row.triangles,
                                results.config.scalingConeBuffer, results.config.scalingRaySamples),
                    "faster, RMSE <= 1024 rays'",
                    fmt::format("{} vs {}; RMSE {:.5f} vs {:.5f} (1024 rays, {})", formatDuration(row.coneSeconds),
-                               formatDuration(row.raySeconds), *row.coneRmse, *row.rays1024Rmse,
-                               formatDuration(*row.rays1024Seconds)),
+                               formatDuration(row.raySeconds), *row.coneRmse, rays1024->rmse,
+                               formatDuration(rays1024->seconds)),
                    faster && better ? "met" : "missed",
                    faster && better ? "" : fmt::format("{:.1f} edges and {:.1f} triangles per cone", row.edgesPerCone,
                                                        row.primitivesPerCone)});
@@ -344,11 +345,13 @@ Json scalingRowJson(const ScalingRow& r, const BenchConfig& c) {
             {"rays_seconds", r.raySeconds},
             {"cone_setup_seconds", r.coneSetupSeconds},
             {"rays_setup_seconds", r.raySetupSeconds},
-            {"roughness", double(std::round(r.roughness * 1000)) / 1000}};
+            {"roughness", r.roughness}};
   if (r.coneRmse) o["cone_rmse"] = *r.coneRmse;
-  if (r.rayRmse) o["rays_rmse"] = *r.rayRmse;
-  if (r.rays1024Rmse) o["rays1024_rmse"] = *r.rays1024Rmse;
-  if (r.rays1024Seconds) o["rays1024_seconds"] = *r.rays1024Seconds;
+  if (const SweepPoint* rays = r.rayRun(c.scalingRaySamples)) o["rays_rmse"] = rays->rmse;
+  if (const SweepPoint* rays1024 = r.rayRun(1024)) {
+    o["rays1024_rmse"] = rays1024->rmse;
+    o["rays1024_seconds"] = rays1024->seconds;
+  }
   if (!r.raySweep.empty()) {
     Json sweep = Json::array();
     for (const SweepPoint& p : r.raySweep)
