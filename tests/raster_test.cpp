@@ -181,6 +181,14 @@ TEST(Raster, IntervalSpans) {
   EXPECT_GE(i0, i1);
   spanOfInterval(3, 7, 8, i0, i1);
   EXPECT_GE(i0, i1);
+  // Intervals far beyond either side (past the range of int once scaled): empty, without overflow.
+  spanOfInterval(-1e12, -1e10, 8, i0, i1);
+  EXPECT_GE(i0, i1);
+  spanOfInterval(1e10, 1e12, 8, i0, i1);
+  EXPECT_GE(i0, i1);
+  spanOfInterval(-1e12, 1e12, 8, i0, i1);
+  EXPECT_EQ(i0, 0);
+  EXPECT_EQ(i1, 8);
 }
 
 TEST(Raster, SteppedSpansMatchPerRowSpans) {

@@ -5,11 +5,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "render/renderer.h"
 #include "scene/scene_json.h"
 
 using namespace ct;
@@ -139,6 +143,33 @@ TEST(SceneJsonRegression, VerticalViewWithoutUpGetsAValidUp) {
   EXPECT_EQ(s.camera.up, (Vec3{0, 0, 1}));
   j["camera"]["up"] = {0, 1, 0};  // an explicit parallel up is still refused
   EXPECT_EQ(errorOf(j), "t.json: camera.up: must not be parallel to the view direction (look_at - eye)");
+}
+
+// A camera inside a large glossy sphere over a tilted floor made a reflection's shadow cone meet the floor's plane
+// almost edge on: the plane's span in the buffer was billions of pixels beyond it, and turning that into an int
+// was undefined (UBSan, pipeline fuzzer). The reproducer, rendered as the fuzzer renders it, gives finite pixels.
+TEST(SceneJsonRegression, PlaneFarBeyondTheConeBufferRendersFinite) {
+  const std::string path = std::string(CONETRACE_SOURCE_DIR) +
+                           "/tests/fuzz/corpus/pipeline/regression_plane_span_beyond_int.json";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  Scene scene = parseSceneText(text.str(), "regression.json", kData);
+  RenderSettings& r = scene.render;
+  r.width = r.height = 16;
+  r.spp = 2;
+  r.shadowSamples = r.glossySamples = 4;
+  r.coneBuffer = 32;
+  r.maxDepth = 2;
+  r.shadows = ShadowMode::Cone;
+  r.reflections = ReflectionMode::Cone;
+  RenderOptions options;
+  options.threads = 1;
+  const RenderResult result = renderScene(scene, options);
+  ASSERT_EQ(result.image.pixels.size(), 256u);
+  for (const Color& c : result.image.pixels)
+    EXPECT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b));
 }
 
 // A folder given as the scene file was reported as "<dir>:1:1: syntax error ... unexpected end of input".

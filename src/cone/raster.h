@@ -43,8 +43,9 @@ inline void spanOfInterval(double xlo, double xhi, int n, int& i0, int& i1) {
   i0 = 0;
   i1 = 0;
   if (!(xlo <= xhi)) return;
-  const double a = std::ceil(std::max((xlo + 0.5) * n - 0.5, -1.0));
-  const double b = std::floor(std::min((xhi + 0.5) * n - 0.5, double(n)));
+  // Both ends clamped to [-1, n] before they become ints: intervals far beyond either side are empty spans.
+  const double a = std::ceil(std::clamp((xlo + 0.5) * n - 0.5, -1.0, double(n)));
+  const double b = std::floor(std::clamp((xhi + 0.5) * n - 0.5, -1.0, double(n)));
   i0 = std::max(0, static_cast<int>(a));
   i1 = std::min(n, static_cast<int>(b) + 1);
 }
