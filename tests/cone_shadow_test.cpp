@@ -9,6 +9,7 @@
 #include "render/renderer.h"
 #include "io/image_compare.h"
 #include "scene/mesh_import.h"
+#include "scene/procedural.h"
 #include "scene/scene_json.h"
 #include "test_scenes.h"
 
@@ -274,13 +275,18 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
   // "glossy": every material made glossy, so that reflection cones use the shared cone BVH while shadow cones draw
   // the bunny by its silhouette from their own.
   // bunny-sun and bunny-quad: a light at infinity (no far plane) and a planar light (an oblique far plane).
+  uint64_t fullEdges = 0;
+  Image fullImage;
   for (const std::string name :
-       {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy", "bunny-sun", "bunny-quad"}) {
+       {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy", "bunny-sun", "bunny-quad",
+        "bunny-full split"}) {
     Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name.substr(0, name.find(' ')) + ".json");
     if (name.ends_with("narrow")) {
       s.camera.fovDeg = 8;
       s.camera.lookAt = {0.5f, 0.0f, -0.1f};
     }
+    if (name.ends_with("split"))  // a flat-shaded export's indexing: no two faces share a vertex index
+      for (Mesh& m : s.meshes) m = splitVerticesPerFace(m);
     if (name.ends_with("glossy"))
       for (Material& m : s.materials) {
         m.specular = Color(0.3f);
@@ -301,6 +307,12 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
     EXPECT_GT(edges[1], name.starts_with("bunny-sun") || name.starts_with("bunny-quad") ? 200u : 1000u)
         << name;  // those two hold the 202-triangle bunny
     EXPECT_LE(compareImages(img[1], img[0]).rmse, 1e-5) << name;
+    if (name == "bunny-full") fullEdges = edges[1];
+    if (name.ends_with("split")) {
+      EXPECT_EQ(edges[1], fullEdges) << "the silhouettes of the mesh with shared vertices";
+      EXPECT_LE(compareImages(img[1], fullImage).rmse, 1e-5) << name;
+    }
+    if (name == "bunny-full") fullImage = img[1];
   }
 }
 

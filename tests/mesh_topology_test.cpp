@@ -1,6 +1,9 @@
 // Mesh edges with their faces, and the topology cache that builds them once per mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -38,6 +41,53 @@ TEST(MeshEdges, ATriangleNamingAMissingVertexIsRefused) {
   EXPECT_THROW(buildMeshEdges(m), std::out_of_range);
   m.triangles.pop_back();
   EXPECT_EQ(buildMeshEdges(m).edges.size(), 3u);
+}
+
+// Files split vertices where normals or texture coordinates jump: the faces on both sides still share the edge.
+TEST(MeshEdges, VerticesSplitPerFaceShareTheirEdgesByPosition) {
+  const Mesh ico = makeBumpySphere({0.1f, 0, 0}, 1, 3, 0.2f, 5);
+  const Mesh split = splitVerticesPerFace(ico);
+  ASSERT_EQ(split.positions.size(), 3 * split.triangles.size());
+  const MeshEdges welded = buildMeshEdges(ico), e = buildMeshEdges(split);
+  ASSERT_EQ(e.edges.size(), welded.edges.size());
+  std::set<std::pair<std::array<float, 3>, std::array<float, 3>>> ends, weldedEnds;
+  const auto key = [](const Mesh& m, const MeshEdges::Edge& ed) {
+    const Vec3 &a = m.positions[ed.a], &b = m.positions[ed.b];
+    std::array<float, 3> pa{a.x, a.y, a.z}, pb{b.x, b.y, b.z};
+    return pa < pb ? std::pair(pa, pb) : std::pair(pb, pa);
+  };
+  for (const auto& ed : e.edges) {
+    EXPECT_EQ(ed.faceCount, 2u);
+    EXPECT_FALSE(ed.special);
+    ends.insert(key(split, ed));
+  }
+  for (const auto& ed : welded.edges) weldedEnds.insert(key(ico, ed));
+  EXPECT_EQ(ends, weldedEnds);
+  EXPECT_FALSE(e.collapsed);
+  EXPECT_TRUE(MeshTopology(split).closed());
+  // Each vertex maps to the first at its position; -0 and +0 are one place.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-0.0f, 0, -0.0f}, {1, 0, 0}, {0, 1, 0.5f}};
+  m.triangles = {{0, 1, 2}, {3, 4, 5}};
+  EXPECT_EQ(weldedVertices(m), (std::vector<uint32_t>{0, 1, 2, 0, 1, 5}));
+  EXPECT_EQ(buildMeshEdges(m).edges.size(), 5u);  // (0, 1) shared by both triangles
+}
+
+TEST(MeshEdges, ATriangleWithTwoCornersAtOnePlaceIsCollapsed) {
+  Mesh m = makeIcosphere({0, 0, 0}, 1, 1);
+  EXPECT_TRUE(MeshTopology(m).closed());
+  // A sliver from vertex 0 to its antipode, whose first two corners are distinct vertices at vertex 0's position:
+  // its two edges pair with each other like a manifold edge's, but the surface is no clean 2-manifold.
+  uint32_t far = 0;
+  for (uint32_t v = 0; v < m.positions.size(); ++v)
+    if (dot(m.positions[v], m.positions[0]) < dot(m.positions[far], m.positions[0])) far = v;
+  const uint32_t twin = uint32_t(m.positions.size());
+  m.positions.push_back(m.positions[0]);
+  m.triangles.push_back({0, twin, far});
+  const MeshEdges e = buildMeshEdges(m);
+  EXPECT_TRUE(e.collapsed);
+  EXPECT_TRUE(std::none_of(e.edges.begin(), e.edges.end(), [](const MeshEdges::Edge& ed) { return ed.special; }));
+  EXPECT_FALSE(isClosedOriented(m, e));
 }
 
 TEST(MeshTopology, BuiltOnceFromAnyThreadAndRetriedAfterAFailure) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "scene/procedural.h"
 
@@ -55,4 +56,28 @@ TEST(Procedural, RoughenDropsVertexNormalsAndLeavesEmptyMeshesAlone) {
   EXPECT_EQ(r.positions.size(), m.positions.size());
   const Mesh empty = roughen(Mesh{}, 0.3f, 2);
   EXPECT_TRUE(empty.positions.empty() && empty.triangles.empty());
+}
+
+TEST(Procedural, SplitVerticesPerFaceKeepsEveryCornersAttributes) {
+  Mesh m = makeIcosphere({0, 0, 0}, 1, 1);
+  for (const Vec3& p : m.positions) {
+    m.normals.push_back(normalize(p));
+    m.uvs.push_back({p.x, p.y});
+  }
+  m.material = 3;
+  const Mesh s = splitVerticesPerFace(m);
+  ASSERT_EQ(s.triangles.size(), m.triangles.size());
+  ASSERT_EQ(s.positions.size(), 3 * m.triangles.size());
+  ASSERT_EQ(s.normals.size(), s.positions.size());
+  ASSERT_EQ(s.uvs.size(), s.positions.size());
+  EXPECT_EQ(s.material, 3u);
+  std::vector<int> uses(s.positions.size(), 0);
+  for (size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = s.triangles[t][k], w = m.triangles[t][k];
+      ++uses[v];
+      EXPECT_TRUE(s.positions[v] == m.positions[w] && s.normals[v] == m.normals[w]) << t;
+      EXPECT_TRUE(s.uvs[v].x == m.uvs[w].x && s.uvs[v].y == m.uvs[w].y) << t;
+    }
+  EXPECT_TRUE(std::all_of(uses.begin(), uses.end(), [](int u) { return u == 1; }));  // no vertex shared
 }

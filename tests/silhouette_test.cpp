@@ -229,6 +229,31 @@ TEST(Silhouettes, ClosedMeshesMatchTheTrianglePathBitForBit) {
   }
 }
 
+// A mesh whose faces share no vertex index (a flat-shaded export, or one split at its seams) has the same edges by
+// position: its silhouettes are those of the mesh with shared vertices, edge for edge, and the triangle path too
+// culls the faces towards the apex (the mesh is closed).
+TEST(Silhouettes, VerticesSplitPerFaceDrawTheEdgesOfTheSharedMesh) {
+  Rng rng(41);
+  const Mesh shared = makeBumpySphere({0.2f, 0, -0.1f}, 1.1f, 4, 0.25f, 9);
+  const Mesh split = splitVerticesPerFace(shared);
+  ASSERT_TRUE(MeshTopology(split).closed());
+  const SilhouetteMesh a(shared), b(split);
+  Comparison ca, cb;
+  constexpr int kCones = 30;
+  for (int k = 0; k < kCones; ++k) {
+    const Cone cone = coneTowards(rng, {0.2f, 0, -0.1f}, 1.1f, 1.3f, 5);
+    compare({&a}, cone, 64, ca);
+    compare({&b}, cone, 64, cb);
+  }
+  std::printf("split per face: %.1f silhouette edges per cone (shared vertices: %.1f), %d mismatches\n",
+              double(cb.edges) / kCones, double(ca.edges) / kCones, cb.mismatches);
+  EXPECT_EQ(cb.mismatches, 0);
+  EXPECT_EQ(cb.covered, ca.covered);
+  EXPECT_EQ(cb.edges, ca.edges);
+  EXPECT_EQ(cb.fallbacks, ca.fallbacks);
+  EXPECT_GT(cb.partial, kCones / 3);
+}
+
 // Rough surfaces fold many times as seen from a grazing apex: each fold is a loop of silhouette edges that raises
 // the winding inside the outline, and the non-zero rule must still give exactly the triangles' coverage.
 TEST(Silhouettes, RoughMeshesFoldsMatchTheTrianglePathBitForBit) {

@@ -1,9 +1,13 @@
 #include "scene/mesh_topology.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <tbb/parallel_sort.h>
 
 namespace ct {
 
@@ -18,9 +22,7 @@ void MeshTopology::build() const {
 }
 
 bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
-  if (mesh.triangles.size() < 4) return false;
-  for (const auto& t : mesh.triangles)
-    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return false;  // a collapsed triangle: no clean 2-manifold
+  if (mesh.triangles.size() < 4 || edges.collapsed) return false;  // a collapsed triangle: no clean 2-manifold
   // Every directed edge unique with its reverse present is: every undirected edge has exactly two faces, running
   // along it in opposite directions.
   return std::none_of(edges.edges.begin(), edges.edges.end(), [](const MeshEdges::Edge& e) { return e.special; });
@@ -38,13 +40,14 @@ struct EdgeRecord {
   uint32_t ref;
 };
 
-/// Calls f(record) for every edge of every triangle that joins two distinct vertices, in triangle order.
+/// Calls f(record) for every edge of every triangle that joins two distinct welded vertices (`welded`:
+/// weldedVertices), in triangle order.
 template <class F>
-void forEachEdgeRecord(const Mesh& mesh, F&& f) {
+void forEachEdgeRecord(const Mesh& mesh, const std::vector<uint32_t>& welded, F&& f) {
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     bool owned = false;
     for (int k = 0; k < 3; ++k) {
-      const uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+      const uint32_t a = welded[mesh.triangles[t][k]], b = welded[mesh.triangles[t][(k + 1) % 3]];
       if (a == b) continue;
       const uint32_t lo = std::min(a, b), hi = std::max(a, b);
       const uint32_t ref = (uint32_t(t) << 2) | (a > b ? MeshEdges::kReversed : 0u) | (owned ? 0u : MeshEdges::kOwner);
@@ -56,22 +59,16 @@ void forEachEdgeRecord(const Mesh& mesh, F&& f) {
 
 /// Every edge record sorted by (key, ref): a counting sort by the lower vertex straight from the triangles
 /// (linear), then each vertex's few records by the higher vertex and the reference.
-std::vector<EdgeRecord> sortedEdgeRecords(const Mesh& mesh) {
-  // Face references hold the triangle index in 30 bits; vertex indices must name positions (the loaders check).
+std::vector<EdgeRecord> sortedEdgeRecords(const Mesh& mesh, const std::vector<uint32_t>& welded) {
+  // Face references hold the triangle index in 30 bits.
   if (mesh.triangles.size() >= (size_t(1) << 30))
     throw std::length_error("mesh edges: a mesh of 2^30 triangles or more is not supported");
-  const size_t vertices = mesh.positions.size();
-  std::vector<size_t> start(vertices + 1, 0);
-  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) {
-    if ((r.key & 0xffffffffu) >= vertices)
-      throw std::out_of_range("mesh edges: a triangle names vertex " + std::to_string(r.key & 0xffffffffu) +
-                              " of " + std::to_string(vertices));
-    ++start[(r.key >> 32) + 1];
-  });
+  std::vector<size_t> start(mesh.positions.size() + 1, 0);
+  forEachEdgeRecord(mesh, welded, [&](const EdgeRecord& r) { ++start[(r.key >> 32) + 1]; });
   for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
   std::vector<EdgeRecord> sorted(start.back());
   std::vector<size_t> next(start.begin(), start.end() - 1);
-  forEachEdgeRecord(mesh, [&](const EdgeRecord& r) { sorted[next[r.key >> 32]++] = r; });
+  forEachEdgeRecord(mesh, welded, [&](const EdgeRecord& r) { sorted[next[r.key >> 32]++] = r; });
   for (size_t v = 0; v + 1 < start.size(); ++v)
     std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1], [](const EdgeRecord& x, const EdgeRecord& y) {
       return x.key < y.key || (x.key == y.key && x.ref < y.ref);
@@ -79,12 +76,50 @@ std::vector<EdgeRecord> sortedEdgeRecords(const Mesh& mesh) {
   return sorted;
 }
 
+/// A vertex as weldedVertices sorts them: its position's bits (-0 taken as +0), then its index.
+struct WeldKey {
+  uint32_t x, y, z, index;
+  bool operator<(const WeldKey& o) const {
+    return x != o.x ? x < o.x : y != o.y ? y < o.y : z != o.z ? z < o.z : index < o.index;
+  }
+  bool samePlace(const WeldKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
 }  // namespace
 
+std::vector<uint32_t> weldedVertices(const Mesh& mesh) {
+  const size_t vertices = mesh.positions.size();
+  for (const auto& t : mesh.triangles)
+    for (const uint32_t v : t)
+      if (v >= vertices)
+        throw std::out_of_range("mesh edges: a triangle names vertex " + std::to_string(v) + " of " +
+                                std::to_string(vertices));
+  std::vector<WeldKey> keys(vertices);
+  for (size_t v = 0; v < vertices; ++v) {
+    const float c[3] = {mesh.positions[v].x + 0.0f, mesh.positions[v].y + 0.0f, mesh.positions[v].z + 0.0f};
+    std::memcpy(&keys[v], c, sizeof c);
+    keys[v].index = uint32_t(v);
+  }
+  // Each run of equal positions maps to its first (lowest) index.
+  tbb::parallel_sort(keys.begin(), keys.end());
+  std::vector<uint32_t> welded(vertices);
+  uint32_t first = 0;
+  for (size_t k = 0; k < vertices; ++k) {
+    if (k == 0 || !keys[k].samePlace(keys[k - 1])) first = keys[k].index;
+    welded[keys[k].index] = first;
+  }
+  return welded;
+}
+
 MeshEdges buildMeshEdges(const Mesh& mesh) {
-  // Equal keys are one edge.
-  const std::vector<EdgeRecord> records = sortedEdgeRecords(mesh);
+  const std::vector<uint32_t> welded = weldedVertices(mesh);
   MeshEdges out;
+  for (const auto& t : mesh.triangles) {
+    const uint32_t a = welded[t[0]], b = welded[t[1]], c = welded[t[2]];
+    out.collapsed |= a == b || b == c || c == a;
+  }
+  // Equal keys are one edge.
+  const std::vector<EdgeRecord> records = sortedEdgeRecords(mesh, welded);
   out.faceRefs.reserve(records.size());
   out.edges.reserve(records.size() / 2 + 1);  // two faces per edge in a closed mesh
   for (size_t i = 0; i < records.size();) {

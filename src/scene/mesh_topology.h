@@ -10,7 +10,9 @@
 
 namespace ct {
 
-/// The undirected edges of a mesh with their adjacent faces (for silhouette extraction).
+/// The undirected edges of a mesh with their adjacent faces (for silhouette extraction). Edges are told apart by
+/// where their ends lie, not by vertex index: files split vertices where normals or texture coordinates jump (hard
+/// edges, UV seams, flat shading), and two faces meeting there share an edge all the same.
 struct MeshEdges {
   /// A reference to a face adjacent to an edge: bits 2.. the triangle index; bit 0 set when the triangle runs
   /// along the edge from b to a (against the edge's own direction); bit 1 set when this edge is the triangle's
@@ -19,7 +21,7 @@ struct MeshEdges {
   static uint32_t triangleOf(uint32_t ref) { return ref >> 2; }
 
   struct Edge {
-    uint32_t a = 0, b = 0;        ///< vertex indices, a < b
+    uint32_t a = 0, b = 0;        ///< vertex indices, a < b: the first vertex at each end's position
     uint32_t firstFace = 0;       ///< into faceRefs
     uint32_t faceCount = 0;
     /// Not an edge shared by exactly two triangles running along it in opposite directions: a boundary,
@@ -28,15 +30,21 @@ struct MeshEdges {
   };
   std::vector<Edge> edges;
   std::vector<uint32_t> faceRefs;
+  bool collapsed = false;  ///< some triangle has two corners at one position
 };
 
-/// Every undirected edge of `mesh` with its adjacent faces. Edges of a triangle with a repeated vertex that join a
-/// vertex to itself are left out (they have no length).
+/// Each vertex's representative: the first vertex with the same position (bit for bit, -0 taken as +0).
+/// Throws std::out_of_range for a triangle naming a vertex beyond the positions.
+std::vector<uint32_t> weldedVertices(const Mesh& mesh);
+
+/// Every undirected edge of `mesh` with its adjacent faces, the vertices welded by weldedVertices. Edges of a
+/// triangle with two corners at one position that join that position to itself are left out (they have no length).
 /// Throws std::out_of_range for a vertex index beyond the positions, std::length_error for 2^30 triangles or more.
 MeshEdges buildMeshEdges(const Mesh& mesh);
 
 /// True when the mesh (with its edges, buildMeshEdges(mesh)) is closed and consistently oriented: every directed
-/// edge (a, b) of a triangle appears exactly once, and its reverse (b, a) exactly once, in another triangle. Then
+/// edge (a, b) of a triangle appears exactly once, and its reverse (b, a) exactly once, in another triangle (ends
+/// compared by position), and no triangle collapses. Then
 /// every ray that meets the mesh (from inside or outside) crosses exactly one triangle facing away from the ray's
 /// origin per entry/exit pair, so occlusion can be decided from the triangles of one facing alone (back-face
 /// culling for shadow cones).

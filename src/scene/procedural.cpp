@@ -101,4 +101,20 @@ Mesh roughen(Mesh mesh, float amount, uint64_t seed) {
   return mesh;
 }
 
+Mesh splitVerticesPerFace(const Mesh& mesh) {
+  Mesh out = mesh;
+  out.positions.clear();
+  out.normals.clear();
+  out.uvs.clear();
+  for (auto& t : out.triangles)
+    for (uint32_t& v : t) {
+      const uint32_t copy = uint32_t(out.positions.size());
+      out.positions.push_back(mesh.positions[v]);
+      if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
+      if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[v]);
+      v = copy;
+    }
+  return out;
+}
+
 }  // namespace ct

@@ -23,4 +23,8 @@ Mesh makeBumpySphere(const Vec3& centre, float radius, int levels, float bump, u
 /// stay. Vertex normals, if any, are dropped (they no longer fit).
 Mesh roughen(Mesh mesh, float amount, uint64_t seed);
 
+/// `mesh` with three vertices of its own for every triangle (normals and texture coordinates copied): the same
+/// surface, indexed as a flat-shaded export writes it, where no two faces share a vertex index.
+Mesh splitVerticesPerFace(const Mesh& mesh);
+
 }  // namespace ct
