@@ -269,6 +269,26 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   EXPECT_LT(maxDiff, 0.02);
 }
 
+/// s's bunny cut in two by the plane x = 0, each half with all the bunny's vertices: two meshes of the bunny's
+/// object, or (`apart`) the second one another object.
+void cutBunnyInTwo(Scene& s, bool apart) {
+  for (size_t k = 0; k < s.meshes.size(); ++k) {
+    if (s.meshes[k].source.find("bunny") == std::string::npos) continue;
+    Mesh half[2] = {s.meshes[k], s.meshes[k]};
+    for (Mesh& h : half) h.triangles.clear();
+    for (const auto& t : s.meshes[k].triangles) {
+      const Vec3& p = s.meshes[k].positions[t[0]];
+      half[p.x < 0 ? 0 : 1].triangles.push_back(t);
+    }
+    ASSERT_FALSE(half[0].triangles.empty() || half[1].triangles.empty());
+    if (apart) half[1].objectIndex = 1000;
+    s.meshes[k] = std::move(half[0]);
+    s.meshes.insert(s.meshes.begin() + std::ptrdiff_t(k) + 1, std::move(half[1]));
+    return;
+  }
+  FAIL() << "no bunny";
+}
+
 // Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's; the narrow
 // view of bunny-full has its pixels' points far closer than its edges.
 TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
@@ -279,7 +299,7 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
   Image fullImage;
   for (const std::string name :
        {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy", "bunny-sun", "bunny-quad",
-        "bunny-full split"}) {
+        "bunny-full split", "bunny-full parts", "bunny-full objects"}) {
     Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name.substr(0, name.find(' ')) + ".json");
     if (name.ends_with("narrow")) {
       s.camera.fovDeg = 8;
@@ -287,6 +307,9 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
     }
     if (name.ends_with("split"))  // a flat-shaded export's indexing: no two faces share a vertex index
       for (Mesh& m : s.meshes) m = splitVerticesPerFace(m);
+    // The bunny cut in two by the plane x = 0: as two parts of one object (a file's meshes of two materials), or as
+    // two objects, which are drawn apart, each open along the cut.
+    if (name.ends_with("parts") || name.ends_with("objects")) cutBunnyInTwo(s, name.ends_with("objects"));
     if (name.ends_with("glossy"))
       for (Material& m : s.materials) {
         m.specular = Color(0.3f);
@@ -308,9 +331,12 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
         << name;  // those two hold the 202-triangle bunny
     EXPECT_LE(compareImages(img[1], img[0]).rmse, 1e-5) << name;
     if (name == "bunny-full") fullEdges = edges[1];
-    if (name.ends_with("split")) {
-      EXPECT_EQ(edges[1], fullEdges) << "the silhouettes of the mesh with shared vertices";
+    if (name.ends_with("split") || name.ends_with("parts")) {
+      EXPECT_EQ(edges[1], fullEdges) << name << ": the silhouettes of the one mesh";
       EXPECT_LE(compareImages(img[1], fullImage).rmse, 1e-5) << name;
+    }
+    if (name.ends_with("objects")) {
+      EXPECT_GT(edges[1], fullEdges) << "the cut's edges too";
     }
     if (name == "bunny-full") fullImage = img[1];
   }

@@ -19,7 +19,8 @@ enum class ShadowMode { Hard, Rays, Cone };
 enum class ReflectionMode { Mirror, Rays, Cone };
 enum class Aov { Color, Visibility };
 /// How shadow cones draw triangle meshes: by their silhouette edges, by their triangles (the reference path), or
-/// per mesh by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up).
+/// per scene object by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up, a file's
+/// meshes counted together).
 enum class ConeSilhouettes { Auto, On, Off };
 inline constexpr size_t kSilhouetteAutoTriangles = 2000;
 
