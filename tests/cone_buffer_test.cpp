@@ -480,6 +480,36 @@ TEST(ConeBuffer, TrianglesThatMustDrawNothing) {
   EXPECT_TRUE(std::isfinite(buf.blockedFraction()));
 }
 
+// A triangle with two corners at one place has no area: it draws nothing wherever it lies, also when a clip plane
+// (near, far, a side) cuts it, since both of its edges to the third corner are cut at the same points. The mesh
+// topology leaves such triangles out on that ground.
+TEST(ConeBuffer, TrianglesWithTwoCornersAtOnePlaceDrawNothingEvenWhenClipped) {
+  Rng rng(17);
+  ConeBuffer buf(64);
+  int clipped = 0;
+  for (int k = 0; k < 4000; ++k) {
+    Cone cone;
+    cone.axis = {0, 0, 1};
+    cone.spread = 0.2f + rng.nextFloat();
+    cone.tMin = 0.1f;
+    cone.tMax = 3;
+    buf.reset(cone);
+    const auto point = [&] {
+      return Vec3{4 * rng.nextFloat() - 2, 4 * rng.nextFloat() - 2, 4 * rng.nextFloat() - 0.5f};
+    };
+    const Vec3 a = point(), b = point();
+    const uint32_t codes = buf.clipVolume().outcode(buf.view().toLocal(a)) |
+                           buf.clipVolume().outcode(buf.view().toLocal(b));
+    clipped += codes != 0;
+    const int order = k % 3;  // the repeated corner first, second or third
+    const bool drew = order == 0 ? buf.drawTriangle(a, a, b) : order == 1 ? buf.drawTriangle(b, a, a)
+                                                                          : buf.drawTriangle(a, b, a);
+    EXPECT_FALSE(drew) << k;
+    EXPECT_EQ(buf.coveredPixels(), 0) << k;
+  }
+  EXPECT_GT(clipped, 2000);  // most of them cut by some plane
+}
+
 TEST(ConeBuffer, SpheresNearAndFar) {
   ConeBuffer buf(64);
   Cone cone;

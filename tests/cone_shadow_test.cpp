@@ -269,24 +269,23 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
   EXPECT_LT(maxDiff, 0.02);
 }
 
-/// s's bunny cut in two by the plane x = 0, each half with all the bunny's vertices: two meshes of the bunny's
-/// object, or (`apart`) the second one another object.
-void cutBunnyInTwo(Scene& s, bool apart) {
+/// s's bunny cut in two by the plane x = 0, each half with all the bunny's vertices: two meshes of one surface (a
+/// file's meshes of two materials), or (`apart`) two surfaces. False when s holds no bunny.
+bool cutBunnyInTwo(Scene& s, bool apart) {
   for (size_t k = 0; k < s.meshes.size(); ++k) {
     if (s.meshes[k].source.find("bunny") == std::string::npos) continue;
     Mesh half[2] = {s.meshes[k], s.meshes[k]};
-    for (Mesh& h : half) h.triangles.clear();
-    for (const auto& t : s.meshes[k].triangles) {
-      const Vec3& p = s.meshes[k].positions[t[0]];
-      half[p.x < 0 ? 0 : 1].triangles.push_back(t);
+    for (Mesh& h : half) {
+      h.triangles.clear();
+      h.surface = apart ? -1 : 9;
     }
-    ASSERT_FALSE(half[0].triangles.empty() || half[1].triangles.empty());
-    if (apart) half[1].objectIndex = 1000;
+    for (const auto& t : s.meshes[k].triangles) half[s.meshes[k].positions[t[0]].x < 0 ? 0 : 1].triangles.push_back(t);
+    if (half[0].triangles.empty() || half[1].triangles.empty()) return false;
     s.meshes[k] = std::move(half[0]);
     s.meshes.insert(s.meshes.begin() + std::ptrdiff_t(k) + 1, std::move(half[1]));
-    return;
+    return true;
   }
-  FAIL() << "no bunny";
+  return false;
 }
 
 // Issue 9: whole renders of the bunny scenes with silhouette-edge cones equal the triangle path's; the narrow
@@ -299,7 +298,7 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
   Image fullImage;
   for (const std::string name :
        {"bunny-full", "bunny-dense", "bunny-full narrow", "bunny-full glossy", "bunny-sun", "bunny-quad",
-        "bunny-full split", "bunny-full parts", "bunny-full objects"}) {
+        "bunny-full split", "bunny-full parts", "bunny-full surfaces"}) {
     Scene s = loadSceneFile(std::string(CONETRACE_SOURCE_DIR) + "/scenes/" + name.substr(0, name.find(' ')) + ".json");
     if (name.ends_with("narrow")) {
       s.camera.fovDeg = 8;
@@ -307,9 +306,11 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
     }
     if (name.ends_with("split"))  // a flat-shaded export's indexing: no two faces share a vertex index
       for (Mesh& m : s.meshes) m = splitVerticesPerFace(m);
-    // The bunny cut in two by the plane x = 0: as two parts of one object (a file's meshes of two materials), or as
-    // two objects, which are drawn apart, each open along the cut.
-    if (name.ends_with("parts") || name.ends_with("objects")) cutBunnyInTwo(s, name.ends_with("objects"));
+    // The bunny cut in two by the plane x = 0: as two parts of one surface (a file's meshes of two materials), or as
+    // two surfaces, which are drawn apart, each open along the cut.
+    if (name.ends_with("parts") || name.ends_with("surfaces")) {
+      ASSERT_TRUE(cutBunnyInTwo(s, name.ends_with("surfaces")));
+    }
     if (name.ends_with("glossy"))
       for (Material& m : s.materials) {
         m.specular = Color(0.3f);
@@ -335,7 +336,7 @@ TEST(ConeShadows, BunnySilhouetteRendersEqualTrianglePath) {
       EXPECT_EQ(edges[1], fullEdges) << name << ": the silhouettes of the one mesh";
       EXPECT_LE(compareImages(img[1], fullImage).rmse, 1e-5) << name;
     }
-    if (name.ends_with("objects")) {
+    if (name.ends_with("surfaces")) {
       EXPECT_GT(edges[1], fullEdges) << "the cut's edges too";
     }
     if (name == "bunny-full") fullImage = img[1];

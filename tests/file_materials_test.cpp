@@ -2,6 +2,8 @@
 #include "scene/file_materials.h"
 
 #include <gtest/gtest.h>
+
+#include "scene/mesh_topology.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -66,13 +68,21 @@ TEST_F(ObjWithMtl, PerGroupMaterialsAreMapped) {
   EXPECT_EQ(s.meshes[0].objectIndex, 0);
   EXPECT_EQ(s.meshes[1].objectIndex, 0);
   EXPECT_EQ(s.meshes[0].triangles.size() + s.meshes[1].triangles.size(), 4u);
-  // Parts keep bit-identical copies of their shared edge's vertices, so they meet without a gap.
+  // Parts keep bit-identical copies of their shared edge's vertices, so they meet without a gap, and are parts of
+  // one surface (whose shapes share its topology: the edge between them is no border).
   EXPECT_EQ(s.meshes[0].positions[1], s.meshes[1].positions[0]);
+  EXPECT_GE(s.meshes[0].surface, 0);
+  EXPECT_EQ(s.meshes[1].surface, s.meshes[0].surface);
+  EXPECT_EQ(meshSurfaces(s), (std::vector<std::vector<size_t>>{{0, 1}}));
 
   // A `material` key still overrides the file's materials: one merged object.
   const Scene merged = scene(R"(, "material": "grey")");
   ASSERT_EQ(merged.meshes.size(), 1u);
   EXPECT_EQ(merged.materials.size(), 1u);
+  // Two objects naming the file are two surfaces.
+  const Scene twice = scene(R"(}, {"type": "mesh", "file": "two.obj")");
+  ASSERT_EQ(twice.meshes.size(), 4u);
+  EXPECT_EQ(meshSurfaces(twice).size(), 2u);
 }
 
 TEST_F(ObjWithMtl, RendersEachGroupInItsColourInEveryMode) {

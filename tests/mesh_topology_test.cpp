@@ -63,7 +63,6 @@ TEST(MeshEdges, VerticesSplitPerFaceShareTheirEdgesByPosition) {
   }
   for (const auto& ed : welded.edges) weldedEnds.insert(key(ico, ed));
   EXPECT_EQ(ends, weldedEnds);
-  EXPECT_FALSE(e.collapsed);
   EXPECT_TRUE(MeshTopology(split).closed());
   // Each vertex maps to the first at its position; -0 and +0 are one place.
   Mesh m;
@@ -73,21 +72,49 @@ TEST(MeshEdges, VerticesSplitPerFaceShareTheirEdgesByPosition) {
   EXPECT_EQ(buildMeshEdges(m).edges.size(), 5u);  // (0, 1) shared by both triangles
 }
 
-TEST(MeshEdges, ATriangleWithTwoCornersAtOnePlaceIsCollapsed) {
+// A triangle with two corners at one place has no area and covers nothing: left out, it leaves a closed mesh closed.
+TEST(MeshEdges, TrianglesWithTwoCornersAtOnePlaceAreLeftOut) {
   Mesh m = makeIcosphere({0, 0, 0}, 1, 1);
-  EXPECT_TRUE(MeshTopology(m).closed());
-  // A sliver from vertex 0 to its antipode, whose first two corners are distinct vertices at vertex 0's position:
-  // its two edges pair with each other like a manifold edge's, but the surface is no clean 2-manifold.
+  const size_t edges = buildMeshEdges(m).edges.size();
+  // A sliver from vertex 0 to its antipode whose first two corners are distinct vertices at one position, and one
+  // naming vertex 3 twice: kept, their edges would add edges or give existing ones more than two faces.
   uint32_t far = 0;
   for (uint32_t v = 0; v < m.positions.size(); ++v)
     if (dot(m.positions[v], m.positions[0]) < dot(m.positions[far], m.positions[0])) far = v;
   const uint32_t twin = uint32_t(m.positions.size());
   m.positions.push_back(m.positions[0]);
   m.triangles.push_back({0, twin, far});
+  m.triangles.push_back({3, 3, 4});
   const MeshEdges e = buildMeshEdges(m);
-  EXPECT_TRUE(e.collapsed);
-  EXPECT_TRUE(std::none_of(e.edges.begin(), e.edges.end(), [](const MeshEdges::Edge& ed) { return ed.special; }));
-  EXPECT_FALSE(isClosedOriented(m, e));
+  EXPECT_EQ(e.edges.size(), edges);
+  EXPECT_TRUE(isClosedOriented(m, e));
+  Mesh slivers;  // nothing but slivers: no edges, and not closed
+  slivers.positions = {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}};
+  slivers.triangles = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {0, 2, 1}};
+  EXPECT_TRUE(buildMeshEdges(slivers).edges.empty());
+  EXPECT_FALSE(MeshTopology(slivers).closed());
+}
+
+// A file's meshes (one per material) are one surface: grouped by their surface id, joined in order.
+TEST(MeshSurfaces, GroupedBySurfaceIdAndJoinedInOrder) {
+  Scene scene;
+  for (const int surface : {-1, 7, -1, 7, 2}) {
+    scene.meshes.push_back(makeIcosphere({float(scene.meshes.size()), 0, 0}, 0.4f, 0));
+    scene.meshes.back().surface = surface;
+  }
+  EXPECT_EQ(meshSurfaces(scene), (std::vector<std::vector<size_t>>{{0}, {1, 3}, {2}, {4}}));
+  const Mesh joined = joinMeshes({&scene.meshes[1], &scene.meshes[3]});
+  ASSERT_EQ(joined.positions.size(), 24u);
+  ASSERT_EQ(joined.triangles.size(), 40u);
+  EXPECT_TRUE(joined.positions[12] == scene.meshes[3].positions[0]);
+  EXPECT_EQ(joined.triangles[20][0], scene.meshes[3].triangles[0][0] + 12);
+  EXPECT_EQ(joined.surface, 7);
+  const MeshTopology topology(joined);  // two closed spheres
+  EXPECT_TRUE(topology.closed());
+  EXPECT_EQ(topology.edges().edges.size(), 60u);
+  Mesh bad = scene.meshes[1];  // a vertex of its own beyond its positions, though the joined list is longer
+  bad.triangles[0][2] = 12;
+  EXPECT_THROW(joinMeshes({&bad, &scene.meshes[3]}), std::out_of_range);
 }
 
 TEST(MeshTopology, BuiltOnceFromAnyThreadAndRetriedAfterAFailure) {

@@ -65,12 +65,14 @@ TEST(Procedural, SplitVerticesPerFaceKeepsEveryCornersAttributes) {
     m.uvs.push_back({p.x, p.y});
   }
   m.material = 3;
+  m.surface = 5;
   const Mesh s = splitVerticesPerFace(m);
   ASSERT_EQ(s.triangles.size(), m.triangles.size());
   ASSERT_EQ(s.positions.size(), 3 * m.triangles.size());
   ASSERT_EQ(s.normals.size(), s.positions.size());
   ASSERT_EQ(s.uvs.size(), s.positions.size());
   EXPECT_EQ(s.material, 3u);
+  EXPECT_EQ(s.surface, 5);
   std::vector<int> uses(s.positions.size(), 0);
   for (size_t t = 0; t < m.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {

@@ -14,6 +14,7 @@
 #include "cone/cone_buffer.h"
 #include "core/rng.h"
 #include "scene/mesh_topology.h"
+#include "shapes/shape.h"
 #include "scene/procedural.h"
 
 using namespace ct;
@@ -55,15 +56,6 @@ void compare(const std::vector<const SilhouetteMesh*>& meshes, const Cone& cone,
   out.partial += !tri.isEmpty() && !tri.isFull();
   out.edges += counts.edges;
   out.fallbacks += counts.fallbacks;
-}
-
-/// The triangles of a and b in one mesh.
-Mesh joined(const Mesh& a, const Mesh& b) {
-  Mesh m = a;
-  const uint32_t base = uint32_t(m.positions.size());
-  m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
-  for (auto t : b.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  return m;
 }
 
 /// An open n x n grid of quads (two triangles each) over [-1, 1]^2 at height y, facing +y.
@@ -254,6 +246,53 @@ TEST(Silhouettes, VerticesSplitPerFaceDrawTheEdgesOfTheSharedMesh) {
   EXPECT_GT(cb.partial, kCones / 3);
 }
 
+// A surface of two meshes (a file's parts, one per material): the parts' shapes cull by the closedness of the
+// whole, as its silhouette mesh does, so the triangle path through the shapes and the silhouettes agree bit for
+// bit, also where the cone's far plane ends inside the solid (where culling changes what the triangles cover).
+TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
+  const Mesh whole = makeBumpySphere({0, 0, 0}, 1, 4, 0.3f, 6);
+  for (const bool oneSurface : {true, false}) {
+    Scene scene;
+    for (int half = 0; half < 2; ++half) {
+      Mesh part = whole;
+      std::erase_if(part.triangles, [&](const auto& t) {
+        return (whole.positions[t[0]].y + whole.positions[t[1]].y + whole.positions[t[2]].y < 0) != (half == 0);
+      });
+      part.surface = oneSurface ? 4 : -1;
+      scene.meshes.push_back(std::move(part));
+    }
+    const ShapeList shapes = makeShapes(scene);
+    const MeshTopology* t0 = shapes[shapeIndexOfMesh(0)]->meshTopology();
+    const MeshTopology* t1 = shapes[shapeIndexOfMesh(1)]->meshTopology();
+    ASSERT_TRUE(t0 && t1);
+    EXPECT_EQ(t0 == t1, oneSurface);
+    EXPECT_EQ(t0->closed(), oneSurface);  // a half alone is open
+    std::vector<std::unique_ptr<SilhouetteMesh>> sil;
+    for (const MeshTopology* t : oneSurface ? std::vector{t0} : std::vector{t0, t1})
+      sil.push_back(std::make_unique<SilhouetteMesh>(*t));
+    Rng rng(oneSurface ? 12 : 13);
+    int mismatches = 0, partial = 0;
+    for (int k = 0; k < 40; ++k) {
+      const Cone cone = k % 2 ? coneTowards(rng, {0, 0, 0}, 1, 1.5f, 4, {-0.2f, 0.2f, 0.3f, 0.9f})  // far plane cut
+                              : coneTowards(rng, {0, 0, 0}, 1, 1.3f, 5);
+      ConeBuffer tri(64), edges(64);
+      tri.reset(cone);
+      edges.reset(cone);
+      for (size_t m = 0; m < 2; ++m)
+        for (uint32_t p = 0; p < scene.meshes[m].triangles.size(); ++p)
+          shapes[shapeIndexOfMesh(m)]->drawShadow(p, cone, tri);
+      SilhouetteMesh::Counts counts;
+      for (const auto& sm : sil) sm->draw(edges, cone.origin, counts);
+      edges.fillEdges();
+      partial += !tri.isEmpty() && !tri.isFull();
+      for (int j = 0; j < 64; ++j)
+        for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) mismatches += tri.isCovered(i, j) != edges.isCovered(i, j);
+    }
+    EXPECT_EQ(mismatches, 0) << (oneSurface ? "one surface" : "two surfaces");
+    EXPECT_GT(partial, 10);
+  }
+}
+
 // Rough surfaces fold many times as seen from a grazing apex: each fold is a loop of silhouette edges that raises
 // the winding inside the outline, and the non-zero rule must still give exactly the triangles' coverage.
 TEST(Silhouettes, RoughMeshesFoldsMatchTheTrianglePathBitForBit) {
@@ -390,12 +429,16 @@ TEST(Silhouettes, BoundsHoldForEveryFaceBelow) {
   std::erase_if(holed.triangles, [&](const auto& t) { return holed.positions[t[0]].y > 0.8f; });
   // Icosahedra split at edge midpoints: closed, with faces of thousands of coplanar triangles, whose nodes' merged
   // bounds are tight; nested, a node holds parallel sheets of both.
-  const Mesh nested = joined(subdivideMidpoints(makeIcosphere({0, 0, 0}, 1.05f, 0), 6),
-                             subdivideMidpoints(makeIcosphere({0, 0, 0}, 1, 0), 6));
+  const Mesh outer = subdivideMidpoints(makeIcosphere({0, 0, 0}, 1.05f, 0), 6);
+  const Mesh inner = subdivideMidpoints(makeIcosphere({0, 0, 0}, 1, 0), 6);
+  const Mesh nested = joinMeshes({&outer, &inner});
   // Eight plates stacked far apart: the top levels split them apart, so the nodes over pairs of plates, lanes of
   // the root's record, merge children whose planes lie apart along their normals.
   Mesh plates = plate(40, 0);
-  for (int k = 1; k < 8; ++k) plates = joined(plates, plate(40, 3.0f * k));
+  for (int k = 1; k < 8; ++k) {
+    const Mesh next = plate(40, 3.0f * k);
+    plates = joinMeshes({&plates, &next});
+  }
   const std::vector<std::pair<const char*, Mesh>> meshes = {
       {"bumpy sphere", makeBumpySphere({0, 0, 0}, 1, 6, 0.3f, 6)},
       {"flat patches", subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 7), 2)},

@@ -2,69 +2,36 @@
 
 #include <fmt/core.h>
 
-#include <map>
 #include <stdexcept>
 
 #include "accel/cone_bvh.h"
 #include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
+#include "scene/mesh_topology.h"
 #include "shapes/primitive_draw.h"
 #include "shapes/shape.h"
 
 namespace ct {
 
-namespace {
-
-/// The scene's meshes by scene object (objectIndex): a file's meshes, one per material, are parts of one surface
-/// whose faces meet along the parts' borders.
-std::vector<std::vector<size_t>> meshesByObject(const Scene& scene) {
-  std::map<int, size_t> groupOf;
-  std::vector<std::vector<size_t>> groups;
-  for (size_t m = 0; m < scene.meshes.size(); ++m) {
-    const auto [it, inserted] = groupOf.try_emplace(scene.meshes[m].objectIndex, groups.size());
-    if (inserted) groups.emplace_back();
-    groups[it->second].push_back(m);
-  }
-  return groups;
-}
-
-/// The meshes `parts` of `scene` as one (positions and triangles; the first part's object index and source).
-Mesh joinedMesh(const Scene& scene, const std::vector<size_t>& parts) {
-  Mesh joined;
-  joined.objectIndex = scene.meshes[parts[0]].objectIndex;
-  joined.source = scene.meshes[parts[0]].source;
-  for (const size_t m : parts) {
-    const Mesh& part = scene.meshes[m];
-    const uint32_t base = uint32_t(joined.positions.size());
-    joined.positions.insert(joined.positions.end(), part.positions.begin(), part.positions.end());
-    for (const auto& t : part.triangles) joined.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  }
-  return joined;
-}
-
-}  // namespace
-
 ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resolution, ConeSilhouettes silhouettes)
     : m_access(access), m_resolution(resolution), m_bvh(access.cones) {
   const Scene& scene = access.scene;
   std::vector<bool> skip(scene.meshes.size(), false);
-  for (const std::vector<size_t>& parts : meshesByObject(scene)) {
+  for (const std::vector<size_t>& parts : meshSurfaces(scene)) {
     size_t triangles = 0;
     for (const size_t m : parts) triangles += scene.meshes[m].triangles.size();
     const bool use = silhouettes == ConeSilhouettes::On ||
                      (silhouettes == ConeSilhouettes::Auto && triangles >= kSilhouetteAutoTriangles);
     if (!use || triangles == 0) continue;
-    if (parts.size() == 1) {
-      // The mesh shape's own topology: its edges are built once, whether cone BVHs or the silhouettes ask first.
-      const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(parts[0])]->meshTopology();
-      if (!topology || &topology->mesh() != &scene.meshes[parts[0]])
-        throw std::logic_error("ConeShadowEstimator: the shape of a mesh is not that mesh's");
-      m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(*topology));
-    } else {
-      // One silhouette over all parts: each part alone is open along its borders, whose edges would all be drawn.
-      m_joined.push_back(std::make_unique<Mesh>(joinedMesh(scene, parts)));
-      m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(*m_joined.back()));
-    }
+    // The mesh shapes' own topology (their surface's, for several meshes): its edges are built once, whether cone
+    // BVHs or the silhouettes ask first, and both cull by the same closedness.
+    const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(parts[0])]->meshTopology();
+    for (const size_t m : parts)
+      if (!topology || access.shapes()[shapeIndexOfMesh(m)]->meshTopology() != topology ||
+          (parts.size() == 1 && &topology->mesh() != &scene.meshes[m]) ||
+          topology->mesh().triangles.size() != triangles)
+        throw std::logic_error("ConeShadowEstimator: the shapes of a surface do not share its topology");
+    m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(*topology));
     for (const size_t m : parts) skip[m] = true;
   }
   // The shared cone BVH serves when no mesh is drawn by silhouettes; otherwise (or when there is none: the renderer

@@ -21,8 +21,8 @@ struct Cone;
 /// solid-angle-weighted uncovered share, relative to the outline's, is the visible fraction. The light's term is the unoccluded integral times the cosine-weighted
 /// uncovered share (which equals the visible fraction when the cosine is constant over the light).
 /// Meshes chosen by `silhouettes` (see ConeSilhouettes) are drawn by their silhouette edges (SilhouetteMesh) with
-/// the same coverage, the meshes of one scene object (a file's parts, one per material) as one; they are left out of
-/// a cone BVH of the estimator's own, which holds the rest.
+/// the same coverage, the meshes of one surface (a file's meshes, one per material: Mesh::surface) as one; they are
+/// left out of a cone BVH of the estimator's own, which holds the rest.
 class ConeShadowEstimator final : public ShadowEstimator {
  public:
   ConeShadowEstimator(const SceneAccess& access, int resolution,
@@ -84,7 +84,6 @@ class ConeShadowEstimator final : public ShadowEstimator {
 
   SceneAccess m_access;
   int m_resolution;
-  std::vector<std::unique_ptr<Mesh>> m_joined;  ///< the parts of objects of several meshes, joined (silhouettes)
   std::vector<std::unique_ptr<SilhouetteMesh>> m_silhouettes;  ///< the meshes drawn by their edges
   std::unique_ptr<ConeBvh> m_rest;  ///< the cone BVH without the silhouette meshes, when there are any
   const ConeBvh* m_bvh = nullptr;   ///< m_rest or the shared one

@@ -191,9 +191,11 @@ void addMeshWithFileMaterials(Scene& scene, const Mesh& merged, const std::vecto
                               int objectIndex) {
   const auto textureBase = static_cast<uint32_t>(scene.textures.size());
   scene.textures.insert(scene.textures.end(), fileTextures.begin(), fileTextures.end());
+  const int surface = static_cast<int>(scene.meshes.size());  // unique: the index of its first part
   for (auto& [material, part] : splitByMaterial(merged, triangleMaterial)) {
     part.material = static_cast<uint32_t>(scene.materials.size());
     part.objectIndex = objectIndex;
+    part.surface = surface;
     scene.materials.push_back(material < fileMaterials.size() ? fileMaterials[material] : fileDefaultMaterial());
     if (auto& t = scene.materials.back().diffuseTexture) *t += textureBase;
     scene.meshes.push_back(std::move(part));

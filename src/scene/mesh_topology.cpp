@@ -1,13 +1,14 @@
 #include "scene/mesh_topology.h"
 
 #include <algorithm>
-#include <array>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 namespace ct {
 
@@ -15,14 +16,17 @@ void MeshTopology::build() const {
   if (m_built.load(std::memory_order_acquire)) return;
   const std::lock_guard<std::mutex> lock(m_mutex);
   if (m_built.load(std::memory_order_relaxed)) return;
-  MeshEdges edges = buildMeshEdges(m_mesh);  // a throw leaves it unbuilt, to be tried again
+  // The build's parallel sort may run other tasks on this thread while it waits: isolated, none of them can be
+  // one that asks this topology again (and would lock its mutex twice).
+  MeshEdges edges;
+  tbb::this_task_arena::isolate([&] { edges = buildMeshEdges(m_mesh); });  // a throw leaves it unbuilt
   m_closed = isClosedOriented(m_mesh, edges);
   m_edges = std::move(edges);
   m_built.store(true, std::memory_order_release);
 }
 
 bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
-  if (mesh.triangles.size() < 4 || edges.collapsed) return false;  // a collapsed triangle: no clean 2-manifold
+  if (mesh.triangles.size() < 4 || edges.edges.empty()) return false;
   // Every directed edge unique with its reverse present is: every undirected edge has exactly two faces, running
   // along it in opposite directions.
   return std::none_of(edges.edges.begin(), edges.edges.end(), [](const MeshEdges::Edge& e) { return e.special; });
@@ -40,18 +44,17 @@ struct EdgeRecord {
   uint32_t ref;
 };
 
-/// Calls f(record) for every edge of every triangle that joins two distinct welded vertices (`welded`:
-/// weldedVertices), in triangle order.
+/// Calls f(record) for every edge of every triangle whose three corners lie at distinct places (`welded`:
+/// weldedVertices), in triangle order; the first edge owns the triangle.
 template <class F>
 void forEachEdgeRecord(const Mesh& mesh, const std::vector<uint32_t>& welded, F&& f) {
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    bool owned = false;
+    const uint32_t v[3] = {welded[mesh.triangles[t][0]], welded[mesh.triangles[t][1]], welded[mesh.triangles[t][2]]};
+    if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) continue;  // no area
     for (int k = 0; k < 3; ++k) {
-      const uint32_t a = welded[mesh.triangles[t][k]], b = welded[mesh.triangles[t][(k + 1) % 3]];
-      if (a == b) continue;
+      const uint32_t a = v[k], b = v[(k + 1) % 3];
       const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-      const uint32_t ref = (uint32_t(t) << 2) | (a > b ? MeshEdges::kReversed : 0u) | (owned ? 0u : MeshEdges::kOwner);
-      owned = true;
+      const uint32_t ref = (uint32_t(t) << 2) | (a > b ? MeshEdges::kReversed : 0u) | (k == 0 ? MeshEdges::kOwner : 0u);
       f(EdgeRecord{(uint64_t(lo) << 32) | hi, ref});
     }
   }
@@ -112,14 +115,9 @@ std::vector<uint32_t> weldedVertices(const Mesh& mesh) {
 }
 
 MeshEdges buildMeshEdges(const Mesh& mesh) {
-  const std::vector<uint32_t> welded = weldedVertices(mesh);
-  MeshEdges out;
-  for (const auto& t : mesh.triangles) {
-    const uint32_t a = welded[t[0]], b = welded[t[1]], c = welded[t[2]];
-    out.collapsed |= a == b || b == c || c == a;
-  }
+  const std::vector<EdgeRecord> records = sortedEdgeRecords(mesh, weldedVertices(mesh));
   // Equal keys are one edge.
-  const std::vector<EdgeRecord> records = sortedEdgeRecords(mesh, welded);
+  MeshEdges out;
   out.faceRefs.reserve(records.size());
   out.edges.reserve(records.size() / 2 + 1);  // two faces per edge in a closed mesh
   for (size_t i = 0; i < records.size();) {
@@ -136,6 +134,45 @@ MeshEdges buildMeshEdges(const Mesh& mesh) {
     i = j;
   }
   return out;
+}
+
+std::vector<std::vector<size_t>> meshSurfaces(const Scene& scene) {
+  std::map<int, size_t> groupOf;
+  std::vector<std::vector<size_t>> groups;
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const int surface = scene.meshes[m].surface;
+    if (surface < 0) {
+      groups.push_back({m});
+      continue;
+    }
+    const auto [it, inserted] = groupOf.try_emplace(surface, groups.size());
+    if (inserted) groups.emplace_back();
+    groups[it->second].push_back(m);
+  }
+  return groups;
+}
+
+Mesh joinMeshes(const std::vector<const Mesh*>& parts) {
+  Mesh joined;
+  if (parts.empty()) return joined;
+  joined.material = parts[0]->material;
+  joined.objectIndex = parts[0]->objectIndex;
+  joined.surface = parts[0]->surface;
+  joined.source = parts[0]->source;
+  for (const Mesh* part : parts) {
+    if (joined.positions.size() + part->positions.size() > UINT32_MAX)
+      throw std::length_error("joined meshes: more than 2^32 vertices");
+    const uint32_t base = uint32_t(joined.positions.size()), count = uint32_t(part->positions.size());
+    joined.positions.insert(joined.positions.end(), part->positions.begin(), part->positions.end());
+    for (const auto& t : part->triangles) {
+      for (const uint32_t v : t)
+        if (v >= count)
+          throw std::out_of_range("joined meshes: a triangle names vertex " + std::to_string(v) + " of " +
+                                  std::to_string(count));
+      joined.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    }
+  }
+  return joined;
 }
 
 }  // namespace ct

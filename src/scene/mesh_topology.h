@@ -16,7 +16,7 @@ namespace ct {
 struct MeshEdges {
   /// A reference to a face adjacent to an edge: bits 2.. the triangle index; bit 0 set when the triangle runs
   /// along the edge from b to a (against the edge's own direction); bit 1 set when this edge is the triangle's
-  /// owner (its first edge with two distinct vertices), so a walk over edges can visit each triangle once.
+  /// owner (its first edge), so a walk over edges can visit each triangle once.
   static constexpr uint32_t kReversed = 1, kOwner = 2;
   static uint32_t triangleOf(uint32_t ref) { return ref >> 2; }
 
@@ -30,21 +30,20 @@ struct MeshEdges {
   };
   std::vector<Edge> edges;
   std::vector<uint32_t> faceRefs;
-  bool collapsed = false;  ///< some triangle has two corners at one position
 };
 
 /// Each vertex's representative: the first vertex with the same position (bit for bit, -0 taken as +0).
 /// Throws std::out_of_range for a triangle naming a vertex beyond the positions.
 std::vector<uint32_t> weldedVertices(const Mesh& mesh);
 
-/// Every undirected edge of `mesh` with its adjacent faces, the vertices welded by weldedVertices. Edges of a
-/// triangle with two corners at one position that join that position to itself are left out (they have no length).
+/// Every undirected edge of `mesh` with its adjacent faces, the vertices welded by weldedVertices. Triangles with
+/// two corners at one position are left out: they have no area, and the cone buffers draw nothing for them.
 /// Throws std::out_of_range for a vertex index beyond the positions, std::length_error for 2^30 triangles or more.
 MeshEdges buildMeshEdges(const Mesh& mesh);
 
 /// True when the mesh (with its edges, buildMeshEdges(mesh)) is closed and consistently oriented: every directed
 /// edge (a, b) of a triangle appears exactly once, and its reverse (b, a) exactly once, in another triangle (ends
-/// compared by position), and no triangle collapses. Then
+/// compared by position; triangles without area left out). Then
 /// every ray that meets the mesh (from inside or outside) crosses exactly one triangle facing away from the ray's
 /// origin per entry/exit pair, so occlusion can be decided from the triangles of one facing alone (back-face
 /// culling for shadow cones).
@@ -77,6 +76,26 @@ class MeshTopology {
   mutable std::mutex m_mutex;                ///< held while building
   mutable MeshEdges m_edges;
   mutable bool m_closed = false;
+};
+
+/// The scene's meshes by surface (Mesh::surface): each group the indices of one surface's meshes in scene order,
+/// a mesh of surface -1 alone.
+std::vector<std::vector<size_t>> meshSurfaces(const Scene& scene);
+
+/// Several meshes as one: their positions and triangles, in order (the first one's material, object and source).
+/// Throws std::out_of_range for a triangle naming a vertex beyond its own mesh's, std::length_error beyond 2^32
+/// vertices.
+Mesh joinMeshes(const std::vector<const Mesh*>& parts);
+
+/// A surface of several meshes (a file's meshes, one per material): their joined copy and its topology, which the
+/// parts' shapes share, so that they are culled by the closedness of the whole and the silhouette search reads the
+/// whole's edges (each part alone is open along its borders with the others).
+struct SurfaceTopology {
+  explicit SurfaceTopology(Mesh joined) : mesh(std::move(joined)), topology(mesh) {}
+  SurfaceTopology(const SurfaceTopology&) = delete;  // the topology refers to the mesh
+  SurfaceTopology& operator=(const SurfaceTopology&) = delete;
+  const Mesh mesh;
+  const MeshTopology topology;
 };
 
 }  // namespace ct

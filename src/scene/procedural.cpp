@@ -102,10 +102,12 @@ Mesh roughen(Mesh mesh, float amount, uint64_t seed) {
 }
 
 Mesh splitVerticesPerFace(const Mesh& mesh) {
-  Mesh out = mesh;
-  out.positions.clear();
-  out.normals.clear();
-  out.uvs.clear();
+  Mesh out;
+  out.material = mesh.material;
+  out.objectIndex = mesh.objectIndex;
+  out.surface = mesh.surface;
+  out.source = mesh.source;
+  out.triangles = mesh.triangles;
   for (auto& t : out.triangles)
     for (uint32_t& v : t) {
       const uint32_t copy = uint32_t(out.positions.size());

@@ -19,7 +19,7 @@ enum class ShadowMode { Hard, Rays, Cone };
 enum class ReflectionMode { Mirror, Rays, Cone };
 enum class Aov { Color, Visibility };
 /// How shadow cones draw triangle meshes: by their silhouette edges, by their triangles (the reference path), or
-/// per scene object by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up, a file's
+/// per surface by triangle count (auto: silhouettes from kSilhouetteAutoTriangles triangles up, a file's
 /// meshes counted together).
 enum class ConeSilhouettes { Auto, On, Off };
 inline constexpr size_t kSilhouetteAutoTriangles = 2000;
@@ -127,7 +127,10 @@ struct Mesh {
   /// glTF (an OBJ's or PLY's v is stored as t = 1 - v).
   std::vector<Vec2> uvs;
   uint32_t material = 0;
-  int objectIndex = 0;
+  int objectIndex = 0;  ///< the scene file's objects[] entry it came from, for messages
+  /// Meshes with one surface id >= 0 are parts of one surface (a file's meshes, one per material), whose faces meet
+  /// along the parts' borders; -1: a surface of its own.
+  int surface = -1;
   std::string source;  ///< "quad", "triangles" or the mesh file path, for messages
 
   /// Shading normal of triangle `t` at barycentrics (u, v) (weights 1-u-v, u, v of its vertices): the vertex

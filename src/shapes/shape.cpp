@@ -1,6 +1,7 @@
 #include "shapes/shape.h"
 
 #include "accel/ray_accel.h"
+#include "scene/mesh_topology.h"
 
 namespace ct {
 
@@ -25,7 +26,17 @@ void addAll(ShapeList& shapes, const std::vector<Data>& objects, Make make) {
 
 ShapeList makeShapes(const Scene& scene) {
   ShapeList shapes;
-  addAll(shapes, scene.meshes, makeTriangleMeshShape);
+  // The parts of a surface of several meshes share its topology.
+  std::vector<std::shared_ptr<const SurfaceTopology>> surfaceOf(scene.meshes.size());
+  for (const std::vector<size_t>& parts : meshSurfaces(scene)) {
+    if (parts.size() < 2) continue;
+    std::vector<const Mesh*> meshes;
+    for (const size_t m : parts) meshes.push_back(&scene.meshes[m]);
+    const auto surface = std::make_shared<const SurfaceTopology>(joinMeshes(meshes));
+    for (const size_t m : parts) surfaceOf[m] = surface;
+  }
+  for (size_t m = 0; m < scene.meshes.size(); ++m)
+    shapes.push_back(makeTriangleMeshShape(scene.meshes[m], surfaceOf[m]));
   addAll(shapes, scene.spheres, makeSphereShape);
   addAll(shapes, scene.planes, makePlaneShape);
   return shapes;

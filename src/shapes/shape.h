@@ -21,6 +21,7 @@ namespace ct {
 
 class ConeBuffer;
 class MeshTopology;
+struct SurfaceTopology;
 class Shape;
 class SurfaceBuffer;
 struct Ray;
@@ -129,7 +130,7 @@ std::vector<bool> shapesOfMeshes(const Scene& scene, const std::vector<bool>& me
 
 /// The constructors the table calls, one per file.
 std::unique_ptr<Shape> makeSphereShape(const Sphere& sphere);
-std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh);
+std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface);
 std::unique_ptr<Shape> makePlaneShape(const Plane& plane);
 
 }  // namespace ct

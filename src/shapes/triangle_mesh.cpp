@@ -27,7 +27,8 @@ Cone discAbovePlane(const Cone& cone, const Vec3& n) {
 
 }  // namespace
 
-TriangleMeshShape::TriangleMeshShape(const Mesh& mesh) : m_mesh(mesh), m_topology(mesh) {}
+TriangleMeshShape::TriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface)
+    : m_mesh(mesh), m_topology(mesh), m_surface(std::move(surface)) {}
 
 Bounds3 TriangleMeshShape::bounds() const {
   Bounds3 b;
@@ -118,7 +119,7 @@ ConePrimitive TriangleMeshShape::primitive(uint32_t prim, bool closedMesh) const
 }
 
 void TriangleMeshShape::appendConePrimitives(uint32_t object, std::vector<ConePrimitive>& out) const {
-  const bool closedMesh = m_topology.closed();
+  const bool closedMesh = topology().closed();
   for (uint32_t t = 0; t < m_mesh.triangles.size(); ++t) {
     out.push_back(primitive(t, closedMesh));
     out.back().object = object;
@@ -126,12 +127,12 @@ void TriangleMeshShape::appendConePrimitives(uint32_t object, std::vector<ConePr
 }
 
 std::optional<bool> TriangleMeshShape::drawShadow(uint32_t prim, const Cone& cone, ConeBuffer& buffer) const {
-  return drawPrimitiveShadow(primitive(prim, m_topology.closed()), cone, buffer);
+  return drawPrimitiveShadow(primitive(prim, topology().closed()), cone, buffer);
 }
 
 bool TriangleMeshShape::drawSurface(uint32_t prim, const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item,
                                     int ownSide) const {
-  return drawPrimitiveSurface(primitive(prim, m_topology.closed()), cone, buffer, item, ownSide);
+  return drawPrimitiveSurface(primitive(prim, topology().closed()), cone, buffer, item, ownSide);
 }
 
 std::string TriangleMeshShape::describe(uint32_t prim) const {
@@ -142,6 +143,8 @@ Cone TriangleMeshShape::fitStartDisc(const Cone& cone, const Vec3& regionNormal)
   return discAbovePlane(cone, regionNormal);
 }
 
-std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh) { return std::make_unique<TriangleMeshShape>(mesh); }
+std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface) {
+  return std::make_unique<TriangleMeshShape>(mesh, std::move(surface));
+}
 
 }  // namespace ct

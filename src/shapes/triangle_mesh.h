@@ -1,6 +1,8 @@
 // The triangle mesh: Embree's triangle geometry, one cone primitive per triangle (paper §3.2, §4).
 #pragma once
 
+#include <memory>
+
 #include "accel/silhouette.h"
 #include "cone/cone_buffer.h"
 #include "cone/surface_buffer.h"
@@ -11,7 +13,9 @@ namespace ct {
 
 class TriangleMeshShape final : public Shape {
  public:
-  explicit TriangleMeshShape(const Mesh& mesh);
+  /// `surface`, when given, is the topology of the surface the mesh is a part of (SurfaceTopology): the shape is
+  /// culled by its closedness and hands it out as its meshTopology().
+  explicit TriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface = {});
 
   Bounds3 bounds() const override;
   unsigned attachEmbree(RTCDeviceTy* device, RTCSceneTy* scene) const override;
@@ -30,7 +34,7 @@ class TriangleMeshShape final : public Shape {
   /// may lose those).
   bool seesItself(const Vec3& /*viewer*/) const override { return true; }
   Cone fitStartDisc(const Cone& cone, const Vec3& regionNormal) const override;
-  const MeshTopology* meshTopology() const override { return &m_topology; }
+  const MeshTopology* meshTopology() const override { return &topology(); }
 
   /// The fast paths of ConePrimitive::Kind::Triangle, inlined by the primitive dispatch.
   /// Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone give the
@@ -52,10 +56,13 @@ class TriangleMeshShape final : public Shape {
  private:
   /// Triangle `prim` as a cone primitive of a mesh that is closedMesh (closed()).
   ConePrimitive primitive(uint32_t prim, bool closedMesh) const;
+  /// The mesh's own topology, or its surface's.
+  const MeshTopology& topology() const { return m_surface ? m_surface->topology : m_topology; }
   const Mesh& m_mesh;
   /// Built on first use (the first cone BVH that holds the mesh, or its silhouette search): ray shadows never build
   /// the edges it takes, most of a dense mesh's setup.
   MeshTopology m_topology;
+  std::shared_ptr<const SurfaceTopology> m_surface;
 };
 
 }  // namespace ct
