@@ -501,9 +501,11 @@ TEST(ConeBuffer, TrianglesWithTwoCornersAtOnePlaceDrawNothingEvenWhenClipped) {
     const uint32_t codes = buf.clipVolume().outcode(buf.view().toLocal(a)) |
                            buf.clipVolume().outcode(buf.view().toLocal(b));
     clipped += codes != 0;
-    const int order = k % 3;  // the repeated corner first, second or third
-    const bool drew = order == 0 ? buf.drawTriangle(a, a, b) : order == 1 ? buf.drawTriangle(b, a, a)
-                                                                          : buf.drawTriangle(a, b, a);
+    // The repeated corner first, second or third; every other time at x = -0 once and x = +0 once.
+    const Vec3 a0 = k % 2 ? Vec3{-0.0f, a.y, a.z} : a, twin = k % 2 ? Vec3{0.0f, a.y, a.z} : a;
+    const int order = k % 3;
+    const bool drew = order == 0 ? buf.drawTriangle(a0, twin, b) : order == 1 ? buf.drawTriangle(b, a0, twin)
+                                                                              : buf.drawTriangle(twin, b, a0);
     EXPECT_FALSE(drew) << k;
     EXPECT_EQ(buf.coveredPixels(), 0) << k;
   }

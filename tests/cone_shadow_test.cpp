@@ -1,6 +1,7 @@
 // The shadow-occlusion cone tracer in the renderer (issue 4): against exact answers and against many shadow rays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "accel/ray_accel.h"
@@ -272,12 +273,14 @@ TEST(ConeShadows, BunnyMatchesManyShadowRays) {
 /// s's bunny cut in two by the plane x = 0, each half with all the bunny's vertices: two meshes of one surface (a
 /// file's meshes of two materials), or (`apart`) two surfaces. False when s holds no bunny.
 bool cutBunnyInTwo(Scene& s, bool apart) {
+  int unused = 0;  // a surface id no mesh has
+  for (const Mesh& m : s.meshes) unused = std::max(unused, m.surface + 1);
   for (size_t k = 0; k < s.meshes.size(); ++k) {
     if (s.meshes[k].source.find("bunny") == std::string::npos) continue;
     Mesh half[2] = {s.meshes[k], s.meshes[k]};
     for (Mesh& h : half) {
       h.triangles.clear();
-      h.surface = apart ? -1 : 9;
+      h.surface = apart ? -1 : unused;
     }
     for (const auto& t : s.meshes[k].triangles) half[s.meshes[k].positions[t[0]].x < 0 ? 0 : 1].triangles.push_back(t);
     if (half[0].triangles.empty() || half[1].triangles.empty()) return false;

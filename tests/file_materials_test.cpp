@@ -2,14 +2,13 @@
 #include "scene/file_materials.h"
 
 #include <gtest/gtest.h>
-
-#include "scene/mesh_topology.h"
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "render/renderer.h"
+#include "scene/mesh_topology.h"
 #include "scene/scene_json.h"
 
 using namespace ct;

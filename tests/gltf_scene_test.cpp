@@ -11,6 +11,7 @@
 #include "io/image_io.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "scene/mesh_topology.h"
 #include "scene/scene_json.h"
 
 using namespace ct;
@@ -285,6 +286,14 @@ TEST_F(GltfScene, JsonImportStartsFromTheFilesSceneAndAddsItsOwnKeys) {
   ASSERT_EQ(both.lights.size(), 4u);
   EXPECT_EQ(both.lights[0].type, Light::Type::Sphere);  // the file's lights are lights 0, 1, 2
   EXPECT_EQ(both.lights[3].type, Light::Type::Point);
+  // The file's meshes are one surface; a JSON mesh at objects[0] (the index the import's objects carry too) is
+  // another.
+  const Scene withMesh = parseSceneText(R"({"import": "scene.gltf", "materials": {"white": {"diffuse": [1, 1, 1]}},
+      "objects": [{"type": "triangles", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "indices": [[0, 1, 2]],
+                   "material": "white"}]})",
+                                        "s.json", m_dir.string());
+  ASSERT_EQ(withMesh.meshes.size(), 4u);
+  EXPECT_EQ(meshSurfaces(withMesh), (std::vector<std::vector<size_t>>{{0, 1, 2}, {3}}));
 
   try {
     parseSceneText(R"({"import": "scene.obj"})", "s.json", m_dir.string());

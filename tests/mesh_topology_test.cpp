@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <set>
 #include <stdexcept>
 #include <thread>
+
+#include <tbb/parallel_for.h>
 
 #include "scene/mesh_topology.h"
 #include "scene/procedural.h"
@@ -93,6 +96,38 @@ TEST(MeshEdges, TrianglesWithTwoCornersAtOnePlaceAreLeftOut) {
   slivers.triangles = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {0, 2, 1}};
   EXPECT_TRUE(buildMeshEdges(slivers).edges.empty());
   EXPECT_FALSE(MeshTopology(slivers).closed());
+}
+
+// A closed model and an open floor in one mesh: the model's part stays closed (its faces towards an apex may be
+// culled), the floor's is open, and so is a part touched by one non-manifold edge.
+TEST(MeshTopology, ClosednessIsTakenPerPart) {
+  const Mesh ball = makeIcosphere({0, 1, 0}, 0.5f, 2);
+  Mesh floor;
+  floor.positions = {{-2, 0, -2}, {2, 0, -2}, {2, 0, 2}, {-2, 0, 2}};
+  floor.triangles = {{0, 2, 1}, {0, 3, 2}};
+  Mesh finned = makeIcosphere({3, 1, 0}, 0.5f, 1);  // closed but for a fin on one edge
+  finned.positions.push_back({3, 3, 0});
+  finned.triangles.push_back({finned.triangles[0][0], finned.triangles[0][1], uint32_t(finned.positions.size() - 1)});
+  const Mesh all = joinMeshes({&ball, &floor, &finned});
+  const MeshTopology topology(all);
+  EXPECT_FALSE(topology.closed());
+  const std::vector<uint8_t>& closed = topology.closedFaces();
+  ASSERT_EQ(closed.size(), all.triangles.size());
+  for (size_t t = 0; t < all.triangles.size(); ++t)
+    EXPECT_EQ(closed[t], t < ball.triangles.size() ? 1 : 0) << t;
+  EXPECT_TRUE(MeshTopology(ball).closed());
+  EXPECT_EQ(MeshTopology(ball).closedFaces(), std::vector<uint8_t>(ball.triangles.size(), 1));
+}
+
+// Many tasks ask one topology at once while its build sorts in parallel: none may wait on the lock it holds.
+TEST(MeshTopology, BuiltOnceUnderManyTbbTasks) {
+  const Mesh sphere = makeBumpySphere({0, 0, 0}, 1, 4, 0.2f, 3);  // 2562 vertices: a parallel sort
+  for (int round = 0; round < 4; ++round) {
+    const MeshTopology topology(sphere);
+    std::atomic<int> closed{0};
+    tbb::parallel_for(0, 256, [&](int) { closed += topology.closed(); });
+    EXPECT_EQ(closed.load(), 256);
+  }
 }
 
 // A file's meshes (one per material) are one surface: grouped by their surface id, joined in order.

@@ -14,20 +14,21 @@
 #include "cone/cone_buffer.h"
 #include "core/rng.h"
 #include "scene/mesh_topology.h"
-#include "shapes/shape.h"
 #include "scene/procedural.h"
+#include "shapes/shape.h"
 
 using namespace ct;
 using namespace ct::test;
 
 namespace {
 
-/// The triangle path of the shadow cones: every triangle, less those facing the apex in closed, oriented meshes.
+/// The triangle path of the shadow cones: every triangle, less those facing the apex in closed, oriented parts.
 void drawTriangles(ConeBuffer& buf, const Mesh& m, const Vec3& apex) {
-  const bool closed = MeshTopology(m).closed();
-  for (const auto& t : m.triangles) {
+  const std::vector<uint8_t> closed = MeshTopology(m).closedFaces();
+  for (size_t k = 0; k < m.triangles.size(); ++k) {
+    const auto& t = m.triangles[k];
     const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-    if (closed && facesPoint(a, b, c, apex)) continue;
+    if (closed[k] && facesPoint(a, b, c, apex)) continue;
     buf.drawTriangle(a, b, c);
   }
 }
@@ -267,6 +268,9 @@ TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
     ASSERT_TRUE(t0 && t1);
     EXPECT_EQ(t0 == t1, oneSurface);
     EXPECT_EQ(t0->closed(), oneSurface);  // a half alone is open
+    std::vector<ConePrimitive> prims;  // what the cone BVH holds: culled as the whole is closed
+    for (size_t m = 0; m < 2; ++m) shapes[shapeIndexOfMesh(m)]->appendConePrimitives(uint32_t(m), prims);
+    EXPECT_TRUE(std::all_of(prims.begin(), prims.end(), [&](const ConePrimitive& p) { return p.closedMesh == oneSurface; }));
     std::vector<std::unique_ptr<SilhouetteMesh>> sil;
     for (const MeshTopology* t : oneSurface ? std::vector{t0} : std::vector{t0, t1})
       sil.push_back(std::make_unique<SilhouetteMesh>(*t));
@@ -291,6 +295,29 @@ TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
     EXPECT_EQ(mismatches, 0) << (oneSurface ? "one surface" : "two surfaces");
     EXPECT_GT(partial, 10);
   }
+}
+
+// A closed ball and an open floor in one mesh are drawn as the two would be apart: the ball's faces towards the
+// apex culled, the floor's not, in both paths; bit for bit, with the fallback triangles of the two apart.
+TEST(Silhouettes, ClosedAndOpenPartsOfOneMeshMatchTheTrianglePath) {
+  const Mesh ball = makeBumpySphere({0, 0, 0}, 1, 4, 0.25f, 2);
+  Mesh floor = plate(24, -1.3f);
+  for (Vec3& p : floor.positions) p = {1.5f * p.x, p.y, 1.5f * p.z};
+  const Mesh both = joinMeshes({&ball, &floor});
+  const SilhouetteMesh sBoth(both), sBall(ball), sFloor(floor);
+  Rng rng(31);
+  Comparison joinedCmp, apart;
+  for (int k = 0; k < 40; ++k) {
+    const Cone cone = k % 2 ? coneTowards(rng, {0, 0, 0}, 1, 1.5f, 4, {-0.2f, 0.2f, 0.3f, 0.9f})  // far plane cut
+                            : coneTowards(rng, {0, 0, 0}, 1, 1.3f, 5);
+    compare({&sBoth}, cone, 64, joinedCmp);
+    compare({&sBall, &sFloor}, cone, 64, apart);
+  }
+  EXPECT_EQ(joinedCmp.mismatches, 0);
+  EXPECT_EQ(joinedCmp.covered, apart.covered);
+  EXPECT_EQ(joinedCmp.fallbacks, apart.fallbacks);
+  EXPECT_GT(apart.fallbacks, 0u);
+  EXPECT_GT(joinedCmp.partial, 10);
 }
 
 // Rough surfaces fold many times as seen from a grazing apex: each fold is a loop of silhouette edges that raises

@@ -91,8 +91,8 @@ SilhouetteMesh::SilhouetteMesh(const MeshTopology& topology) { prepare(topology)
 
 void SilhouetteMesh::prepare(const MeshTopology& topology) {
   m_mesh = &topology.mesh();
-  m_closed = topology.closed();
   m_edges = &topology.edges();
+  m_closedFaces = &topology.closedFaces();
   const Mesh& mesh = *m_mesh;
   m_faceNormals.resize(mesh.triangles.size());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) m_faceNormals[t] = storedNormal(mesh, mesh.triangles[t]);
@@ -143,7 +143,8 @@ void SilhouetteMesh::layOutFaces() {
       if (faceOf[t] == UINT32_MAX) {
         faceOf[t] = uint32_t(m_faces.size());
         const auto& tri = m_mesh->triangles[t];
-        m_faces.push_back({FacePlane(m_mesh->positions[tri[0]], m_mesh->positions[tri[1]], m_mesh->positions[tri[2]]), t});
+        m_faces.push_back({FacePlane(m_mesh->positions[tri[0]], m_mesh->positions[tri[1]], m_mesh->positions[tri[2]]),
+                           t, (*m_closedFaces)[t]});
       }
       m_slotFaces.push_back(faceOf[t] << 2 | (ref & (MeshEdges::kReversed | MeshEdges::kOwner)));
     }
@@ -160,21 +161,24 @@ bool SilhouetteMesh::setAxis(Node& node, const Vec3d& sum) {
 
 void SilhouetteMesh::summarise(Node& node, uint32_t first, uint32_t count, Vec3d& sum) const {
   Bounds3 box;
-  bool skippable = true;
+  bool skippable = true, closed = true;
   for (uint32_t k = first; k < first + count; ++k) {
     const uint32_t e = m_keys[k].edge;
     const MeshEdges::Edge& ed = m_edges->edges[e];
     box.extend(m_edgeBounds[e]);
     skippable &= !ed.special;
     for (uint32_t f = 0; f < ed.faceCount; ++f) {
-      const Vec3& n = m_faceNormals[MeshEdges::triangleOf(m_edges->faceRefs[ed.firstFace + f])];
+      const uint32_t t = MeshEdges::triangleOf(m_edges->faceRefs[ed.firstFace + f]);
+      const Vec3& n = m_faceNormals[t];
       skippable &= n.x != 0 || n.y != 0 || n.z != 0;
+      closed &= (*m_closedFaces)[t] != 0;
       sum = sum + toD(n);
     }
   }
   node.lo = box.lo;
   node.hi = box.hi;
   node.skippable = skippable;
+  node.closed = closed;
   if (setAxis(node, sum)) setFacingBound(node, first, count);
 }
 
@@ -182,6 +186,7 @@ void SilhouetteMesh::mergeChildren(Node& node, const Node& a, const Node& b, con
   node.lo = vmin(a.lo, b.lo);
   node.hi = vmax(a.hi, b.hi);
   node.skippable = a.skippable && b.skippable;
+  node.closed = a.closed && b.closed;
   if (setAxis(node, sum)) mergeFacingBound(node, a, b);
 }
 
@@ -275,7 +280,7 @@ std::vector<uint32_t> SilhouetteMesh::buildLeaves() {
 
 SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
   static_assert(kLeafSize <= kMaxLeafSlots, "a leaf's edges fit the masks' bits");
-  Leaf leaf{node.first, node.count, uint32_t(m_faceQuads.size()), 0, 0, 0};
+  Leaf leaf{node.first, node.count, uint32_t(m_faceQuads.size()), 0, 0, 0, 0};
   // The leaf's distinct faces (indices into m_faces) and their edge masks: at most two faces per simple edge.
   std::array<uint32_t, 2 * kLeafSize> faces, first, second;
   size_t faceCount = 0;
@@ -287,6 +292,7 @@ SilhouetteMesh::Leaf SilhouetteMesh::makeLeaf(const Node& node) {
       continue;
     }
     if (reversed) leaf.reversed |= 1u << k;
+    if (!m_faces[m_slotFaces[begin] >> 2].closed) leaf.open |= 1u << k;  // both faces lie in one part
     for (uint32_t j = 0; j < 2; ++j) {
       const uint32_t face = m_slotFaces[begin + j] >> 2;
       const size_t local = size_t(std::find(faces.begin(), faces.begin() + faceCount, face) - faces.begin());
@@ -343,6 +349,7 @@ void SilhouetteMesh::setLane(WideNode& w, int i, uint32_t index, const std::vect
   w.child[i] = n.count > 0 ? leafOf[index] : 0;  // an inner lane's child is set by buildWide
   w.lanes |= 1u << i;
   if (n.skippable) w.skippable |= 1u << i;
+  if (n.closed) w.closed |= 1u << i;
 }
 
 uint32_t SilhouetteMesh::buildWide(uint32_t index, const std::vector<uint32_t>& leafOf) {
@@ -392,6 +399,7 @@ bool SilhouetteMesh::laneBoundHolds(const NodeBound& b, const std::vector<uint32
     if (b.skippable && m_edges->edges[m_order[k]].special) return false;  // a skippable lane holds no special edge
     for (uint32_t f = begin; f < end; ++f) {
       const Face& face = m_faces[m_slotFaces[f] >> 2];
+      if (b.closed && !(*m_closedFaces)[face.triangle]) return false;  // a closed lane holds no face of an open part
       const auto& tri = m_mesh->triangles[face.triangle];
       for (const uint32_t v : tri) {  // the box holds the face
         const Vec3d p = toD(m_mesh->positions[v]) - toD(b.centre);
@@ -437,7 +445,7 @@ void SilhouetteMesh::visitEdge(uint32_t slot, bool inDepth, Drawing& d) const {
     const uint32_t ref = m_slotFaces[k];
     const Face& face = m_faces[ref >> 2];
     const bool facing = face.plane.faces(d.apex);
-    if (m_closed && facing) continue;  // the triangle path culls it too
+    if (face.closed && facing) continue;  // the triangle path culls it too
     if (!inDepth) {
       const ConeClipVolume& clip = d.buffer.clipVolume();
       const ConeView& view = d.buffer.view();
@@ -581,7 +589,7 @@ struct LanePlane {
 /// so what is drawn is decided by the exact per-edge tests alone.
 class SilhouetteMesh::LaneTests {
  public:
-  LaneTests(const ConeBuffer& buffer, const Vec3& apex, Side side, bool closed) : m_closed(closed ? 0xfu : 0u) {
+  LaneTests(const ConeBuffer& buffer, const Vec3& apex, Side side) {
     WorldPlane planes[kRegionPlanes];
     m_planeCount = regionPlanes(buffer, side, planes);
     for (int k = 0; k < m_planeCount; ++k) m_planes[k] = LanePlane(planes[k]);
@@ -619,9 +627,9 @@ class SilhouetteMesh::LaneTests {
     const I4 bounded = chord >= 0;
     const uint32_t up = laneBits(bounded & (s - spread - load(w.offHi) > tol));
     const uint32_t down = laneBits(bounded & (s + spread - load(w.offLo) < -tol));
-    // Faces towards the apex of a closed mesh are culled wherever they lie; otherwise uniform facing proves that no
+    // Faces towards the apex in closed parts are culled wherever they lie; otherwise uniform facing proves that no
     // edge is drawn only inside the depth range (outside it, faces are drawn as fallback triangles).
-    const uint32_t skip = w.skippable & ((up & m_closed) | ((up | down) & inDepth));
+    const uint32_t skip = w.skippable & ((up & w.closed) | ((up | down) & inDepth));
     const uint32_t pass = w.lanes & ~skip;
     for (int i = 0; i < 4; ++i) proved[i] = known | ((inDepth >> i & 1) ? kInDepth : 0);
     if (!pass) return 0;
@@ -657,7 +665,6 @@ class SilhouetteMesh::LaneTests {
     return in;
   }
 
-  uint32_t m_closed;
   int m_planeCount = 0;
   LanePlane m_planes[kRegionPlanes];
   std::array<F4, 3> m_axis, m_far, m_apex;
@@ -705,9 +712,8 @@ void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool filter, Draw
   uint32_t first = 0, second = 0;
   leafFacing(leaf, d.apex, filter, first, second);
   // visitEdge's count within the depth range, for a simple edge (faces of signs s and -s): faces on one side cancel;
-  // otherwise only the face away from the apex counts in a closed mesh (s when it is the first), and in an open one
+  // otherwise only the face away from the apex counts in a closed part (s when it is the first), and in an open one
   // the face towards the apex counts reversed too (2 s).
-  const int scale = m_closed ? 1 : 2;
   for (uint32_t todo = (first ^ second) | leaf.general; todo; todo &= todo - 1) {
     const int k = __builtin_ctz(todo);
     const uint32_t slot = leaf.firstSlot + uint32_t(k);
@@ -715,7 +721,7 @@ void SilhouetteMesh::visitLeaf(const Leaf& leaf, bool inDepth, bool filter, Draw
       visitEdge(slot, true, d);
       continue;
     }
-    const int sign = (leaf.reversed >> k & 1) ? -1 : 1;
+    const int sign = (leaf.reversed >> k & 1) ? -1 : 1, scale = (leaf.open >> k & 1) ? 2 : 1;
     drawEdge(slot, ((first >> k & 1) ? -sign : sign) * scale, d);
   }
 }
@@ -731,7 +737,7 @@ void SilhouetteMesh::draw(ConeBuffer& buffer, const Vec3& apex, Counts& counts, 
     flushEdges(d);
     return;
   }
-  const LaneTests tests(buffer, apex, s, m_closed);
+  const LaneTests tests(buffer, apex, s);
   // The float facing filter's error bound holds only with gradual underflow (leafFacing).
   const bool filter = gradualUnderflow();
   struct Entry {

@@ -42,15 +42,16 @@ inline bool facesPoint(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// at a time) whose nodes bound the faces adjacent to their edges (a box), those faces' unit normals (an axis and a
 /// chord) and their planes' offsets.
 ///
-/// draw() gives a cone buffer the same coverage as drawing every triangle the triangle path draws (for closed,
-/// consistently oriented meshes the triangles not facing the apex, else all), by linearity of winding numbers:
+/// draw() gives a cone buffer the same coverage as drawing every triangle the triangle path draws (in closed,
+/// consistently oriented parts, MeshTopology::closedFaces, the triangles not facing the apex, else all), by
+/// linearity of winding numbers:
 /// triangles lying wholly within the cone's depth range [zNear, tMax] contribute their edges, each counted with the
-/// signs of its adjacent such faces (a face facing the apex of an open mesh counted reversed, so that all have the
+/// signs of its adjacent such faces (a face facing the apex in an open part counted reversed, so that all have the
 /// orientation of the back faces); an edge whose counts cancel (two back faces, say) is no silhouette and is never
 /// drawn. Triangles straddling the near or far plane are drawn as triangles (the fallback): only those are clipped
 /// in depth. A node is skipped when its box misses the region where edges can count (the guard frustum and, beyond
 /// the counted side, the escape plane: Side, regionMatters), or when its facing bound proves all its faces face the
-/// same way and either it lies inside the depth range or they all face the apex of a closed mesh (culled) - unless
+/// same way and either it lies inside the depth range or they all face the apex in closed parts (culled) - unless
 /// it holds boundary, non-manifold or degenerate elements.
 class SilhouetteMesh {
  public:
@@ -86,7 +87,8 @@ class SilhouetteMesh {
   const Mesh& mesh() const { return *m_mesh; }
 
   /// A check of the build: the hierarchy's lanes whose bounds fail for an edge or face below them (a face's vertex
-  /// outside the lane's box; a skippable lane above a special edge or a degenerate face; a face's unit normal,
+  /// outside the lane's box; a skippable lane above a special edge or a degenerate face; a closed lane above a face
+  /// of an open part; a face's unit normal,
   /// rounded to float as the build rounds it, beyond the lane's chord from its axis, or its plane offset from the
   /// lane's centre outside the lane's range; the search uses the last two only on skippable lanes).
   struct BoundCheck {
@@ -108,24 +110,25 @@ class SilhouetteMesh {
     /// range of the faces' plane offsets n . (v0 - centre) from the box centre, rounded outwards.
     float chord = -1, offsetLo = 0, offsetHi = 0;
     uint32_t first = 0;         ///< leaf: first index into m_order; inner: index of the right child
-    uint32_t count : 31 = 0;    ///< leaf: number of edges; 0 for inner nodes
+    uint32_t count : 30 = 0;    ///< leaf: number of edges; 0 for inner nodes
     uint32_t skippable : 1 = 0; ///< no special edge and no degenerate face below this node
+    uint32_t closed : 1 = 0;    ///< every face below lies in a closed part
   };
   /// A node as the scalar tests see it: its box as a centre and a half extent, and its facing bound (as in Node,
   /// the offsets measured from this centre).
   struct NodeBound {
     Vec3 centre, half, axis;
     float chord, offsetLo, offsetHi;
-    bool skippable;
+    bool skippable, closed;
   };
   /// A leaf: its edge slots [firstSlot, firstSlot + slotCount) and the faces of its simple edges (faceCount of them in
   /// m_faceQuads from firstQuad on), so that each face's facing is found once per leaf. A simple edge has two faces
   /// running opposite ways; bit k of `general` marks slot firstSlot + k as any other edge (one face, more than two,
   /// two running the same way), drawn by visitEdge; bit k of `reversed` marks a simple edge whose first face runs
-  /// b -> a.
+  /// b -> a, bit k of `open` one whose faces lie in an open part.
   struct Leaf {
     uint32_t firstSlot, slotCount, firstQuad, faceCount;
-    uint32_t general, reversed;
+    uint32_t general, reversed, open;
   };
   static constexpr uint32_t kMaxLeafSlots = 32;  // the bits of one edge mask
   /// Four faces of a leaf for its facing tests: each face's vertex a and winding normal n rounded to float (a filter
@@ -146,9 +149,10 @@ class SilhouetteMesh {
     uint32_t child[4], count[4];  ///< count: a leaf's slot count
     uint8_t lanes = 0;      ///< bit i: lane i holds a node
     uint8_t skippable = 0;  ///< bit i: lane i's node is skippable
+    uint8_t closed = 0;     ///< bit i: every face below lane i lies in a closed part
     NodeBound bound(int i) const {
       return {{cx[i], cy[i], cz[i]}, {hx[i], hy[i], hz[i]}, {ax[i], ay[i], az[i]}, chord[i], offLo[i], offHi[i],
-              (skippable >> i & 1) != 0};
+              (skippable >> i & 1) != 0, (closed >> i & 1) != 0};
     }
   };
   /// Bounds the binary hierarchy's depth: median splits of at most 2^32 edges stop within 32 levels.
@@ -228,8 +232,8 @@ class SilhouetteMesh {
 
   std::unique_ptr<MeshTopology> m_ownTopology;  ///< set when built from a mesh alone
   const Mesh* m_mesh = nullptr;
-  bool m_closed = false;
   const MeshEdges* m_edges = nullptr;
+  const std::vector<uint8_t>* m_closedFaces = nullptr;  ///< MeshTopology::closedFaces
   std::vector<Vec3> m_faceNormals;    ///< unit, or zero for degenerate faces (build only)
   std::vector<Bounds3> m_edgeBounds;  ///< per edge: its adjacent faces (build only)
   std::vector<Node> m_nodes;          ///< the binary hierarchy (build only)
@@ -250,7 +254,8 @@ class SilhouetteMesh {
   std::vector<uint32_t> m_slotFaces;
   struct Face {
     FacePlane plane;
-    uint32_t triangle;
+    uint32_t triangle : 31;
+    uint32_t closed : 1;  ///< it lies in a closed part: culled when it faces the apex
   };
   std::vector<Face> m_faces;  ///< in order of first use by the leaf slots
   std::vector<WideNode> m_wide;  ///< the root first

@@ -152,8 +152,7 @@ std::vector<std::pair<uint32_t, Mesh>> splitByMaterial(const Mesh& merged,
   std::vector<std::pair<uint32_t, Mesh>> parts;
   std::vector<uint32_t> remap(merged.positions.size());
   for (uint32_t material : used) {
-    Mesh part;
-    part.source = merged.source;
+    Mesh part = merged.emptyCopy();
     std::fill(remap.begin(), remap.end(), UINT32_MAX);
     for (size_t t = 0; t < merged.triangles.size(); ++t) {
       if (triangleMaterial[t] != material) continue;

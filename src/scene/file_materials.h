@@ -66,7 +66,8 @@ std::vector<std::pair<uint32_t, Mesh>> splitByMaterial(const Mesh& merged, const
 
 /// Adds the parts of `merged` to scene.meshes with the file's own materials appended to scene.materials
 /// (`fileMaterials`, by file index; their diffuseTexture indices point into `fileTextures`, which are appended to
-/// scene.textures); each part gets `objectIndex`. Only the materials some triangle uses are added.
+/// scene.textures); each part gets `objectIndex`, and all of them one surface id (Mesh::surface: the index of the
+/// first part), as parts of one surface. Only the materials some triangle uses are added.
 void addMeshWithFileMaterials(Scene& scene, const Mesh& merged, const std::vector<uint32_t>& triangleMaterial,
                               const std::vector<Material>& fileMaterials, const std::vector<TextureSource>& fileTextures,
                               int objectIndex);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ void MeshTopology::build() const {
   MeshEdges edges;
   tbb::this_task_arena::isolate([&] { edges = buildMeshEdges(m_mesh); });  // a throw leaves it unbuilt
   m_closed = isClosedOriented(m_mesh, edges);
+  m_closedFaces = closedParts(m_mesh, edges);
   m_edges = std::move(edges);
   m_built.store(true, std::memory_order_release);
 }
@@ -30,6 +32,29 @@ bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
   // Every directed edge unique with its reverse present is: every undirected edge has exactly two faces, running
   // along it in opposite directions.
   return std::none_of(edges.edges.begin(), edges.edges.end(), [](const MeshEdges::Edge& e) { return e.special; });
+}
+
+std::vector<uint8_t> closedParts(const Mesh& mesh, const MeshEdges& edges) {
+  // Union-find over the triangles, joined through simple edges; a part touched by any other edge is open.
+  std::vector<uint32_t> parent(mesh.triangles.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto root = [&](uint32_t t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  for (const MeshEdges::Edge& e : edges.edges) {
+    if (e.special) continue;
+    const uint32_t a = root(MeshEdges::triangleOf(edges.faceRefs[e.firstFace]));
+    const uint32_t b = root(MeshEdges::triangleOf(edges.faceRefs[e.firstFace + 1]));
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<uint8_t> closed(mesh.triangles.size(), 0), rootOpen(mesh.triangles.size(), 0);
+  for (const uint32_t ref : edges.faceRefs) closed[MeshEdges::triangleOf(ref)] = 1;  // in the edges at all
+  for (const MeshEdges::Edge& e : edges.edges)
+    if (e.special)
+      for (uint32_t k = 0; k < e.faceCount; ++k) rootOpen[root(MeshEdges::triangleOf(edges.faceRefs[e.firstFace + k]))] = 1;
+  for (uint32_t t = 0; t < closed.size(); ++t) closed[t] &= uint8_t(!rootOpen[root(t)]);
+  return closed;
 }
 
 }  // namespace ct
@@ -153,12 +178,8 @@ std::vector<std::vector<size_t>> meshSurfaces(const Scene& scene) {
 }
 
 Mesh joinMeshes(const std::vector<const Mesh*>& parts) {
-  Mesh joined;
-  if (parts.empty()) return joined;
-  joined.material = parts[0]->material;
-  joined.objectIndex = parts[0]->objectIndex;
-  joined.surface = parts[0]->surface;
-  joined.source = parts[0]->source;
+  if (parts.empty()) return {};
+  Mesh joined = parts[0]->emptyCopy();
   for (const Mesh* part : parts) {
     if (joined.positions.size() + part->positions.size() > UINT32_MAX)
       throw std::length_error("joined meshes: more than 2^32 vertices");

@@ -43,14 +43,22 @@ MeshEdges buildMeshEdges(const Mesh& mesh);
 
 /// True when the mesh (with its edges, buildMeshEdges(mesh)) is closed and consistently oriented: every directed
 /// edge (a, b) of a triangle appears exactly once, and its reverse (b, a) exactly once, in another triangle (ends
-/// compared by position; triangles without area left out). Then
+/// compared by position; triangles with two corners at one place left out). Then
 /// every ray that meets the mesh (from inside or outside) crosses exactly one triangle facing away from the ray's
 /// origin per entry/exit pair, so occlusion can be decided from the triangles of one facing alone (back-face
 /// culling for shadow cones).
 bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
 
+/// Per triangle of `mesh` (with its edges), 1 when the part it belongs to is closed and consistently oriented: the
+/// parts are the sets of triangles joined through edges of exactly two faces running opposite ways, and a part is
+/// closed when no other edge touches it. The ray argument of isClosedOriented holds for each such part alone, so a
+/// closed model and an open floor in one mesh keep the model's culling. Triangles left out of the edges (two
+/// corners at one place) get 0.
+std::vector<uint8_t> closedParts(const Mesh& mesh, const MeshEdges& edges);
+
 /// A mesh's edges (buildMeshEdges) and whether it is closed and consistently oriented (isClosedOriented), built on
-/// first use, once, from any thread, and then shared: the triangle mesh shape owns one, and the silhouette search
+/// first use, once, from any thread, and then shared: the triangle mesh shape owns one (or shares its surface's,
+/// SurfaceTopology), and the silhouette search
 /// reads the same edges, so a dense mesh's edges are built once per render however many parts need them. They are
 /// kept as long as the topology (about 28 bytes per edge with its face references), also where only closedness was
 /// asked for.
@@ -63,19 +71,27 @@ class MeshTopology {
     build();
     return m_edges;
   }
+  /// The whole mesh is closed and consistently oriented (isClosedOriented).
   bool closed() const {
     build();
     return m_closed;
+  }
+  /// Per triangle, 1 when its part is closed and consistently oriented (closedParts): its faces towards an apex
+  /// may be culled, whatever the rest of the mesh is.
+  const std::vector<uint8_t>& closedFaces() const {
+    build();
+    return m_closedFaces;
   }
   const Mesh& mesh() const { return m_mesh; }
 
  private:
   void build() const;
   const Mesh& m_mesh;
-  mutable std::atomic<bool> m_built{false};  ///< m_edges and m_closed are set (read without the lock)
+  mutable std::atomic<bool> m_built{false};  ///< the members below are set (read without the lock)
   mutable std::mutex m_mutex;                ///< held while building
   mutable MeshEdges m_edges;
   mutable bool m_closed = false;
+  mutable std::vector<uint8_t> m_closedFaces;
 };
 
 /// The scene's meshes by surface (Mesh::surface): each group the indices of one surface's meshes in scene order,

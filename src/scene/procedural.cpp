@@ -102,11 +102,7 @@ Mesh roughen(Mesh mesh, float amount, uint64_t seed) {
 }
 
 Mesh splitVerticesPerFace(const Mesh& mesh) {
-  Mesh out;
-  out.material = mesh.material;
-  out.objectIndex = mesh.objectIndex;
-  out.surface = mesh.surface;
-  out.source = mesh.source;
+  Mesh out = mesh.emptyCopy();
   out.triangles = mesh.triangles;
   for (auto& t : out.triangles)
     for (uint32_t& v : t) {

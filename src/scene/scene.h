@@ -133,6 +133,16 @@ struct Mesh {
   int surface = -1;
   std::string source;  ///< "quad", "triangles" or the mesh file path, for messages
 
+  /// A mesh of the same material, object, surface and source, without vertices or triangles.
+  Mesh emptyCopy() const {
+    Mesh m;
+    m.material = material;
+    m.objectIndex = objectIndex;
+    m.surface = surface;
+    m.source = source;
+    return m;
+  }
+
   /// Shading normal of triangle `t` at barycentrics (u, v) (weights 1-u-v, u, v of its vertices): the vertex
   /// normals interpolated and renormalised, or `faceNormal` when the mesh has none (or they cancel out).
   Vec3 shadingNormal(size_t t, float u, float v, const Vec3& faceNormal) const {

@@ -26,17 +26,23 @@ void addAll(ShapeList& shapes, const std::vector<Data>& objects, Make make) {
 
 ShapeList makeShapes(const Scene& scene) {
   ShapeList shapes;
-  // The parts of a surface of several meshes share its topology.
+  // The parts of a surface of several meshes share its topology, each with its first triangle in the joined mesh.
   std::vector<std::shared_ptr<const SurfaceTopology>> surfaceOf(scene.meshes.size());
+  std::vector<uint32_t> firstTriangle(scene.meshes.size(), 0);
   for (const std::vector<size_t>& parts : meshSurfaces(scene)) {
     if (parts.size() < 2) continue;
     std::vector<const Mesh*> meshes;
     for (const size_t m : parts) meshes.push_back(&scene.meshes[m]);
     const auto surface = std::make_shared<const SurfaceTopology>(joinMeshes(meshes));
-    for (const size_t m : parts) surfaceOf[m] = surface;
+    uint32_t first = 0;
+    for (const size_t m : parts) {
+      surfaceOf[m] = surface;
+      firstTriangle[m] = first;
+      first += uint32_t(scene.meshes[m].triangles.size());
+    }
   }
   for (size_t m = 0; m < scene.meshes.size(); ++m)
-    shapes.push_back(makeTriangleMeshShape(scene.meshes[m], surfaceOf[m]));
+    shapes.push_back(makeTriangleMeshShape(scene.meshes[m], surfaceOf[m], firstTriangle[m]));
   addAll(shapes, scene.spheres, makeSphereShape);
   addAll(shapes, scene.planes, makePlaneShape);
   return shapes;

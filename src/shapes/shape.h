@@ -114,7 +114,9 @@ class Shape {
   /// A secondary reflection cone starting on this shape (regionNormal: the unit mean normal of its region), its
   /// start disc shrunk where it would reach through the surface.
   virtual Cone fitStartDisc(const Cone& cone, const Vec3& /*regionNormal*/) const { return cone; }
-  /// A triangle mesh's edges and closedness, shared by everything that needs them; null for other shapes.
+  /// A triangle mesh's edges and closedness, shared by everything that needs them; null for other shapes. For a
+  /// part of a surface of several meshes, the surface's: its mesh() is their joined copy, whose triangle numbers
+  /// are not this shape's.
   virtual const MeshTopology* meshTopology() const { return nullptr; }
 };
 
@@ -130,7 +132,9 @@ std::vector<bool> shapesOfMeshes(const Scene& scene, const std::vector<bool>& me
 
 /// The constructors the table calls, one per file.
 std::unique_ptr<Shape> makeSphereShape(const Sphere& sphere);
-std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface);
+/// A mesh's shape; `surface`: that of the surface it is a part of, whose triangles from `firstTriangle` on are its.
+std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface,
+                                             uint32_t firstTriangle);
 std::unique_ptr<Shape> makePlaneShape(const Plane& plane);
 
 }  // namespace ct

@@ -27,8 +27,12 @@ Cone discAbovePlane(const Cone& cone, const Vec3& n) {
 
 }  // namespace
 
-TriangleMeshShape::TriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface)
-    : m_mesh(mesh), m_topology(mesh), m_surface(std::move(surface)) {}
+TriangleMeshShape::TriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface,
+                                     uint32_t firstTriangle)
+    : m_mesh(mesh),
+      m_topology(surface ? std::shared_ptr<const MeshTopology>(surface, &surface->topology)
+                         : std::make_shared<const MeshTopology>(mesh)),
+      m_firstTriangle(surface ? firstTriangle : 0) {}
 
 Bounds3 TriangleMeshShape::bounds() const {
   Bounds3 b;
@@ -119,20 +123,19 @@ ConePrimitive TriangleMeshShape::primitive(uint32_t prim, bool closedMesh) const
 }
 
 void TriangleMeshShape::appendConePrimitives(uint32_t object, std::vector<ConePrimitive>& out) const {
-  const bool closedMesh = topology().closed();
   for (uint32_t t = 0; t < m_mesh.triangles.size(); ++t) {
-    out.push_back(primitive(t, closedMesh));
+    out.push_back(primitive(t, closedFace(t)));
     out.back().object = object;
   }
 }
 
 std::optional<bool> TriangleMeshShape::drawShadow(uint32_t prim, const Cone& cone, ConeBuffer& buffer) const {
-  return drawPrimitiveShadow(primitive(prim, topology().closed()), cone, buffer);
+  return drawPrimitiveShadow(primitive(prim, closedFace(prim)), cone, buffer);
 }
 
 bool TriangleMeshShape::drawSurface(uint32_t prim, const Cone& cone, SurfaceBuffer& buffer, const SurfaceItem& item,
                                     int ownSide) const {
-  return drawPrimitiveSurface(primitive(prim, topology().closed()), cone, buffer, item, ownSide);
+  return drawPrimitiveSurface(primitive(prim, false), cone, buffer, item, ownSide);  // surfaces are not culled
 }
 
 std::string TriangleMeshShape::describe(uint32_t prim) const {
@@ -143,8 +146,9 @@ Cone TriangleMeshShape::fitStartDisc(const Cone& cone, const Vec3& regionNormal)
   return discAbovePlane(cone, regionNormal);
 }
 
-std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface) {
-  return std::make_unique<TriangleMeshShape>(mesh, std::move(surface));
+std::unique_ptr<Shape> makeTriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface,
+                                             uint32_t firstTriangle) {
+  return std::make_unique<TriangleMeshShape>(mesh, std::move(surface), firstTriangle);
 }
 
 }  // namespace ct

@@ -13,9 +13,11 @@ namespace ct {
 
 class TriangleMeshShape final : public Shape {
  public:
-  /// `surface`, when given, is the topology of the surface the mesh is a part of (SurfaceTopology): the shape is
-  /// culled by its closedness and hands it out as its meshTopology().
-  explicit TriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface = {});
+  /// `surface`, when given, is the topology of the surface the mesh is a part of (SurfaceTopology), whose triangles
+  /// from `firstTriangle` on are this mesh's: the shape is culled by its parts' closedness and hands it out as its
+  /// meshTopology().
+  explicit TriangleMeshShape(const Mesh& mesh, std::shared_ptr<const SurfaceTopology> surface = {},
+                             uint32_t firstTriangle = 0);
 
   Bounds3 bounds() const override;
   unsigned attachEmbree(RTCDeviceTy* device, RTCSceneTy* scene) const override;
@@ -34,7 +36,7 @@ class TriangleMeshShape final : public Shape {
   /// may lose those).
   bool seesItself(const Vec3& /*viewer*/) const override { return true; }
   Cone fitStartDisc(const Cone& cone, const Vec3& regionNormal) const override;
-  const MeshTopology* meshTopology() const override { return &topology(); }
+  const MeshTopology* meshTopology() const override { return m_topology.get(); }
 
   /// The fast paths of ConePrimitive::Kind::Triangle, inlined by the primitive dispatch.
   /// Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone give the
@@ -54,15 +56,16 @@ class TriangleMeshShape final : public Shape {
   }
 
  private:
-  /// Triangle `prim` as a cone primitive of a mesh that is closedMesh (closed()).
+  /// Triangle `prim` as a cone primitive, closedMesh when its part is closed (closedFace).
   ConePrimitive primitive(uint32_t prim, bool closedMesh) const;
-  /// The mesh's own topology, or its surface's.
-  const MeshTopology& topology() const { return m_surface ? m_surface->topology : m_topology; }
+  /// Whether triangle `prim`'s part is closed (MeshTopology::closedFaces).
+  bool closedFace(uint32_t prim) const { return m_topology->closedFaces()[m_firstTriangle + prim] != 0; }
   const Mesh& m_mesh;
-  /// Built on first use (the first cone BVH that holds the mesh, or its silhouette search): ray shadows never build
-  /// the edges it takes, most of a dense mesh's setup.
-  MeshTopology m_topology;
-  std::shared_ptr<const SurfaceTopology> m_surface;
+  /// The mesh's own topology, or its surface's, whose triangles from m_firstTriangle on are this mesh's. Built on
+  /// first use (the first cone BVH that holds the mesh, or its silhouette search): ray shadows never build the
+  /// edges it takes, most of a dense mesh's setup.
+  std::shared_ptr<const MeshTopology> m_topology;
+  uint32_t m_firstTriangle = 0;
 };
 
 }  // namespace ct
