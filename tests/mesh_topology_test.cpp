@@ -1,7 +1,6 @@
 // Mesh edges with their faces, and the topology cache that builds them once per mesh.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <atomic>
 #include <array>
 #include <set>
@@ -88,9 +87,11 @@ TEST(MeshEdges, TrianglesWithTwoCornersAtOnePlaceAreLeftOut) {
   m.positions.push_back(m.positions[0]);
   m.triangles.push_back({0, twin, far});
   m.triangles.push_back({3, 3, 4});
-  const MeshEdges e = buildMeshEdges(m);
-  EXPECT_EQ(e.edges.size(), edges);
-  EXPECT_TRUE(isClosedOriented(m, e));
+  EXPECT_EQ(buildMeshEdges(m).edges.size(), edges);
+  const MeshTopology topology(m);
+  EXPECT_TRUE(topology.closed());
+  const std::vector<uint8_t>& closed = topology.closedFaces();
+  for (size_t t = 0; t < m.triangles.size(); ++t) EXPECT_EQ(closed[t], t + 2 < m.triangles.size() ? 1 : 0) << t;
   Mesh slivers;  // nothing but slivers: no edges, and not closed
   slivers.positions = {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}};
   slivers.triangles = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {0, 2, 1}};

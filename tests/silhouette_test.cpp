@@ -270,7 +270,7 @@ TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
     EXPECT_EQ(t0->closed(), oneSurface);  // a half alone is open
     std::vector<ConePrimitive> prims;  // what the cone BVH holds: culled as the whole is closed
     for (size_t m = 0; m < 2; ++m) shapes[shapeIndexOfMesh(m)]->appendConePrimitives(uint32_t(m), prims);
-    EXPECT_TRUE(std::all_of(prims.begin(), prims.end(), [&](const ConePrimitive& p) { return p.closedMesh == oneSurface; }));
+    EXPECT_TRUE(std::all_of(prims.begin(), prims.end(), [&](const ConePrimitive& p) { return p.closedPart == oneSurface; }));
     std::vector<std::unique_ptr<SilhouetteMesh>> sil;
     for (const MeshTopology* t : oneSurface ? std::vector{t0} : std::vector{t0, t1})
       sil.push_back(std::make_unique<SilhouetteMesh>(*t));
@@ -466,15 +466,28 @@ TEST(Silhouettes, BoundsHoldForEveryFaceBelow) {
     const Mesh next = plate(40, 3.0f * k);
     plates = joinMeshes({&plates, &next});
   }
+  // A closed ball and an open floor in one mesh: lanes over the ball are closed, those over the floor or both not.
+  const Mesh ball = makeBumpySphere({0, 2, 0}, 1, 5, 0.2f, 5);
+  const Mesh floor = plate(60, 0);
+  const Mesh ballAndFloor = joinMeshes({&ball, &floor});
   const std::vector<std::pair<const char*, Mesh>> meshes = {
       {"bumpy sphere", makeBumpySphere({0, 0, 0}, 1, 6, 0.3f, 6)},
       {"flat patches", subdivideMidpoints(makeBumpySphere({0, 0, 0}, 1, 3, 0.3f, 7), 2)},
-      {"thin", thin}, {"holed", holed}, {"nested", nested}, {"plates", plates}};
+      {"thin", thin}, {"holed", holed}, {"nested", nested}, {"plates", plates}, {"ball and floor", ballAndFloor}};
   size_t merged = 0;
   for (const auto& [name, m] : meshes) {
     const SilhouetteMesh::BoundCheck c = SilhouetteMesh(m).checkBounds();
     EXPECT_EQ(c.failures, 0u) << name;
     EXPECT_GT(c.facingBounds, m.triangles.size() / 64) << name;
+    const std::string n = name;
+    if (n == "holed" || n == "plates") {
+      EXPECT_EQ(c.closedLanes, 0u) << name;
+    } else if (n == "ball and floor") {
+      EXPECT_GT(c.closedLanes, c.lanes / 4) << name;
+      EXPECT_LT(c.closedLanes, c.lanes) << name;
+    } else {
+      EXPECT_EQ(c.closedLanes, c.lanes) << name;
+    }
     merged += c.merged;
   }
   std::printf("bounds: %zu merged facing bounds below a chord of 1 checked\n", merged);

@@ -100,7 +100,8 @@ class ConeBvh {
   /// flattens the tree into m_nodes / m_prims and releases all Embree objects before returning. Degenerate
   /// triangles are kept. Throws std::runtime_error if Embree fails.
   /// Shapes i with skipShapes[i] set are left out (shadow cones draw those meshes by their silhouette edges). The
-  /// parts of a surface of several meshes are culled by the closedness of the whole: skip all of them or none.
+  /// parts of a surface of several meshes are culled by the closed parts of their joined surface: skip all of them
+  /// or none.
   ConeBvh(const ShapeList& shapes, const ConeBvhOptions& options, const std::vector<bool>& skipShapes = {});
   /// The same over makeShapes(scene), leaving out the meshes m with skipMeshes[m] set (the renderer passes the
   /// ray accelerator's shapes instead, made once).

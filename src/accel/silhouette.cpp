@@ -426,6 +426,8 @@ SilhouetteMesh::BoundCheck SilhouetteMesh::checkBounds() const {
       slots.clear();
       slotsBelow(w, i, slots);
       c.failures += !laneBoundHolds(w.bound(i), slots);
+      ++c.lanes;
+      c.closedLanes += w.closed >> i & 1;
       if (w.chord[i] < 0) continue;
       ++c.facingBounds;
       c.merged += slots.size() > kExactFacingEdges && w.chord[i] < 1;

@@ -17,7 +17,7 @@ namespace ct {
 class ConeBuffer;
 
 /// The apex x lies strictly on the side of the triangle (a, b, c)'s winding normal (in double: the sign matters).
-/// Shadow cones skip such triangles of closed, consistently oriented meshes.
+/// Shadow cones skip such triangles of closed, consistently oriented parts (closedParts).
 /// The triangle's winding normal n = (b - a) x (c - a) in double and its vertex a: facesPoint's test, prepared once
 /// (the silhouette search stores one per face, so that its facing tests read no vertices).
 struct FacePlane {
@@ -95,6 +95,7 @@ class SilhouetteMesh {
     size_t failures = 0;      ///< lanes whose bounds fail (0 when sound)
     size_t facingBounds = 0;  ///< facing bounds checked
     size_t merged = 0;        ///< of those, merged from children (lanes over 2048 edges) with a chord below 1
+    size_t lanes = 0, closedLanes = 0;  ///< lanes, and those marked closed
   };
   BoundCheck checkBounds() const;
 

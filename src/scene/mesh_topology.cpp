@@ -21,17 +21,13 @@ void MeshTopology::build() const {
   // one that asks this topology again (and would lock its mutex twice).
   MeshEdges edges;
   tbb::this_task_arena::isolate([&] { edges = buildMeshEdges(m_mesh); });  // a throw leaves it unbuilt
-  m_closed = isClosedOriented(m_mesh, edges);
   m_closedFaces = closedParts(m_mesh, edges);
+  // Closed as a whole: every triangle in the edges lies in a closed part.
+  m_closed = !edges.faceRefs.empty() && std::all_of(edges.faceRefs.begin(), edges.faceRefs.end(), [&](uint32_t ref) {
+    return m_closedFaces[MeshEdges::triangleOf(ref)] != 0;
+  });
   m_edges = std::move(edges);
   m_built.store(true, std::memory_order_release);
-}
-
-bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges) {
-  if (mesh.triangles.size() < 4 || edges.edges.empty()) return false;
-  // Every directed edge unique with its reverse present is: every undirected edge has exactly two faces, running
-  // along it in opposite directions.
-  return std::none_of(edges.edges.begin(), edges.edges.end(), [](const MeshEdges::Edge& e) { return e.special; });
 }
 
 std::vector<uint8_t> closedParts(const Mesh& mesh, const MeshEdges& edges) {

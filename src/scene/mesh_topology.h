@@ -41,27 +41,20 @@ std::vector<uint32_t> weldedVertices(const Mesh& mesh);
 /// Throws std::out_of_range for a vertex index beyond the positions, std::length_error for 2^30 triangles or more.
 MeshEdges buildMeshEdges(const Mesh& mesh);
 
-/// True when the mesh (with its edges, buildMeshEdges(mesh)) is closed and consistently oriented: every directed
-/// edge (a, b) of a triangle appears exactly once, and its reverse (b, a) exactly once, in another triangle (ends
-/// compared by position; triangles with two corners at one place left out). Then
-/// every ray that meets the mesh (from inside or outside) crosses exactly one triangle facing away from the ray's
-/// origin per entry/exit pair, so occlusion can be decided from the triangles of one facing alone (back-face
-/// culling for shadow cones).
-bool isClosedOriented(const Mesh& mesh, const MeshEdges& edges);
-
 /// Per triangle of `mesh` (with its edges), 1 when the part it belongs to is closed and consistently oriented: the
-/// parts are the sets of triangles joined through edges of exactly two faces running opposite ways, and a part is
-/// closed when no other edge touches it. The ray argument of isClosedOriented holds for each such part alone, so a
-/// closed model and an open floor in one mesh keep the model's culling. Triangles left out of the edges (two
-/// corners at one place) get 0.
+/// parts are the sets of triangles joined through edges of exactly two faces running opposite ways (ends compared
+/// by position), and a part is closed when no other edge touches it. Every ray that meets a closed part (from
+/// inside or outside) crosses exactly one of its triangles facing away from the ray's origin per entry/exit pair,
+/// so its occlusion can be decided from the triangles of one facing alone (back-face culling for shadow cones),
+/// whatever the rest of the mesh is: a closed model and an open floor in one mesh keep the model's culling.
+/// Triangles left out of the edges (two corners at one place) get 0.
 std::vector<uint8_t> closedParts(const Mesh& mesh, const MeshEdges& edges);
 
-/// A mesh's edges (buildMeshEdges) and whether it is closed and consistently oriented (isClosedOriented), built on
-/// first use, once, from any thread, and then shared: the triangle mesh shape owns one (or shares its surface's,
-/// SurfaceTopology), and the silhouette search
-/// reads the same edges, so a dense mesh's edges are built once per render however many parts need them. They are
-/// kept as long as the topology (about 28 bytes per edge with its face references), also where only closedness was
-/// asked for.
+/// A mesh's edges (buildMeshEdges) and its closed parts (closedParts), built on first use, once, from any thread,
+/// and then shared: the triangle mesh shape owns one (or shares its surface's, SurfaceTopology), and the silhouette
+/// search reads the same edges, so a dense mesh's edges are built once per render however many parts need them.
+/// They are kept as long as the topology (about 28 bytes per edge with its face references), also where only
+/// closedness was asked for.
 class MeshTopology {
  public:
   explicit MeshTopology(const Mesh& mesh) : m_mesh(mesh) {}
@@ -71,7 +64,7 @@ class MeshTopology {
     build();
     return m_edges;
   }
-  /// The whole mesh is closed and consistently oriented (isClosedOriented).
+  /// Every triangle in the edges lies in a closed part (closedFaces), and some does.
   bool closed() const {
     build();
     return m_closed;

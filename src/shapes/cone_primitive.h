@@ -17,9 +17,9 @@ struct ConePrimitive {
     Shape,     ///< any other shape: v0, v1 its box's corners; drawn by the Shape's virtual calls
   };
   Kind kind = Kind::Triangle;
-  /// The triangle belongs to a closed, consistently oriented mesh (see isClosedOriented): a shadow cone may skip
-  /// those of its triangles that face the apex.
-  bool closedMesh = false;
+  /// The triangle lies in a closed, consistently oriented part of its mesh (closedParts): a shadow cone may skip it
+  /// when it faces the apex.
+  bool closedPart = false;
   uint32_t object = 0;  ///< the shape's index (makeShapes order)
   uint32_t prim = 0;    ///< primitive within the shape (triangle index; 0 for spheres)
   Vec3 v0, v1, v2;

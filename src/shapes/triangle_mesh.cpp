@@ -110,11 +110,11 @@ std::optional<UvChart> TriangleMeshShape::uvChart(uint32_t prim) const {
   return c;
 }
 
-ConePrimitive TriangleMeshShape::primitive(uint32_t prim, bool closedMesh) const {
+ConePrimitive TriangleMeshShape::primitive(uint32_t prim, bool closedPart) const {
   const auto& tri = m_mesh.triangles[prim];
   ConePrimitive p;
   p.kind = ConePrimitive::Kind::Triangle;
-  p.closedMesh = closedMesh;
+  p.closedPart = closedPart;
   p.prim = prim;
   p.v0 = m_mesh.positions.at(tri[0]);
   p.v1 = m_mesh.positions.at(tri[1]);

@@ -39,10 +39,10 @@ class TriangleMeshShape final : public Shape {
   const MeshTopology* meshTopology() const override { return m_topology.get(); }
 
   /// The fast paths of ConePrimitive::Kind::Triangle, inlined by the primitive dispatch.
-  /// Closed meshes: every ray that meets one crosses a triangle facing away from the apex, so those alone give the
-  /// same coverage (back-face culling halves the work on dense meshes).
+  /// Closed parts (closedParts): every ray that meets one crosses a triangle facing away from the apex, so those
+  /// alone give the same coverage (back-face culling halves the work on dense meshes).
   static std::optional<bool> drawPrimitiveShadow(const ConePrimitive& p, const Cone& cone, ConeBuffer& buffer) {
-    if (p.closedMesh && facesPoint(p.v0, p.v1, p.v2, cone.origin)) return std::nullopt;
+    if (p.closedPart && facesPoint(p.v0, p.v1, p.v2, cone.origin)) return std::nullopt;
     return buffer.drawTriangle(p.v0, p.v1, p.v2);
   }
   /// The reflecting mesh itself (ownSide != 0): its faces seen from the other side are the surface the cone starts
@@ -56,8 +56,8 @@ class TriangleMeshShape final : public Shape {
   }
 
  private:
-  /// Triangle `prim` as a cone primitive, closedMesh when its part is closed (closedFace).
-  ConePrimitive primitive(uint32_t prim, bool closedMesh) const;
+  /// Triangle `prim` as a cone primitive, closedPart when its part is closed (closedFace).
+  ConePrimitive primitive(uint32_t prim, bool closedPart) const;
   /// Whether triangle `prim`'s part is closed (MeshTopology::closedFaces).
   bool closedFace(uint32_t prim) const { return m_topology->closedFaces()[m_firstTriangle + prim] != 0; }
   const Mesh& m_mesh;
