@@ -270,7 +270,8 @@ TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
     EXPECT_EQ(t0->closed(), oneSurface);  // a half alone is open
     std::vector<ConePrimitive> prims;  // what the cone BVH holds: culled as the whole is closed
     for (size_t m = 0; m < 2; ++m) shapes[shapeIndexOfMesh(m)]->appendConePrimitives(uint32_t(m), prims);
-    EXPECT_TRUE(std::all_of(prims.begin(), prims.end(), [&](const ConePrimitive& p) { return p.closedPart == oneSurface; }));
+    EXPECT_TRUE(
+        std::all_of(prims.begin(), prims.end(), [&](const ConePrimitive& p) { return p.closedPart == oneSurface; }));
     std::vector<std::unique_ptr<SilhouetteMesh>> sil;
     for (const MeshTopology* t : oneSurface ? std::vector{t0} : std::vector{t0, t1})
       sil.push_back(std::make_unique<SilhouetteMesh>(*t));
@@ -290,7 +291,8 @@ TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
       edges.fillEdges();
       partial += !tri.isEmpty() && !tri.isFull();
       for (int j = 0; j < 64; ++j)
-        for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) mismatches += tri.isCovered(i, j) != edges.isCovered(i, j);
+        for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i)
+          mismatches += tri.isCovered(i, j) != edges.isCovered(i, j);
     }
     EXPECT_EQ(mismatches, 0) << (oneSurface ? "one surface" : "two surfaces");
     EXPECT_GT(partial, 10);

@@ -46,9 +46,13 @@ std::vector<uint8_t> closedParts(const Mesh& mesh, const MeshEdges& edges) {
   }
   std::vector<uint8_t> closed(mesh.triangles.size(), 0), rootOpen(mesh.triangles.size(), 0);
   for (const uint32_t ref : edges.faceRefs) closed[MeshEdges::triangleOf(ref)] = 1;  // in the edges at all
-  for (const MeshEdges::Edge& e : edges.edges)
-    if (e.special)
-      for (uint32_t k = 0; k < e.faceCount; ++k) rootOpen[root(MeshEdges::triangleOf(edges.faceRefs[e.firstFace + k]))] = 1;
+  for (const MeshEdges::Edge& e : edges.edges) {
+    if (!e.special) continue;
+    for (uint32_t k = 0; k < e.faceCount; ++k) {
+      const uint32_t t = MeshEdges::triangleOf(edges.faceRefs[e.firstFace + k]);
+      rootOpen[root(t)] = 1;
+    }
+  }
   for (uint32_t t = 0; t < closed.size(); ++t) closed[t] &= uint8_t(!rootOpen[root(t)]);
   return closed;
 }
