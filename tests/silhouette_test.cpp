@@ -33,6 +33,14 @@ void drawTriangles(ConeBuffer& buf, const Mesh& m, const Vec3& apex) {
   }
 }
 
+/// Light pixels of `tri` and `sil` that differ.
+int differingPixels(const ConeBuffer& tri, const ConeBuffer& sil) {
+  int d = 0;
+  for (int j = 0; j < tri.resolution(); ++j)
+    for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) d += tri.isCovered(i, j) != sil.isCovered(i, j);
+  return d;
+}
+
 struct Comparison {
   int mismatches = 0, covered = 0, partial = 0;
   uint64_t edges = 0, fallbacks = 0;
@@ -51,8 +59,7 @@ void compare(const std::vector<const SilhouetteMesh*>& meshes, const Cone& cone,
     m->draw(sil, cone.origin, counts, bruteForce);
   }
   sil.fillEdges();
-  for (int j = 0; j < n; ++j)
-    for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) out.mismatches += tri.isCovered(i, j) != sil.isCovered(i, j);
+  out.mismatches += differingPixels(tri, sil);
   out.covered += tri.coveredPixels();
   out.partial += !tri.isEmpty() && !tri.isFull();
   out.edges += counts.edges;
@@ -117,14 +124,6 @@ void addTriangleEdges(ConeBuffer& sil, const std::vector<std::array<Vec3, 3>>& t
     const int sign = facesPoint(a, b, c, apex) ? -1 : 1;
     for (const auto& [p, q] : {std::pair{a, b}, {b, c}, {c, a}}) sil.addEdge(p, q, sign, way & 1, way & 2);
   }
-}
-
-/// Light pixels of `tri` and `sil` that differ.
-int differingPixels(const ConeBuffer& tri, const ConeBuffer& sil) {
-  int d = 0;
-  for (int j = 0; j < tri.resolution(); ++j)
-    for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i) d += tri.isCovered(i, j) != sil.isCovered(i, j);
-  return d;
 }
 
 }  // namespace
@@ -290,9 +289,7 @@ TEST(Silhouettes, PartsOfOneSurfaceMatchTheirShapesTrianglePath) {
       for (const auto& sm : sil) sm->draw(edges, cone.origin, counts);
       edges.fillEdges();
       partial += !tri.isEmpty() && !tri.isFull();
-      for (int j = 0; j < 64; ++j)
-        for (int i = tri.discBegin(j); i < tri.discEnd(j); ++i)
-          mismatches += tri.isCovered(i, j) != edges.isCovered(i, j);
+      mismatches += differingPixels(tri, edges);
     }
     EXPECT_EQ(mismatches, 0) << (oneSurface ? "one surface" : "two surfaces");
     EXPECT_GT(partial, 10);

@@ -469,7 +469,7 @@ ScalingScene reduced(const BenchConfig& config, ScalingScene s) {
 
 Scene loadScalingScene(const BenchConfig& config, const ScalingScene& s) {
   int height = 0;
-  if (s.subdivide == 0 && s.sphereLevels == 0) return loadBenchScene(config, s.name, height);
+  if (!s.generated()) return loadBenchScene(config, s.name, height);
   Scene scene = loadBenchScene(config, "bunny-full", height);
   for (Mesh& m : scene.meshes) {
     if (m.source.find("bunny") == std::string::npos) continue;

@@ -531,6 +531,13 @@ std::string scalingTableRow(const ScalingRow& r) {
                      scalingSpeedupText(r), r.coneSetupSeconds, r.raySetupSeconds);
 }
 
+/// A table of scaling rows: the header, then one line per row.
+void scalingTable(const std::vector<ScalingRow>& rows, std::ostringstream& md) {
+  md << "| Scene | Triangles | Cone seconds | Triangles / cone | Edges / cone | Rays seconds | RMSE cone / rays "
+        "(samples) | Equal quality | Setup cone / rays |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const ScalingRow& r : rows) md << scalingTableRow(r);
+}
+
 /// The report's scaling table (cone against rays per triangle count), the fitted exponent and the roughness table.
 void scalingSection(const BenchResults& results, std::ostringstream& md) {
   const BenchConfig& c = results.config;
@@ -540,11 +547,9 @@ void scalingSection(const BenchResults& results, std::ostringstream& md) {
                     "not in the render times) is that of the cone and the ray run. The equal-quality speed-up is the "
                     "time at which the rays' RMSE falls to the cone's, over the cone's time: interpolated in log-log "
                     "between the ray runs around it (their figures beside), else the time of the fewest rays reaching "
-                    "it (\"more than\": none does).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | "
-                    "Edges / cone | Rays seconds | RMSE cone / rays (samples) | Equal quality | Setup cone / rays "
-                    "|\n|---|---|---|---|---|---|---|---|---|\n",
+                    "it (\"more than\": none does).\n\n",
                     c.scalingConeBuffer, c.scalingRaySamples, c.referenceShadowSamples);
-  for (const ScalingRow& r : results.scaling) md << scalingTableRow(r);
+  scalingTable(results.scaling, md);
   if (results.scalingExponent)
     md << fmt::format("\nCone time grows as triangles^{:.2f} (least squares in log-log over the rows).\n",
                       *results.scalingExponent);
@@ -553,9 +558,8 @@ void scalingSection(const BenchResults& results, std::ostringstream& md) {
         "its normal by up to 0.2 and 0.5 mean edge lengths (as scanned and photogrammetry meshes are rough at their "
         "triangles' scale). A silhouette cone draws every fold of the surface that it sees, so its cost follows the "
         "folds, not the triangles; the rays' does not. Same settings and columns as the scaling table (not in its "
-        "exponent).\n\n| Scene | Triangles | Cone seconds | Triangles / cone | Edges / cone | Rays seconds | RMSE "
-        "cone / rays (samples) | Equal quality | Setup cone / rays |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const ScalingRow& r : results.roughness) md << scalingTableRow(r);
+        "exponent).\n\n";
+  scalingTable(results.roughness, md);
 }
 
 }  // namespace

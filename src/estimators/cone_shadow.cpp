@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "accel/cone_bvh.h"
@@ -26,11 +27,12 @@ ConeShadowEstimator::ConeShadowEstimator(const SceneAccess& access, int resoluti
     // The mesh shapes' own topology (their surface's, for several meshes): its edges are built once, whether cone
     // BVHs or the silhouettes ask first, and both cull by the same closedness.
     const MeshTopology* topology = access.shapes()[shapeIndexOfMesh(parts[0])]->meshTopology();
-    for (const size_t m : parts)
-      if (!topology || access.shapes()[shapeIndexOfMesh(m)]->meshTopology() != topology ||
-          (parts.size() == 1 && &topology->mesh() != &scene.meshes[m]) ||
-          topology->mesh().triangles.size() != triangles)
-        throw std::logic_error("ConeShadowEstimator: the shapes of a surface do not share its topology");
+    const bool shared =
+        topology && topology->mesh().triangles.size() == triangles &&
+        (parts.size() > 1 || &topology->mesh() == &scene.meshes[parts[0]]) &&
+        std::all_of(parts.begin(), parts.end(),
+                    [&](size_t m) { return access.shapes()[shapeIndexOfMesh(m)]->meshTopology() == topology; });
+    if (!shared) throw std::logic_error("ConeShadowEstimator: the shapes of a surface do not share its topology");
     m_silhouettes.push_back(std::make_unique<SilhouetteMesh>(*topology));
     for (const size_t m : parts) skip[m] = true;
   }
